@@ -1,0 +1,66 @@
+"""xarray views of the factory's products, with units and long names on every variable.
+
+``crush.io.write_dataset`` adds provenance and writes them; the readers turn a file back
+into the objects the engine uses.
+"""
+
+import numpy as np
+import xarray as xr
+
+from .packing import Packing, bonds_per_disc_by_layer
+
+
+def _var(dims, data, units, long_name, **extra):
+    return xr.Variable(dims, data, {"units": units, "long_name": long_name, **extra})
+
+
+def packing_dataset(p: Packing, stage, info=None):
+    """Dataset of a placement (``stage='placement'``) or relaxed packing."""
+    data = {
+        "x": _var("disc", p.x, "d", "disc centre x"),
+        "y": _var("disc", p.y, "d", "disc centre y"),
+        "diameter": _var("disc", p.d, "d", "disc diameter"),
+        "D": _var((), p.D, "d", "diameter of the crushable particle (confining circle)"),
+        "phi": _var((), p.phi, "1", "area fraction of the discs in the circle of diameter D"),
+    }
+    if info is not None:
+        data["max_overlap"] = _var((), info["max_overlap"], "d",
+                                   "largest overlap of any pair or with the wall")
+        data["inflation_stage"] = _var("stage", info["stages"], "1",
+                                       "disc diameter as a fraction of full size")
+        data["fire_steps"] = _var("stage", info["fire_steps"], "1",
+                                  "FIRE iterations to relax the stage")
+    ds = xr.Dataset(data)
+    ds.attrs["title"] = f"crush: crushable particle, {stage}"
+    ds.attrs["stage"] = stage
+    return ds
+
+
+def bonded_dataset(p: Packing, bi, bj, rest, u, max_overlap):
+    """Dataset of a bonded crushable particle: the relaxed packing and its bonds."""
+    ds = packing_dataset(p, "bonded particle")
+    n_per, n_outer, n_inner = bonds_per_disc_by_layer(p, bi, bj)
+    ds["bond_i"] = _var("bond", np.asarray(bi, np.int64), "1", "first disc of the bond (index)")
+    ds["bond_j"] = _var("bond", np.asarray(bj, np.int64), "1", "second disc of the bond (index)")
+    ds["bond_L0"] = _var("bond", np.asarray(rest, np.float64), "d",
+                         "bond rest length (distance at creation)")
+    ds["u"] = _var((), float(u), "1", "bond factor: bonds join pairs with |r_ij| <= (1+u) d_ij")
+    ds["max_overlap"] = _var((), float(max_overlap), "d", "largest overlap of any pair or with the wall")
+    ds["bonds_per_disc"] = _var((), n_per, "1", "N_bond/N")
+    ds["bonds_per_disc_outer"] = _var((), n_outer, "1",
+                                      "N_bond/N of discs centred within 1.4 d of the rim",
+                                      comment="each bond counts half for each of its discs")
+    ds["bonds_per_disc_inner"] = _var((), n_inner, "1", "N_bond/N of the other discs")
+    return ds
+
+
+def read_packing(ds):
+    """Packing from a dataset written by ``packing_dataset`` or ``bonded_dataset``."""
+    return Packing(ds["x"].values.copy(), ds["y"].values.copy(),
+                   ds["diameter"].values.copy(), float(ds["D"]))
+
+
+def read_bonds(ds):
+    """Bonds ``(i, j, L0)`` of a bonded-particle dataset."""
+    return (ds["bond_i"].values.astype(np.int64), ds["bond_j"].values.astype(np.int64),
+            ds["bond_L0"].values.astype(np.float64))

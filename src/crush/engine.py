@@ -1,0 +1,297 @@
+"""The DEM engine: disc state, neighbour list with per-pair state, and the step loop.
+
+This layer owns buffers and turns kernel status codes into exceptions; the physics lives
+in ``crush.kernels``. Units are reduced (d = m = k_n = 1).
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .kernels import neighbours as nb
+from .kernels import step as st
+from .kernels.forces import max_overlap
+from .kernels.geometry import CIRCULAR_WALL, OPEN, make_box
+from .params import ContactLaw, disc_inertia, disc_mass
+
+
+class BlowUpError(RuntimeError):
+    """The state became non-finite, too fast, or two discs overlap too deeply."""
+
+
+@dataclass
+class Discs:
+    """Per-disc state as flat float64 arrays (length N).
+
+    ``x, y`` position [d]; ``vx, vy`` velocity [d sqrt(k_n/m)]; ``w`` spin about z
+    [sqrt(k_n/m)], counter-clockwise positive; ``d`` diameter [d]; ``m`` mass [m];
+    ``inertia`` moment of inertia [m d^2]; ``body`` the crushable particle each disc was
+    built into (int).
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    w: np.ndarray
+    d: np.ndarray
+    m: np.ndarray
+    inertia: np.ndarray
+    body: np.ndarray
+
+    @classmethod
+    def make(cls, x, y, d, vx=None, vy=None, w=None, body=None, m=None):
+        """Discs at ``x, y`` with diameters ``d``; mass d^2 (area) and I = m d^2/8 unless
+        ``m`` is given; velocities and spins default to zero, bodies to 0."""
+        x = np.array(x, dtype=np.float64)
+        n = x.size
+        d = np.array(d, dtype=np.float64)
+        m = disc_mass(d) if m is None else np.array(m, dtype=np.float64)
+
+        def arr(a):
+            return np.zeros(n) if a is None else np.array(a, dtype=np.float64)
+
+        return cls(x, np.array(y, dtype=np.float64), arr(vx), arr(vy), arr(w), d, m,
+                   disc_inertia(m, d),
+                   np.zeros(n, np.int32) if body is None else np.array(body, np.int32))
+
+    @property
+    def n(self):
+        return self.x.size
+
+    def copy(self):
+        return Discs(*(np.array(getattr(self, f)) for f in self.__dataclass_fields__))
+
+    def kinetic_energy(self):
+        """Translational plus rotational kinetic energy [k_n d^2]."""
+        return 0.5 * float(np.sum(self.m * (self.vx**2 + self.vy**2))
+                           + np.sum(self.inertia * self.w**2))
+
+    def momentum(self):
+        """Total linear momentum (p_x, p_y) [m d sqrt(k_n/m)]."""
+        return np.array([np.sum(self.m * self.vx), np.sum(self.m * self.vy)])
+
+    def angular_momentum(self):
+        """Total angular momentum about the origin, orbital plus spin [m d^2 sqrt(k_n/m)]."""
+        return float(np.sum(self.m * (self.x * self.vy - self.y * self.vx))
+                     + np.sum(self.inertia * self.w))
+
+
+_PAIR_FLOAT = ("xi", "L0", "pfx", "pfy", "ptq_i", "ptq_j", "crit_n", "crit_t")
+
+
+class PairList:
+    """Verlet list (half, CSR) with fixed-capacity per-pair buffers.
+
+    Buffers are grown (x1.5) when a build needs more pairs than they hold; a build never
+    drops a pair. Per-pair state (tangential spring ``xi``, ``bond`` flag, rest length
+    ``L0``) is carried over from the previous build.
+    """
+
+    def __init__(self, skin, box, cells_per_disc=4):
+        if not skin > 0:
+            raise ValueError(f"neighbour skin must be > 0, got {skin}")
+        self.skin = float(skin)
+        self.box = box
+        self.cells_per_disc = cells_per_disc
+        self.capacity = 0
+        self.n_pairs = 0
+        self.n_builds = 0
+        self.row_ptr = np.zeros(1, np.int64)
+        self._alloc(0)
+
+    def _alloc(self, capacity):
+        self.capacity = capacity
+        self._j = np.zeros(capacity, np.int64)
+        self._bond = np.zeros(capacity, np.int8)
+        for name in _PAIR_FLOAT:
+            setattr(self, "_" + name, np.zeros(capacity))
+
+    def __getattr__(self, name):
+        # views of the live part of each buffer: pair_j, bond, xi, L0, pfx, ...
+        key = {"pair_j": "_j"}.get(name, "_" + name)
+        if key in ("_j", "_bond") or name in _PAIR_FLOAT:
+            return self.__dict__[key][: self.__dict__["n_pairs"]]
+        raise AttributeError(name)
+
+    def n_intact(self):
+        return int(np.count_nonzero(self.bond == 1))
+
+    def build(self, x, y, rad):
+        """(Re)build the list for positions ``x, y`` [d] and radii ``rad`` [d]."""
+        n = x.size
+        cell_start, cell_items, grid = nb.bin_particles(
+            x, y, self.box, 2.0 * rad.max() + self.skin, max(1024, self.cells_per_disc * n))
+        counts = np.empty(n, np.int64)
+        nb.count_pairs(x, y, rad, self.skin, self.box, cell_start, cell_items, grid, counts)
+        row_ptr = np.zeros(n + 1, np.int64)
+        np.cumsum(counts, out=row_ptr[1:])
+        n_new = int(row_ptr[-1])
+        old = None
+        if self.n_builds > 0:
+            old = (self.row_ptr, self.pair_j.copy(), self.xi.copy(), self.bond.copy(),
+                   self.L0.copy())
+        if n_new > self.capacity:
+            self._alloc(int(1.5 * n_new) + 64)
+        self.n_pairs = n_new
+        self.row_ptr = row_ptr
+        nb.fill_pairs(x, y, rad, self.skin, self.box, cell_start, cell_items, grid,
+                      row_ptr, self.pair_j)
+        if old is None:
+            self.xi[:] = 0.0
+            self.bond[:] = 0
+            self.L0[:] = 0.0
+        else:
+            n_old_bonds = int(np.count_nonzero(old[3] == 1))
+            kept = nb.carry_pair_state(*old, row_ptr, self.pair_j, self.xi, self.bond,
+                                       self.L0)
+            if kept != n_old_bonds:
+                raise BlowUpError(
+                    f"{n_old_bonds - kept} intact bond(s) stretched beyond the neighbour "
+                    f"cutoff d_ij + {self.skin} d; the state is unphysical")
+        self.t_ptr, self.t_pair = nb.transpose_pairs(n, row_ptr, self.pair_j)
+        self.x_ref = x.copy()
+        self.y_ref = y.copy()
+        self.n_builds += 1
+
+    def set_bonds(self, bi, bj, rest):
+        """Make the pairs (bi, bj) intact bonds with rest lengths ``rest`` [d]."""
+        bi, bj = np.asarray(bi, np.int64), np.asarray(bj, np.int64)
+        lo, hi = np.minimum(bi, bj), np.maximum(bi, bj)
+        missing = st.mark_bonds(self.row_ptr, self.pair_j, lo, hi,
+                                np.asarray(rest, np.float64), self.bond, self.L0)
+        if missing:
+            raise ValueError(f"{missing} bond(s) join discs farther apart than the "
+                             f"neighbour cutoff d_ij + {self.skin} d")
+
+    def bonds(self):
+        """Intact bonds as ``(i, j, L0)`` arrays."""
+        return st.intact_bonds(self.row_ptr, self.pair_j, self.bond, self.L0)
+
+
+@dataclass
+class BreakLog:
+    """Broken bonds in the order they broke: time [sqrt(m/k_n)], pair (i, j), and the two
+    terms of paper eq. 1, ``-F_n/F0_n`` and ``|F_t|/F0_t`` [1], at the moment of breaking."""
+
+    t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    ij: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.int64))
+    crit: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    count: np.ndarray = field(default_factory=lambda: np.zeros(1, np.int64))
+
+    def reserve(self, capacity):
+        k = int(self.count[0])
+        if capacity <= self.t.size:
+            return
+        t, ij, crit = np.zeros(capacity), np.zeros((capacity, 2), np.int64), np.zeros((capacity, 2))
+        t[:k], ij[:k], crit[:k] = self.t[:k], self.ij[:k], self.crit[:k]
+        self.t, self.ij, self.crit = t, ij, crit
+
+    @property
+    def n(self):
+        return int(self.count[0])
+
+    def records(self):
+        k = self.n
+        return self.t[:k], self.ij[:k], self.crit[:k]
+
+
+class Simulation:
+    """Velocity-Verlet DEM of discs with contacts and breakable bonds.
+
+    Parameters: ``discs`` (modified in place as the run goes), ``law`` (ContactLaw),
+    ``dt`` [sqrt(m/k_n)], ``box`` (``kernels.geometry.make_box``; open space by default),
+    ``skin`` [d] of the neighbour list, ``bonds`` ``(i, j, L0)`` arrays or None,
+    ``overlap_limit`` [d]: an overlap beyond it is a blow-up, ``speed_limit``
+    [d sqrt(k_n/m)]: a disc faster than it is a blow-up (default 0.05 d per step).
+    """
+
+    def __init__(self, discs, law=ContactLaw(), dt=0.05, box=None, skin=0.3, bonds=None,
+                 overlap_limit=0.1, speed_limit=None):
+        if not dt > 0:
+            raise ValueError(f"time step dt must be > 0, got {dt}")
+        self.discs = discs
+        self.law = law
+        self.dt = float(dt)
+        self.box = make_box(OPEN) if box is None else np.asarray(box, np.float64)
+        self.rad = 0.5 * discs.d
+        self.overlap_limit = float(overlap_limit)
+        self.speed_limit = 0.05 / self.dt if speed_limit is None else float(speed_limit)
+        self.half_skin = 0.5 * skin
+        self.t = 0.0
+        self.steps = 0
+        self._law = np.array([law.k_n, law.k_t, law.eta_n, law.eta_t, law.mu, law.F0_n,
+                              law.F0_t])
+        n = discs.n
+        self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.pairs = PairList(skin, self.box)
+        self.pairs.build(discs.x, discs.y, self.rad)
+        if bonds is not None:
+            self.pairs.set_bonds(*bonds)
+        self.breaks = BreakLog()
+        self.breaks.reserve(max(1, self.pairs.n_intact()))
+        self.n_bonds_initial = self.pairs.n_intact()
+        # forces at t = 0, with the current velocities as the dashpots' velocities
+        self._vp = [discs.vx.copy(), discs.vy.copy(), discs.w.copy()]
+        self._finish(apply_kick=False)
+
+    # -- kernels' argument lists ------------------------------------------------------
+    def _pair_args(self):
+        p = self.pairs
+        return (p.row_ptr, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr, p.t_pair,
+                p.pfx, p.pfy, p.ptq_i, p.ptq_j, p.crit_n, p.crit_t)
+
+    def _tail_args(self, dt):
+        b = self.breaks
+        return (self._law, int(self.law.spring_only), dt, self.overlap_limit,
+                b.t, b.ij, b.crit, b.count)
+
+    def _finish(self, apply_kick=True):
+        s = self.discs
+        dt = self.dt if apply_kick else 0.0
+        status = st.finish_step(self.t, s.x, s.y, s.vx, s.vy, s.w, *self._vp,
+                                self.fx, self.fy, self.tq, s.m, s.inertia, self.rad,
+                                self.box, *self._pair_args(), *self._tail_args(self.dt)
+                                if apply_kick else self._tail_args_no_kick())
+        self._check(status)
+
+    def _tail_args_no_kick(self):
+        # initial force evaluation: a zero-length kick, but the full dt for the contact
+        # averaging window
+        args = list(self._tail_args(self.dt))
+        return tuple(args)
+
+    def _check(self, status):
+        if status == st.DEEP_OVERLAP:
+            worst = max_overlap(self.discs.x, self.discs.y, self.rad, self.pairs.row_ptr,
+                                self.pairs.pair_j, self.box)
+            raise BlowUpError(f"t = {self.t:.6g}: overlap {worst:.4g} d exceeds the limit "
+                              f"{self.overlap_limit} d (time step too long or speeds too high)")
+        if status == st.BAD_STATE:
+            s = self.discs
+            bad = ~np.isfinite(s.x + s.y + s.vx + s.vy + s.w)
+            fast = np.hypot(s.vx, s.vy) > self.speed_limit
+            raise BlowUpError(f"t = {self.t:.6g}: {bad.sum()} disc(s) with non-finite state, "
+                              f"{fast.sum()} faster than {self.speed_limit:.4g} d/time unit")
+
+    def run(self, n_steps):
+        """Advance ``n_steps`` steps of length ``dt``."""
+        s = self.discs
+        done = 0
+        while done < n_steps:
+            k, status = st.advance(
+                n_steps - done, self.t, s.x, s.y, s.vx, s.vy, s.w, *self._vp,
+                self.fx, self.fy, self.tq, s.m, s.inertia, self.rad, self.box,
+                self.pairs.x_ref, self.pairs.y_ref, self.half_skin, self.speed_limit,
+                *self._pair_args(), *self._tail_args(self.dt))
+            done += k
+            self.steps += k
+            self.t = self.steps * self.dt
+            if status == st.REBUILD:
+                self.pairs.build(s.x, s.y, self.rad)
+                done += 1
+                self.steps += 1
+                self.t = self.steps * self.dt
+                self._finish()
+            else:
+                self._check(status)

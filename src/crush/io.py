@@ -1,0 +1,270 @@
+"""NetCDF output with provenance: the one place where pipeline stages write files.
+
+Every file is CF-style and explains itself:
+
+- every variable (data variables and coordinates) carries ``units`` and ``long_name``.
+  Units are UDUNITS-style strings in the model's reduced units (small-particle diameter
+  ``d = 1``, mass ``m = 1``, normal stiffness ``k_n = 1``): lengths in ``d``, times in
+  ``sqrt(m/k_n)``, speeds in ``d sqrt(k_n/m)``, forces in ``k_n d``, 2D stresses in ``k_n``.
+  Write ``"1"`` for dimensionless quantities (counts, ratios, indices, quantities already
+  made dimensionless by the units above);
+- global attributes: ``Conventions``, ``title``, ``source`` (package version and git commit),
+  ``references`` (the paper), ``seed``, ``date_created`` (ISO 8601, UTC), ``history`` (one
+  timestamped line per stage, the inputs' lines kept before it), and the whole run
+  configuration flattened to dotted keys under ``config.`` (``config.physics.k_n``);
+- numeric variables are zlib-compressed (level 4) with the netCDF4 engine; float64 stays
+  float64, since state feeds the next stage.
+
+Writes are atomic: a temporary file in the target directory, then ``os.replace``.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import functools
+import os
+import subprocess
+import tempfile
+from collections.abc import Iterable, Mapping
+from numbers import Integral, Real
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+
+CONVENTIONS = "CF-1.8"
+TITLE = "crush: 2D DEM of crushable granular particles"
+REFERENCES = (
+    "H. Ishikawa and S. Takada, Simulation of two-dimensional crushable granular "
+    "materials (2次元破碎性粉体のシミュレーション), Tokyo University of Agriculture "
+    "and Technology"
+)
+CONFIG_PREFIX = "config."
+COMPRESSION = {"zlib": True, "complevel": 4}
+
+__all__ = [
+    "git_commit",
+    "flatten_config",
+    "config_from_attrs",
+    "provenance",
+    "write_dataset",
+    "read_dataset",
+]
+
+
+@functools.cache
+def git_commit() -> str:
+    """The git commit of the source tree this package was imported from.
+
+    ``'<sha>+dirty'`` when tracked files differ from that commit, ``'unknown'`` when the
+    package does not sit in a git checkout (an installed copy, no git, no commit yet).
+    """
+    here = Path(__file__).resolve().parent
+
+    def git(*args: str) -> str:
+        return subprocess.run(
+            ["git", *args], cwd=here, capture_output=True, text=True, check=True, timeout=30
+        ).stdout.strip()
+
+    try:
+        # The package file itself must be tracked here: a copy installed into a
+        # site-packages that happens to lie inside some checkout is not that checkout.
+        git("ls-files", "--error-unmatch", "--", Path(__file__).name)
+        commit = git("rev-parse", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return f"{commit}+dirty" if dirty else commit
+
+
+def _attr_value(key: str, value):
+    """A config value as a netCDF attribute value, or None to drop it."""
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)):
+        return int(value)
+    if isinstance(value, str):
+        return value
+    if isinstance(value, Integral):
+        return int(value)
+    if isinstance(value, Real):
+        return float(value)
+    if isinstance(value, (list, tuple)):
+        items = [_attr_value(key, v) for v in value]
+        if all(isinstance(v, str) for v in items):
+            return items
+        if all(isinstance(v, (int, float)) for v in items):
+            return items
+    raise TypeError(
+        f"config value {key!r} = {value!r} cannot be a netCDF attribute: use str, int, "
+        "float, bool, or a flat list of numbers or of strings"
+    )
+
+
+def flatten_config(config: Mapping, prefix: str = CONFIG_PREFIX) -> dict:
+    """Flatten nested mappings to dotted keys: ``{'physics': {'k_n': 1.0}}`` ->
+    ``{'config.physics.k_n': 1.0}``.
+
+    Bools become 0/1, None values are dropped, numbers and strings are kept, tuples become
+    lists. Keys must not contain dots (the flattening could not be inverted).
+    """
+    out: dict = {}
+    for key, value in config.items():
+        key = str(key)
+        if not key or "." in key:
+            raise ValueError(f"config key {prefix + key!r}: keys must be non-empty, without '.'")
+        if isinstance(value, Mapping):
+            out.update(flatten_config(value, prefix=f"{prefix}{key}."))
+            continue
+        value = _attr_value(prefix + key, value)
+        if value is not None:
+            out[prefix + key] = value
+    return out
+
+
+def _plain(value):
+    """An attribute value as read back (numpy) turned into plain Python."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def config_from_attrs(attrs: Mapping, prefix: str = CONFIG_PREFIX) -> dict:
+    """Invert :func:`flatten_config`: the nested config stored in a file's attributes.
+
+    What the flattening loses stays lost: bools come back as 0/1, and a one-element list
+    comes back as its element (netCDF does not tell them apart).
+    """
+    config: dict = {}
+    for key, value in attrs.items():
+        if not key.startswith(prefix):
+            continue
+        *parents, leaf = key[len(prefix):].split(".")
+        node = config
+        for part in parents:
+            node = node.setdefault(part, {})
+        node[leaf] = _plain(value)
+    return config
+
+
+def _now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def provenance(config: Mapping, seed: int | None, step: str, *, title: str | None = None) -> dict:
+    """Global attributes for a file written by pipeline stage ``step``.
+
+    ``history`` holds this stage's line only; :func:`write_dataset` puts the inputs'
+    lines before it.
+    """
+    now = _now()
+    attrs = {
+        "Conventions": CONVENTIONS,
+        "title": title or TITLE,
+        "source": f"crush {__version__} (git {git_commit()})",
+        "references": REFERENCES,
+        "date_created": now,
+        "history": f"{now} crush {__version__}: {step}",
+    }
+    if seed is not None:
+        attrs["seed"] = int(seed)
+    attrs.update(flatten_config(config))
+    return attrs
+
+
+def _history_lines(source) -> list[str]:
+    if isinstance(source, xr.Dataset):
+        history = source.attrs.get("history", "")
+    else:
+        with xr.open_dataset(source, engine="netcdf4") as ds:
+            history = ds.attrs.get("history", "")
+    return [line for line in str(history).splitlines() if line.strip()]
+
+
+def _check_cf(ds: xr.Dataset) -> None:
+    missing = []
+    for name, var in ds.variables.items():
+        # decoded time variables keep their units in .encoding
+        found = {**var.encoding, **var.attrs}
+        lacks = [
+            a for a in ("units", "long_name") if not (isinstance(found.get(a), str) and found[a])
+        ]
+        if lacks:
+            missing.append(f"{name} (no {' or '.join(lacks)})")
+    if missing:
+        raise ValueError("variables without CF attributes: " + ", ".join(missing))
+
+
+def _encoding(ds: xr.Dataset) -> dict:
+    encoding = {}
+    for name, var in ds.variables.items():
+        if var.dtype.kind not in "biuf" or var.ndim == 0:
+            continue
+        enc = dict(COMPRESSION)
+        if var.dtype.kind == "f":
+            enc["dtype"] = var.dtype  # no inherited downcast or packing
+        encoding[name] = enc
+    return encoding
+
+
+def write_dataset(
+    ds: xr.Dataset,
+    path: str | os.PathLike,
+    config: Mapping,
+    seed: int | None,
+    step: str,
+    parents: Iterable[xr.Dataset | str | os.PathLike] = (),
+    *,
+    title: str | None = None,
+) -> Path:
+    """Write ``ds`` to ``path`` (NetCDF4, zlib) with provenance attributes.
+
+    ``parents`` are the inputs of this stage, as datasets or file paths; their ``history``
+    lines (and any already on ``ds``) come first, in order, each line once, then this
+    stage's line. Other global attributes on ``ds`` are kept unless provenance sets them
+    (old ``config.*`` keys are replaced). ``title``: the argument, else ``ds.attrs['title']``,
+    else a generic one. Raises ValueError naming every variable that lacks ``units`` or
+    ``long_name``. Parent directories are created. Returns the path.
+    """
+    _check_cf(ds)
+    path = Path(path)
+    attrs = provenance(config, seed, step, title=title or ds.attrs.get("title"))
+
+    lines: list[str] = []
+    for source in [ds, *parents]:
+        for line in _history_lines(source):
+            if line not in lines:
+                lines.append(line)
+    if attrs["history"] not in lines:
+        lines.append(attrs["history"])
+    attrs["history"] = "\n".join(lines)
+
+    kept = {
+        k: v for k, v in ds.attrs.items() if k not in attrs and not k.startswith(CONFIG_PREFIX)
+    }
+    out = ds.copy(deep=False)
+    out.attrs = {**attrs, **kept}
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        out.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=_encoding(out))
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it 0600
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_dataset(path: str | os.PathLike) -> xr.Dataset:
+    """Read a NetCDF file fully into memory and close it (so it can be replaced)."""
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()

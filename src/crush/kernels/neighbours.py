@@ -1,0 +1,205 @@
+"""Cell list + Verlet list (half list in CSR form), O(N).
+
+Pairs are stored once, ``i < j``, row ``i`` of a CSR structure with its ``j`` sorted
+ascending: ``pair_j[row_ptr[i]:row_ptr[i+1]]``. A pair is listed while
+``|r_ij| < (d_i + d_j)/2 + skin``. The caller owns the buffers: ``count_pairs`` reports
+how many pairs there are, the caller grows ``pair_j`` if needed and then ``fill_pairs``
+writes them; nothing is ever dropped. Per-pair state (tangential spring, bond) survives a
+rebuild through ``carry_pair_state``, which merges the old sorted rows into the new.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from .geometry import LEES_EDWARDS, min_image
+
+
+@njit(cache=True)
+def bin_particles(x, y, box, cell_min, max_cells):
+    """Counting-sort the discs into square-ish cells no smaller than ``cell_min`` [d].
+
+    Open space and the circular wall use the bounding box of the discs, with the cell size
+    grown if the grid would exceed ``max_cells``; Lees-Edwards uses the periodic box
+    (positions must lie in [0, L)). Returns ``(cell_start, cell_items, grid)`` where
+    ``grid = [x0, y0, cell_w, cell_h, nx, ny]`` and cell ``c = cx + nx*cy`` holds
+    ``cell_items[cell_start[c]:cell_start[c+1]]``.
+    """
+    n = x.size
+    if box[0] == LEES_EDWARDS:
+        x0, y0 = 0.0, 0.0
+        nx = max(1, int(box[1] / cell_min))
+        ny = max(1, int(box[2] / cell_min))
+        cw, ch = box[1] / nx, box[2] / ny
+    else:
+        x0, y0 = x.min(), y.min()
+        w = max(x.max() - x0, cell_min)
+        h = max(y.max() - y0, cell_min)
+        c = cell_min
+        if (w / c) * (h / c) > max_cells:
+            c = np.sqrt(w * h / max_cells)
+        nx = max(1, int(w / c))
+        ny = max(1, int(h / c))
+        cw, ch = w / nx * (1 + 1e-12), h / ny * (1 + 1e-12)
+    cell_of = np.empty(n, dtype=np.int64)
+    counts = np.zeros(nx * ny + 1, dtype=np.int64)
+    for i in range(n):
+        cx = min(int((x[i] - x0) / cw), nx - 1)
+        cy = min(int((y[i] - y0) / ch), ny - 1)
+        cell_of[i] = cx + nx * cy
+        counts[cell_of[i] + 1] += 1
+    cell_start = np.cumsum(counts)
+    fill = cell_start[:-1].copy()
+    cell_items = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = cell_of[i]
+        cell_items[fill[c]] = i
+        fill[c] += 1
+    grid = np.array([x0, y0, cw, ch, float(nx), float(ny)])
+    return cell_start, cell_items, grid
+
+
+@njit(inline="always", cache=True)
+def _stencil(xi, yi, grid, box, out):
+    """Write the distinct cells that can hold a neighbour of (xi, yi) into ``out``."""
+    nx, ny = int(grid[4]), int(grid[5])
+    cx = min(int((xi - grid[0]) / grid[2]), nx - 1)
+    cy = min(int((yi - grid[1]) / grid[3]), ny - 1)
+    periodic = box[0] == LEES_EDWARDS
+    m = 0
+    for oy in range(-1, 2):
+        ry = cy + oy
+        wrapped = ry < 0 or ry >= ny
+        if wrapped and not periodic:
+            continue
+        # across the sheared boundary the image row is shifted by the offset: widen by one
+        half = 2 if (wrapped and periodic) else 1
+        shift = 0
+        if wrapped:
+            sgn = 1.0 if ry < 0 else -1.0
+            shift = int(np.floor(sgn * box[3] / grid[2]))
+        ry = ry % ny
+        for ox in range(-half, half + 1):
+            rx = cx + ox + shift
+            if rx < 0 or rx >= nx:
+                if not periodic:
+                    continue
+                rx = rx % nx
+            c = rx + nx * ry
+            dup = False
+            for q in range(m):
+                if out[q] == c:
+                    dup = True
+            if not dup:
+                out[m] = c
+                m += 1
+    return m
+
+
+@njit(parallel=True, cache=True)
+def count_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, counts):
+    """Number of listed partners j > i of each disc, into ``counts`` (length N)."""
+    n = x.size
+    for i in prange(n):
+        cells = np.empty(15, dtype=np.int64)
+        m = _stencil(x[i], y[i], grid, box, cells)
+        c = 0
+        for q in range(m):
+            for a in range(cell_start[cells[q]], cell_start[cells[q] + 1]):
+                j = cell_items[a]
+                if j <= i:
+                    continue
+                dx, dy, _ = min_image(x[i] - x[j], y[i] - y[j], box)
+                cut = rad[i] + rad[j] + skin
+                if dx * dx + dy * dy < cut * cut:
+                    c += 1
+        counts[i] = c
+
+
+@njit(parallel=True, cache=True)
+def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair_j):
+    """Write the partners of each disc into its row of ``pair_j``, sorted by j."""
+    n = x.size
+    for i in prange(n):
+        cells = np.empty(15, dtype=np.int64)
+        m = _stencil(x[i], y[i], grid, box, cells)
+        p = row_ptr[i]
+        for q in range(m):
+            for a in range(cell_start[cells[q]], cell_start[cells[q] + 1]):
+                j = cell_items[a]
+                if j <= i:
+                    continue
+                dx, dy, _ = min_image(x[i] - x[j], y[i] - y[j], box)
+                cut = rad[i] + rad[j] + skin
+                if dx * dx + dy * dy < cut * cut:
+                    pair_j[p] = j
+                    p += 1
+        # insertion sort of the (short) row
+        for a in range(row_ptr[i] + 1, row_ptr[i + 1]):
+            v = pair_j[a]
+            b = a - 1
+            while b >= row_ptr[i] and pair_j[b] > v:
+                pair_j[b + 1] = pair_j[b]
+                b -= 1
+            pair_j[b + 1] = v
+
+
+@njit(parallel=True, cache=True)
+def carry_pair_state(old_ptr, old_j, old_xi, old_bond, old_L0,
+                     new_ptr, new_j, new_xi, new_bond, new_L0):
+    """Copy per-pair state (tangential spring, bond flag, rest length) from the old list.
+
+    Pairs new to the list start with no history and no bond. Returns the number of intact
+    bonds found in the new list; the caller compares it with the old count, so a bonded
+    pair that left the list is an error, never a silent loss.
+    """
+    n = old_ptr.size - 1
+    kept = 0
+    for i in prange(n):
+        a, a_end = old_ptr[i], old_ptr[i + 1]
+        for p in range(new_ptr[i], new_ptr[i + 1]):
+            j = new_j[p]
+            while a < a_end and old_j[a] < j:
+                a += 1
+            if a < a_end and old_j[a] == j:
+                new_xi[p] = old_xi[a]
+                new_bond[p] = old_bond[a]
+                new_L0[p] = old_L0[a]
+                if old_bond[a] == 1:
+                    kept += 1
+            else:
+                new_xi[p] = 0.0
+                new_bond[p] = 0
+                new_L0[p] = 0.0
+    return kept
+
+
+@njit(cache=True)
+def transpose_pairs(n, row_ptr, pair_j):
+    """CSR of the pairs seen from their j side: ``t_pair[t_ptr[j]:t_ptr[j+1]]`` are the
+    pair indices p with ``pair_j[p] == j``, ascending (a fixed order for the gather)."""
+    counts = np.zeros(n + 1, dtype=np.int64)
+    n_pairs = row_ptr[n]
+    for p in range(n_pairs):
+        counts[pair_j[p] + 1] += 1
+    t_ptr = np.cumsum(counts)
+    fill = t_ptr[:-1].copy()
+    t_pair = np.empty(n_pairs, dtype=np.int64)
+    for p in range(n_pairs):
+        j = pair_j[p]
+        t_pair[fill[j]] = p
+        fill[j] += 1
+    return t_ptr, t_pair
+
+
+@njit(cache=True)
+def brute_force_pairs(x, y, rad, skin, box):
+    """All pairs i < j with |r_ij| < d_ij + skin by O(N^2) search (reference for tests)."""
+    n = x.size
+    out = []
+    for i in range(n):
+        for j in range(i + 1, n):
+            dx, dy, _ = min_image(x[i] - x[j], y[i] - y[j], box)
+            cut = rad[i] + rad[j] + skin
+            if dx * dx + dy * dy < cut * cut:
+                out.append((i, j))
+    return out

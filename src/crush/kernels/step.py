@@ -1,0 +1,126 @@
+"""The time-step loop, compiled so that a run of steps costs no Python per step.
+
+``advance`` runs up to ``n`` steps and returns early, with a status, when the caller has
+work to do: rebuild the neighbour list (positions already drifted; the caller rebuilds and
+calls ``finish_step``) or stop on a blow-up. Broken bonds are recorded here, in order of
+pair index, into a log whose capacity is the number of bonds (a bond breaks once).
+"""
+
+import numpy as np
+from numba import njit
+
+from .forces import BROKEN_NOW, NO_BOND, gather_forces, pair_forces, wall_forces
+from .geometry import CIRCULAR_WALL
+from .integrate import kick, kick_drift
+
+OK = 0
+REBUILD = 1
+BAD_STATE = 2  # non-finite state or a speed beyond the limit
+DEEP_OVERLAP = 3  # an overlap beyond the limit
+
+
+@njit(cache=True)
+def finish_step(t, x, y, vx, vy, w, vpx, vpy, wp, fx, fy, tq, m, inertia, rad, box,
+                row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
+                pfx, pfy, ptq_i, ptq_j, crit_n, crit_t,
+                law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n):
+    """Forces at the drifted positions, bond-break bookkeeping and the closing half kick.
+
+    ``law = [k_n, k_t, eta_n, eta_t, mu, F0_n, F0_t]``; ``t`` is the time of the new
+    positions. Break log: ``log_t`` [sqrt(m/k_n)], ``log_ij`` (pairs), ``log_c`` (the
+    normal and tangential terms of eq. 1), ``log_n[0]`` the number recorded so far.
+    Returns a status code.
+    """
+    n_broken, n_deep = pair_forces(
+        x, y, vpx, vpy, wp, rad, row_ptr, pair_j, xi, bond, L0,
+        law[0], law[2], law[1], law[3], law[4], law[5], law[6], spring_only, dt, box,
+        pfx, pfy, ptq_i, ptq_j, crit_n, crit_t, overlap_limit)
+    if n_broken > 0:
+        k = log_n[0]
+        for i in range(x.size):
+            for p in range(row_ptr[i], row_ptr[i + 1]):
+                if bond[p] == BROKEN_NOW:
+                    bond[p] = NO_BOND
+                    log_t[k] = t
+                    log_ij[k, 0] = i
+                    log_ij[k, 1] = pair_j[p]
+                    log_c[k, 0] = crit_n[p]
+                    log_c[k, 1] = crit_t[p]
+                    k += 1
+        log_n[0] = k
+    gather_forces(row_ptr, t_ptr, t_pair, pfx, pfy, ptq_i, ptq_j, fx, fy, tq)
+    if box[0] == CIRCULAR_WALL:
+        wall_forces(x, y, rad, box, fx, fy)
+    kick(vx, vy, w, fx, fy, tq, m, inertia, dt)
+    if n_deep > 0:
+        return DEEP_OVERLAP
+    return OK
+
+
+@njit(cache=True)
+def advance(n, t0, x, y, vx, vy, w, vpx, vpy, wp, fx, fy, tq, m, inertia, rad, box,
+            x_ref, y_ref, half_skin, speed_limit,
+            row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
+            pfx, pfy, ptq_i, ptq_j, crit_n, crit_t,
+            law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n):
+    """Run up to ``n`` steps from time ``t0``. Returns ``(steps_completed, status)``.
+
+    On ``REBUILD`` the positions of step ``steps_completed + 1`` are drifted but its forces
+    are not computed: rebuild the list, then call ``finish_step``. On ``BAD_STATE`` the
+    state is left as drifted; on ``DEEP_OVERLAP`` the step is complete.
+    """
+    for s in range(n):
+        n_moved, n_bad = kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, dt, box,
+                                    x_ref, y_ref, half_skin, speed_limit, vpx, vpy, wp)
+        if n_bad > 0:
+            return s, BAD_STATE
+        if n_moved > 0:
+            return s, REBUILD
+        status = finish_step(t0 + (s + 1) * dt, x, y, vx, vy, w, vpx, vpy, wp, fx, fy, tq,
+                             m, inertia, rad, box, row_ptr, pair_j, xi, bond, L0,
+                             t_ptr, t_pair, pfx, pfy, ptq_i, ptq_j, crit_n, crit_t,
+                             law, spring_only, dt, overlap_limit, log_t, log_ij, log_c,
+                             log_n)
+        if status != OK:
+            return s + 1, status
+    return n, OK
+
+
+@njit(cache=True)
+def mark_bonds(row_ptr, pair_j, bi, bj, rest, bond, L0):
+    """Flag the pairs (bi[k], bj[k]), bi < bj, as intact bonds of rest length ``rest[k]``.
+    Returns the number of bonds whose pair is not in the list (must be 0)."""
+    missing = 0
+    for k in range(bi.size):
+        i, j = bi[k], bj[k]
+        found = False
+        for p in range(row_ptr[i], row_ptr[i + 1]):
+            if pair_j[p] == j:
+                bond[p] = 1
+                L0[p] = rest[k]
+                found = True
+                break
+        if not found:
+            missing += 1
+    return missing
+
+
+@njit(cache=True)
+def intact_bonds(row_ptr, pair_j, bond, L0):
+    """The intact bonds as arrays ``(i, j, L0)``, i < j, in pair order."""
+    count = 0
+    for p in range(bond.size):
+        if bond[p] == 1:
+            count += 1
+    bi = np.empty(count, dtype=np.int64)
+    bj = np.empty(count, dtype=np.int64)
+    rest = np.empty(count)
+    k = 0
+    for i in range(row_ptr.size - 1):
+        for p in range(row_ptr[i], row_ptr[i + 1]):
+            if bond[p] == 1:
+                bi[k] = i
+                bj[k] = pair_j[p]
+                rest[k] = L0[p]
+                k += 1
+    return bi, bj, rest

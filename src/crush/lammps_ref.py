@@ -1,0 +1,281 @@
+"""LAMMPS as the reference engine, for validation and for speed.
+
+Drives the PyPI ``lammps`` package (its library needs ``libmpi.so.12`` from the
+PyPI ``mpich`` wheel) in serial, one MPI rank, no accelerator suffix. Nothing
+here adds physics: the contact law is LAMMPS ``pair_style granular`` with
+
+    pair_coeff * * hooke k_n eta_n tangential linear_history k_t eta_t_ratio mu damping velocity
+
+which is the model's contact law (see /work/shared/MODEL.md), integrated by
+``fix nve/sphere disc`` (moment of inertia m d^2/8) plus ``fix enforce2d``.
+
+Units are the model's: small diameter d = 1, small mass m = 1, k_n = 1; time in
+sqrt(m/k_n), speed in d sqrt(k_n/m), force in k_n d. LAMMPS runs in ``units lj``
+with these numbers. Spin omega is about +z (counter-clockwise positive).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import glob
+import importlib.metadata
+import os
+import sys
+import tempfile
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+
+LAMMPS_ARGS = ["-log", "none", "-screen", "none", "-nocite"]
+
+_constructor = None
+
+
+def _find_libmpi() -> list[str]:
+    """Candidate paths of libmpi.so.12: the mpich wheel's files, then sys.prefix/lib."""
+    found = []
+    try:
+        dist = importlib.metadata.distribution("mpich")
+        for f in dist.files or ():
+            if f.name.startswith("libmpi.so.12"):
+                found.append(str(Path(dist.locate_file(f)).resolve()))
+    except importlib.metadata.PackageNotFoundError:
+        pass
+    for prefix in dict.fromkeys([sys.prefix, sys.base_prefix]):
+        found += sorted(glob.glob(os.path.join(prefix, "lib", "libmpi.so.12*")))
+    return [p for p in dict.fromkeys(found) if os.path.isfile(p)]
+
+
+def load_lammps():
+    """Make the LAMMPS Python module usable; return a no-argument constructor.
+
+    ``libmpi.so.12`` (from the mpich wheel) is preloaded with RTLD_GLOBAL so that
+    ``liblammps.so`` resolves against it. The constructor returns a fresh
+    ``lammps.lammps`` instance with log, screen output and citation notice off.
+    Raises RuntimeError when LAMMPS cannot be loaded.
+    """
+    global _constructor
+    if _constructor is not None:
+        return _constructor
+    # Serial reference: one OpenMP thread (no omp styles are used anyway).
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    errors = []
+    candidates = _find_libmpi()
+    for path in candidates:
+        try:
+            ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+            break
+        except OSError as exc:
+            errors.append(f"{path}: {exc}")
+    else:
+        try:  # a system MPI on the loader path would also do
+            ctypes.CDLL("libmpi.so.12", mode=ctypes.RTLD_GLOBAL)
+        except OSError as exc:
+            errors.append(f"libmpi.so.12 by name: {exc}")
+            raise RuntimeError(
+                "cannot load libmpi.so.12 (needed by LAMMPS): install the PyPI 'mpich' "
+                f"wheel; tried {candidates or 'no candidate files'}; errors: {errors}"
+            ) from exc
+    try:
+        import lammps
+
+        def make():
+            return lammps.lammps(cmdargs=list(LAMMPS_ARGS))
+
+        make().close()  # fail here, not at first use
+    except Exception as exc:  # ImportError, OSError from the library, LAMMPS errors
+        raise RuntimeError(
+            f"cannot start LAMMPS (PyPI package 'lammps'): {type(exc).__name__}: {exc}"
+        ) from exc
+    _constructor = make
+    return make
+
+
+@contextmanager
+def _session():
+    """A fresh LAMMPS instance, closed on normal exit.
+
+    After a LAMMPS error the instance is left open: closing it can then abort the whole
+    process (seen with a failed bond_style), which would hide the Python exception.
+    """
+    lmp = load_lammps()()
+    yield lmp
+    lmp.close()
+
+
+def _f(a) -> str:
+    """A float as an exact, plain LAMMPS number."""
+    return repr(float(a))
+
+
+def _granular_pair_coeff(k_n, eta_n, k_t, eta_t_ratio, mu) -> str:
+    return (
+        f"pair_coeff * * hooke {_f(k_n)} {_f(eta_n)} "
+        f"tangential linear_history {_f(k_t)} {_f(eta_t_ratio)} {_f(mu)} damping velocity"
+    )
+
+
+def _by_id(lmp, name: str, ncol: int | None) -> np.ndarray:
+    """Per-atom array `name` as a float64 copy, rows ordered by atom id (serial run)."""
+    ids = np.asarray(lmp.numpy.extract_atom("id"))
+    nlocal = lmp.extract_global("nlocal")
+    a = np.asarray(lmp.numpy.extract_atom(name))[:nlocal]
+    a = a[np.argsort(ids[:nlocal])]
+    return np.array(a if ncol is None else a[:, :ncol], dtype=np.float64)
+
+
+def run_binary(d, m, x, v, omega, dt, n_steps, k_n=1.0, eta_n=1.0, k_t=1.0,
+               eta_t_ratio=1.0, mu=0.3):
+    """Two discs under the granular contact law; return the state after n_steps.
+
+    d, m: (2,) diameters and masses; x, v: (2, 2) positions and velocities;
+    omega: (2,) spins about +z; dt: time step. Disc i is LAMMPS atom i+1.
+    Open (shrink-wrapped) box, no gravity, no limit_damping.
+    Returns dict(x=(2, 2), v=(2, 2), omega=(2,)) as float64 arrays.
+    """
+    d, m, omega = (np.asarray(a, dtype=float).reshape(2) for a in (d, m, omega))
+    x, v = (np.asarray(a, dtype=float).reshape(2, 2) for a in (x, v))
+    lo = x.min(axis=0) - 2 * d.max() - 1.0
+    hi = x.max(axis=0) + 2 * d.max() + 1.0
+    with _session() as lmp:
+        lmp.commands_list([
+            "units lj",
+            "dimension 2",
+            "atom_style sphere",
+            "atom_modify map array",
+            "boundary m m p",
+            f"region box block {_f(lo[0])} {_f(hi[0])} {_f(lo[1])} {_f(hi[1])} -0.5 0.5",
+            "create_box 1 box",
+        ])
+        for i in range(2):
+            a = i + 1
+            lmp.commands_list([
+                f"create_atoms 1 single {_f(x[i, 0])} {_f(x[i, 1])} 0.0",
+                f"set atom {a} diameter {_f(d[i])}",
+                f"set atom {a} mass {_f(m[i])}",  # after diameter: per-atom mass exactly m
+                f"set atom {a} vx {_f(v[i, 0])} vy {_f(v[i, 1])} vz 0.0",
+                f"set atom {a} omega 0.0 0.0 {_f(omega[i])}",
+            ])
+        lmp.commands_list([
+            "pair_style granular",
+            _granular_pair_coeff(k_n, eta_n, k_t, eta_t_ratio, mu),
+            "comm_modify vel yes",
+            "neighbor 0.5 bin",
+            "neigh_modify every 1 delay 0 check yes",
+            "fix integrate all nve/sphere disc",  # I = 0.5 m r^2 = m d^2 / 8
+            "fix flat all enforce2d",
+            f"timestep {_f(dt)}",
+        ])
+        if not np.allclose(_by_id(lmp, "rmass", None), m, rtol=1e-15, atol=0):
+            raise RuntimeError("LAMMPS per-atom masses differ from the requested ones")
+        lmp.command(f"run {int(n_steps)}")
+        if lmp.get_natoms() != 2:
+            raise RuntimeError("LAMMPS lost an atom")
+        return dict(x=_by_id(lmp, "x", 2), v=_by_id(lmp, "v", 2),
+                    omega=_by_id(lmp, "omega", 3)[:, 2].copy())
+
+
+def _write_bpm_data(path, x, d, m, v, bonds, margin):
+    """LAMMPS data file for atom_style bpm/sphere: id mol type diameter density x y z."""
+    n = len(x)
+    lo = x.min(axis=0) - margin
+    hi = x.max(axis=0) + margin
+    # bpm/sphere turns the density column into mass with the 3D volume 4/3 pi r^3
+    # (also in 2D); the caller checks the masses read back.
+    dens = m / (np.pi / 6.0 * d**3)
+    with open(path, "w") as f:
+        f.write("crush bonded benchmark\n\n")
+        f.write(f"{n} atoms\n1 atom types\n{len(bonds)} bonds\n1 bond types\n\n")
+        f.write(f"{_f(lo[0])} {_f(hi[0])} xlo xhi\n{_f(lo[1])} {_f(hi[1])} ylo yhi\n-0.5 0.5 zlo zhi\n\n")
+        f.write("Atoms # bpm/sphere\n\n")
+        for i in range(n):
+            f.write(f"{i + 1} 1 1 {_f(d[i])} {_f(dens[i])} {_f(x[i, 0])} {_f(x[i, 1])} 0.0\n")
+        f.write("\nVelocities\n\n")
+        for i in range(n):
+            f.write(f"{i + 1} {_f(v[i, 0])} {_f(v[i, 1])} 0.0 0.0 0.0 0.0\n")
+        if len(bonds):
+            f.write("\nBonds\n\n")
+            for b, (i, j) in enumerate(bonds):
+                f.write(f"{b + 1} 1 {i + 1} {j + 1}\n")
+
+
+def run_bonded_benchmark(x, d, m, bonds, v, dt, n_steps, k_n=1.0, eta_n=1.0, mu=0.3,
+                         F0=5e-3, k_t=None, eta_t_ratio=1.0, breakable=False, skin=0.2,
+                         warmup_steps=10):
+    """Speed reference: N bonded discs in LAMMPS, serial; time `run n_steps`.
+
+    x: (N, 2) positions, d: (N,) diameters, m: (N,) masses, v: (N, 2) velocities,
+    bonds: (n_bonds, 2) 0-based index pairs, rest length = distance at creation.
+
+    Bonds are ``bond_style bpm/spring``: central force F = k (r0 - r) - gamma (r_hat . v_ij)
+    along r_hat (positive = repulsive), k in force/distance, gamma in force/velocity; so
+    k = k_n and gamma = eta_n give exactly the model's bonded normal force
+    k_n (L0 - r) - eta_n v_n. bpm/spring has no tangential bond force. The smoothing
+    factor is off (``smooth no``). With ``breakable=False`` (default) bonds never break
+    (``break no``). With ``breakable=True`` a bond breaks at |r - r0| / r0 > ecrit with
+    ecrit = F0 / (k_n <r0>): the model's pure-tension break for the mean rest length
+    (LAMMPS also breaks bonds in compression, and ignores the tangential force).
+    ``overlay/pair yes`` with ``special_bonds lj/coul 1 1 1`` (required by the BPM docs for
+    overlaid pairs) keeps the granular contact law on every pair, bonded or not.
+
+    Returns dict(seconds, particle_steps_per_s = N n_steps / seconds, n, n_bonds,
+    momentum_before, momentum_after (2,), natoms_after, bonds_after).
+    """
+    x = np.asarray(x, dtype=float).reshape(-1, 2)
+    n = len(x)
+    d = np.asarray(d, dtype=float).reshape(n)
+    m = np.asarray(m, dtype=float).reshape(n)
+    v = np.asarray(v, dtype=float).reshape(n, 2)
+    bonds = np.asarray(bonds, dtype=np.int64).reshape(-1, 2)
+    if k_t is None:
+        k_t = k_n
+    r0 = np.linalg.norm(x[bonds[:, 0]] - x[bonds[:, 1]], axis=1)
+    if breakable:
+        ecrit = F0 / (k_n * r0.mean())
+        bond_style = "bond_style bpm/spring overlay/pair yes smooth no break yes"
+    else:
+        ecrit = 1.0  # ignored with break no
+        bond_style = "bond_style bpm/spring overlay/pair yes smooth no break no"
+    with _session() as lmp:
+        with tempfile.TemporaryDirectory() as tmp:
+            data = os.path.join(tmp, "bonded.data")
+            _write_bpm_data(data, x, d, m, v, bonds, margin=2 * d.max() + 1.0)
+            lmp.commands_list([
+                "units lj",
+                "dimension 2",
+                "atom_style bpm/sphere",
+                "boundary m m p",
+                "special_bonds lj/coul 1 1 1",  # all weights 1: pair forces overlaid
+                f"read_data {data}",
+            ])
+        lmp.commands_list([
+            bond_style,  # after the box exists (its history fix needs one)
+            f"bond_coeff 1 {_f(k_n)} {_f(ecrit)} {_f(eta_n)}",
+            "pair_style granular",
+            _granular_pair_coeff(k_n, eta_n, k_t, eta_t_ratio, mu),
+            # ghost cutoff covering the longest bond and the largest contact
+            f"comm_modify vel yes cutoff {_f(max(2.0 * d.max(), 1.5 * r0.max(initial=0.0)) + skin)}",
+            f"neighbor {_f(skin)} bin",
+            "neigh_modify every 1 delay 0 check yes",
+            "fix integrate all nve/sphere disc",
+            "fix flat all enforce2d",
+            f"timestep {_f(dt)}",
+        ])
+        if not np.allclose(_by_id(lmp, "rmass", None), m, rtol=1e-12, atol=0):
+            raise RuntimeError("LAMMPS per-atom masses differ from the requested ones")
+        p_before = (m[:, None] * v).sum(axis=0)
+        lmp.command(f"run {int(warmup_steps)}")  # setup: neighbour lists, bond reference state
+        t0 = time.perf_counter()
+        lmp.command(f"run {int(n_steps)} pre no post no")
+        seconds = time.perf_counter() - t0
+        mm = _by_id(lmp, "rmass", None)
+        p_after = (mm[:, None] * _by_id(lmp, "v", 2)).sum(axis=0)
+        lmp.command("compute nb all nbond/atom")
+        lmp.command("run 0 post no")
+        nbond = float(np.asarray(lmp.numpy.extract_compute("nb", 1, 1)).sum()) / 2.0
+        return dict(seconds=seconds, particle_steps_per_s=n * int(n_steps) / seconds,
+                    n=n, n_bonds=len(bonds), momentum_before=p_before,
+                    momentum_after=p_after, natoms_after=int(lmp.get_natoms()),
+                    bonds_after=nbond)

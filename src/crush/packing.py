@@ -1,0 +1,189 @@
+"""The crushable-particle factory: placement -> inflation and relaxation -> bonds.
+
+A crushable particle of ``N`` constituents (N/2 of diameter d, N/2 of 1.4 d) fills a circle
+of diameter ``D = d sqrt((1 + 1.4^2) N / (2 phi))``, which makes the discs' area fraction
+exactly ``phi``. The three steps are separate so that a pipeline can cache each:
+
+1. ``place``: centres uniformly at random inside the circle (seeded numpy Generator);
+2. ``relax``: staged inflation from a fraction of full size, each stage relaxed by FIRE
+   inside a rigid circular wall of diameter D, until the largest overlap (pairs and wall)
+   is at most ``1e-6 d``; a packing that cannot get there raises ``PackingError``;
+3. ``detect_bonds``: bonds between all pairs with ``|r_ij| <= (1 + u) d_ij``, rest length
+   the distance at creation.
+"""
+
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .engine import PairList
+from .kernels.forces import gather_forces, max_overlap, pair_forces, wall_forces
+from .kernels.geometry import CIRCULAR_WALL, OPEN, make_box
+from .kernels.integrate import fire_move, fire_sums, max_displacement_count
+from .params import D_SMALL, SIZE_RATIO, disc_mass
+
+OVERLAP_TOL = 1e-6  #: largest overlap of a relaxed packing [d]
+
+
+class PackingError(RuntimeError):
+    """The packing could not be relaxed to the overlap tolerance."""
+
+
+def particle_diameter(n, phi):
+    """Diameter D [d] of the circle that N bidisperse discs fill at area fraction phi."""
+    return D_SMALL * np.sqrt((1.0 + SIZE_RATIO**2) * n / (2.0 * phi))
+
+
+def check_n_phi(n, phi):
+    if int(n) != n or n < 2 or n % 2:
+        raise ValueError(f"N must be an even integer >= 2 (N/2 discs of each size), got {n}")
+    if not 0.0 < phi < 0.9:
+        raise ValueError(f"phi must lie in (0, 0.9), got {phi}")
+
+
+@dataclass
+class Packing:
+    """Disc centres ``x, y`` [d] (circle centred at the origin), diameters ``d`` [d],
+    and the circle diameter ``D`` [d]."""
+
+    x: np.ndarray
+    y: np.ndarray
+    d: np.ndarray
+    D: float
+
+    @property
+    def n(self):
+        return self.x.size
+
+    @property
+    def phi(self):
+        return float(np.sum(self.d**2) / self.D**2)
+
+
+def place(n, seed, phi=0.80):
+    """N/2 small and N/2 large discs with centres uniformly at random in the circle of
+    diameter D, each centre within ``D/2 - d_i/2`` of the centre (overlaps allowed)."""
+    check_n_phi(n, phi)
+    rng = np.random.default_rng(seed)
+    d = np.repeat([D_SMALL, SIZE_RATIO * D_SMALL], n // 2)
+    rng.shuffle(d)
+    big_d = particle_diameter(n, phi)
+    reach = 0.5 * (big_d - d)
+    rho = reach * np.sqrt(rng.random(n))
+    theta = 2.0 * np.pi * rng.random(n)
+    return Packing(rho * np.cos(theta), rho * np.sin(theta), d, float(big_d))
+
+
+def _largest_overlap(pairs, x, y, rad, box):
+    pair = max_overlap(x, y, rad, pairs.row_ptr, pairs.pair_j, make_box(OPEN))
+    wall = np.max(np.hypot(x - box[1], y - box[2]) + rad - box[3])
+    return max(pair, wall, 0.0)
+
+
+def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, dt0=0.05, dt_max=0.25,
+               progress=None):
+    """Minimise the elastic energy (normal springs, k_n = 1, and the wall) with FIRE until
+    the largest overlap is at most ``tol`` [d]. Positions are updated in place. Returns
+    ``(steps, largest overlap)``; raises PackingError after ``max_steps``."""
+    n = x.size
+    m = disc_mass(2.0 * rad)
+    vx, vy = np.zeros(n), np.zeros(n)
+    fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
+    zeros = np.zeros(n)
+    pairs = PairList(skin, make_box(OPEN))
+    pairs.build(x, y, rad)
+    open_box = make_box(OPEN)
+    dt, alpha, n_pos = dt0, 0.1, 0
+    worst = np.inf
+    for it in range(max_steps):
+        if max_displacement_count(x, y, pairs.x_ref, pairs.y_ref, 0.5 * skin):
+            pairs.build(x, y, rad)
+        # static forces: springs only (no dashpots, no friction, dt = 0 switches off the
+        # contact averaging window)
+        pair_forces(x, y, zeros, zeros, zeros, rad, pairs.row_ptr, pairs.pair_j, pairs.xi,
+                    pairs.bond, pairs.L0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0, 0.0,
+                    open_box, pairs.pfx, pairs.pfy, pairs.ptq_i, pairs.ptq_j,
+                    pairs.crit_n, pairs.crit_t, np.inf)
+        gather_forces(pairs.row_ptr, pairs.t_ptr, pairs.t_pair, pairs.pfx, pairs.pfy,
+                      pairs.ptq_i, pairs.ptq_j, fx, fy, tq)
+        wall_forces(x, y, rad, box, fx, fy)
+        if it % 50 == 0:
+            worst = _largest_overlap(pairs, x, y, rad, box)
+            if progress is not None and it % 5000 == 0:
+                progress(it, worst)
+            if worst <= tol:
+                return it, worst
+        power, v2, f2 = fire_sums(vx, vy, fx, fy)
+        if power > 0.0:
+            n_pos += 1
+            if n_pos > 5:
+                dt = min(1.1 * dt, dt_max)
+                alpha *= 0.99
+        else:
+            n_pos = 0
+            dt *= 0.5
+            alpha = 0.1
+            x -= 0.5 * dt * vx  # FIRE 2.0: step back half a step, then stop
+            y -= 0.5 * dt * vy
+            vx[:] = 0.0
+            vy[:] = 0.0
+        fire_move(x, y, vx, vy, fx, fy, m, dt, alpha, np.sqrt(v2), np.sqrt(f2))
+    raise PackingError(f"FIRE did not bring the largest overlap below {tol:g} d within "
+                       f"{max_steps} steps (reached {worst:.3g} d)")
+
+
+def relax(placed: Packing, stages=(0.5, 0.7, 0.85, 0.95, 1.0), stage_tol=1e-3,
+          tol=OVERLAP_TOL, max_steps=400_000, verbose=False):
+    """Inflate the discs through ``stages`` (fractions of full diameter), relaxing each
+    stage inside the wall (to ``stage_tol``, the last to ``tol`` [d]). Returns the relaxed
+    Packing and a dict of diagnostics (steps per stage, largest overlap, wall time)."""
+    x, y = placed.x.copy(), placed.y.copy()
+    box = make_box(CIRCULAR_WALL, 0.0, 0.0, 0.5 * placed.D, 1.0)
+    started = time.perf_counter()
+    steps = []
+
+    def report(it, worst):
+        if verbose:
+            print(f"  FIRE step {it}: largest overlap {worst:.3g} d", file=sys.stderr)
+
+    worst = np.inf
+    for k, s in enumerate(stages):
+        rad = 0.5 * s * placed.d
+        final = k == len(stages) - 1
+        it, worst = fire_relax(x, y, rad, box, tol if final else stage_tol, max_steps,
+                               progress=report)
+        steps.append(it)
+        if verbose:
+            print(f"inflation stage {s:.2f}: {it} FIRE steps, largest overlap {worst:.3g} d",
+                  file=sys.stderr)
+    info = {"fire_steps": np.array(steps), "stages": np.array(stages, float),
+            "max_overlap": float(worst), "wall_time_s": time.perf_counter() - started}
+    return Packing(x, y, placed.d.copy(), placed.D), info
+
+
+def detect_bonds(packing: Packing, u=5e-3):
+    """Bonds between every pair with ``|r_ij| <= (1 + u) d_ij``: arrays ``(i, j, L0)``
+    with ``i < j`` and the rest length ``L0 = |r_ij|`` [d] at creation."""
+    if not u >= 0:
+        raise ValueError(f"bond factor u must be >= 0, got {u}")
+    rad = 0.5 * packing.d
+    pairs = PairList(max(0.1, 1.5 * u * SIZE_RATIO), make_box(OPEN))
+    pairs.build(packing.x, packing.y, rad)
+    i = np.repeat(np.arange(packing.n), np.diff(pairs.row_ptr))
+    j = pairs.pair_j.copy()
+    r = np.hypot(packing.x[i] - packing.x[j], packing.y[i] - packing.y[j])
+    keep = r <= (1.0 + u) * (rad[i] + rad[j])
+    return i[keep], j[keep], r[keep]
+
+
+def bonds_per_disc_by_layer(packing: Packing, bi, bj, layer=None):
+    """N_bond/N over all discs, over the outer layer (centres within ``layer`` [d] of the
+    wall, default 1.4 d) and over the interior. Each bond counts half for each disc."""
+    layer = SIZE_RATIO * D_SMALL if layer is None else layer
+    count = np.bincount(bi, minlength=packing.n) + np.bincount(bj, minlength=packing.n)
+    outer = np.hypot(packing.x, packing.y) > 0.5 * packing.D - layer
+    half = 0.5 * count
+    return (float(half.sum() / packing.n), float(half[outer].mean()),
+            float(half[~outer].mean()) if (~outer).any() else float("nan"))

@@ -1,0 +1,69 @@
+"""Physical parameters of the model, with the paper's values as defaults.
+
+Reduced units: small-disc diameter d = 1, small-disc mass m = 1, k_n = 1; time in
+sqrt(m/k_n), force in k_n d (``shared/MODEL.md``).
+"""
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+D_SMALL = 1.0  #: small-disc diameter d [d]
+SIZE_RATIO = 1.4  #: large/small diameter ratio [1]
+
+
+@dataclass(frozen=True)
+class ContactLaw:
+    """Contact and bond law (paper section 2).
+
+    Attributes: ``k_n``, ``k_t`` spring constants [k_n]; ``eta_n``, ``eta_t`` dashpot
+    coefficients [sqrt(m k_n)]; ``mu`` Coulomb friction coefficient [1]; ``F0_n``, ``F0_t``
+    bond strengths in tension and shear [k_n d]; ``spring_only``: test eq. 1 on the spring
+    forces alone instead of spring + dashpot (the paper's reading is the default).
+    """
+
+    k_n: float = 1.0
+    k_t: float = 1.0
+    eta_n: float = 1.0
+    eta_t: float = 1.0
+    mu: float = 0.3
+    F0_n: float = 5.0e-3
+    F0_t: float = 5.0e-3
+    spring_only: bool = False
+
+    def __post_init__(self):
+        for name in ("k_n", "k_t", "eta_n", "eta_t", "mu", "F0_n", "F0_t"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"ContactLaw.{name} must be finite and >= 0, got {value}")
+        if self.k_n <= 0 or self.F0_n <= 0 or self.F0_t <= 0:
+            raise ValueError("ContactLaw: k_n, F0_n and F0_t must be > 0")
+
+    def as_dict(self):
+        return asdict(self)
+
+    def restitution(self, m_i, m_j):
+        """Analytic normal restitution coefficient of a head-on contact between discs of
+        masses ``m_i``, ``m_j`` [m]: ``exp(-pi eta / sqrt(4 m_eff k - eta^2))`` with the
+        reduced mass ``m_eff`` (paper eq. 2 for two small discs: exp(-pi))."""
+        m_eff = m_i * m_j / (m_i + m_j)
+        disc = 4.0 * m_eff * self.k_n - self.eta_n**2
+        if disc <= 0:
+            return 0.0
+        return float(np.exp(-np.pi * self.eta_n / np.sqrt(disc)))
+
+    def contact_duration(self, m_i, m_j):
+        """Duration [sqrt(m/k_n)] of a head-on contact: pi / omega_d."""
+        m_eff = m_i * m_j / (m_i + m_j)
+        omega2 = self.k_n / m_eff - (self.eta_n / (2 * m_eff)) ** 2
+        return float(np.pi / np.sqrt(omega2)) if omega2 > 0 else float("inf")
+
+
+def disc_mass(d):
+    """Mass of a disc of diameter ``d`` [d], proportional to its area: m = d^2 [m]."""
+    return np.asarray(d, dtype=np.float64) ** 2
+
+
+def disc_inertia(m, d):
+    """Moment of inertia of a uniform disc, I = m d^2 / 8 [m d^2]."""
+    return np.asarray(m, dtype=np.float64) * np.asarray(d, dtype=np.float64) ** 2 / 8.0
