@@ -11,7 +11,8 @@ import numpy as np
 from .kernels import neighbours as nb
 from .kernels import step as st
 from .kernels.forces import max_overlap
-from .kernels.geometry import CIRCULAR_WALL, OPEN, make_box
+from .kernels.geometry import OPEN, make_box
+from .kernels.integrate import pack_kinematics
 from .params import ContactLaw, disc_inertia, disc_mass
 
 
@@ -77,7 +78,7 @@ class Discs:
                      + np.sum(self.inertia * self.w))
 
 
-_PAIR_FLOAT = ("xi", "L0", "pfx", "pfy", "ptq_i", "ptq_j", "crit_n", "crit_t")
+_PAIR_FLOAT = ("xi", "L0", "pfx", "pfy", "ptq_j", "crit_n", "crit_t")
 
 
 class PairList:
@@ -149,7 +150,8 @@ class PairList:
                 raise BlowUpError(
                     f"{n_old_bonds - kept} intact bond(s) stretched beyond the neighbour "
                     f"cutoff d_ij + {self.skin} d; the state is unphysical")
-        self.t_ptr, self.t_pair = nb.transpose_pairs(n, row_ptr, self.pair_j)
+        self.blocks = nb.make_blocks(n)
+        self.t_ptr, self.t_pair = nb.transpose_pairs(n, row_ptr, self.pair_j, self.blocks)
         self.x_ref = x.copy()
         self.y_ref = y.copy()
         self.n_builds += 1
@@ -232,34 +234,30 @@ class Simulation:
         self.breaks.reserve(max(1, self.pairs.n_intact()))
         self.n_bonds_initial = self.pairs.n_intact()
         # forces at t = 0, with the current velocities as the dashpots' velocities
-        self._vp = [discs.vx.copy(), discs.vy.copy(), discs.w.copy()]
+        self._kin = pack_kinematics(discs.x, discs.y, discs.vx, discs.vy, discs.w, self.rad)
         self._finish(apply_kick=False)
 
     # -- kernels' argument lists ------------------------------------------------------
     def _pair_args(self):
         p = self.pairs
-        return (p.row_ptr, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr, p.t_pair,
-                p.pfx, p.pfy, p.ptq_i, p.ptq_j, p.crit_n, p.crit_t)
+        return (p.blocks, p.row_ptr, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr, p.t_pair,
+                p.pfx, p.pfy, p.ptq_j, p.crit_n, p.crit_t)
 
-    def _tail_args(self, dt):
+    def _tail_args(self):
         b = self.breaks
-        return (self._law, int(self.law.spring_only), dt, self.overlap_limit,
+        return (self._law, int(self.law.spring_only), self.dt, self.overlap_limit,
                 b.t, b.ij, b.crit, b.count)
 
     def _finish(self, apply_kick=True):
+        """Forces at the current (drifted) positions and, unless this is the force
+        evaluation at the start, the half kick that completes the step."""
         s = self.discs
-        dt = self.dt if apply_kick else 0.0
-        status = st.finish_step(self.t, s.x, s.y, s.vx, s.vy, s.w, *self._vp,
+        law, spring_only, dt, limit, *log = self._tail_args()
+        status = st.finish_step(self.t, s.x, s.y, s.vx, s.vy, s.w, self._kin,
                                 self.fx, self.fy, self.tq, s.m, s.inertia, self.rad,
-                                self.box, *self._pair_args(), *self._tail_args(self.dt)
-                                if apply_kick else self._tail_args_no_kick())
+                                self.box, *self._pair_args(), law, spring_only, dt,
+                                dt if apply_kick else 0.0, limit, *log)
         self._check(status)
-
-    def _tail_args_no_kick(self):
-        # initial force evaluation: a zero-length kick, but the full dt for the contact
-        # averaging window
-        args = list(self._tail_args(self.dt))
-        return tuple(args)
 
     def _check(self, status):
         if status == st.DEEP_OVERLAP:
@@ -280,10 +278,10 @@ class Simulation:
         done = 0
         while done < n_steps:
             k, status = st.advance(
-                n_steps - done, self.t, s.x, s.y, s.vx, s.vy, s.w, *self._vp,
+                n_steps - done, self.t, s.x, s.y, s.vx, s.vy, s.w, self._kin,
                 self.fx, self.fy, self.tq, s.m, s.inertia, self.rad, self.box,
                 self.pairs.x_ref, self.pairs.y_ref, self.half_skin, self.speed_limit,
-                *self._pair_args(), *self._tail_args(self.dt))
+                *self._pair_args(), *self._tail_args())
             done += k
             self.steps += k
             self.t = self.steps * self.dt

@@ -21,7 +21,8 @@ import numpy as np
 from .engine import PairList
 from .kernels.forces import gather_forces, max_overlap, pair_forces, wall_forces
 from .kernels.geometry import CIRCULAR_WALL, OPEN, make_box
-from .kernels.integrate import fire_move, fire_sums, max_displacement_count
+from .kernels.integrate import (fire_move, fire_sums, max_displacement_count,
+                                pack_kinematics)
 from .params import D_SMALL, SIZE_RATIO, disc_mass
 
 OVERLAP_TOL = 1e-6  #: largest overlap of a relaxed packing [d]
@@ -73,7 +74,21 @@ def place(n, seed, phi=0.80):
     reach = 0.5 * (big_d - d)
     rho = reach * np.sqrt(rng.random(n))
     theta = 2.0 * np.pi * rng.random(n)
-    return Packing(rho * np.cos(theta), rho * np.sin(theta), d, float(big_d))
+    x, y = rho * np.cos(theta), rho * np.sin(theta)
+    order = z_order(x, y, cell=SIZE_RATIO * D_SMALL)
+    return Packing(x[order], y[order], d[order], float(big_d))
+
+
+def z_order(x, y, cell):
+    """Permutation that sorts points along a Morton (Z-order) curve of cells of size
+    ``cell`` [d], so that discs near in space are near in memory (cache locality)."""
+    ix = np.floor((x - x.min()) / cell).astype(np.uint64)
+    iy = np.floor((y - y.min()) / cell).astype(np.uint64)
+    key = np.zeros(x.size, dtype=np.uint64)
+    for bit in range(21):
+        key |= ((ix >> np.uint64(bit)) & np.uint64(1)) << np.uint64(2 * bit)
+        key |= ((iy >> np.uint64(bit)) & np.uint64(1)) << np.uint64(2 * bit + 1)
+    return np.argsort(key, kind="stable")
 
 
 def _largest_overlap(pairs, x, y, rad, box):
@@ -102,12 +117,14 @@ def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, dt0=0.05, dt_max=0.25,
             pairs.build(x, y, rad)
         # static forces: springs only (no dashpots, no friction, dt = 0 switches off the
         # contact averaging window)
-        pair_forces(x, y, zeros, zeros, zeros, rad, pairs.row_ptr, pairs.pair_j, pairs.xi,
-                    pairs.bond, pairs.L0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0, 0.0,
-                    open_box, pairs.pfx, pairs.pfy, pairs.ptq_i, pairs.ptq_j,
+        kin = pack_kinematics(x, y, zeros, zeros, zeros, rad)
+        pair_forces(kin, rad, pairs.blocks,
+                    pairs.row_ptr, pairs.pair_j, pairs.xi,
+                    pairs.bond, pairs.L0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0, 0.0, 0.0,
+                    open_box, fx, fy, tq, pairs.pfx, pairs.pfy, pairs.ptq_j,
                     pairs.crit_n, pairs.crit_t, np.inf)
-        gather_forces(pairs.row_ptr, pairs.t_ptr, pairs.t_pair, pairs.pfx, pairs.pfy,
-                      pairs.ptq_i, pairs.ptq_j, fx, fy, tq)
+        gather_forces(pairs.t_ptr, pairs.t_pair, pairs.pfx, pairs.pfy, pairs.ptq_j,
+                      fx, fy, tq)
         wall_forces(x, y, rad, box, fx, fy)
         if it % 50 == 0:
             worst = _largest_overlap(pairs, x, y, rad, box)
@@ -134,7 +151,15 @@ def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, dt0=0.05, dt_max=0.25,
                        f"{max_steps} steps (reached {worst:.3g} d)")
 
 
-def relax(placed: Packing, stages=(0.5, 0.7, 0.85, 0.95, 1.0), stage_tol=1e-3,
+#: default inflation schedule: diameters grow from 80 % to full size in 1 % steps. The
+#: bond count of the result depends on the protocol (a packing at phi = 0.80 is below
+#: jamming, and N_bond counts near-contacts left when the overlaps vanish): at N = 10^4,
+#: 5 coarse stages from 50 % give N_bond/N = 1.66, a single stage 1.60, this schedule
+#: 1.74, which also varies least with N (README, "N_bond/N").
+INFLATION_STAGES = tuple(np.round(np.linspace(0.8, 1.0, 21), 6))
+
+
+def relax(placed: Packing, stages=INFLATION_STAGES, stage_tol=1e-3,
           tol=OVERLAP_TOL, max_steps=400_000, verbose=False):
     """Inflate the discs through ``stages`` (fractions of full diameter), relaxing each
     stage inside the wall (to ``stage_tol``, the last to ``tol`` [d]). Returns the relaxed

@@ -16,8 +16,9 @@ In 2D the tangential history vector stays along ``t = z x n`` once it is rotated
 tangent plane and rescaled to its old length (what LAMMPS does each step), so it is kept as
 one signed scalar ``xi`` per pair.
 
-Time discretisation (see ``integrate``): velocities are the predicted full-step values
-``v(t) ~ v(t - dt/2) + F(t - dt) dt / 2m``, so the dashpot does not lag by half a step.
+Time discretisation (see ``integrate``): the dashpots see the predicted full-step
+velocities ``v(t) ~ v(t - dt/2) + F(t - dt) dt / 2m``, so they do not lag by half a step;
+the tangential spring grows by the mid-step sliding velocity times dt (both second order).
 A contact that opens or closes inside the step contributes the exact step average of its
 piecewise-linear force: with ``delta`` linear over ``[t - dt/2, t + dt/2]``, the fraction
 of the step in contact is ``w`` and the spring force is the mean of ``k_n max(delta, 0)``.
@@ -35,149 +36,219 @@ NO_BOND = 0
 INTACT = 1
 
 
-@njit(parallel=True, cache=True)
-def pair_forces(x, y, vx, vy, w, rad, row_ptr, pair_j, xi, bond, L0,
-                k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, box,
-                pfx, pfy, ptq_i, ptq_j, crit_n, crit_t, overlap_limit):
-    """Forces of every listed pair, written per pair (gathered by ``gather_forces``).
+# IEEE semantics kept except that a*b+c may fuse into one rounding (FMA); no NaN/inf
+# assumptions, so blow-up checks still see them. Same binary -> same bits on any thread count.
+_FAST = {"contract"}
 
-    Inputs: positions ``x, y`` [d], predicted velocities ``vx, vy`` [d sqrt(k_n/m)] and
-    spins ``w`` [sqrt(k_n/m)], radii ``rad`` [d]; CSR pair list; per-pair state ``xi``
-    (tangential spring displacement along t [d], updated in place), ``bond`` (1 intact,
-    0 none; set to -1 when it breaks here) and ``L0`` (rest length [d]). Parameters in
-    reduced units; ``spring_only`` 1 to test eq. 1 on the spring forces alone.
-    Outputs per pair p (i = row, j = pair_j[p]): force on i ``pfx, pfy`` [k_n d] (j gets
-    the opposite), torques ``ptq_i, ptq_j`` [k_n d^2], and for a bond broken here the two
-    terms of eq. 1 in ``crit_n, crit_t``.
+
+@njit(inline="always", cache=True, fastmath=_FAST)
+def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, w_sum, wh_sum, rad_i, rad_j, p, xi, bond, L0,
+               k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt,
+               crit_n, crit_t):
+    """Force of one pair on disc i, updating the pair's state (``xi``, ``bond``).
+
+    ``dx, dy`` = r_i - r_j [d]; ``rvx, rvy`` = v_i - v_j predicted at t and ``rvhx, rvhy``
+    at t - dt/2 [d sqrt(k_n/m)]; ``w_sum = r_i w_i + r_j w_j`` likewise (``wh_sum`` at
+    mid-step) [d sqrt(k_n/m)]; ``p`` the pair's index into the state arrays.
+    Returns ``(f_x, f_y, f_t, delta, broke)``: force on i [k_n d] (j gets the opposite),
+    its tangential component (torques are ``-(r - delta/2) f_t`` on each disc), the overlap
+    [d] and whether the bond broke in this call. An untouched pair returns zeros.
+    """
+    bonded = bond[p] == INTACT
+    d_ij = rad_i + rad_j
+    r2 = dx * dx + dy * dy
+    if not bonded and r2 >= d_ij * d_ij * 1.21:
+        # more than 0.1 d_ij apart: cannot touch within the step (speeds < d/dt)
+        xi[p] = 0.0
+        return 0.0, 0.0, 0.0, -1.0, False
+    r = np.sqrt(r2)
+    inv_r = 1.0 / r
+    nx = dx * inv_r
+    ny = dy * inv_r
+    delta = d_ij - r
+    v_n = rvx * nx + rvy * ny
+    v_t = -rvx * ny + rvy * nx - w_sum
+    # sliding velocity at mid-step: the increment of the tangential spring
+    v_th = -rvhx * ny + rvhy * nx - wh_sum
+    broke = False
+    if bonded:
+        s = xi[p] + v_th * hist_dt
+        fn_spring = k_n * (L0[p] - r)
+        fn = fn_spring - eta_n * v_n
+        ft_spring = -k_t * s
+        ft = ft_spring - eta_t * v_t
+        if spring_only:
+            cn = -fn_spring * inv_F0_n
+            ct = abs(ft_spring) * inv_F0_t
+        else:
+            cn = -fn * inv_F0_n
+            ct = abs(ft) * inv_F0_t
+        if cn + ct < 1.0:
+            xi[p] = s
+            return fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, False
+        bond[p] = BROKEN_NOW
+        crit_n[p] = cn
+        crit_t[p] = ct
+        broke = True
+        xi[p] = 0.0
+    # contact: overlap at the two ends of the force window, delta linear in time
+    a = delta + v_n * 0.5 * dt
+    b = delta - v_n * 0.5 * dt
+    if a <= 0.0 and b <= 0.0:
+        xi[p] = 0.0
+        return 0.0, 0.0, 0.0, delta, broke
+    if a > 0.0 and b > 0.0:
+        frac = 1.0
+        fn_spring = k_n * delta
+    else:
+        top = max(a, b)
+        frac = top / abs(b - a)
+        fn_spring = 0.5 * k_n * top * frac
+    fn = fn_spring - eta_n * v_n * frac
+    # the spring grows only over the part of [t - dt, t] spent in contact
+    before = delta + (rvhx * nx + rvhy * ny) * hist_dt
+    if delta > 0.0 and before > 0.0:
+        frac_h = 1.0
+    elif delta <= 0.0 and before <= 0.0:
+        frac_h = 0.0
+    else:
+        frac_h = max(delta, before) / abs(delta - before)
+    s = xi[p] + v_th * hist_dt * frac_h
+    ft = -k_t * s - eta_t * v_t * frac
+    cap = mu * abs(fn)
+    if abs(ft) > cap:
+        ft = cap if ft > 0.0 else -cap
+        s = -(ft + eta_t * v_t * frac) / k_t if k_t > 0.0 else 0.0
+    xi[p] = s
+    return fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, broke
+
+
+@njit(parallel=True, cache=True, fastmath=_FAST)
+def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
+                k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
+                fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit):
+    """Forces of every listed pair (``pair_force``), summed onto the discs.
+
+    Inputs: ``kin`` (N, 8), one row per disc (one cache line): position x, y [d] at time
+    t; velocity vx, vy [d sqrt(k_n/m)] and rim speed r w predicted at t (for the
+    dashpots); the same three at t - dt/2 (for the increment of the tangential spring over
+    [t - dt, t], second order); radii ``rad`` [d]; CSR pair list; per-pair
+    state ``xi`` (tangential spring displacement along t [d], updated in place), ``bond``
+    (1 intact, 0 none; set to -1 when it breaks here) and ``L0`` (rest length [d]).
+    Parameters in reduced units; ``spring_only`` 1 to test eq. 1 on the spring forces
+    alone; ``dt`` the step [sqrt(m/k_n)] (window of the contact average), ``hist_dt`` the
+    time over which the tangential springs grow in this call (dt in a step, 0 for a force
+    evaluation only).
+
+    Discs are processed in the fixed blocks ``blocks[b]:blocks[b+1]``, one thread each:
+    a pair inside a block adds its force to both discs at once; a pair that crosses into
+    a later block stores the force on i ``pfx, pfy`` [k_n d] (j gets the opposite) and the
+    torque on j ``ptq_j`` [k_n d^2] for ``gather_forces``. Every disc thus sums its terms
+    in an order fixed by the block layout, whatever the number of threads.
+    Outputs: ``fx, fy`` [k_n d], ``tq`` [k_n d^2] (all but the cross-block terms); for a
+    bond broken here the two terms of eq. 1 in ``crit_n, crit_t``.
     Returns ``(n_broken, n_deep)``: bonds broken in this call and pairs overlapping by more
     than ``overlap_limit`` [d] (a blow-up).
     """
-    n = x.size
-    n_broken = 0
-    n_deep = 0
-    half_dt = 0.5 * dt
-    for i in prange(n):
-        for p in range(row_ptr[i], row_ptr[i + 1]):
-            j = pair_j[p]
-            dx, dy, dvx = min_image(x[i] - x[j], y[i] - y[j], box)
-            r2 = dx * dx + dy * dy
-            d_ij = rad[i] + rad[j]
-            bonded = bond[p] == INTACT
-            if not bonded and r2 >= d_ij * d_ij * 1.21:
-                # more than 0.1 d_ij apart: cannot touch within the step (speeds < d/dt)
-                pfx[p] = 0.0
-                pfy[p] = 0.0
-                ptq_i[p] = 0.0
-                ptq_j[p] = 0.0
-                xi[p] = 0.0
-                continue
-            r = np.sqrt(r2)
-            nx = dx / r
-            ny = dy / r
-            delta = d_ij - r
-            rvx = vx[i] - vx[j] + dvx
-            rvy = vy[i] - vy[j]
-            v_n = rvx * nx + rvy * ny
-            v_t = -rvx * ny + rvy * nx - (rad[i] * w[i] + rad[j] * w[j])
-            if delta > overlap_limit:
-                n_deep += 1
-            if bonded:
-                s = xi[p] + v_t * dt
-                fn_spring = k_n * (L0[p] - r)
-                fn = fn_spring - eta_n * v_n
-                ft_spring = -k_t * s
-                ft = ft_spring - eta_t * v_t
-                if spring_only:
-                    cn = -fn_spring / F0_n
-                    ct = abs(ft_spring) / F0_t
+    n_blocks = blocks.size - 1
+    counts = np.zeros((n_blocks, 2), dtype=np.int64)
+    inv_F0_n = 1.0 / F0_n
+    inv_F0_t = 1.0 / F0_t
+    for blk in prange(n_blocks):
+        lo = blocks[blk]
+        end = blocks[blk + 1]
+        for i in range(lo, end):
+            fx[i] = 0.0
+            fy[i] = 0.0
+            tq[i] = 0.0
+        n_broken = 0
+        n_deep = 0
+        for i in range(lo, end):
+            sx = fx[i]
+            sy = fy[i]
+            st = tq[i]
+            ki = kin[i]
+            for p in range(row_ptr[i], row_ptr[i + 1]):
+                j = pair_j[p]
+                kj = kin[j]
+                dx, dy, dvx = min_image(ki[0] - kj[0], ki[1] - kj[1], box)
+                f_x, f_y, f_t, delta, broke = pair_force(
+                    dx, dy, ki[2] - kj[2] + dvx, ki[3] - kj[3], ki[5] - kj[5] + dvx,
+                    ki[6] - kj[6], ki[4] + kj[4], ki[7] + kj[7],
+                    rad[i], rad[j], p, xi, bond, L0, k_n, eta_n, k_t, eta_t, mu,
+                    inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t)
+                n_broken += broke
+                n_deep += delta > overlap_limit
+                tq_j = -(rad[j] - 0.5 * delta) * f_t
+                if j < end:
+                    fx[j] -= f_x
+                    fy[j] -= f_y
+                    tq[j] += tq_j
                 else:
-                    cn = -fn / F0_n
-                    ct = abs(ft) / F0_t
-                if cn + ct < 1.0:
-                    xi[p] = s
-                else:
-                    bond[p] = BROKEN_NOW
-                    crit_n[p] = cn
-                    crit_t[p] = ct
-                    n_broken += 1
-                    bonded = False
-                    xi[p] = 0.0
-            if not bonded:
-                # overlap at the two ends of the step, delta linear in time
-                a = delta + v_n * half_dt
-                b = delta - v_n * half_dt
-                if a <= 0.0 and b <= 0.0:
-                    pfx[p] = 0.0
-                    pfy[p] = 0.0
-                    ptq_i[p] = 0.0
-                    ptq_j[p] = 0.0
-                    xi[p] = 0.0
-                    continue
-                if a > 0.0 and b > 0.0:
-                    frac = 1.0
-                    fn_spring = k_n * delta
-                else:
-                    hi = max(a, b)
-                    frac = hi / abs(b - a)
-                    fn_spring = 0.5 * k_n * hi * frac
-                fn = fn_spring - eta_n * v_n * frac
-                s = xi[p] + v_t * dt * frac
-                ft = -k_t * s - eta_t * v_t * frac
-                cap = mu * abs(fn)
-                if abs(ft) > cap:
-                    ft = cap if ft > 0.0 else -cap
-                    s = -(ft + eta_t * v_t * frac) / k_t if k_t > 0.0 else 0.0
-                xi[p] = s
-            pfx[p] = fn * nx - ft * ny
-            pfy[p] = fn * ny + ft * nx
-            ptq_i[p] = -(rad[i] - 0.5 * delta) * ft
-            ptq_j[p] = -(rad[j] - 0.5 * delta) * ft
-    return n_broken, n_deep
+                    pfx[p] = f_x
+                    pfy[p] = f_y
+                    ptq_j[p] = tq_j
+                sx += f_x
+                sy += f_y
+                st -= (rad[i] - 0.5 * delta) * f_t
+            fx[i] = sx
+            fy[i] = sy
+            tq[i] = st
+        counts[blk, 0] = n_broken
+        counts[blk, 1] = n_deep
+    total_broken = 0
+    total_deep = 0
+    for blk in range(n_blocks):
+        total_broken += counts[blk, 0]
+        total_deep += counts[blk, 1]
+    return total_broken, total_deep
+
+
+@njit(inline="always", cache=True)
+def gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j):
+    """Cross-block force and torque on disc i: the sum over the pairs (k, i) with k in an
+    earlier block, in a fixed order (so the result does not depend on the thread count)."""
+    sx = 0.0
+    sy = 0.0
+    st = 0.0
+    for a in range(t_ptr[i], t_ptr[i + 1]):
+        p = t_pair[a]
+        sx -= pfx[p]
+        sy -= pfy[p]
+        st += ptq_j[p]
+    return sx, sy, st
+
+
+@njit(inline="always", cache=True)
+def wall_one(xi, yi, radius, box):
+    """Force [k_n d] of a rigid circular wall (box kind 1) on one disc: a frictionless
+    linear spring ``k_wall * overlap`` pushing a disc that pokes out of radius R back in."""
+    ex = xi - box[1]
+    ey = yi - box[2]
+    rho = np.sqrt(ex * ex + ey * ey)
+    over = rho + radius - box[3]
+    if over > 0.0 and rho > 0.0:
+        return -box[4] * over * ex / rho, -box[4] * over * ey / rho
+    return 0.0, 0.0
 
 
 @njit(parallel=True, cache=True)
-def gather_forces(row_ptr, t_ptr, t_pair, pfx, pfy, ptq_i, ptq_j, fx, fy, tq):
-    """Sum the pair forces onto the discs in a fixed order (independent of threads).
-
-    ``fx, fy`` [k_n d] and ``tq`` [k_n d^2] are overwritten.
-    """
-    n = fx.size
-    for i in prange(n):
-        sx = 0.0
-        sy = 0.0
-        st = 0.0
-        for p in range(row_ptr[i], row_ptr[i + 1]):
-            sx += pfx[p]
-            sy += pfy[p]
-            st += ptq_i[p]
-        for a in range(t_ptr[i], t_ptr[i + 1]):
-            p = t_pair[a]
-            sx -= pfx[p]
-            sy -= pfy[p]
-            st += ptq_j[p]
-        fx[i] = sx
-        fy[i] = sy
-        tq[i] = st
+def gather_forces(t_ptr, t_pair, pfx, pfy, ptq_j, fx, fy, tq):
+    """Add the cross-block pair terms to ``fx, fy`` [k_n d] and ``tq`` [k_n d^2]."""
+    for i in prange(fx.size):
+        sx, sy, st = gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j)
+        fx[i] += sx
+        fy[i] += sy
+        tq[i] += st
 
 
 @njit(parallel=True, cache=True)
 def wall_forces(x, y, rad, box, fx, fy):
-    """Add the force of a rigid circular wall (box kind 1): a frictionless linear spring
-    ``k_wall * overlap`` [k_n d] pushing a disc that pokes out of radius R back inside.
-    Returns the largest wall overlap [d]."""
-    cx, cy, big_r, k_wall = box[1], box[2], box[3], box[4]
-    n = x.size
-    worst = np.zeros(n)
-    for i in prange(n):
-        ex = x[i] - cx
-        ey = y[i] - cy
-        rho = np.sqrt(ex * ex + ey * ey)
-        over = rho + rad[i] - big_r
-        if over > 0.0 and rho > 0.0:
-            fx[i] -= k_wall * over * ex / rho
-            fy[i] -= k_wall * over * ey / rho
-            worst[i] = over
-    return worst.max()
+    """Add the circular wall's force (``wall_one``) to ``fx, fy`` [k_n d]."""
+    for i in prange(x.size):
+        wx, wy = wall_one(x[i], y[i], rad[i], box)
+        fx[i] += wx
+        fy[i] += wy
 
 
 @njit(parallel=True, cache=True)

@@ -9,6 +9,9 @@ F [k_n d], torque [k_n d^2], m [m], I [m d^2]):
 2. forces at t + dt from x and v_p (``forces``);
 3. ``kick``: v += F dt/2m.
 
+In a run, step 3 and the next step's step 1 are fused with the force gather
+(``gather_kick_drift``): one pass over the discs per step besides the pair loop.
+
 FIRE (Bitzek et al., PRL 97, 170201, 2006, with the FIRE 2.0 restart of Guenole et al.,
 Comput. Mater. Sci. 175, 109584, 2020) reuses the same forces with the dashpots off.
 Every reduction over discs is done in a fixed number of chunks summed in order, so
@@ -18,64 +21,128 @@ results do not depend on the thread count.
 import numpy as np
 from numba import njit, prange
 
-from .geometry import LEES_EDWARDS
+from .forces import gather_one, wall_one
+from .geometry import CIRCULAR_WALL, LEES_EDWARDS
 
 N_CHUNKS = 64
 
 
+@njit(inline="always", cache=True)
+def _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
+                    x_ref, y_ref, half_skin, speed_limit, kin):
+    """Half kick and drift of disc i, and its row of ``kin`` for the force kernel;
+    returns (moved beyond half_skin, state bad)."""
+    hm = 0.5 * dt / m[i]
+    hi = 0.5 * dt / inertia[i]
+    vxi = vx[i] + hm * fx[i]
+    vyi = vy[i] + hm * fy[i]
+    wi = w[i] + hi * tq[i]
+    xi = x[i] + dt * vxi
+    yi = y[i] + dt * vyi
+    le = box[0] == LEES_EDWARDS
+    if le:
+        if yi >= box[2]:
+            yi -= box[2]
+            xi -= box[3]
+            vxi -= box[4]
+        elif yi < 0.0:
+            yi += box[2]
+            xi += box[3]
+            vxi += box[4]
+        xi -= np.floor(xi / box[1]) * box[1]
+    vx[i] = vxi
+    vy[i] = vyi
+    w[i] = wi
+    x[i] = xi
+    y[i] = yi
+    k = kin[i]
+    k[0] = xi
+    k[1] = yi
+    k[2] = vxi + hm * fx[i]
+    k[3] = vyi + hm * fy[i]
+    k[4] = rad[i] * (wi + hi * tq[i])
+    k[5] = vxi
+    k[6] = vyi
+    k[7] = rad[i] * wi
+    ex = xi - x_ref[i]
+    ey = yi - y_ref[i]
+    if le:
+        # a wrapped disc has moved by about a box length: compare with its image
+        sy = np.floor(ey / box[2] + 0.5)
+        ex -= sy * box[3]
+        ey -= sy * box[2]
+        ex -= np.floor(ex / box[1] + 0.5) * box[1]
+    moved = ex * ex + ey * ey > half_skin * half_skin
+    sp2 = vxi * vxi + vyi * vyi
+    bad = not (sp2 <= speed_limit * speed_limit and np.isfinite(xi + yi + wi))
+    return moved, bad
+
+
 @njit(parallel=True, cache=True)
-def kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, dt, box,
-               x_ref, y_ref, half_skin, speed_limit, vpx, vpy, wp):
-    """First half kick and drift; writes the predicted velocities ``vpx, vpy, wp``.
+def kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
+               x_ref, y_ref, half_skin, speed_limit, kin):
+    """First half kick and drift; writes ``kin`` (see ``forces.pair_forces``): positions,
+    the predicted velocities and rim speeds at the new time, and the half-step ones.
 
     Lees-Edwards boxes (kind 2) wrap positions into [0, L) and apply the velocity jump
     to a disc crossing the sheared boundary. Returns ``(n_moved, n_bad)``: discs that moved
     more than ``half_skin`` [d] since the list was built (the list must be rebuilt), and
     discs whose state is not finite or whose speed exceeds ``speed_limit``.
     """
-    n = x.size
     n_moved = 0
     n_bad = 0
-    le = box[0] == LEES_EDWARDS
-    for i in prange(n):
-        hm = 0.5 * dt / m[i]
-        vxi = vx[i] + hm * fx[i]
-        vyi = vy[i] + hm * fy[i]
-        wi = w[i] + 0.5 * dt * tq[i] / inertia[i]
-        xi = x[i] + dt * vxi
-        yi = y[i] + dt * vyi
-        if le:
-            if yi >= box[2]:
-                yi -= box[2]
-                xi -= box[3]
-                vxi -= box[4]
-            elif yi < 0.0:
-                yi += box[2]
-                xi += box[3]
-                vxi += box[4]
-            xi -= np.floor(xi / box[1]) * box[1]
-        vx[i] = vxi
-        vy[i] = vyi
-        w[i] = wi
-        x[i] = xi
-        y[i] = yi
-        vpx[i] = vxi + hm * fx[i]
-        vpy[i] = vyi + hm * fy[i]
-        wp[i] = wi + 0.5 * dt * tq[i] / inertia[i]
-        ex = xi - x_ref[i]
-        ey = yi - y_ref[i]
-        if le:
-            # a wrapped disc has moved by about a box length: compare with its image
-            sy = np.floor(ey / box[2] + 0.5)
-            ex -= sy * box[3]
-            ey -= sy * box[2]
-            ex -= np.floor(ex / box[1] + 0.5) * box[1]
-        if ex * ex + ey * ey > half_skin * half_skin:
-            n_moved += 1
-        sp2 = vxi * vxi + vyi * vyi
-        if not (sp2 <= speed_limit * speed_limit and np.isfinite(xi + yi + wi)):
-            n_bad += 1
+    for i in prange(x.size):
+        moved, bad = _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt,
+                                     box, x_ref, y_ref, half_skin, speed_limit, kin)
+        n_moved += moved
+        n_bad += bad
     return n_moved, n_bad
+
+
+@njit(parallel=True, cache=True)
+def gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
+                      t_ptr, t_pair, pfx, pfy, ptq_j, drift,
+                      x_ref, y_ref, half_skin, speed_limit, kin):
+    """Close a step and, if ``drift``, open the next one, in one pass over the discs.
+
+    Completes the forces (row sums already in ``fx, fy, tq``, plus the j-side pair
+    contributions and the circular wall), applies the closing half kick, and then the
+    next step's ``kick_drift``. Returns ``(n_moved, n_bad)`` as ``kick_drift`` (zeros when
+    not drifting).
+    """
+    n_moved = 0
+    n_bad = 0
+    wall = box[0] == CIRCULAR_WALL
+    for i in prange(x.size):
+        sx, sy, st = gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j)
+        fxi = fx[i] + sx
+        fyi = fy[i] + sy
+        if wall:
+            wx, wy = wall_one(x[i], y[i], rad[i], box)
+            fxi += wx
+            fyi += wy
+        tqi = tq[i] + st
+        fx[i] = fxi
+        fy[i] = fyi
+        tq[i] = tqi
+        hm = 0.5 * dt / m[i]
+        vx[i] += hm * fxi
+        vy[i] += hm * fyi
+        w[i] += 0.5 * dt * tqi / inertia[i]
+        if drift:
+            moved, bad = _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, m, inertia, rad,
+                                         dt, box, x_ref, y_ref, half_skin, speed_limit,
+                                         kin)
+            n_moved += moved
+            n_bad += bad
+    return n_moved, n_bad
+
+
+def pack_kinematics(x, y, vx, vy, w, rad):
+    """``kin`` rows (see ``forces.pair_forces``) for a state whose velocities serve as
+    both the predicted and the half-step ones (the start of a run, or statics)."""
+    rw = rad * w
+    return np.ascontiguousarray(np.column_stack([x, y, vx, vy, rw, vx, vy, rw]))
 
 
 @njit(parallel=True, cache=True)

@@ -173,21 +173,34 @@ def carry_pair_state(old_ptr, old_j, old_xi, old_bond, old_L0,
     return kept
 
 
+def make_blocks(n, n_blocks=16):
+    """Fixed block layout of discs ``0..n-1`` for the force kernel: ``n_blocks + 1``
+    boundaries. It depends on N only, never on the thread count, so that sums are
+    reproduced bit for bit with any number of threads."""
+    return np.linspace(0, n, n_blocks + 1).astype(np.int64)
+
+
 @njit(cache=True)
-def transpose_pairs(n, row_ptr, pair_j):
-    """CSR of the pairs seen from their j side: ``t_pair[t_ptr[j]:t_ptr[j+1]]`` are the
-    pair indices p with ``pair_j[p] == j``, ascending (a fixed order for the gather)."""
+def transpose_pairs(n, row_ptr, pair_j, blocks):
+    """Cross-block pairs seen from their j side: ``t_pair[t_ptr[j]:t_ptr[j+1]]`` are the
+    pair indices p with ``pair_j[p] == j`` whose row lies in an earlier block than j,
+    ascending (a fixed order for the gather)."""
     counts = np.zeros(n + 1, dtype=np.int64)
-    n_pairs = row_ptr[n]
-    for p in range(n_pairs):
-        counts[pair_j[p] + 1] += 1
+    for b in range(blocks.size - 1):
+        for i in range(blocks[b], blocks[b + 1]):
+            for p in range(row_ptr[i], row_ptr[i + 1]):
+                if pair_j[p] >= blocks[b + 1]:
+                    counts[pair_j[p] + 1] += 1
     t_ptr = np.cumsum(counts)
     fill = t_ptr[:-1].copy()
-    t_pair = np.empty(n_pairs, dtype=np.int64)
-    for p in range(n_pairs):
-        j = pair_j[p]
-        t_pair[fill[j]] = p
-        fill[j] += 1
+    t_pair = np.empty(t_ptr[n], dtype=np.int64)
+    for b in range(blocks.size - 1):
+        for i in range(blocks[b], blocks[b + 1]):
+            for p in range(row_ptr[i], row_ptr[i + 1]):
+                j = pair_j[p]
+                if j >= blocks[b + 1]:
+                    t_pair[fill[j]] = p
+                    fill[j] += 1
     return t_ptr, t_pair
 
 

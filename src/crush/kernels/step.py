@@ -9,9 +9,8 @@ pair index, into a log whose capacity is the number of bonds (a bond breaks once
 import numpy as np
 from numba import njit
 
-from .forces import BROKEN_NOW, NO_BOND, gather_forces, pair_forces, wall_forces
-from .geometry import CIRCULAR_WALL
-from .integrate import kick, kick_drift
+from .forces import BROKEN_NOW, NO_BOND, pair_forces
+from .integrate import gather_kick_drift, kick_drift
 
 OK = 0
 REBUILD = 1
@@ -20,24 +19,23 @@ DEEP_OVERLAP = 3  # an overlap beyond the limit
 
 
 @njit(cache=True)
-def finish_step(t, x, y, vx, vy, w, vpx, vpy, wp, fx, fy, tq, m, inertia, rad, box,
-                row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
-                pfx, pfy, ptq_i, ptq_j, crit_n, crit_t,
-                law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n):
-    """Forces at the drifted positions, bond-break bookkeeping and the closing half kick.
+def _forces(t, kin, fx, fy, tq, rad, box,
+            blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
+            law, spring_only, dt, hist_dt, overlap_limit, log_t, log_ij, log_c, log_n):
+    """Pair forces at the drifted positions (time ``t``) and bond-break bookkeeping.
 
-    ``law = [k_n, k_t, eta_n, eta_t, mu, F0_n, F0_t]``; ``t`` is the time of the new
-    positions. Break log: ``log_t`` [sqrt(m/k_n)], ``log_ij`` (pairs), ``log_c`` (the
-    normal and tangential terms of eq. 1), ``log_n[0]`` the number recorded so far.
-    Returns a status code.
+    ``law = [k_n, k_t, eta_n, eta_t, mu, F0_n, F0_t]``. Break log: ``log_t``
+    [sqrt(m/k_n)], ``log_ij`` (pairs), ``log_c`` (the normal and tangential terms of eq. 1),
+    ``log_n[0]`` the number recorded so far. Returns the number of too-deep overlaps.
     """
     n_broken, n_deep = pair_forces(
-        x, y, vpx, vpy, wp, rad, row_ptr, pair_j, xi, bond, L0,
-        law[0], law[2], law[1], law[3], law[4], law[5], law[6], spring_only, dt, box,
-        pfx, pfy, ptq_i, ptq_j, crit_n, crit_t, overlap_limit)
+        kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
+        law[0], law[2], law[1], law[3], law[4], law[5], law[6], spring_only, dt, hist_dt,
+        box,
+        fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit)
     if n_broken > 0:
         k = log_n[0]
-        for i in range(x.size):
+        for i in range(row_ptr.size - 1):
             for p in range(row_ptr[i], row_ptr[i + 1]):
                 if bond[p] == BROKEN_NOW:
                     bond[p] = NO_BOND
@@ -48,20 +46,29 @@ def finish_step(t, x, y, vx, vy, w, vpx, vpy, wp, fx, fy, tq, m, inertia, rad, b
                     log_c[k, 1] = crit_t[p]
                     k += 1
         log_n[0] = k
-    gather_forces(row_ptr, t_ptr, t_pair, pfx, pfy, ptq_i, ptq_j, fx, fy, tq)
-    if box[0] == CIRCULAR_WALL:
-        wall_forces(x, y, rad, box, fx, fy)
-    kick(vx, vy, w, fx, fy, tq, m, inertia, dt)
-    if n_deep > 0:
-        return DEEP_OVERLAP
-    return OK
+    return n_deep
 
 
 @njit(cache=True)
-def advance(n, t0, x, y, vx, vy, w, vpx, vpy, wp, fx, fy, tq, m, inertia, rad, box,
+def finish_step(t, x, y, vx, vy, w, kin, fx, fy, tq, m, inertia, rad, box,
+                blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
+                pfx, pfy, ptq_j, crit_n, crit_t,
+                law, spring_only, dt, kick_dt, overlap_limit, log_t, log_ij, log_c, log_n):
+    """Forces at the drifted positions and the closing half kick (of ``kick_dt``; 0 for
+    the force evaluation at the start of a run). Returns a status code."""
+    n_deep = _forces(t, kin, fx, fy, tq, rad, box, blocks, row_ptr, pair_j, xi,
+                     bond, L0, pfx, pfy, ptq_j, crit_n, crit_t, law, spring_only, dt, kick_dt,
+                     overlap_limit, log_t, log_ij, log_c, log_n)
+    gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, kick_dt, box,
+                      t_ptr, t_pair, pfx, pfy, ptq_j, False, x, y, 0.0, 0.0, kin)
+    return DEEP_OVERLAP if n_deep > 0 else OK
+
+
+@njit(cache=True)
+def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, m, inertia, rad, box,
             x_ref, y_ref, half_skin, speed_limit,
-            row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
-            pfx, pfy, ptq_i, ptq_j, crit_n, crit_t,
+            blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
+            pfx, pfy, ptq_j, crit_n, crit_t,
             law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n):
     """Run up to ``n`` steps from time ``t0``. Returns ``(steps_completed, status)``.
 
@@ -69,20 +76,25 @@ def advance(n, t0, x, y, vx, vy, w, vpx, vpy, wp, fx, fy, tq, m, inertia, rad, b
     are not computed: rebuild the list, then call ``finish_step``. On ``BAD_STATE`` the
     state is left as drifted; on ``DEEP_OVERLAP`` the step is complete.
     """
+    if n <= 0:
+        return 0, OK
+    n_moved, n_bad = kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
+                                x_ref, y_ref, half_skin, speed_limit, kin)
     for s in range(n):
-        n_moved, n_bad = kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, dt, box,
-                                    x_ref, y_ref, half_skin, speed_limit, vpx, vpy, wp)
         if n_bad > 0:
             return s, BAD_STATE
         if n_moved > 0:
             return s, REBUILD
-        status = finish_step(t0 + (s + 1) * dt, x, y, vx, vy, w, vpx, vpy, wp, fx, fy, tq,
-                             m, inertia, rad, box, row_ptr, pair_j, xi, bond, L0,
-                             t_ptr, t_pair, pfx, pfy, ptq_i, ptq_j, crit_n, crit_t,
-                             law, spring_only, dt, overlap_limit, log_t, log_ij, log_c,
-                             log_n)
-        if status != OK:
-            return s + 1, status
+        n_deep = _forces(t0 + (s + 1) * dt, kin, fx, fy, tq, rad, box,
+                         blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
+                         law, spring_only, dt, dt, overlap_limit, log_t, log_ij, log_c,
+                         log_n)
+        more = s + 1 < n and n_deep == 0
+        n_moved, n_bad = gather_kick_drift(
+            x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box, t_ptr, t_pair,
+            pfx, pfy, ptq_j, more, x_ref, y_ref, half_skin, speed_limit, kin)
+        if n_deep > 0:
+            return s + 1, DEEP_OVERLAP
     return n, OK
 
 
