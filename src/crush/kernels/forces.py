@@ -19,6 +19,10 @@ one signed scalar ``xi`` per pair.
 Time discretisation (see ``integrate``): the dashpots see the predicted full-step
 velocities ``v(t) ~ v(t - dt/2) + F(t - dt) dt / 2m``, so they do not lag by half a step;
 the tangential spring grows by the mid-step sliding velocity times dt (both second order).
+Spins enter the tangential dashpot at mid-step: the predicted spin would limit the
+all-same-sense spin mode of a 6-bonded small disc (damping rate 24 sqrt(k_n/m)) to
+dt < 0.042; at mid-step the limit is dt < 0.083, at the price of a first-order term that
+stays below 1 % of the sliding velocity at dt = 0.04 (tests/test_contact.py).
 A contact that opens or closes inside the step contributes the exact step average of its
 piecewise-linear force: with ``delta`` linear over ``[t - dt/2, t + dt/2]``, the fraction
 of the step in contact is ``w`` and the spring force is the mean of ``k_n max(delta, 0)``.
@@ -48,8 +52,9 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, w_sum, wh_sum, rad_i, rad_j, p, xi,
     """Force of one pair on disc i, updating the pair's state (``xi``, ``bond``).
 
     ``dx, dy`` = r_i - r_j [d]; ``rvx, rvy`` = v_i - v_j predicted at t and ``rvhx, rvhy``
-    at t - dt/2 [d sqrt(k_n/m)]; ``w_sum = r_i w_i + r_j w_j`` likewise (``wh_sum`` at
-    mid-step) [d sqrt(k_n/m)]; ``p`` the pair's index into the state arrays.
+    at t - dt/2 [d sqrt(k_n/m)]; ``w_sum = r_i w_i + r_j w_j`` for the dashpot and
+    ``wh_sum`` for the spring, both at mid-step [d sqrt(k_n/m)]; ``p`` the pair's index
+    into the state arrays.
     Returns ``(f_x, f_y, f_t, delta, broke)``: force on i [k_n d] (j gets the opposite),
     its tangential component (torques are ``-(r - delta/2) f_t`` on each disc), the overlap
     [d] and whether the bond broke in this call. An untouched pair returns zeros.
@@ -130,9 +135,10 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
     """Forces of every listed pair (``pair_force``), summed onto the discs.
 
     Inputs: ``kin`` (N, 8), one row per disc (one cache line): position x, y [d] at time
-    t; velocity vx, vy [d sqrt(k_n/m)] and rim speed r w predicted at t (for the
-    dashpots); the same three at t - dt/2 (for the increment of the tangential spring over
-    [t - dt, t], second order); radii ``rad`` [d]; CSR pair list; per-pair
+    t; velocity vx, vy [d sqrt(k_n/m)] predicted at t (for the dashpots); velocity vx, vy
+    and rim speed r w [d sqrt(k_n/m)] at t - dt/2 (for the increment of the tangential
+    spring over [t - dt, t], second order, and the spins' share of the tangential
+    dashpot); column 7 unused; radii ``rad`` [d]; CSR pair list; per-pair
     state ``xi`` (tangential spring displacement along t [d], updated in place), ``bond``
     (1 intact, 0 none; set to -1 when it breaks here) and ``L0`` (rest length [d]).
     Parameters in reduced units; ``spring_only`` 1 to test eq. 1 on the spring forces
@@ -173,8 +179,8 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
                 kj = kin[j]
                 dx, dy, dvx = min_image(ki[0] - kj[0], ki[1] - kj[1], box)
                 f_x, f_y, f_t, delta, broke = pair_force(
-                    dx, dy, ki[2] - kj[2] + dvx, ki[3] - kj[3], ki[5] - kj[5] + dvx,
-                    ki[6] - kj[6], ki[4] + kj[4], ki[7] + kj[7],
+                    dx, dy, ki[2] - kj[2] + dvx, ki[3] - kj[3], ki[4] - kj[4] + dvx,
+                    ki[5] - kj[5], ki[6] + kj[6], ki[6] + kj[6],  # spins at mid-step
                     rad[i], rad[j], p, xi, bond, L0, k_n, eta_n, k_t, eta_t, mu,
                     inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t)
                 n_broken += broke

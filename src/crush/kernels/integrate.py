@@ -60,10 +60,9 @@ def _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
     k[1] = yi
     k[2] = vxi + hm * fx[i]
     k[3] = vyi + hm * fy[i]
-    k[4] = rad[i] * (wi + hi * tq[i])
-    k[5] = vxi
-    k[6] = vyi
-    k[7] = rad[i] * wi
+    k[4] = vxi
+    k[5] = vyi
+    k[6] = rad[i] * wi
     ex = xi - x_ref[i]
     ey = yi - y_ref[i]
     if le:
@@ -82,7 +81,7 @@ def _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
 def kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
                x_ref, y_ref, half_skin, speed_limit, kin):
     """First half kick and drift; writes ``kin`` (see ``forces.pair_forces``): positions,
-    the predicted velocities and rim speeds at the new time, and the half-step ones.
+    the predicted velocities at the new time, the half-step velocities and rim speeds.
 
     Lees-Edwards boxes (kind 2) wrap positions into [0, L) and apply the velocity jump
     to a disc crossing the sheared boundary. Returns ``(n_moved, n_bad)``: discs that moved
@@ -141,8 +140,8 @@ def gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
 def pack_kinematics(x, y, vx, vy, w, rad):
     """``kin`` rows (see ``forces.pair_forces``) for a state whose velocities serve as
     both the predicted and the half-step ones (the start of a run, or statics)."""
-    rw = rad * w
-    return np.ascontiguousarray(np.column_stack([x, y, vx, vy, rw, vx, vy, rw]))
+    return np.ascontiguousarray(np.column_stack([x, y, vx, vy, vx, vy, rad * w,
+                                                 np.zeros_like(x)]))
 
 
 @njit(parallel=True, cache=True)
