@@ -217,6 +217,8 @@ class Simulation:
         self.dt = float(dt)
         self.box = make_box(OPEN) if box is None else np.asarray(box, np.float64)
         self.rad = 0.5 * discs.d
+        self.inv_m = 1.0 / discs.m
+        self.inv_inertia = 1.0 / discs.inertia
         self.overlap_limit = float(overlap_limit)
         self.speed_limit = 0.05 / self.dt if speed_limit is None else float(speed_limit)
         self.half_skin = 0.5 * skin
@@ -254,7 +256,7 @@ class Simulation:
         s = self.discs
         law, spring_only, dt, limit, *log = self._tail_args()
         status = st.finish_step(self.t, s.x, s.y, s.vx, s.vy, s.w, self._kin,
-                                self.fx, self.fy, self.tq, s.m, s.inertia, self.rad,
+                                self.fx, self.fy, self.tq, self.inv_m, self.inv_inertia, self.rad,
                                 self.box, *self._pair_args(), law, spring_only, dt,
                                 dt if apply_kick else 0.0, limit, *log)
         self._check(status)
@@ -279,7 +281,7 @@ class Simulation:
         while done < n_steps:
             k, status = st.advance(
                 n_steps - done, self.t, s.x, s.y, s.vx, s.vy, s.w, self._kin,
-                self.fx, self.fy, self.tq, s.m, s.inertia, self.rad, self.box,
+                self.fx, self.fy, self.tq, self.inv_m, self.inv_inertia, self.rad, self.box,
                 self.pairs.x_ref, self.pairs.y_ref, self.half_skin, self.speed_limit,
                 *self._pair_args(), *self._tail_args())
             done += k
@@ -293,3 +295,36 @@ class Simulation:
                 self._finish()
             else:
                 self._check(status)
+
+
+def pair_indices(pairs):
+    """Row index i of every listed pair (the j are ``pairs.pair_j``)."""
+    return np.repeat(np.arange(pairs.row_ptr.size - 1), np.diff(pairs.row_ptr))
+
+
+def elastic_state(sim):
+    """Elastic energy and contact census of the current state.
+
+    Returns a dict: ``bond_energy`` and ``contact_energy`` [k_n d^2] (normal and
+    tangential springs: ``k_n (L0 - r)^2 / 2 + k_t xi^2 / 2`` per intact bond,
+    ``k_n delta^2 / 2 + k_t xi^2 / 2`` per touching unbonded pair), ``n_bond``, and
+    ``contacts_between_bodies`` (touching unbonded pairs whose discs belong to different
+    bodies).
+    """
+    p, s, law = sim.pairs, sim.discs, sim.law
+    i, j = pair_indices(p), p.pair_j
+    dx, dy = s.x[i] - s.x[j], s.y[i] - s.y[j]
+    if sim.box[0] == 2:  # Lees-Edwards: minimum image
+        from .kernels.geometry import min_image_array
+
+        dx, dy = min_image_array(dx, dy, sim.box)
+    r = np.hypot(dx, dy)
+    bonded = p.bond == 1
+    delta = sim.rad[i] + sim.rad[j] - r
+    touching = ~bonded & (delta > 0)
+    xi2 = p.xi**2
+    bond_e = 0.5 * np.sum(law.k_n * (p.L0[bonded] - r[bonded]) ** 2 + law.k_t * xi2[bonded])
+    contact_e = 0.5 * np.sum(law.k_n * delta[touching] ** 2 + law.k_t * xi2[touching])
+    between = touching & (s.body[i] != s.body[j])
+    return {"bond_energy": float(bond_e), "contact_energy": float(contact_e),
+            "n_bond": int(bonded.sum()), "contacts_between_bodies": int(between.sum())}

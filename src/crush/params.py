@@ -67,3 +67,27 @@ def disc_mass(d):
 def disc_inertia(m, d):
     """Moment of inertia of a uniform disc, I = m d^2 / 8 [m d^2]."""
     return np.asarray(m, dtype=np.float64) * np.asarray(d, dtype=np.float64) ** 2 / 8.0
+
+
+def stable_dt_limit(law: ContactLaw):
+    """Largest stable time step [sqrt(m/k_n)] of the engine's scheme for ``law``.
+
+    The binding modes are those of a small disc (m = 1, d = 1) with the largest possible
+    number of bonded neighbours, z = 6 (the scheme is in ``kernels/forces.py``):
+
+    * spring: velocity Verlet needs ``omega dt < 2``, ``omega^2 = 2 z k_n / m``
+      (both discs of each pair move), so ``dt < 2 / sqrt(12 k_n)``;
+    * normal dashpot, fed the predicted velocity: a disc moving against z neighbours
+      decays at ``g = z eta_n / m`` and the predictor needs ``g dt < 1``:
+      ``dt < 1 / (6 eta_n)``;
+    * spin mode of the tangential dashpot, fed the mid-step spin: rate
+      ``4 z eta_t`` needs rate * dt < 2, so ``dt < 1 / (12 eta_t)``.
+
+    With the paper's law (all 1) the spin mode binds: dt < 0.083.
+    """
+    limits = [2.0 / np.sqrt(12.0 * law.k_n), 2.0 / np.sqrt(12.0 * law.k_t) if law.k_t > 0 else np.inf]
+    if law.eta_n > 0:
+        limits.append(1.0 / (6.0 * law.eta_n))
+    if law.eta_t > 0:
+        limits.append(1.0 / (12.0 * law.eta_t))
+    return float(min(limits))

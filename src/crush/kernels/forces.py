@@ -33,7 +33,7 @@ and end of a contact.
 import numpy as np
 from numba import njit, prange
 
-from .geometry import min_image
+from .geometry import LEES_EDWARDS, min_image, min_image_le
 
 BROKEN_NOW = -1  # bond flag of a bond that broke in the current step (caller records it)
 NO_BOND = 0
@@ -160,6 +160,8 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
     counts = np.zeros((n_blocks, 2), dtype=np.int64)
     inv_F0_n = 1.0 / F0_n
     inv_F0_t = 1.0 / F0_t
+    sheared = box[0] == LEES_EDWARDS
+    lx, ly, offset, jump = box[1], box[2], box[3], box[4]
     for blk in prange(n_blocks):
         lo = blocks[blk]
         end = blocks[blk + 1]
@@ -177,7 +179,8 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
             for p in range(row_ptr[i], row_ptr[i + 1]):
                 j = pair_j[p]
                 kj = kin[j]
-                dx, dy, dvx = min_image(ki[0] - kj[0], ki[1] - kj[1], box)
+                dx, dy, dvx = min_image_le(ki[0] - kj[0], ki[1] - kj[1], sheared, lx, ly,
+                                           offset, jump)
                 f_x, f_y, f_t, delta, broke = pair_force(
                     dx, dy, ki[2] - kj[2] + dvx, ki[3] - kj[3], ki[4] - kj[4] + dvx,
                     ki[5] - kj[5], ki[6] + kj[6], ki[6] + kj[6],  # spins at mid-step

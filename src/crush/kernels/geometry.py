@@ -31,6 +31,19 @@ def make_box(kind=OPEN, a=0.0, b=0.0, c=0.0, e=0.0):
 
 
 @njit(inline="always", cache=True)
+def min_image_le(dx, dy, sheared, lx, ly, offset, jump):
+    """``min_image`` with the box unpacked into scalars (``sheared``: kind 2), for hot
+    loops where the compiler cannot prove that ``box`` is not written."""
+    if not sheared:
+        return dx, dy, 0.0
+    shift = np.floor(dy / ly + 0.5)
+    dx -= shift * offset
+    dy -= shift * ly
+    dx -= np.floor(dx / lx + 0.5) * lx
+    return dx, dy, -shift * jump
+
+
+@njit(inline="always", cache=True)
 def min_image(dx, dy, box):
     """Separation x_i - x_j under the boundary ``box``.
 
@@ -47,3 +60,13 @@ def min_image(dx, dy, box):
     dy -= shift * ly
     dx -= np.floor(dx / lx + 0.5) * lx
     return dx, dy, -shift * box[4]
+
+
+def min_image_array(dx, dy, box):
+    """``min_image`` for numpy arrays of separations (diagnostics, not hot loops)."""
+    if box[0] != LEES_EDWARDS:
+        return dx, dy
+    shift = np.floor(dy / box[2] + 0.5)
+    dx = dx - shift * box[3]
+    dy = dy - shift * box[2]
+    return dx - np.floor(dx / box[1] + 0.5) * box[1], dy

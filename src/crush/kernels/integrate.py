@@ -2,7 +2,8 @@
 and FIRE relaxation for packings.
 
 One step of length dt (all arrays per disc; x [d], v [d sqrt(k_n/m)], w [sqrt(k_n/m)],
-F [k_n d], torque [k_n d^2], m [m], I [m d^2]):
+F [k_n d], torque [k_n d^2]; the kernels take the inverse mass 1/m [1/m] and inverse
+moment of inertia 1/I [1/(m d^2)]):
 
 1. ``kick_drift``: v += F dt/2m, x += v dt, and the prediction of v(t + dt) used by the
    dashpots, ``v_p = v + F dt/2m`` (second order, no half-step lag);
@@ -28,12 +29,12 @@ N_CHUNKS = 64
 
 
 @njit(inline="always", cache=True)
-def _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
+def _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                     x_ref, y_ref, half_skin, speed_limit, kin):
     """Half kick and drift of disc i, and its row of ``kin`` for the force kernel;
     returns (moved beyond half_skin, state bad)."""
-    hm = 0.5 * dt / m[i]
-    hi = 0.5 * dt / inertia[i]
+    hm = 0.5 * dt * inv_m[i]
+    hi = 0.5 * dt * inv_inertia[i]
     vxi = vx[i] + hm * fx[i]
     vyi = vy[i] + hm * fy[i]
     wi = w[i] + hi * tq[i]
@@ -78,7 +79,7 @@ def _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
 
 
 @njit(parallel=True, cache=True)
-def kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
+def kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                x_ref, y_ref, half_skin, speed_limit, kin):
     """First half kick and drift; writes ``kin`` (see ``forces.pair_forces``): positions,
     the predicted velocities at the new time, the half-step velocities and rim speeds.
@@ -91,7 +92,7 @@ def kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
     n_moved = 0
     n_bad = 0
     for i in prange(x.size):
-        moved, bad = _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt,
+        moved, bad = _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt,
                                      box, x_ref, y_ref, half_skin, speed_limit, kin)
         n_moved += moved
         n_bad += bad
@@ -99,7 +100,7 @@ def kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
 
 
 @njit(parallel=True, cache=True)
-def gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
+def gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                       t_ptr, t_pair, pfx, pfy, ptq_j, drift,
                       x_ref, y_ref, half_skin, speed_limit, kin):
     """Close a step and, if ``drift``, open the next one, in one pass over the discs.
@@ -124,12 +125,12 @@ def gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
         fx[i] = fxi
         fy[i] = fyi
         tq[i] = tqi
-        hm = 0.5 * dt / m[i]
+        hm = 0.5 * dt * inv_m[i]
         vx[i] += hm * fxi
         vy[i] += hm * fyi
-        w[i] += 0.5 * dt * tqi / inertia[i]
+        w[i] += 0.5 * dt * tqi * inv_inertia[i]
         if drift:
-            moved, bad = _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, m, inertia, rad,
+            moved, bad = _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad,
                                          dt, box, x_ref, y_ref, half_skin, speed_limit,
                                          kin)
             n_moved += moved
@@ -145,13 +146,13 @@ def pack_kinematics(x, y, vx, vy, w, rad):
 
 
 @njit(parallel=True, cache=True)
-def kick(vx, vy, w, fx, fy, tq, m, inertia, dt):
+def kick(vx, vy, w, fx, fy, tq, inv_m, inv_inertia, dt):
     """Second half kick: v += F dt/2m, w += torque dt/2I."""
     for i in prange(vx.size):
-        hm = 0.5 * dt / m[i]
+        hm = 0.5 * dt * inv_m[i]
         vx[i] += hm * fx[i]
         vy[i] += hm * fy[i]
-        w[i] += 0.5 * dt * tq[i] / inertia[i]
+        w[i] += 0.5 * dt * tq[i] * inv_inertia[i]
 
 
 @njit(parallel=True, cache=True)

@@ -50,7 +50,7 @@ def _forces(t, kin, fx, fy, tq, rad, box,
 
 
 @njit(cache=True)
-def finish_step(t, x, y, vx, vy, w, kin, fx, fy, tq, m, inertia, rad, box,
+def finish_step(t, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, box,
                 blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
                 pfx, pfy, ptq_j, crit_n, crit_t,
                 law, spring_only, dt, kick_dt, overlap_limit, log_t, log_ij, log_c, log_n):
@@ -59,13 +59,13 @@ def finish_step(t, x, y, vx, vy, w, kin, fx, fy, tq, m, inertia, rad, box,
     n_deep = _forces(t, kin, fx, fy, tq, rad, box, blocks, row_ptr, pair_j, xi,
                      bond, L0, pfx, pfy, ptq_j, crit_n, crit_t, law, spring_only, dt, kick_dt,
                      overlap_limit, log_t, log_ij, log_c, log_n)
-    gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, kick_dt, box,
+    gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, kick_dt, box,
                       t_ptr, t_pair, pfx, pfy, ptq_j, False, x, y, 0.0, 0.0, kin)
     return DEEP_OVERLAP if n_deep > 0 else OK
 
 
 @njit(cache=True)
-def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, m, inertia, rad, box,
+def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, box,
             x_ref, y_ref, half_skin, speed_limit,
             blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
             pfx, pfy, ptq_j, crit_n, crit_t,
@@ -78,7 +78,7 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, m, inertia, rad, box,
     """
     if n <= 0:
         return 0, OK
-    n_moved, n_bad = kick_drift(x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box,
+    n_moved, n_bad = kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                                 x_ref, y_ref, half_skin, speed_limit, kin)
     for s in range(n):
         if n_bad > 0:
@@ -91,7 +91,7 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, m, inertia, rad, box,
                          log_n)
         more = s + 1 < n and n_deep == 0
         n_moved, n_bad = gather_kick_drift(
-            x, y, vx, vy, w, fx, fy, tq, m, inertia, rad, dt, box, t_ptr, t_pair,
+            x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, t_ptr, t_pair,
             pfx, pfy, ptq_j, more, x_ref, y_ref, half_skin, speed_limit, kin)
         if n_deep > 0:
             return s + 1, DEEP_OVERLAP
