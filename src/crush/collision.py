@@ -1,0 +1,238 @@
+"""Two-body collision of crushable particles (paper section 3.1).
+
+Particles A and B (bonded packings from the factory) start a small ``gap`` apart along x,
+offset in y by the impact parameter ``b`` (in units of D), with relative speed ``V``
+along x in their centre-of-mass frame and no spin. The run records time series (bond
+count, centres of mass and velocities of A and B by their original constituents,
+inter-body contacts, energies), snapshots, the broken-bond log, and the derived scalars:
+
+* broken fraction ``(N_bond_ini - N_bond_fin) / N_bond_ini``;
+* ``e = -V(t_c).n(0) / V(0).n(0)`` and ``e~ = -V(t_c).n(t_c) / V(0).n(0)`` (Saitoh et al.
+  2010), V the relative velocity of the centres of mass, n the unit vector from B's
+  centre to A's, t = 0 the first inter-body contact, t_c the last;
+* ``V_n = -V(0).n(0)`` (positive on approach).
+
+The run ends when, after the bodies have touched, there has been no inter-body contact and
+no bond has broken for ``quiet`` time and every snapshot is taken; or at ``t_max``, which
+the output reports (``reached_t_max = 1``).
+"""
+
+import numpy as np
+import xarray as xr
+
+from .engine import Discs, Simulation, elastic_state
+from .kernels.fragments import label_fragments
+from .packing import Packing
+from .params import ContactLaw
+
+
+def assemble(pa: Packing, bonds_a, pb: Packing, bonds_b, V, b, gap=2.0):
+    """Discs and bonds of A (body 0, moving +x) and B (body 1, moving -x).
+
+    ``b`` [D], ``V`` [d sqrt(k_n/m)], ``gap`` [d] between the particles' rims along x.
+    Returns ``(discs, (bi, bj, L0))``.
+    """
+    if not np.isfinite(V) or V <= 0:
+        raise ValueError(f"relative speed V must be > 0, got {V}")
+    if not 0 <= b < 1:
+        raise ValueError(f"impact parameter b must lie in [0, 1) (units of D), got {b}")
+    big_d = 0.5 * (pa.D + pb.D)
+    ra = np.max(np.hypot(pa.x, pa.y) + pa.d / 2)
+    rb = np.max(np.hypot(pb.x, pb.y) + pb.d / 2)
+    sep = np.sqrt(max((ra + rb) ** 2 - (b * big_d) ** 2, 0.0)) + gap
+    ma, mb = np.sum(pa.d**2), np.sum(pb.d**2)
+    na = pa.n
+    x = np.concatenate([pa.x - sep * mb / (ma + mb), pb.x + sep * ma / (ma + mb)])
+    y = np.concatenate([pa.y + 0.5 * b * big_d, pb.y - 0.5 * b * big_d])
+    vx = np.concatenate([np.full(na, V * mb / (ma + mb)), np.full(pb.n, -V * ma / (ma + mb))])
+    discs = Discs.make(x, y, np.concatenate([pa.d, pb.d]), vx=vx,
+                       body=np.concatenate([np.zeros(na, np.int32), np.ones(pb.n, np.int32)]))
+    bi = np.concatenate([bonds_a[0], bonds_b[0] + na])
+    bj = np.concatenate([bonds_a[1], bonds_b[1] + na])
+    return discs, (bi, bj, np.concatenate([bonds_a[2], bonds_b[2]]))
+
+
+def _body_com(discs):
+    """Centres of mass and their velocities of bodies 0 and 1: arrays (2, 2)."""
+    out_x, out_v = np.zeros((2, 2)), np.zeros((2, 2))
+    for k in (0, 1):
+        sel = discs.body == k
+        m = discs.m[sel]
+        out_x[k] = np.sum(m * discs.x[sel]) / m.sum(), np.sum(m * discs.y[sel]) / m.sum()
+        out_v[k] = np.sum(m * discs.vx[sel]) / m.sum(), np.sum(m * discs.vy[sel]) / m.sum()
+    return out_x, out_v
+
+
+def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=0.04, t_max=None,
+                  sample_dt=1.0, snapshot_times=(), quiet=None, gap=2.0, progress=None):
+    """Collide A and B; return an ``xr.Dataset`` with the time series and scalars.
+
+    ``t_max`` [sqrt(m/k_n)] (default 3 D/V), ``sample_dt`` [sqrt(m/k_n)] cadence of the time
+    series, ``snapshot_times`` [sqrt(m/k_n)], ``quiet`` [sqrt(m/k_n)] (default 0.1 D/V, at
+    least 20 contact durations), ``progress``: a ``crush.progress.Progress`` or None.
+    """
+    discs, bonds = assemble(pa, bonds_a, pb, bonds_b, V, b, gap)
+    big_d = 0.5 * (pa.D + pb.D)
+    t_max = 3.0 * big_d / V if t_max is None else float(t_max)
+    quiet = max(0.1 * big_d / V, 60.0) if quiet is None else float(quiet)
+    snapshot_times = np.sort(np.asarray(snapshot_times, dtype=float))
+    if np.any(snapshot_times > t_max) or np.any(snapshot_times < 0):
+        raise ValueError(f"snapshot times must lie in [0, t_max = {t_max:.6g}]")
+    sim = Simulation(discs, law, dt, bonds=bonds)
+    n_disc = discs.n
+    bonds0 = np.bincount(bonds[0], minlength=n_disc) + np.bincount(bonds[1], minlength=n_disc)
+    e0 = discs.kinetic_energy() + sum(
+        v for k, v in elastic_state(sim).items() if k.endswith("energy"))
+    every = max(1, int(round(sample_dt / dt)))
+    snap_steps = [int(round(t / dt)) for t in snapshot_times]
+    max_steps = int(np.ceil(t_max / dt))
+
+    series = {k: [] for k in ("time", "n_bond", "contacts", "com_x", "com_v", "kinetic",
+                              "bond_e", "contact_e")}
+    snaps = []
+
+    def sample():
+        st = elastic_state(sim)
+        cx, cv = _body_com(discs)
+        series["time"].append(sim.t)
+        series["n_bond"].append(st["n_bond"])
+        series["contacts"].append(st["contacts_between_bodies"])
+        series["com_x"].append(cx)
+        series["com_v"].append(cv)
+        series["kinetic"].append(discs.kinetic_energy())
+        series["bond_e"].append(st["bond_energy"])
+        series["contact_e"].append(st["contact_energy"])
+        return st
+
+    def snapshot():
+        bi, bj, _ = sim.pairs.bonds()
+        labels, _ = label_fragments(n_disc, bi, bj)
+        now = np.bincount(bi, minlength=n_disc) + np.bincount(bj, minlength=n_disc)
+        snaps.append((sim.t, discs.x.copy(), discs.y.copy(), labels, bonds0 - now))
+
+    st = sample()
+    touched, quiet_since, last_bonds = False, None, st["n_bond"]
+    reached_t_max = True
+    while sim.steps < max_steps:
+        while snap_steps and snap_steps[0] <= sim.steps:
+            snap_steps.pop(0)
+            snapshot()
+        target = min(sim.steps + every, max_steps, *(snap_steps[:1] or [max_steps]))
+        sim.run(target - sim.steps)
+        if sim.steps % every and sim.steps != max_steps:
+            continue  # stopped for a snapshot only
+        st = sample()
+        if progress is not None:
+            progress(sim.t, st["n_bond"])
+        if st["contacts_between_bodies"] > 0:
+            touched, quiet_since = True, None
+        elif touched:
+            if quiet_since is None or st["n_bond"] != last_bonds:
+                quiet_since = sim.t
+            if sim.t - quiet_since >= quiet and not snap_steps:
+                reached_t_max = False
+                break
+        last_bonds = st["n_bond"]
+    while snap_steps and snap_steps[0] <= sim.steps:
+        snap_steps.pop(0)
+        snapshot()
+    if progress is not None:
+        progress.done(sim.t, st["n_bond"])
+    return _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, reached_t_max, touched)
+
+
+def restitution(time, contacts, com_x, com_v):
+    """``(e, e~, V_n, t_start, t_end)`` from the time series (see module docstring);
+    NaNs if the bodies never touched."""
+    touching = np.flatnonzero(contacts > 0)
+    if touching.size == 0:
+        return (np.nan,) * 5
+    k0 = touching[0]
+    k1 = min(touching[-1] + 1, time.size - 1)
+    rel_x = com_x[:, 0] - com_x[:, 1]
+    rel_v = com_v[:, 0] - com_v[:, 1]
+    n0 = rel_x[k0] / np.linalg.norm(rel_x[k0])
+    n1 = rel_x[k1] / np.linalg.norm(rel_x[k1])
+    v0n = rel_v[0] @ n0  # free flight before contact: V(0) is the initial velocity
+    return (float(-(rel_v[k1] @ n0) / v0n), float(-(rel_v[k1] @ n1) / v0n), float(-v0n),
+            float(time[k0]), float(time[k1]))
+
+
+def _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, reached_t_max, touched):
+    discs = sim.discs
+    time = np.array(series["time"])
+    com_x = np.array(series["com_x"])  # (time, body, xy)
+    com_v = np.array(series["com_v"])
+    contacts = np.array(series["contacts"])
+    kinetic = np.array(series["kinetic"])
+    stored = np.array(series["bond_e"]) + np.array(series["contact_e"])
+    e, e_tilde, v_n, t0, t1 = restitution(time, contacts, com_x, com_v)
+    n_bond = np.array(series["n_bond"])
+    bt, bij, bcrit = sim.breaks.records()
+
+    def var(dims, data, units, long_name, **kw):
+        return xr.Variable(dims, data, {"units": units, "long_name": long_name, **kw})
+
+    data = {
+        "time": var("time", time, "sqrt(m/k_n)", "time"),
+        "n_bond": var("time", n_bond, "1", "number of intact bonds N_bond"),
+        "contacts_between_bodies": var("time", contacts, "1",
+                                       "touching disc pairs with one disc from each body"),
+        "com_x": var(("time", "body"), com_x[:, :, 0], "d", "centre of mass x of the body"),
+        "com_y": var(("time", "body"), com_x[:, :, 1], "d", "centre of mass y of the body"),
+        "com_vx": var(("time", "body"), com_v[:, :, 0], "d sqrt(k_n/m)",
+                      "centre-of-mass velocity x of the body"),
+        "com_vy": var(("time", "body"), com_v[:, :, 1], "d sqrt(k_n/m)",
+                      "centre-of-mass velocity y of the body"),
+        "kinetic_energy": var("time", kinetic, "k_n d^2",
+                              "kinetic energy, translational and rotational"),
+        "bond_energy": var("time", np.array(series["bond_e"]), "k_n d^2",
+                           "elastic energy stored in intact bonds"),
+        "contact_energy": var("time", np.array(series["contact_e"]), "k_n d^2",
+                              "elastic energy stored in contacts"),
+        "dissipated_energy": var("time", e0 - kinetic - stored, "k_n d^2",
+                                 "energy dissipated (dashpots, friction, broken bonds' springs)"),
+        "diameter": var("disc", discs.d, "d", "disc diameter"),
+        "body": var("disc", discs.body, "1", "crushable particle of the disc (0 = A, 1 = B)"),
+        "bonds_initial": var("disc", bonds0, "1", "bonds of the disc at the start"),
+        "snapshot_time": var("snapshot", np.array([s[0] for s in snaps]), "sqrt(m/k_n)",
+                             "time of the snapshot"),
+        "snap_x": var(("snapshot", "disc"), np.array([s[1] for s in snaps]).reshape(-1, discs.n),
+                      "d", "disc centre x"),
+        "snap_y": var(("snapshot", "disc"), np.array([s[2] for s in snaps]).reshape(-1, discs.n),
+                      "d", "disc centre y"),
+        "fragment": var(("snapshot", "disc"), np.array([s[3] for s in snaps]).reshape(-1, discs.n),
+                        "1", "fragment label (connected component of intact bonds)"),
+        "bonds_lost": var(("snapshot", "disc"), np.array([s[4] for s in snaps]).reshape(-1, discs.n),
+                          "1", "bonds of the disc broken since the start"),
+        "break_time": var("broken", bt.copy(), "sqrt(m/k_n)", "time the bond broke"),
+        "break_i": var("broken", bij[:, 0].copy(), "1", "first disc of the broken bond"),
+        "break_j": var("broken", bij[:, 1].copy(), "1", "second disc of the broken bond"),
+        "break_normal": var("broken", bcrit[:, 0].copy(), "1",
+                            "normal term -F_n/F0_n of eq. 1 at breaking"),
+        "break_tangential": var("broken", bcrit[:, 1].copy(), "1",
+                                "tangential term |F_t|/F0_t of eq. 1 at breaking"),
+        # scalars
+        "N": var((), n_per_body, "1", "constituent discs per crushable particle"),
+        "V": var((), V, "d sqrt(k_n/m)", "relative speed of the centres of mass at the start"),
+        "b": var((), b, "D", "impact parameter in units of the particle diameter D"),
+        "D": var((), big_d, "d", "particle diameter D"),
+        "dt": var((), sim.dt, "sqrt(m/k_n)", "time step"),
+        "n_bond_initial": var((), int(n_bond[0]), "1", "intact bonds at the start"),
+        "n_bond_final": var((), int(n_bond[-1]), "1", "intact bonds at the end"),
+        "broken_fraction": var((), (n_bond[0] - n_bond[-1]) / n_bond[0], "1",
+                               "broken fraction (N_bond_ini - N_bond_fin) / N_bond_ini"),
+        "bonds_per_disc_initial": var((), n_bond[0] / discs.n, "1", "N_bond/N at the start"),
+        "V_n": var((), v_n, "d sqrt(k_n/m)", "normal impact speed -V(0).n(0)"),
+        "e": var((), e, "1", "macroscopic restitution -V(t_c).n(0) / V(0).n(0)"),
+        "e_tilde": var((), e_tilde, "1", "modified restitution -V(t_c).n(t_c) / V(0).n(0)"),
+        "t_contact_start": var((), t0, "sqrt(m/k_n)", "first inter-body contact"),
+        "t_contact_end": var((), t1, "sqrt(m/k_n)", "end of the last inter-body contact"),
+        "energy_initial": var((), e0, "k_n d^2", "total mechanical energy at the start"),
+        "energy_final": var((), kinetic[-1] + stored[-1], "k_n d^2",
+                            "kinetic plus stored elastic energy at the end"),
+        "reached_t_max": var((), int(reached_t_max), "1",
+                             "1 if the run stopped at t_max before its end condition"),
+        "touched": var((), int(touched), "1", "1 if the bodies came into contact"),
+    }
+    return xr.Dataset(data, attrs={"title": "crush: two-body collision of crushable particles"})

@@ -1,0 +1,147 @@
+"""One function per figure: tidy data in, a matplotlib Figure out (the caller saves it).
+
+Axis labels carry the paper's symbols and units; ensemble means carry standard errors.
+"""
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+
+from .analysis import seed_means  # noqa: E402
+
+BODY_COLOURS = ("#6baed6", "#fdae6b")  # A, B: intact discs
+BROKEN_COLOURS = ("#08306b", "#a63603")  # A, B: discs that lost a bond
+
+
+def draw_discs(ax, x, y, d, colours):
+    """Discs to scale (diameters ``d`` in data units) on ``ax``."""
+    coll = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=np.column_stack([x, y]),
+                             offset_transform=ax.transData, facecolors=colours,
+                             edgecolors="none")
+    ax.add_collection(coll)
+    pad = 0.6 * d.max()
+    ax.set_xlim(x.min() - pad, x.max() + pad)
+    ax.set_ylim(y.min() - pad, y.max() + pad)
+    ax.set_aspect("equal")
+
+
+def fig1(ds):
+    """Snapshots of the two bodies (discs to scale), coloured by body; discs that have lost
+    at least one bond are drawn dark."""
+    n_snap = ds.sizes["snapshot"]
+    fig, axes = plt.subplots(1, n_snap, figsize=(5.0 * n_snap, 4.6), squeeze=False)
+    d = ds["diameter"].values
+    body = ds["body"].values.astype(int)
+    for k, ax in enumerate(axes[0]):
+        lost = ds["bonds_lost"].values[k] > 0
+        colours = np.where(lost[:, None], np.array(BROKEN_COLOURS)[body][:, None],
+                           np.array(BODY_COLOURS)[body][:, None])[:, 0]
+        draw_discs(ax, ds["snap_x"].values[k], ds["snap_y"].values[k], d, list(colours))
+        t = float(ds["snapshot_time"][k])
+        ax.set_title(f"({'ab'[k] if k < 2 else k}) t = {t:.0f} sqrt(m/k_n) = "
+                     f"{t * float(ds.V):.0f} d/V")
+        ax.set_xlabel("x [d]")
+        ax.set_ylabel("y [d]")
+    fig.suptitle(f"N = {int(ds.N)}, V* = {float(ds.V):.3g}, b = {float(ds.b):.2g} D; "
+                 "light: intact, dark: lost a bond (blue A, orange B)")
+    fig.tight_layout()
+    return fig
+
+
+def fig2(datasets):
+    """N_bond/N against t* for several V* (mean over samples), one panel per b."""
+    groups = {}
+    for ds in datasets:
+        groups.setdefault(float(ds.b), {}).setdefault(float(ds.V), []).append(ds)
+    bs = sorted(groups)
+    fig, axes = plt.subplots(1, len(bs), figsize=(5.0 * len(bs), 4.0), squeeze=False,
+                             sharey=True)
+    cmap = plt.get_cmap("viridis")
+    for ax, b in zip(axes[0], bs):
+        speeds = sorted(groups[b])
+        for k, v in enumerate(speeds):
+            runs = groups[b][v]
+            t_end = max(float(r.time[-1]) for r in runs)
+            grid = np.linspace(0.0, t_end, 400)
+            # a run that stopped early keeps its final bond count
+            curves = [np.interp(grid, r.time.values, r.n_bond.values / (2 * int(r.N)))
+                      for r in runs]
+            ax.plot(grid, np.mean(curves, axis=0), color=cmap(k / max(1, len(speeds) - 1)),
+                    label=f"V* = {v:.3g}")
+        ax.set_xlabel("t*")
+        ax.set_title(f"b = {b:.2g} D ({len(runs)} samples)")
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("N_bond / N")
+    fig.tight_layout()
+    return fig
+
+
+def fig3(table, thresholds):
+    """Broken fraction against V* for each b (mean and standard error over samples), the
+    energy estimate (dashed) and the measured V_c (shaded: +- its uncertainty)."""
+    means = seed_means(table)
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    for b, grp in means.groupby("b"):
+        ax.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_se"],
+                    marker="o", capsize=3, label=f"b = {b:.2g} D")
+    est = float(thresholds["V_c_energy_estimate"].mean())
+    ax.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
+    vc = thresholds.loc[thresholds["b"].idxmin()]
+    ax.axvspan(vc["V_c"] - np.nan_to_num(vc["V_c_err"]), vc["V_c"] + np.nan_to_num(vc["V_c_err"]),
+               color="0.85", zorder=0, label=f"measured V_c (b = {vc['b']:.2g} D)")
+    ax.set_xscale("log")
+    ax.set_xlabel("V*")
+    ax.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def fig4(table, e_n):
+    """(a) e and (b) e~ against V_n* for each b (means over samples), dashed at e_n."""
+    means = seed_means(table)
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.0))
+    for name, ax, label in ((("e"), axes[0], "(a) e"), ("e_tilde", axes[1], "(b) e~")):
+        for b, grp in means.groupby("b"):
+            ax.errorbar(grp["V_n"], grp[name], yerr=grp[name + "_se"], marker="o", capsize=3,
+                        label=f"b = {b:.2g} D")
+        ax.axhline(e_n, ls="--", color="k", label=f"e_n = {e_n:.3g}")
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.set_xscale("log")
+        ax.set_xlabel("V_n*")
+        ax.set_ylabel(label[4:])
+        ax.set_title(label)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def threshold_figure(table, thresholds):
+    """Every run's broken fraction against V* with the fitted logistic and V_c per b,
+    beside the energy estimate and the paper's values (the numbers of threshold.csv)."""
+    from .analysis import logistic
+
+    fig, ax = plt.subplots(figsize=(6.0, 4.4))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    v_grid = np.geomspace(table["V"].min(), table["V"].max(), 200)
+    for k, row in thresholds.reset_index(drop=True).iterrows():
+        c = colours[k % len(colours)]
+        runs = table[(table["b"] == row["b"]) & (table["N"] == row["N"])]
+        ax.plot(runs["V"], runs["broken_fraction"], "o", color=c, alpha=0.5, ms=4)
+        ax.plot(v_grid, logistic(np.log(v_grid), np.log(row["V_c"]), row["logistic_width"],
+                                 row["broken_fraction_plateau"]), color=c,
+                label=f"b = {row['b']:.2g} D: V_c = {row['V_c']:.3g} +- {row['V_c_err']:.2g}")
+        ax.axvline(row["V_c"], color=c, lw=0.8, ls=":")
+    est = float(thresholds["V_c_energy_estimate"].mean())
+    ax.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
+    ax.axvline(float(thresholds["V_c_paper_seen"].iloc[0]), ls="-.", color="0.4",
+               label=f"paper, seen {float(thresholds['V_c_paper_seen'].iloc[0]):.2g}")
+    ax.set_xscale("log")
+    ax.set_xlabel("V*")
+    ax.set_ylabel("broken fraction")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig

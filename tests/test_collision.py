@@ -1,0 +1,174 @@
+"""Two-body collisions of crushable particles, fragments, and the threshold analysis."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from crush import analysis as A
+from crush import packing as P
+from crush.collision import assemble, restitution, run_collision
+from crush.kernels.fragments import label_fragments, mean_fragment_sizes
+
+
+@pytest.fixture(scope="module")
+def particles():
+    """Two independently seeded bonded particles of N = 100 (D = 13.6 d)."""
+    out = []
+    for seed in (0, 1):
+        relaxed, _ = P.relax(P.place(100, seed))
+        out.append((relaxed, P.detect_bonds(relaxed)))
+    return out
+
+
+def _collide(particles, V, b, **kw):
+    (pa, ba), (pb, bb) = particles
+    return run_collision(pa, ba, pb, bb, V, b, t_max=2.0 * pa.D / V, **kw)
+
+
+@pytest.fixture(scope="module")
+def runs(particles):
+    return {(V, b): _collide(particles, V, b) for V in (0.003, 0.06) for b in (0.0, 0.6)}
+
+
+def test_assembly_is_in_centre_of_mass_frame(particles):
+    (pa, ba), (pb, bb) = particles
+    discs, bonds = assemble(pa, ba, pb, bb, V=0.01, b=0.3)
+    p = discs.momentum()
+    assert np.allclose(p, 0.0, atol=1e-12)
+    va = np.mean(discs.vx[discs.body == 0])
+    vb = np.mean(discs.vx[discs.body == 1])
+    assert va - vb == pytest.approx(0.01, rel=1e-12)
+    assert bonds[0].size == ba[0].size + bb[0].size
+    with pytest.raises(ValueError):
+        assemble(pa, ba, pb, bb, V=-0.01, b=0.3)
+    with pytest.raises(ValueError):
+        assemble(pa, ba, pb, bb, V=0.01, b=1.2)
+
+
+def test_slow_collision_breaks_few_bonds_fast_breaks_many(runs):
+    """Well below the threshold (V = 3e-3 << 1e-2) few bonds break (< 5 %); well above
+    (V = 6e-2) a large part does (> 25 %). Bounds from the paper's Fig. 3 shape: ~0 below
+    V_c, tens of per cent at a few V_c."""
+    assert float(runs[0.003, 0.0].broken_fraction) < 0.05
+    assert float(runs[0.06, 0.0].broken_fraction) > 0.25
+
+
+def test_broken_fraction_falls_with_impact_parameter(runs):
+    """At fixed V a glancing collision (b = 0.6 D) breaks fewer bonds than a head-on one."""
+    assert float(runs[0.06, 0.6].broken_fraction) < float(runs[0.06, 0.0].broken_fraction)
+
+
+def test_restitution_observables(runs):
+    """Below the threshold e~ lies in [0, 1] (Saitoh et al.) and the particles bounce with
+    e above the constituents' e_n (paper Fig. 4a). Above it, at this small N (100 discs),
+    fragments keep the centres of mass approaching after the last inter-body contact, and
+    e (and e~ for head-on runs) come out negative: the paper's negative e at high speed;
+    there only finiteness is asserted."""
+    for (V, b), ds in runs.items():
+        assert int(ds.touched) == 1
+        assert np.isfinite(float(ds.e)) and np.isfinite(float(ds.e_tilde))
+        if V < 0.01:
+            assert 0.0 <= float(ds.e_tilde) <= 1.0
+    assert float(runs[0.003, 0.0].e) > 0.0432
+    # the packings' centres of mass sit slightly off their circles' centres: n(0) is not
+    # exactly along x
+    assert float(runs[0.003, 0.0].V_n) == pytest.approx(0.003, rel=1e-2)
+
+
+def test_energy_balance_and_momentum(runs):
+    """Energy: dissipated + kinetic + stored = initial (by construction) and the dissipated
+    part is never negative beyond round-off; momentum of the two bodies stays zero."""
+    for ds in runs.values():
+        diss = ds.dissipated_energy.values
+        assert diss.min() > -1e-9 * float(ds.energy_initial)
+        total_px = ds.com_vx.values @ np.ones(2)  # equal masses: sum of COM velocities ~ 0
+        assert np.max(np.abs(total_px)) < 1e-3 * float(ds.V)
+
+
+def test_run_records_units_and_break_log(runs):
+    ds = runs[0.06, 0.0]
+    for name, var in ds.variables.items():
+        assert "units" in var.attrs and "long_name" in var.attrs, name
+    n_broken = int(ds.n_bond_initial) - int(ds.n_bond_final)
+    assert ds.sizes["broken"] == n_broken
+    crit = ds.break_normal.values + ds.break_tangential.values
+    assert np.all(crit >= 1.0)
+
+
+def test_snapshots_and_t_max(particles):
+    (pa, _), _ = particles
+    V = 0.02
+    ds = _collide(particles, V, 0.6, snapshot_times=[0.0, 0.5 * pa.D / V])
+    assert ds.sizes["snapshot"] == 2
+    assert np.allclose(ds.snapshot_time, [0.0, 0.5 * pa.D / V], atol=0.05)
+    short = run_collision(*particles[0], *particles[1], V, 0.0, t_max=50.0)
+    assert int(short.reached_t_max) == 1
+
+
+def test_restitution_definitions():
+    """e and e~ on a hand-made time series: head-on approach at V = 1 that leaves at 0.5
+    along a normal rotated by 90 degrees -> e = 0 (no velocity along n(0)), e~ = 0.5."""
+    time = np.arange(4.0)
+    contacts = np.array([0, 1, 1, 0])
+    com_x = np.array([[[-1, 0], [1, 0]], [[-1, 0], [1, 0]], [[0, 1], [0, -1]], [[0, 1], [0, -1]]], float)
+    com_v = np.array([[[0.5, 0], [-0.5, 0]], [[0.5, 0], [-0.5, 0]], [[0, 0.25], [0, -0.25]],
+                      [[0, 0.25], [0, -0.25]]], float)
+    e, e_t, v_n, t0, t1 = restitution(time, contacts, com_x, com_v)
+    assert v_n == pytest.approx(1.0)
+    assert e == pytest.approx(0.0, abs=1e-15)
+    assert e_t == pytest.approx(0.5)
+    assert (t0, t1) == (1.0, 3.0)
+
+
+def _brute_components(n, bi, bj):
+    adj = [[] for _ in range(n)]
+    for a, b in zip(bi, bj):
+        adj[a].append(b)
+        adj[b].append(a)
+    seen, comps = [-1] * n, []
+    for s in range(n):
+        if seen[s] >= 0:
+            continue
+        stack, comp = [s], []
+        seen[s] = len(comps)
+        while stack:
+            v = stack.pop()
+            comp.append(v)
+            for w in adj[v]:
+                if seen[w] < 0:
+                    seen[w] = len(comps)
+                    stack.append(w)
+        comps.append(sorted(comp))
+    return comps
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_fragments_match_brute_force_graph_search(seed):
+    rng = np.random.default_rng(seed)
+    n = 300
+    m = rng.integers(0, 400)
+    bi, bj = rng.integers(0, n, m), rng.integers(0, n, m)
+    labels, sizes = label_fragments(n, bi, bj)
+    brute = _brute_components(n, bi.tolist(), bj.tolist())
+    ours = sorted(sorted(np.flatnonzero(labels == f).tolist()) for f in range(sizes.size))
+    assert ours == sorted(brute)
+    assert sizes.sum() == n
+    k_mean, k_weighted = mean_fragment_sizes(sizes)
+    assert k_mean == pytest.approx(n / len(brute))
+    assert k_weighted == pytest.approx(sum(len(c) ** 2 for c in brute) / n)
+
+
+def test_threshold_fit_recovers_known_threshold():
+    """Synthetic broken fractions from a logistic with V_c = 1.2e-2 plus noise (sd 0.02,
+    3 samples): the fit recovers V_c within 10 % and reports a finite uncertainty."""
+    rng = np.random.default_rng(0)
+    rows = []
+    for s in range(3):
+        for v in np.geomspace(3e-3, 6e-2, 10):
+            f = A.logistic(np.log(v), np.log(1.2e-2), 0.25, 0.8) + rng.normal(0, 0.02)
+            rows.append({"N": 500, "b": 0.0, "V": v, "sample": s, "broken_fraction": f,
+                         "bonds_per_disc_initial": 1.74})
+    thr = A.threshold(pd.DataFrame(rows), u=5e-3, n_boot=50)
+    assert thr.loc[0, "V_c"] == pytest.approx(1.2e-2, rel=0.1)
+    assert 0 < thr.loc[0, "V_c_err"] < 3e-3
+    assert thr.loc[0, "V_c_energy_estimate"] == pytest.approx(5e-3 * np.sqrt(4 * 1.74))
