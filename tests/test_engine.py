@@ -267,3 +267,23 @@ def test_same_seed_same_result(triangular_patch, bonds_within):
     for key in a:
         assert np.array_equal(a[key], b[key]), key
     assert not np.array_equal(a["x"], c["x"])
+
+
+def test_stress_of_hand_built_configuration():
+    """Two small discs at rest overlapping by 0.1 d along x (spring force 0.1 k_n d, no
+    dashpot at rest) plus a third disc far away moving at (0.2, 0.1): in an area of 100 d^2,
+    P_xx = (r f + m u_x^2)/A = (0.9 * 0.1 + 0.04)/100, P_yy = 0.01/100, P_xy = 0.02/100,
+    worked out by hand (equal to 1e-15: the same products in a different order)."""
+    from crush.engine import stress_tensor
+
+    discs = Discs.make([0.0, 0.9, 50.0], [0.0, 0.0, 50.0], [1.0, 1.0, 1.0],
+                       vx=[0.0, 0.0, 0.2], vy=[0.0, 0.0, 0.1])
+    sim = Simulation(discs, ContactLaw(), dt=0.01)
+    p = stress_tensor(sim, 100.0)
+    assert p[0, 0] == pytest.approx((0.9 * 0.1 + 0.04) / 100, abs=1e-15)
+    assert p[1, 1] == pytest.approx(0.01 / 100, abs=1e-15)
+    assert p[0, 1] == pytest.approx(0.02 / 100, abs=1e-15)
+    assert p[1, 0] == pytest.approx(0.02 / 100, abs=1e-15)
+    # streaming profile removed from the kinetic part
+    q = stress_tensor(sim, 100.0, shear_rate=0.2 / 50.0)
+    assert q[0, 0] == pytest.approx(0.9 * 0.1 / 100, abs=1e-15)

@@ -228,6 +228,8 @@ class Simulation:
                               law.F0_t])
         n = discs.n
         self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
+        #: pair virial sum r_ij,a f_ij,b [k_n d^2] of the last force evaluation (xx, xy, yx, yy)
+        self.virial = np.zeros(4)
         self.pairs = PairList(skin, self.box)
         self.pairs.build(discs.x, discs.y, self.rad)
         if bonds is not None:
@@ -248,17 +250,17 @@ class Simulation:
     def _tail_args(self):
         b = self.breaks
         return (self._law, int(self.law.spring_only), self.dt, self.overlap_limit,
-                b.t, b.ij, b.crit, b.count)
+                b.t, b.ij, b.crit, b.count, self.virial)
 
     def _finish(self, apply_kick=True):
         """Forces at the current (drifted) positions and, unless this is the force
         evaluation at the start, the half kick that completes the step."""
         s = self.discs
-        law, spring_only, dt, limit, *log = self._tail_args()
+        law, spring_only, dt, limit, *log_and_virial = self._tail_args()
         status = st.finish_step(self.t, s.x, s.y, s.vx, s.vy, s.w, self._kin,
                                 self.fx, self.fy, self.tq, self.inv_m, self.inv_inertia, self.rad,
                                 self.box, *self._pair_args(), law, spring_only, dt,
-                                dt if apply_kick else 0.0, limit, *log)
+                                dt if apply_kick else 0.0, limit, *log_and_virial)
         self._check(status)
 
     def _check(self, status):
@@ -328,3 +330,23 @@ def elastic_state(sim):
     between = touching & (s.body[i] != s.body[j])
     return {"bond_energy": float(bond_e), "contact_energy": float(contact_e),
             "n_bond": int(bonded.sum()), "contacts_between_bodies": int(between.sum())}
+
+
+def stress_tensor(sim, area, shear_rate=0.0, y_mid=0.0):
+    """Pressure tensor of the system [k_n] (2D stress: force per length), shape (2, 2):
+
+    ``P_ab = (sum_i m_i u_ia u_ib + sum_pairs r_ij,a f_ij,b) / A``
+
+    with ``u`` the velocity relative to the streaming profile ``v_x = shear_rate (y -
+    y_mid)`` [d sqrt(k_n/m)], ``r_ij = r_i - r_j`` and ``f_ij`` the force on i from j
+    (the virial of the last force evaluation, ``sim.virial``), ``A`` the area [d^2].
+    Sign convention: compression is positive (``P = (P_xx + P_yy)/2 > 0`` for a confined
+    granular system); under shear ``v_x = shear_rate y`` with shear_rate > 0, ``P_xy`` is
+    negative and the shear stress is ``-P_xy``.
+    """
+    s = sim.discs
+    ux = s.vx - shear_rate * (s.y - y_mid)
+    uy = s.vy
+    kin = np.array([[np.sum(s.m * ux * ux), np.sum(s.m * ux * uy)],
+                    [np.sum(s.m * uy * ux), np.sum(s.m * uy * uy)]])
+    return (kin + sim.virial.reshape(2, 2)) / area

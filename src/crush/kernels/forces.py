@@ -131,7 +131,7 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, w_sum, wh_sum, rad_i, rad_j, p, xi,
 @njit(parallel=True, cache=True, fastmath=_FAST)
 def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
                 k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
-                fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit):
+                fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial):
     """Forces of every listed pair (``pair_force``), summed onto the discs.
 
     Inputs: ``kin`` (N, 8), one row per disc (one cache line): position x, y [d] at time
@@ -152,12 +152,15 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
     torque on j ``ptq_j`` [k_n d^2] for ``gather_forces``. Every disc thus sums its terms
     in an order fixed by the block layout, whatever the number of threads.
     Outputs: ``fx, fy`` [k_n d], ``tq`` [k_n d^2] (all but the cross-block terms); for a
-    bond broken here the two terms of eq. 1 in ``crit_n, crit_t``.
+    bond broken here the two terms of eq. 1 in ``crit_n, crit_t``; ``virial`` (4,) the
+    pair virial ``sum r_ij,a f_ij,b`` [k_n d^2] in the order xx, xy, yx, yy (r_ij = r_i -
+    r_j under the boundary, f_ij the force on i; positive trace for repulsion).
     Returns ``(n_broken, n_deep)``: bonds broken in this call and pairs overlapping by more
     than ``overlap_limit`` [d] (a blow-up).
     """
     n_blocks = blocks.size - 1
     counts = np.zeros((n_blocks, 2), dtype=np.int64)
+    block_virial = np.zeros((n_blocks, 4))
     inv_F0_n = 1.0 / F0_n
     inv_F0_t = 1.0 / F0_t
     sheared = box[0] == LEES_EDWARDS
@@ -171,6 +174,10 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
             tq[i] = 0.0
         n_broken = 0
         n_deep = 0
+        wxx = 0.0
+        wxy = 0.0
+        wyx = 0.0
+        wyy = 0.0
         for i in range(lo, end):
             sx = fx[i]
             sy = fy[i]
@@ -197,17 +204,27 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
                     pfx[p] = f_x
                     pfy[p] = f_y
                     ptq_j[p] = tq_j
+                wxx += dx * f_x
+                wxy += dx * f_y
+                wyx += dy * f_x
+                wyy += dy * f_y
                 sx += f_x
                 sy += f_y
                 st -= (rad[i] - 0.5 * delta) * f_t
             fx[i] = sx
             fy[i] = sy
             tq[i] = st
+        block_virial[blk, 0] = wxx
+        block_virial[blk, 1] = wxy
+        block_virial[blk, 2] = wyx
+        block_virial[blk, 3] = wyy
         counts[blk, 0] = n_broken
         counts[blk, 1] = n_deep
     total_broken = 0
     total_deep = 0
+    virial[:] = 0.0
     for blk in range(n_blocks):
+        virial += block_virial[blk]
         total_broken += counts[blk, 0]
         total_deep += counts[blk, 1]
     return total_broken, total_deep

@@ -21,7 +21,8 @@ DEEP_OVERLAP = 3  # an overlap beyond the limit
 @njit(cache=True)
 def _forces(t, kin, fx, fy, tq, rad, box,
             blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
-            law, spring_only, dt, hist_dt, overlap_limit, log_t, log_ij, log_c, log_n):
+            law, spring_only, dt, hist_dt, overlap_limit, log_t, log_ij, log_c, log_n,
+            virial):
     """Pair forces at the drifted positions (time ``t``) and bond-break bookkeeping.
 
     ``law = [k_n, k_t, eta_n, eta_t, mu, F0_n, F0_t]``. Break log: ``log_t``
@@ -32,7 +33,7 @@ def _forces(t, kin, fx, fy, tq, rad, box,
         kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
         law[0], law[2], law[1], law[3], law[4], law[5], law[6], spring_only, dt, hist_dt,
         box,
-        fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit)
+        fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial)
     if n_broken > 0:
         k = log_n[0]
         for i in range(row_ptr.size - 1):
@@ -53,12 +54,13 @@ def _forces(t, kin, fx, fy, tq, rad, box,
 def finish_step(t, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, box,
                 blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
                 pfx, pfy, ptq_j, crit_n, crit_t,
-                law, spring_only, dt, kick_dt, overlap_limit, log_t, log_ij, log_c, log_n):
+                law, spring_only, dt, kick_dt, overlap_limit, log_t, log_ij, log_c, log_n,
+                virial):
     """Forces at the drifted positions and the closing half kick (of ``kick_dt``; 0 for
     the force evaluation at the start of a run). Returns a status code."""
     n_deep = _forces(t, kin, fx, fy, tq, rad, box, blocks, row_ptr, pair_j, xi,
                      bond, L0, pfx, pfy, ptq_j, crit_n, crit_t, law, spring_only, dt, kick_dt,
-                     overlap_limit, log_t, log_ij, log_c, log_n)
+                     overlap_limit, log_t, log_ij, log_c, log_n, virial)
     gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, kick_dt, box,
                       t_ptr, t_pair, pfx, pfy, ptq_j, False, x, y, 0.0, 0.0, kin)
     return DEEP_OVERLAP if n_deep > 0 else OK
@@ -69,7 +71,7 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
             x_ref, y_ref, half_skin, speed_limit,
             blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
             pfx, pfy, ptq_j, crit_n, crit_t,
-            law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n):
+            law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n, virial):
     """Run up to ``n`` steps from time ``t0``. Returns ``(steps_completed, status)``.
 
     On ``REBUILD`` the positions of step ``steps_completed + 1`` are drifted but its forces
@@ -88,7 +90,7 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
         n_deep = _forces(t0 + (s + 1) * dt, kin, fx, fy, tq, rad, box,
                          blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
                          law, spring_only, dt, dt, overlap_limit, log_t, log_ij, log_c,
-                         log_n)
+                         log_n, virial)
         more = s + 1 < n and n_deep == 0
         n_moved, n_bad = gather_kick_drift(
             x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, t_ptr, t_pair,
