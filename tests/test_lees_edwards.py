@@ -1,0 +1,76 @@
+"""Lees-Edwards boundaries in the engine (box kind 2): wrapping and the velocity jump."""
+
+import numpy as np
+import pytest
+
+from crush.engine import Discs, Simulation
+from crush.kernels.geometry import LEES_EDWARDS, make_box, min_image
+from crush.params import ContactLaw
+
+L = 20.0
+
+
+def _box(rate, t):
+    """Box at time t for shear rate ``rate``: image offset rate L t mod L, jump rate L."""
+    return make_box(LEES_EDWARDS, L, L, (rate * L * t) % L, rate * L)
+
+
+def test_disc_crossing_the_sheared_boundary():
+    """A free disc leaving through the top reappears at the bottom shifted back by the
+    offset, with the velocity jump -gamma_dot L subtracted (exact to round-off)."""
+    rate, offset_t = 0.01, 37.0
+    box = _box(rate, offset_t)
+    discs = Discs.make([5.0], [L - 0.01], [1.0], vx=[0.1], vy=[0.5])
+    sim = Simulation(discs, ContactLaw(), dt=0.04, box=box)
+    sim.run(1)
+    x_free = 5.0 + 0.1 * 0.04
+    assert discs.y[0] == pytest.approx(L - 0.01 + 0.02 - L, abs=1e-12)
+    assert discs.x[0] == pytest.approx((x_free - box[3]) % L, abs=1e-12)
+    assert discs.vx[0] == pytest.approx(0.1 - rate * L, abs=1e-12)
+    assert discs.vy[0] == pytest.approx(0.5, abs=1e-12)
+
+
+def test_pair_across_the_sheared_boundary_interacts():
+    """Two discs that touch only through the shifted image repel each other along the
+    image separation: the same force as the pair placed side by side."""
+    offset = 3.3
+    box = make_box(LEES_EDWARDS, L, L, offset, 0.0)
+    # disc 1 at the top; its image below the box sits at x - offset (the images above move
+    # with +gamma_dot L and are shifted by +offset); disc 0 just above that image
+    discs = Discs.make([(2.0 - offset + 0.3) % L, 2.0], [0.3, L - 0.6], [1.0, 1.0])
+    dx, dy, _ = min_image(discs.x[0] - discs.x[1], discs.y[0] - discs.y[1], box)
+    assert (dx, dy) == pytest.approx((0.3, 0.9))
+    sim = Simulation(discs, ContactLaw(), dt=0.04, box=box)
+    r = np.hypot(0.3, 0.9)
+    f = (1.0 - r)  # k_n delta, at rest
+    assert sim.fx[0] == pytest.approx(f * 0.3 / r, rel=1e-12)
+    assert sim.fy[0] == pytest.approx(f * 0.9 / r, rel=1e-12)
+    assert sim.fx[1] == pytest.approx(-sim.fx[0], rel=1e-15)
+
+
+def test_dilute_gas_keeps_linear_velocity_profile():
+    """An undamped (eta = 0, mu = 0) dilute gas started on the linear profile
+    v_x = gamma_dot (y - L/2) keeps it: the mean v_x in horizontal slabs stays on the line
+    within the slab's statistical error (3 standard errors), and the offset advances as
+    gamma_dot L t. (The box offset is advanced by the caller each step here.)"""
+    rng = np.random.default_rng(3)
+    side, rate, dt = 14, 0.02, 0.04
+    n = side * side
+    grid = (np.arange(side) + 0.5) * L / side
+    x, y = [a.ravel() + 0.2 * rng.standard_normal(n) for a in np.meshgrid(grid, grid)]
+    x, y = x % L, y % L
+    vx = rate * (y - L / 2) + 0.01 * rng.standard_normal(n)
+    vy = 0.01 * rng.standard_normal(n)
+    discs = Discs.make(x, y, np.full(n, 0.5), vx=vx, vy=vy)
+    law = ContactLaw(eta_n=0.0, eta_t=0.0, mu=0.0)
+    sim = Simulation(discs, law, dt=dt, box=_box(rate, 0.0))
+    for _ in range(500):
+        sim.run(1)
+        sim.box[3] = (rate * L * sim.t) % L  # the Simulation holds this array
+    slabs = np.digitize(discs.y, np.linspace(0, L, 5)[1:-1])
+    for k in range(4):
+        sel = slabs == k
+        centre = np.mean(discs.y[sel])
+        mean = np.mean(discs.vx[sel])
+        err = np.std(discs.vx[sel]) / np.sqrt(sel.sum())
+        assert abs(mean - rate * (centre - L / 2)) < 3 * err + 1e-3
