@@ -51,8 +51,8 @@ def test_pair_across_the_sheared_boundary_interacts():
 def test_dilute_gas_keeps_linear_velocity_profile():
     """An undamped (eta = 0, mu = 0) dilute gas started on the linear profile
     v_x = gamma_dot (y - L/2) keeps it: the mean v_x in horizontal slabs stays on the line
-    within the slab's statistical error (3 standard errors), and the offset advances as
-    gamma_dot L t. (The box offset is advanced by the caller each step here.)"""
+    within the slab's statistical error (3 standard errors), and the engine advances the
+    image offset as gamma_dot L t (mod L)."""
     rng = np.random.default_rng(3)
     side, rate, dt = 14, 0.02, 0.04
     n = side * side
@@ -64,9 +64,9 @@ def test_dilute_gas_keeps_linear_velocity_profile():
     discs = Discs.make(x, y, np.full(n, 0.5), vx=vx, vy=vy)
     law = ContactLaw(eta_n=0.0, eta_t=0.0, mu=0.0)
     sim = Simulation(discs, law, dt=dt, box=_box(rate, 0.0))
-    for _ in range(500):
-        sim.run(1)
-        sim.box[3] = (rate * L * sim.t) % L  # the Simulation holds this array
+    for _ in range(50):
+        sim.run(10)
+    assert sim.box[3] == pytest.approx((rate * L * sim.t) % L, abs=1e-9)
     slabs = np.digitize(discs.y, np.linspace(0, L, 5)[1:-1])
     for k in range(4):
         sel = slabs == k

@@ -10,6 +10,7 @@ import numpy as np
 from numba import njit
 
 from .forces import BROKEN_NOW, NO_BOND, pair_forces
+from .geometry import LEES_EDWARDS
 from .integrate import gather_kick_drift, kick_drift
 
 OK = 0
@@ -74,12 +75,15 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
             law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n, virial):
     """Run up to ``n`` steps from time ``t0``. Returns ``(steps_completed, status)``.
 
+    A Lees-Edwards image offset (box kind 2) advances with each step, before the drift.
+
     On ``REBUILD`` the positions of step ``steps_completed + 1`` are drifted but its forces
     are not computed: rebuild the list, then call ``finish_step``. On ``BAD_STATE`` the
     state is left as drifted; on ``DEEP_OVERLAP`` the step is complete.
     """
     if n <= 0:
         return 0, OK
+    advance_offset(box, dt)
     n_moved, n_bad = kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                                 x_ref, y_ref, half_skin, speed_limit, kin)
     for s in range(n):
@@ -92,12 +96,22 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
                          law, spring_only, dt, dt, overlap_limit, log_t, log_ij, log_c,
                          log_n, virial)
         more = s + 1 < n and n_deep == 0
+        if more:
+            advance_offset(box, dt)
         n_moved, n_bad = gather_kick_drift(
             x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, t_ptr, t_pair,
             pfx, pfy, ptq_j, more, x_ref, y_ref, half_skin, speed_limit, kin)
         if n_deep > 0:
             return s + 1, DEEP_OVERLAP
     return n, OK
+
+
+@njit(cache=True)
+def advance_offset(box, dt):
+    """Move the Lees-Edwards image offset on by one step: ``offset += gamma_dot L_y dt``,
+    kept in [0, L_x) (nothing for other boundaries)."""
+    if box[0] == LEES_EDWARDS:
+        box[3] = (box[3] + box[4] * dt) % box[1]
 
 
 @njit(cache=True)
