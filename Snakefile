@@ -1,0 +1,46 @@
+# crush: two-body collisions of crushable particles (Ishikawa & Takada, section 3.1).
+#   snakemake --cores 2                 everything (config/config.yaml)
+#   snakemake --cores 2 fig3            only what Fig. 3 needs (targets: fig1 ... fig4,
+#                                       threshold, all)
+#   snakemake --report results/report.html
+# Rules by stage in workflow/rules/, helpers and config validation in common.smk.
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/packing.smk"
+include: "workflow/rules/collision.smk"
+include: "workflow/rules/analysis.smk"
+include: "workflow/rules/figures.smk"
+
+
+localrules:
+    all,
+    collision_table,
+    threshold_table,
+    fig1,
+    fig2,
+    fig3,
+    fig4,
+    threshold,
+
+
+rule all:
+    default_target: True
+    input:
+        rules.fig1.output,
+        rules.fig2.output,
+        rules.fig3.output,
+        rules.fig4.output,
+        rules.threshold.output,
+        rules.collision_table.output,
+        rules.threshold_table.output,

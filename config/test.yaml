@@ -1,0 +1,41 @@
+# Tiny configuration for the tests (tests/test_workflow.py): every rule runs, in about a
+# minute on 2 cores. Not physics: N = 100 discs per particle, 2 samples. (N = 60 does not
+# relax at phi = 0.80: the discs jam against the wall, PackingError for every seed.)
+#   snakemake --configfile config/test.yaml --cores 2
+
+physics:
+  k_n: 1.0
+  k_t: 1.0
+  eta_n: 1.0
+  eta_t: 1.0
+  mu: 0.3
+  F0_n: 5.0e-3
+  F0_t: 5.0e-3
+  spring_only: false
+
+packing:
+  N: 100
+  phi: 0.80
+  u: 5.0e-3
+
+samples: 2
+
+collision:
+  V: [0.01, 0.03]
+  b: [0.0, 0.6]
+  dt: 0.04
+  t_max_D_over_V: 3.0
+  sample_dt: 1.0
+  quiet_D_over_V: 0.1
+  quiet_min: 60.0
+  gap: 2.0
+
+fig1:
+  V: 0.03
+  b: 0.6
+  sample: 0
+  t_snapshot_d_over_V: 30.0
+
+fig2:
+  V: [0.01, 0.03]
+  b: 0.0

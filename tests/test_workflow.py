@@ -1,0 +1,355 @@
+"""The Snakemake workflow: which jobs each target runs (dry runs), the linter, config
+validation before any job runs, a real end-to-end run of config/test.yaml, and which jobs a
+config change reruns.
+
+Snakemake runs as a subprocess on a copy of the workflow (Snakefile, workflow/, config/) in
+a temporary directory, so that results/ of the checkout never enters a test.
+"""
+
+import copy
+import shutil
+import subprocess
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import xarray as xr
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+WORKFLOW_FILES = ("Snakefile", "workflow", "config")
+# The end-to-end run belongs in the default suite while it takes about a minute (24 s on
+# an idle 2-core machine with Numba's cache warm; compiling the kernels from cold adds about
+# a minute). Over the budget it warns; at several times the budget config/test.yaml has
+# stopped being tiny and the test fails.
+E2E_BUDGET_S = 120
+E2E_LIMIT_S = 360
+
+
+def copy_workflow(dest: Path) -> Path:
+    dest.mkdir(parents=True, exist_ok=True)
+    for name in WORKFLOW_FILES:
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(src, dest / name)
+    return dest
+
+
+def snakemake(cwd, *args, timeout=600):
+    """Run Snakemake (the interpreter's own) in ``cwd``; returns the CompletedProcess with
+    stdout and stderr merged into ``.stdout``."""
+    return subprocess.run(
+        [sys.executable, "-m", "snakemake", *map(str, args)],
+        cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        timeout=timeout,
+    )
+
+
+def job_counts(output: str) -> dict:
+    """The 'Job stats' table of a Snakemake run or dry run: {rule: jobs}; {} if there is
+    nothing to do."""
+    lines = output.splitlines()
+    if "Job stats:" not in lines:
+        return {}
+    counts = {}
+    for line in lines[lines.index("Job stats:") + 3:]:
+        name, n = line.split()
+        if name == "total":
+            assert int(n) == sum(counts.values())
+            return counts
+        counts[name] = int(n)
+    raise AssertionError("unterminated job stats table:\n" + output)
+
+
+def load_config(name):
+    with open(ROOT / "config" / name) as fh:
+        return yaml.safe_load(fh)
+
+
+def label(x):
+    return f"{x:g}"
+
+
+def expected_jobs(cfg, target):
+    """Jobs per rule that ``target`` needs from scratch, computed from the config."""
+    s = cfg["samples"]
+    grid = len(cfg["collision"]["V"]) * len(cfg["collision"]["b"]) * s
+    packings = {"place": 2 * s, "relax": 2 * s, "bond": 2 * s}
+    tables = {"collision_table": 1, "threshold_table": 1}
+    if target == "fig1":  # one run: the packings of seeds 2s and 2s + 1
+        return {"place": 2, "relax": 2, "bond": 2, "collide": 1, "fig1": 1}
+    if target == "fig2":
+        return {**packings, "collide": len(cfg["fig2"]["V"]) * s, "fig2": 1}
+    if target == "fig3":
+        return {**packings, "collide": grid, **tables, "fig3": 1}
+    if target == "fig4":
+        return {**packings, "collide": grid, "collision_table": 1, "fig4": 1}
+    if target == "threshold":
+        return {**packings, "collide": grid, **tables, "threshold": 1}
+    assert target == "all"
+    return {**packings, "collide": grid, **tables, "fig1": 1, "fig2": 1, "fig3": 1,
+            "fig4": 1, "threshold": 1, "all": 1}
+
+
+@pytest.fixture(scope="module")
+def clean(tmp_path_factory):
+    """A copy of the workflow with no results: for dry runs."""
+    return copy_workflow(tmp_path_factory.mktemp("clean"))
+
+
+# --- dry runs -------------------------------------------------------------------------
+
+TARGETS = ["all", "fig1", "fig2", "fig3", "fig4", "threshold"]
+
+
+@pytest.mark.parametrize("target", TARGETS)
+@pytest.mark.parametrize("config_name", ["config.yaml", "test.yaml"])
+def test_dry_run_jobs(clean, config_name, target):
+    cfg = load_config(config_name)
+    args = ["-n", target] + (["--configfile", f"config/{config_name}"]
+                             if config_name != "config.yaml" else [])
+    out = snakemake(clean, *args)
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout) == expected_jobs(cfg, target)
+
+
+def test_default_target_is_all(clean):
+    out = snakemake(clean, "-n")
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout) == expected_jobs(load_config("config.yaml"), "all")
+
+
+def test_paper_config_dry_run(clean):
+    """The paper's scale plans on a laptop: 10 samples, 12 speeds, 3 impact parameters."""
+    cfg = load_config("paper.yaml")
+    t0 = time.perf_counter()
+    out = snakemake(clean, "-n", "--configfile", "config/paper.yaml")
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout) == expected_jobs(cfg, "all")
+    assert cfg["packing"]["N"] == 10_000 and cfg["samples"] == 10
+    assert label(cfg["fig1"]["V"]) == "0.032" and cfg["fig1"]["b"] == 0.6
+    assert time.perf_counter() - t0 < 60
+
+
+def test_lint_reports_nothing(clean):
+    out = snakemake(clean, "--lint")
+    assert out.returncode == 0, out.stdout
+    assert "Lints for" not in out.stdout, out.stdout
+    assert "good condition" in out.stdout, out.stdout
+
+
+# --- config validation ----------------------------------------------------------------
+
+BAD_CONFIGS = [
+    ({"bogus": 1}, "'bogus'"),
+    ({"packing": {"bogus": 1}}, "packing.bogus"),
+    ({"collision": {"V_max": 1.0}}, "collision.V_max"),
+    ({"packing": {"N": 0}}, "packing.N"),
+    ({"packing": {"N": 501}}, "packing.N"),
+    ({"packing": {"N": "many"}}, "packing.N"),
+    ({"packing": {"phi": 0.0}}, "packing.phi"),
+    ({"packing": {"phi": 0.9}}, "packing.phi"),
+    ({"packing": {"u": -1.0e-3}}, "packing.u"),
+    ({"collision": {"V": [0.01, -0.02]}}, "collision.V[1]"),
+    ({"collision": {"V": [0.0, 0.032]}}, "collision.V[0]"),
+    ({"collision": {"b": [0.0, 1.0]}}, "collision.b[1]"),
+    ({"collision": {"b": [-0.1, 0.6]}}, "collision.b[0]"),
+    ({"collision": {"dt": 0.09}}, "collision.dt"),
+    ({"physics": {"eta_t": 3.0}}, "collision.dt"),  # the limit falls to 1/36
+    ({"physics": {"mu": "high"}}, "physics.mu"),
+    ({"samples": 0}, "samples"),
+    ({"fig1": {"V": 0.05}}, "fig1.V"),
+    ({"fig1": {"b": 0.5}}, "fig1.b"),
+    ({"fig1": {"sample": 3}}, "fig1.sample"),
+    ({"fig2": {"V": [0.004, 0.05]}}, "fig2.V"),
+    ({"fig2": {"b": 0.5}}, "fig2.b"),
+]
+
+
+@pytest.mark.parametrize("override, key", BAD_CONFIGS,
+                         ids=[key for _, key in BAD_CONFIGS])
+def test_bad_config_stops_before_any_job(clean, tmp_path, override, key):
+    path = tmp_path / "override.yaml"
+    path.write_text(yaml.safe_dump(override))
+    out = snakemake(clean, "-n", "--configfile", "config/config.yaml", path)
+    assert out.returncode != 0, out.stdout
+    assert "invalid configuration" in out.stdout, out.stdout
+    assert key in out.stdout, out.stdout
+    assert "Job stats" not in out.stdout
+    assert not (clean / "results").exists()
+
+
+def test_numbers_written_without_a_dot_are_numbers(clean):
+    """YAML 1.1 reads 6e-3 as a string, --config hands nested values over as strings: the
+    workflow reads both as the numbers the schema asks for."""
+    out = snakemake(clean, "-n", "fig1", "--config", "packing={u: 6e-3}")
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout)["bond"] == 2
+
+
+# --- the real thing: config/test.yaml end to end ---------------------------------------
+
+
+@pytest.fixture(scope="module")
+def e2e(tmp_path_factory):
+    """A full run of config/test.yaml on 2 cores in a fresh copy: (directory, config,
+    output, seconds)."""
+    work = copy_workflow(tmp_path_factory.mktemp("e2e"))
+    t0 = time.perf_counter()
+    out = snakemake(work, "--cores", "2", "--configfile", "config/test.yaml")
+    seconds = time.perf_counter() - t0
+    assert out.returncode == 0, out.stdout
+    return work, load_config("test.yaml"), out.stdout, seconds
+
+
+def test_e2e_runs_every_job_in_budget(e2e):
+    work, cfg, out, seconds = e2e
+    assert job_counts(out) == expected_jobs(cfg, "all")
+    if seconds > E2E_BUDGET_S:
+        warnings.warn(f"end-to-end run of config/test.yaml took {seconds:.0f} s "
+                      f"(budget {E2E_BUDGET_S} s; a busy machine or a cold Numba cache?)")
+    assert seconds < E2E_LIMIT_S, f"end-to-end run took {seconds:.0f} s"
+
+
+def grid(cfg):
+    return [(v, b, s) for v in cfg["collision"]["V"] for b in cfg["collision"]["b"]
+            for s in range(cfg["samples"])]
+
+
+def test_e2e_targets_exist(e2e):
+    work, cfg, _, _ = e2e
+    res = work / "results"
+    for name in ("fig1", "fig2", "fig3", "fig4", "threshold"):
+        for ext in ("png", "pdf"):
+            path = res / "figures" / f"{name}.{ext}"
+            assert path.stat().st_size > 1000, path
+    for name in ("collisions", "threshold"):
+        assert (res / "tables" / f"{name}.csv").exists()
+        assert (res / "tables" / f"{name}.units.csv").exists()
+    for seed in range(2 * cfg["samples"]):
+        for stage in ("place", "relax", "bond"):
+            assert (res / stage / f"seed{seed}.nc").exists()
+            assert (res / "logs" / stage / f"seed{seed}.log").exists()
+            assert (res / "benchmarks" / stage / f"seed{seed}.tsv").exists()
+    for v, b, s in grid(cfg):
+        name = f"V{label(v)}_b{label(b)}_s{s}"
+        assert (res / "collision" / f"{name}.nc").exists()
+        assert (res / "benchmarks" / "collide" / f"{name}.tsv").exists()
+        log = (res / "logs" / "collide" / f"{name}.log").read_text()
+        # the engine ran on the job's threads: NUMBA_NUM_THREADS came from {threads}
+        assert "threads 1, numba threads 1" in log, log
+
+
+def test_e2e_netcdf_units_and_provenance(e2e):
+    work, cfg, _, _ = e2e
+    files = sorted((work / "results").rglob("*.nc"))
+    assert len(files) == 3 * 2 * cfg["samples"] + len(grid(cfg))
+    for path in files:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            for name, var in ds.variables.items():
+                attrs = {**var.encoding, **var.attrs}
+                assert attrs.get("units"), f"{path.name}: {name} has no units"
+                assert attrs.get("long_name"), f"{path.name}: {name} has no long_name"
+            for key in ("Conventions", "source", "history", "seed", "date_created"):
+                assert key in ds.attrs, f"{path.name}: no {key}"
+            assert "git" in ds.attrs["source"]
+            assert ds.attrs["config.packing.N"] == cfg["packing"]["N"]
+            assert ds.attrs["config.packing.phi"] == cfg["packing"]["phi"]
+    # a collision file: its own run in config.*, the history of both bodies before it
+    v, b, s = cfg["fig1"]["V"], cfg["fig1"]["b"], cfg["fig1"]["sample"]
+    path = work / "results" / "collision" / f"V{label(v)}_b{label(b)}_s{s}.nc"
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        assert ds.attrs["config.collision.V"] == v
+        assert ds.attrs["config.collision.b"] == b
+        assert ds.attrs["config.collision.dt"] == cfg["collision"]["dt"]
+        assert ds.attrs["config.physics.mu"] == cfg["physics"]["mu"]
+        assert (ds.attrs["seed_a"], ds.attrs["seed_b"]) == (2 * s, 2 * s + 1)
+        history = ds.attrs["history"].splitlines()
+        for stage in ("place", "relax", "bond"):
+            for seed in (2 * s, 2 * s + 1):
+                assert sum(f"{stage}: seed {seed}," in line for line in history) == 1
+        assert "collide:" in history[-1]
+        # the Fig. 1 run snapshots at t = 0 and at t_snapshot d/V
+        t_snap = cfg["fig1"]["t_snapshot_d_over_V"] / v
+        assert ds["snapshot_time"].values == pytest.approx([0.0, t_snap],
+                                                           abs=cfg["collision"]["dt"])
+        assert float(ds.V) == v and float(ds.b) == b
+
+
+def test_e2e_tables(e2e):
+    work, cfg, _, _ = e2e
+    table = pd.read_csv(work / "results" / "tables" / "collisions.csv")
+    runs = sorted(zip(table["V"], table["b"], table["sample"]))
+    assert runs == sorted(grid(cfg))
+    assert (table["N"] == cfg["packing"]["N"]).all()
+    assert (table["seed_a"] == 2 * table["sample"]).all()
+    assert (table["seed_b"] == 2 * table["sample"] + 1).all()
+    thresholds = pd.read_csv(work / "results" / "tables" / "threshold.csv")
+    assert sorted(thresholds["b"]) == sorted(cfg["collision"]["b"])
+    for name, frame in (("collisions", table), ("threshold", thresholds)):
+        units = pd.read_csv(work / "results" / "tables" / f"{name}.units.csv",
+                            keep_default_na=False)
+        assert list(units["column"]) == list(frame.columns)
+        assert (units["units"] != "").all(), units
+
+
+def test_e2e_second_run_has_nothing_to_do(e2e):
+    work, _, _, _ = e2e
+    out = snakemake(work, "-n", "--configfile", "config/test.yaml")
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout) == {}
+    assert "Nothing to be done" in out.stdout, out.stdout
+
+
+def test_e2e_changing_u_reruns_bonds_and_after_not_packings(e2e, tmp_path):
+    work, cfg, _, _ = e2e
+    path = tmp_path / "u.yaml"
+    path.write_text(yaml.safe_dump({"packing": {"u": 2 * cfg["packing"]["u"]}}))
+    out = snakemake(work, "-n", "--configfile", "config/test.yaml", path)
+    assert out.returncode == 0, out.stdout
+    expected = expected_jobs(cfg, "all")
+    del expected["place"], expected["relax"]
+    assert job_counts(out.stdout) == expected
+
+
+def test_e2e_adding_a_speed_runs_only_the_new_runs(e2e, tmp_path):
+    work, cfg, _, _ = e2e
+    speeds = sorted(cfg["collision"]["V"] + [0.02])
+    assert len(speeds) == len(set(speeds)) == len(cfg["collision"]["V"]) + 1
+    path = tmp_path / "V.yaml"
+    path.write_text(yaml.safe_dump({"collision": {**cfg["collision"], "V": speeds}}))
+    out = snakemake(work, "-n", "--configfile", "config/test.yaml", path)
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout) == {
+        "collide": len(cfg["collision"]["b"]) * cfg["samples"], "collision_table": 1,
+        "threshold_table": 1, "fig3": 1, "fig4": 1, "threshold": 1, "all": 1}
+
+
+def test_e2e_changing_fig1_time_reruns_only_its_run(e2e, tmp_path):
+    work, cfg, _, _ = e2e
+    fig1 = copy.deepcopy(cfg["fig1"])
+    fig1["t_snapshot_d_over_V"] /= 2
+    path = tmp_path / "fig1.yaml"
+    path.write_text(yaml.safe_dump({"fig1": fig1}))
+    out = snakemake(work, "-n", "--configfile", "config/test.yaml", path)
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout) == {
+        "collide": 1, "collision_table": 1, "threshold_table": 1, "fig1": 1, "fig3": 1,
+        "fig4": 1, "threshold": 1, "all": 1}  # fig2 (b = 0) does not plot the b = 0.6 run
+
+
+def test_e2e_report(e2e):
+    work, cfg, _, _ = e2e
+    out = snakemake(work, "--configfile", "config/test.yaml",
+                    "--report", "results/report.html")
+    assert out.returncode == 0, out.stdout
+    html = (work / "results" / "report.html").read_text(errors="replace")
+    for name in ("fig1.png", "fig2.png", "fig3.png", "fig4.png", "threshold.png",
+                 "collisions.csv", "threshold.csv"):
+        assert name in html, name
+    assert "ERROR/" not in out.stdout, out.stdout  # captions are valid reStructuredText

@@ -1,0 +1,45 @@
+# Tables: one row per collision run, and the breakage threshold per impact parameter.
+
+
+rule collision_table:
+    input:
+        runs=collision_runs(COLLISION["V"], COLLISION["b"]),
+    output:
+        table=report(
+            "results/tables/collisions.csv",
+            caption="../report/collisions.rst",
+            category="Tables",
+        ),
+        units="results/tables/collisions.units.csv",
+    log:
+        "results/logs/collision_table.log",
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/collision_table.py"
+
+
+rule threshold_table:
+    input:
+        table=rules.collision_table.output.table,
+    output:
+        table=report(
+            "results/tables/threshold.csv",
+            caption="../report/threshold_table.rst",
+            category="Tables",
+        ),
+        units="results/tables/threshold.units.csv",
+    params:
+        u=PACKING["u"],
+    log:
+        "results/logs/threshold_table.log",
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/threshold_table.py"

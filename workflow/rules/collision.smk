@@ -1,0 +1,26 @@
+# Two-body collisions (paper section 3.1): one run per (V, b, sample), sample s colliding
+# the bonded particles of seeds 2s (A) and 2s + 1 (B).
+
+
+rule collide:
+    input:
+        unpack(collide_inputs),
+    output:
+        run="results/collision/V{V}_b{b}_s{sample}.nc",
+    params:
+        physics=PHYSICS,
+        packing=PACKING,
+        collision={k: v for k, v in COLLISION.items() if k not in ("V", "b")},
+        run=run_params,
+    log:
+        "results/logs/collide/V{V}_b{b}_s{sample}.log",
+    benchmark:
+        "results/benchmarks/collide/V{V}_b{b}_s{sample}.tsv"
+    threads: 1
+    resources:
+        mem_mb=engine_mem_mb(2),
+        runtime=collide_runtime,
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/collide.py"

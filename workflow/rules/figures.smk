@@ -1,0 +1,101 @@
+# Figures (png for the report, pdf for print). Each rule is also the target of its figure:
+# `snakemake --cores 2 fig3` builds only what Fig. 3 needs.
+
+
+rule fig1:
+    input:
+        run=fig1_run(),
+    output:
+        png=report(
+            "results/figures/fig1.png",
+            caption="../report/fig1.rst",
+            category="Figures",
+            labels={"figure": "Fig. 1"},
+        ),
+        pdf="results/figures/fig1.pdf",
+    log:
+        "results/logs/fig1.log",
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/figure.py"
+
+
+rule fig2:
+    input:
+        runs=collision_runs(FIG2["V"], [FIG2["b"]]),
+    output:
+        png=report(
+            "results/figures/fig2.png",
+            caption="../report/fig2.rst",
+            category="Figures",
+            labels={"figure": "Fig. 2"},
+        ),
+        pdf="results/figures/fig2.pdf",
+    log:
+        "results/logs/fig2.log",
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/figure.py"
+
+
+rule fig3:
+    input:
+        table=rules.collision_table.output.table,
+        thresholds=rules.threshold_table.output.table,
+    output:
+        png=report(
+            "results/figures/fig3.png",
+            caption="../report/fig3.rst",
+            category="Figures",
+            labels={"figure": "Fig. 3"},
+        ),
+        pdf="results/figures/fig3.pdf",
+    log:
+        "results/logs/fig3.log",
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/figure.py"
+
+
+rule fig4:
+    input:
+        table=rules.collision_table.output.table,
+    output:
+        png=report(
+            "results/figures/fig4.png",
+            caption="../report/fig4.rst",
+            category="Figures",
+            labels={"figure": "Fig. 4"},
+        ),
+        pdf="results/figures/fig4.pdf",
+    params:
+        physics=PHYSICS,
+    log:
+        "results/logs/fig4.log",
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/figure.py"
+
+
+rule threshold:
+    input:
+        table=rules.collision_table.output.table,
+        thresholds=rules.threshold_table.output.table,
+    output:
+        png=report(
+            "results/figures/threshold.png",
+            caption="../report/threshold.rst",
+            category="Figures",
+            labels={"figure": "threshold"},
+        ),
+        pdf="results/figures/threshold.pdf",
+    log:
+        "results/logs/threshold.log",
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/figure.py"

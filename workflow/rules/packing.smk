@@ -1,0 +1,63 @@
+# The crushable-particle factory, one chain per packing seed: random placement, staged
+# inflation relaxed by FIRE inside the confining wall, bond detection.
+
+
+rule place:
+    output:
+        packing="results/place/seed{seed}.nc",
+    params:
+        config=packing_params("N", "phi"),
+    log:
+        "results/logs/place/seed{seed}.log",
+    benchmark:
+        "results/benchmarks/place/seed{seed}.tsv"
+    threads: 1
+    resources:
+        mem_mb=engine_mem_mb(),
+        runtime=10,
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/place.py"
+
+
+rule relax:
+    input:
+        packing=rules.place.output.packing,
+    output:
+        packing="results/relax/seed{seed}.nc",
+    params:
+        config=packing_params("N", "phi"),
+    log:
+        "results/logs/relax/seed{seed}.log",
+    benchmark:
+        "results/benchmarks/relax/seed{seed}.tsv"
+    threads: 1
+    resources:
+        mem_mb=engine_mem_mb(),
+        runtime=relax_runtime,
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/relax.py"
+
+
+rule bond:
+    input:
+        packing=rules.relax.output.packing,
+    output:
+        particle="results/bond/seed{seed}.nc",
+    params:
+        config=packing_params("N", "phi", "u"),
+    log:
+        "results/logs/bond/seed{seed}.log",
+    benchmark:
+        "results/benchmarks/bond/seed{seed}.tsv"
+    threads: 1
+    resources:
+        mem_mb=engine_mem_mb(),
+        runtime=10,
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/bond.py"

@@ -1,0 +1,48 @@
+"""Rule collide: one two-body collision (crush.collision.run_collision) of the bonded
+particles A (seed 2s) and B (seed 2s + 1) at speed V and impact parameter b."""
+
+import os
+import sys
+
+os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+
+import numba  # noqa: E402
+
+from crush.collision import run_collision  # noqa: E402
+from crush.datasets import read_bonds, read_packing  # noqa: E402
+from crush.io import read_dataset, write_dataset  # noqa: E402
+from crush.params import ContactLaw  # noqa: E402
+from crush.progress import Progress  # noqa: E402
+
+params = snakemake.params
+coll, run = params.collision, params.run
+V, b, s = run["V"], run["b"], run["sample"]
+law = ContactLaw(**params.physics)
+
+a, b_ds = read_dataset(snakemake.input.a), read_dataset(snakemake.input.b)
+pa, pb = read_packing(a), read_packing(b_ds)
+D = 0.5 * (pa.D + pb.D)
+# times [sqrt(m/k_n)] from the config's units: t = x d/V (d = 1), t = x D/V
+snapshot_times = [x / V for x in run["snapshots_d_over_V"]]
+t_max = max([coll["t_max_D_over_V"] * D / V, *snapshot_times])
+quiet = max(coll["quiet_D_over_V"] * D / V, coll["quiet_min"])
+print(f"collide: N = {pa.n}, V = {V:g}, b = {b:g} D, sample {s} (seeds {run['seed_a']}, "
+      f"{run['seed_b']}), D = {D:.4g} d, dt = {coll['dt']:g}, t_max = {t_max:.6g}, "
+      f"quiet = {quiet:.4g}, snapshots at {snapshot_times}; threads {snakemake.threads}, "
+      f"numba threads {numba.get_num_threads()}")
+
+progress = Progress(t_max, coll["dt"], label=f"V={V:g} b={b:g} s={s}", stream=sys.stderr,
+                    every_s=30.0)
+ds = run_collision(pa, read_bonds(a), pb, read_bonds(b_ds), V, b, law=law, dt=coll["dt"],
+                   t_max=t_max, sample_dt=coll["sample_dt"], snapshot_times=snapshot_times,
+                   quiet=quiet, gap=coll["gap"], progress=progress)
+ds.attrs.update(sample=s, seed_a=run["seed_a"], seed_b=run["seed_b"])
+config = {"physics": params.physics, "packing": params.packing,
+          "collision": {**coll, "V": V, "b": b, "sample": s}}
+write_dataset(ds, snakemake.output.run, config, run["seed_a"],
+              f"collide: V = {V:g}, b = {b:g} D, sample {s} (A: seed {run['seed_a']}, "
+              f"B: seed {run['seed_b']})",
+              parents=[snakemake.input.a, snakemake.input.b])
+print(f"broken fraction {float(ds.broken_fraction):.4f}, e = {float(ds.e):.4g}, "
+      f"e~ = {float(ds.e_tilde):.4g}, reached t_max: {bool(ds.reached_t_max)}")

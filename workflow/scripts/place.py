@@ -1,0 +1,21 @@
+"""Rule place: N discs at random in the circle of diameter D (crush.packing.place)."""
+
+import os
+import sys
+
+os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+
+from crush.datasets import packing_dataset  # noqa: E402
+from crush.io import write_dataset  # noqa: E402
+from crush.packing import place  # noqa: E402
+
+config = snakemake.params.config
+seed = int(snakemake.wildcards.seed)
+N, phi = config["packing"]["N"], config["packing"]["phi"]
+
+placed = place(N, seed, phi)
+write_dataset(packing_dataset(placed, "placement"), snakemake.output.packing, config, seed,
+              f"place: seed {seed}, {N} discs at random in the circle of diameter D "
+              f"(phi = {phi:g})")
+print(f"placed N = {placed.n} discs, D = {placed.D:.6g} d, seed {seed}")

@@ -1,0 +1,19 @@
+"""Rule threshold_table: the breakage threshold V_c per impact parameter beside the energy
+estimate (crush.analysis.threshold), and the columns' units beside it."""
+
+import os
+import sys
+
+os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+
+import pandas as pd  # noqa: E402
+
+from crush.analysis import THRESHOLD_UNITS, threshold  # noqa: E402
+
+thresholds = threshold(pd.read_csv(snakemake.input.table), snakemake.params.u)
+thresholds.to_csv(snakemake.output.table, index=False)
+pd.DataFrame({"column": thresholds.columns,
+              "units": [THRESHOLD_UNITS.get(c, "") for c in thresholds.columns]}).to_csv(
+    snakemake.output.units, index=False)
+print(thresholds.to_string())
