@@ -287,3 +287,34 @@ def test_stress_of_hand_built_configuration():
     # streaming profile removed from the kinetic part
     q = stress_tensor(sim, 100.0, shear_rate=0.2 / 50.0)
     assert q[0, 0] == pytest.approx(0.9 * 0.1 / 100, abs=1e-15)
+
+
+def test_checkpoint_restart_is_bitwise_identical(triangular_patch, bonds_within):
+    """A run stopped half way, saved with ``checkpoint()`` and continued in a new
+    Simulation from copies of the state gives the same bits as the uninterrupted run
+    (positions, velocities, spins, forces, springs, break log)."""
+    pos = triangular_patch(5.5, 1.0)
+    n = len(pos)
+    d = np.ones(n)
+    bonds = bonds_within(pos[:, 0], pos[:, 1], d)
+
+    def fresh():
+        return Discs.make(pos[:, 0], pos[:, 1], d, *rng_v.normal(0.0, 3e-3, (3, n)))
+
+    rng_v = np.random.default_rng(9)
+    full = Simulation(fresh(), ContactLaw(), dt=0.04, bonds=bonds)
+    full.run(400)
+    rng_v = np.random.default_rng(9)
+    first = Simulation(fresh(), ContactLaw(), dt=0.04, bonds=bonds)
+    first.run(200)
+    saved = first.checkpoint()
+    discs = first.discs.copy()
+    second = Simulation(discs, ContactLaw(), dt=0.04, bonds=first.pairs.bonds(), restart=saved)
+    second.run(200)
+    for name in ("x", "y", "vx", "vy", "w"):
+        assert np.array_equal(getattr(full.discs, name), getattr(second.discs, name)), name
+    assert np.array_equal(full.fx, second.fx) and np.array_equal(full.tq, second.tq)
+    assert full.t == second.t and full.steps == second.steps
+    for a, b in zip(full.breaks.records(), second.breaks.records()):
+        assert np.array_equal(a, b)
+    assert full.breaks.n > 0  # the noise is strong enough to break some bonds

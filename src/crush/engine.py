@@ -206,10 +206,13 @@ class Simulation:
     ``skin`` [d] of the neighbour list, ``bonds`` ``(i, j, L0)`` arrays or None,
     ``overlap_limit`` [d]: an overlap beyond it is a blow-up, ``speed_limit``
     [d sqrt(k_n/m)]: a disc faster than it is a blow-up (default 0.05 d per step).
+    ``restart``: a dict from ``checkpoint()`` to continue a run exactly where it was
+    (forces, tangential springs, time, break log); the discs and bonds must be the
+    checkpoint's.
     """
 
     def __init__(self, discs, law=ContactLaw(), dt=0.05, box=None, skin=0.3, bonds=None,
-                 overlap_limit=0.1, speed_limit=None):
+                 overlap_limit=0.1, speed_limit=None, restart=None):
         if not dt > 0:
             raise ValueError(f"time step dt must be > 0, got {dt}")
         self.discs = discs
@@ -237,9 +240,12 @@ class Simulation:
         self.breaks = BreakLog()
         self.breaks.reserve(max(1, self.pairs.n_intact()))
         self.n_bonds_initial = self.pairs.n_intact()
-        # forces at t = 0, with the current velocities as the dashpots' velocities
         self._kin = pack_kinematics(discs.x, discs.y, discs.vx, discs.vy, discs.w, self.rad)
-        self._finish(apply_kick=False)
+        if restart is None:
+            # forces at t = 0, with the current velocities as the dashpots' velocities
+            self._finish(apply_kick=False)
+        else:
+            self._restore(restart)
 
     # -- kernels' argument lists ------------------------------------------------------
     def _pair_args(self):
@@ -275,6 +281,47 @@ class Simulation:
             fast = np.hypot(s.vx, s.vy) > self.speed_limit
             raise BlowUpError(f"t = {self.t:.6g}: {bad.sum()} disc(s) with non-finite state, "
                               f"{fast.sum()} faster than {self.speed_limit:.4g} d/time unit")
+
+    def refresh(self):
+        """Rebuild the list and recompute the forces after the caller moved discs by hand
+        (tangential springs and bonds are kept)."""
+        s = self.discs
+        self.pairs.build(s.x, s.y, self.rad)
+        self._kin = pack_kinematics(s.x, s.y, s.vx, s.vy, s.w, self.rad)
+        self._finish(apply_kick=False)
+
+    def checkpoint(self):
+        """Everything beyond the discs and bonds that a restart needs, as plain arrays:
+        forces, the tangential springs of the listed pairs, time, steps, box, break log."""
+        p = self.pairs
+        t, ij, crit = self.breaks.records()
+        keep = p.xi != 0.0
+        return {"fx": self.fx.copy(), "fy": self.fy.copy(), "tq": self.tq.copy(),
+                "pair_i": pair_indices(p)[keep], "pair_j": p.pair_j[keep].copy(),
+                "pair_xi": p.xi[keep].copy(), "t": self.t, "steps": self.steps,
+                "box": self.box.copy(), "virial": self.virial.copy(),
+                "n_bonds_initial": self.n_bonds_initial,
+                "break_t": t.copy(), "break_ij": ij.copy(), "break_crit": crit.copy()}
+
+    def _restore(self, c):
+        self.fx[:], self.fy[:], self.tq[:] = c["fx"], c["fy"], c["tq"]
+        self.box[:] = c["box"]
+        self.virial[:] = c["virial"]
+        self.t, self.steps = float(c["t"]), int(c["steps"])
+        self.n_bonds_initial = int(c["n_bonds_initial"])
+        p = self.pairs
+        rows = pair_indices(p)
+        key = rows * self.discs.n + p.pair_j
+        want = np.asarray(c["pair_i"]) * self.discs.n + np.asarray(c["pair_j"])
+        pos = np.searchsorted(key, want)
+        if want.size and (np.any(pos >= key.size) or np.any(key[np.minimum(pos, key.size - 1)] != want)):
+            raise ValueError("restart: a pair with a tangential spring is not in the list")
+        p.xi[pos] = c["pair_xi"]
+        k = len(c["break_t"])
+        self.breaks.reserve(max(k + self.pairs.n_intact(), 1))
+        self.breaks.t[:k], self.breaks.ij[:k], self.breaks.crit[:k] = (
+            c["break_t"], c["break_ij"], c["break_crit"])
+        self.breaks.count[0] = k
 
     def run(self, n_steps):
         """Advance ``n_steps`` steps of length ``dt``."""
