@@ -21,7 +21,7 @@ packing:
 samples: 3          # sample s collides the packings of seeds 2s (A) and 2s+1 (B)
 
 collision:
-  V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.015, 0.02, 0.032]   # brackets V_c ~ 1e-2
+  V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.015, 0.02, 0.032, 0.05, 0.08]   # brackets V_c ~ 1e-2 and the plateau
   b: [0.0, 0.3, 0.6]
   dt: 0.04
   t_max_D_over_V: 3.0

@@ -159,16 +159,29 @@ def test_fragments_match_brute_force_graph_search(seed):
 
 
 def test_threshold_fit_recovers_known_threshold():
-    """Synthetic broken fractions from a logistic with V_c = 1.2e-2 plus noise (sd 0.02,
-    3 samples): the fit recovers V_c within 10 % and reports a finite uncertainty."""
+    """Synthetic broken fractions from a broken power law (f ~ V^2 below V_c = 1.2e-2,
+    ~ V^0.7 above) with 5 % multiplicative noise, 3 samples: the fit recovers V_c within
+    10 % and the slopes within 0.2, and reports a finite uncertainty."""
     rng = np.random.default_rng(0)
     rows = []
     for s in range(3):
-        for v in np.geomspace(3e-3, 6e-2, 10):
-            f = A.logistic(np.log(v), np.log(1.2e-2), 0.25, 0.8) + rng.normal(0, 0.02)
-            rows.append({"N": 500, "b": 0.0, "V": v, "sample": s, "broken_fraction": f,
+        for v in np.geomspace(3e-3, 8e-2, 10):
+            lnf = A.broken_power_law(np.log(v), np.log(1.2e-2), np.log(0.1), 2.0, 0.7)
+            rows.append({"N": 500, "b": 0.0, "V": v, "sample": s,
+                         "broken_fraction": float(np.exp(lnf) * (1 + rng.normal(0, 0.05))),
                          "bonds_per_disc_initial": 1.74})
     thr = A.threshold(pd.DataFrame(rows), u=5e-3, n_boot=50)
     assert thr.loc[0, "V_c"] == pytest.approx(1.2e-2, rel=0.1)
+    assert thr.loc[0, "slope_below"] == pytest.approx(2.0, abs=0.2)
+    assert thr.loc[0, "slope_above"] == pytest.approx(0.7, abs=0.2)
     assert 0 < thr.loc[0, "V_c_err"] < 3e-3
     assert thr.loc[0, "V_c_energy_estimate"] == pytest.approx(5e-3 * np.sqrt(4 * 1.74))
+
+
+def test_threshold_with_too_few_speeds_says_so():
+    """With fewer than 4 speeds that break bonds the table reports V_c = NaN and why."""
+    rows = [{"N": 100, "b": 0.0, "V": v, "sample": s, "broken_fraction": 0.1 * v / 0.01,
+             "bonds_per_disc_initial": 1.7} for v in (0.01, 0.03) for s in range(2)]
+    thr = A.threshold(pd.DataFrame(rows), u=5e-3)
+    assert np.isnan(thr.loc[0, "V_c"])
+    assert "not fitted" in thr.loc[0, "method"]

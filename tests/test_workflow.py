@@ -163,10 +163,10 @@ BAD_CONFIGS = [
     ({"physics": {"eta_t": 3.0}}, "collision.dt"),  # the limit falls to 1/36
     ({"physics": {"mu": "high"}}, "physics.mu"),
     ({"samples": 0}, "samples"),
-    ({"fig1": {"V": 0.05}}, "fig1.V"),
+    ({"fig1": {"V": 0.07}}, "fig1.V"),
     ({"fig1": {"b": 0.5}}, "fig1.b"),
     ({"fig1": {"sample": 3}}, "fig1.sample"),
-    ({"fig2": {"V": [0.004, 0.05]}}, "fig2.V"),
+    ({"fig2": {"V": [0.004, 0.07]}}, "fig2.V"),
     ({"fig2": {"b": 0.5}}, "fig2.b"),
 ]
 

@@ -5,11 +5,16 @@
 * ``threshold``: the breakage threshold V_c per impact parameter, with an uncertainty,
   beside the energy estimate ``V_c ~ u sqrt(4 N_bond/N)`` and the paper's values.
 
-Threshold method: the broken fraction f(V) rises from ~0 to a plateau around V_c. For each
-b we fit ``f = f_max / (1 + exp(-(ln V - ln V_c) / w))`` (a logistic in ln V) to every run
-by least squares (grid over ln V_c and w, f_max solved exactly for each), so V_c is the
-speed of the steepest rise, where f reaches half its plateau. The uncertainty is the
-standard deviation of V_c over bootstrap resamples of the samples (seeds).
+Threshold method: below the threshold the broken fraction grows like the kinetic energy,
+f ~ V^2 (each broken bond costs about the same energy), above it much more slowly as the
+particles run out of bonds to break. For each b we fit a broken power law to every run
+with f > 0, continuous at V_c: ``ln f = c + a (ln V - ln V_c)`` below V_c and
+``c + a' (ln V - ln V_c)`` above (least squares; V_c on a grid, c, a, a' solved exactly for
+each), so V_c is the crossover speed where the growth of f slows down. A logistic fit in
+ln V (the first method tried) puts V_c at the midpoint of a plateau that a N = 500 particle
+does not reach within V <= 0.08, so its V_c followed the top of the V grid; the crossover does
+not. The uncertainty is the standard deviation of V_c over bootstrap resamples of the
+samples (seeds).
 """
 
 import numpy as np
@@ -18,6 +23,7 @@ import xarray as xr
 
 PAPER_VC_SEEN = 1.0e-2  #: threshold seen in the paper's Fig. 3 [d sqrt(k_n/m)]
 PAPER_VC_ESTIMATE = 1.3e-2  #: the paper's energy estimate [d sqrt(k_n/m)]
+MIN_SPEEDS = 4  #: speeds with broken bonds that the threshold fit needs
 
 SCALARS = ["N", "V", "b", "n_bond_initial", "n_bond_final", "broken_fraction",
            "bonds_per_disc_initial", "V_n", "e", "e_tilde", "t_contact_start",
@@ -65,30 +71,32 @@ def seed_means(table, columns=("broken_fraction", "e", "e_tilde", "V_n")):
     return out.reset_index()
 
 
-def logistic(lnv, ln_vc, width, f_max):
-    return f_max / (1.0 + np.exp(-(lnv - ln_vc) / width))
+def broken_power_law(lnv, ln_vc, c, a_low, a_high):
+    """``ln f`` of the broken power law (see module docstring) at ``lnv = ln V``."""
+    x = lnv - ln_vc
+    return c + np.where(x < 0, a_low * x, a_high * x)
 
 
-def fit_threshold(v, f, grid_vc=None, grid_w=None):
-    """Least-squares logistic fit in ln V (see module docstring); returns
-    ``(V_c, width, f_max)``."""
-    lnv = np.log(np.asarray(v, float))
-    f = np.asarray(f, float)
-    if grid_vc is None:
-        grid_vc = np.linspace(lnv.min() - 0.5, lnv.max() + 0.5, 400)
-    if grid_w is None:
-        grid_w = np.geomspace(0.02, 2.0, 120)
-    best = (np.inf, np.nan, np.nan, np.nan)
-    for w in grid_w:
-        s = 1.0 / (1.0 + np.exp(-(lnv[None, :] - grid_vc[:, None]) / w))  # (vc, run)
-        denom = np.sum(s * s, axis=1)
-        f_max = np.where(denom > 0, np.sum(s * f[None, :], axis=1) / np.where(denom > 0, denom, 1), 0)
-        f_max = np.clip(f_max, 0.0, 1.0)
-        cost = np.sum((f[None, :] - f_max[:, None] * s) ** 2, axis=1)
-        k = int(np.argmin(cost))
-        if cost[k] < best[0]:
-            best = (cost[k], grid_vc[k], w, f_max[k])
-    return float(np.exp(best[1])), float(best[2]), float(best[3])
+def fit_threshold(v, f, n_grid=400):
+    """Least-squares broken power law in (ln V, ln f) over the runs with f > 0; returns
+    ``(V_c, a_low, a_high, c)``. The crossover is searched between the second-lowest and
+    second-highest speeds so that each branch has data."""
+    v, f = np.asarray(v, float), np.asarray(f, float)
+    keep = f > 0
+    lnv, lnf = np.log(v[keep]), np.log(f[keep])
+    speeds = np.unique(lnv)
+    if speeds.size < MIN_SPEEDS:
+        raise ValueError(f"the threshold fit needs runs at {MIN_SPEEDS} or more speeds "
+                         "with f > 0")
+    best = (np.inf, np.nan, np.nan, np.nan, np.nan)
+    for ln_vc in np.linspace(speeds[1], speeds[-2], n_grid):
+        x = lnv - ln_vc
+        design = np.column_stack([np.ones_like(x), np.minimum(x, 0.0), np.maximum(x, 0.0)])
+        coef, *_ = np.linalg.lstsq(design, lnf, rcond=None)
+        cost = float(np.sum((design @ coef - lnf) ** 2))
+        if cost < best[0]:
+            best = (cost, ln_vc, coef[1], coef[2], coef[0])
+    return float(np.exp(best[1])), float(best[2]), float(best[3]), float(best[4])
 
 
 def threshold(table, u, n_boot=200, seed=0):
@@ -97,27 +105,42 @@ def threshold(table, u, n_boot=200, seed=0):
     rng = np.random.default_rng(seed)
     rows = []
     for (n, b), grp in table.groupby(["N", "b"]):
-        v_c, width, f_max = fit_threshold(grp["V"], grp["broken_fraction"])
         samples = grp["sample"].unique() if "sample" in grp else np.arange(len(grp))
+        nb = float(grp["bonds_per_disc_initial"].mean())
+        n_speeds = grp.loc[grp["broken_fraction"] > 0, "V"].nunique()
+        if n_speeds < MIN_SPEEDS:
+            # too few speeds for the fit: say so in the table rather than guess
+            rows.append({"N": int(n), "b": float(b), "n_samples": len(samples),
+                         "V_c": np.nan, "V_c_err": np.nan, "slope_below": np.nan,
+                         "slope_above": np.nan, "broken_fraction_at_V_c": np.nan,
+                         "bonds_per_disc": nb,
+                         "V_c_energy_estimate": float(u * np.sqrt(4.0 * nb)),
+                         "V_c_paper_seen": PAPER_VC_SEEN,
+                         "V_c_paper_estimate": PAPER_VC_ESTIMATE,
+                         "method": f"not fitted: {n_speeds} speeds with f > 0, the broken "
+                                   f"power law needs {MIN_SPEEDS}"})
+            continue
+        v_c, a_low, a_high, c = fit_threshold(grp["V"], grp["broken_fraction"])
         boot = []
         for _ in range(n_boot if len(samples) > 1 else 0):
             pick = rng.choice(samples, size=len(samples), replace=True)
             sub = pd.concat([grp[grp["sample"] == s] for s in pick])
             boot.append(fit_threshold(sub["V"], sub["broken_fraction"])[0])
-        nb = float(grp["bonds_per_disc_initial"].mean())
         rows.append({
             "N": int(n), "b": float(b), "n_samples": len(samples),
             "V_c": v_c, "V_c_err": float(np.std(boot)) if boot else float("nan"),
-            "logistic_width": width, "broken_fraction_plateau": f_max,
+            "slope_below": a_low, "slope_above": a_high,
+            "broken_fraction_at_V_c": float(np.exp(c)),
             "bonds_per_disc": nb, "V_c_energy_estimate": float(u * np.sqrt(4.0 * nb)),
             "V_c_paper_seen": PAPER_VC_SEEN, "V_c_paper_estimate": PAPER_VC_ESTIMATE,
-            "method": "logistic fit of broken fraction in ln V; err: bootstrap over samples",
+            "method": "crossover of a broken power law fitted to ln f vs ln V; "
+                      "err: bootstrap over samples",
         })
     return pd.DataFrame(rows)
 
 
 THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "V_c": "d sqrt(k_n/m)",
-                   "V_c_err": "d sqrt(k_n/m)", "logistic_width": "1 (in ln V)",
-                   "broken_fraction_plateau": "1", "bonds_per_disc": "1",
+                   "V_c_err": "d sqrt(k_n/m)", "slope_below": "1", "slope_above": "1",
+                   "broken_fraction_at_V_c": "1", "bonds_per_disc": "1",
                    "V_c_energy_estimate": "d sqrt(k_n/m)", "V_c_paper_seen": "d sqrt(k_n/m)",
                    "V_c_paper_estimate": "d sqrt(k_n/m)", "method": "-"}

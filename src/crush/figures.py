@@ -90,8 +90,10 @@ def fig3(table, thresholds):
     est = float(thresholds["V_c_energy_estimate"].mean())
     ax.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
     vc = thresholds.loc[thresholds["b"].idxmin()]
-    ax.axvspan(vc["V_c"] - np.nan_to_num(vc["V_c_err"]), vc["V_c"] + np.nan_to_num(vc["V_c_err"]),
-               color="0.85", zorder=0, label=f"measured V_c (b = {vc['b']:.2g} D)")
+    if np.isfinite(vc["V_c"]):
+        err = np.nan_to_num(vc["V_c_err"])
+        ax.axvspan(vc["V_c"] - err, vc["V_c"] + err, color="0.85", zorder=0,
+                   label=f"measured V_c (b = {vc['b']:.2g} D): {vc['V_c']:.3g} +- {err:.2g}")
     ax.set_xscale("log")
     ax.set_xlabel("V*")
     ax.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
@@ -120,9 +122,10 @@ def fig4(table, e_n):
 
 
 def threshold_figure(table, thresholds):
-    """Every run's broken fraction against V* with the fitted logistic and V_c per b,
-    beside the energy estimate and the paper's values (the numbers of threshold.csv)."""
-    from .analysis import logistic
+    """Every run's broken fraction against V* (log-log) with the fitted broken power law
+    and V_c per b, beside the energy estimate and the paper's values (the numbers of
+    threshold.csv)."""
+    from .analysis import broken_power_law
 
     fig, ax = plt.subplots(figsize=(6.0, 4.4))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -130,16 +133,24 @@ def threshold_figure(table, thresholds):
     for k, row in thresholds.reset_index(drop=True).iterrows():
         c = colours[k % len(colours)]
         runs = table[(table["b"] == row["b"]) & (table["N"] == row["N"])]
-        ax.plot(runs["V"], runs["broken_fraction"], "o", color=c, alpha=0.5, ms=4)
-        ax.plot(v_grid, logistic(np.log(v_grid), np.log(row["V_c"]), row["logistic_width"],
-                                 row["broken_fraction_plateau"]), color=c,
-                label=f"b = {row['b']:.2g} D: V_c = {row['V_c']:.3g} +- {row['V_c_err']:.2g}")
+        ax.plot(runs["V"], runs["broken_fraction"], "o", color=c, alpha=0.5, ms=4,
+                label=None if np.isfinite(row["V_c"]) else f"b = {row['b']:.2g} D: "
+                f"{row['method']}")
+        if not np.isfinite(row["V_c"]):
+            continue
+        fit = broken_power_law(np.log(v_grid), np.log(row["V_c"]),
+                               np.log(row["broken_fraction_at_V_c"]), row["slope_below"],
+                               row["slope_above"])
+        ax.plot(v_grid, np.exp(fit), color=c,
+                label=f"b = {row['b']:.2g} D: V_c = {row['V_c']:.3g} +- {row['V_c_err']:.2g}"
+                      f" (slopes {row['slope_below']:.2g}, {row['slope_above']:.2g})")
         ax.axvline(row["V_c"], color=c, lw=0.8, ls=":")
     est = float(thresholds["V_c_energy_estimate"].mean())
     ax.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
     ax.axvline(float(thresholds["V_c_paper_seen"].iloc[0]), ls="-.", color="0.4",
                label=f"paper, seen {float(thresholds['V_c_paper_seen'].iloc[0]):.2g}")
     ax.set_xscale("log")
+    ax.set_yscale("log")
     ax.set_xlabel("V*")
     ax.set_ylabel("broken fraction")
     ax.legend(fontsize=7)
