@@ -279,3 +279,120 @@ def run_bonded_benchmark(x, d, m, bonds, v, dt, n_steps, k_n=1.0, eta_n=1.0, mu=
                     n=n, n_bonds=len(bonds), momentum_before=p_before,
                     momentum_after=p_after, natoms_after=int(lmp.get_natoms()),
                     bonds_after=nbond)
+
+
+def _write_sphere_data(path, x, d, m, v, omega, L):
+    """LAMMPS data file for atom_style sphere in a square triclinic box [0, L)^2 with
+    zero tilt: id type diameter density x y z, then velocities and spins."""
+    n = len(x)
+    # atom_style sphere turns the density column into mass with the 3D volume 4/3 pi r^3
+    # (also in 2D); the caller checks the masses read back.
+    dens = m / (np.pi / 6.0 * d**3)
+    with open(path, "w") as f:
+        f.write("crush sheared packing\n\n")
+        f.write(f"{n} atoms\n1 atom types\n\n")
+        f.write(f"0.0 {_f(L)} xlo xhi\n0.0 {_f(L)} ylo yhi\n-0.5 0.5 zlo zhi\n"
+                "0.0 0.0 0.0 xy xz yz\n\n")
+        f.write("Atoms # sphere\n\n")
+        for i in range(n):
+            f.write(f"{i + 1} 1 {_f(d[i])} {_f(dens[i])} {_f(x[i, 0])} {_f(x[i, 1])} 0.0\n")
+        f.write("\nVelocities\n\n")
+        for i in range(n):
+            f.write(f"{i + 1} {_f(v[i, 0])} {_f(v[i, 1])} 0.0 0.0 0.0 {_f(omega[i])}\n")
+
+
+def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.0,
+              eta_n=1.0, k_t=1.0, eta_t_ratio=1.0, mu=0.3, skin=0.3):
+    """Simple shear of N unbonded discs in a periodic square box, LAMMPS serial.
+
+    x: (N, 2) positions in [0, L)^2, d: (N,) diameters, m: (N,) masses, v: (N, 2)
+    velocities (the streaming profile included: the caller passes e.g. v_x = rate (y - L/2)
+    plus the peculiar part), omega: (N,) spins about +z (default 0); L: box side [d];
+    rate: shear rate gamma_dot [sqrt(k_n/m)]; dt: time step; n_steps steps, the pressure
+    tensor sampled every ``sample_every`` steps (step 0 included).
+
+    Box: triclinic, periodic, tilted by ``fix deform 1 xy erate rate remap v flip yes``
+    (tilt xy = rate L t, mod L by flips): this is the Lees-Edwards box of
+    ``crush.kernels.geometry`` (image above shifted by +rate L t, moving with +rate L; a
+    disc crossing y = L has rate L taken off its v_x). ``comm_modify vel yes`` gives the
+    ghosts the streaming velocity jump too. Contact law and integrator as ``run_binary``.
+    fix deform sets the tilt at the end of each step, so the forces of step n see the tilt
+    of step n - 1 (an image-offset lag of rate L dt); crush advances the offset first.
+
+    Pressure tensor [k_n] (force per length, area A = L^2; compression positive, so
+    P_xy < 0 for rate > 0, shear stress -P_xy): the virial part is ``compute pressure NULL
+    virial`` (sum over pairs r_ij f_ij / A); the kinetic part is sum m u u / A with the
+    peculiar velocity u = v - rate (y - L/2) e_x, computed in LAMMPS from per-atom
+    variables (the same definition as ``crush.engine.stress_tensor`` with y_mid = L/2;
+    LAMMPS keeps y in [0, L] under an xy tilt).
+
+    Returns dict(step, t, p_xx, p_yy, p_xy, p = (p_xx + p_yy)/2, virial (K, 3) xx yy xy,
+    kinetic (K, 3) xx yy xy, seconds (wall time of the run), natoms_after, x, v, omega
+    (final, rows by atom id; x wrapped into the tilted box)).
+    """
+    x = np.asarray(x, dtype=float).reshape(-1, 2)
+    n = len(x)
+    d = np.asarray(d, dtype=float).reshape(n)
+    m = np.asarray(m, dtype=float).reshape(n)
+    v = np.asarray(v, dtype=float).reshape(n, 2)
+    omega = np.zeros(n) if omega is None else np.asarray(omega, dtype=float).reshape(n)
+    L = float(L)
+    if np.any(x < 0) or np.any(x >= L):
+        raise ValueError("positions must lie in [0, L)")
+    every = int(sample_every)
+    n_steps = int(n_steps)
+    if every < 1 or n_steps < 0:
+        raise ValueError("need sample_every >= 1 and n_steps >= 0")
+    y_mid = 0.5 * L
+    with _session() as lmp, tempfile.TemporaryDirectory() as tmp:
+        data = os.path.join(tmp, "shear.data")
+        out = os.path.join(tmp, "stress.txt")
+        _write_sphere_data(data, x, d, m, v, omega, L)
+        lmp.commands_list([
+            "units lj",
+            "dimension 2",
+            "atom_style sphere",
+            "atom_modify map array",
+            "boundary p p p",
+            f"read_data {data}",
+        ])
+        if not np.allclose(_by_id(lmp, "rmass", None), m, rtol=1e-12, atol=0):
+            raise RuntimeError("LAMMPS per-atom masses differ from the requested ones")
+        lmp.commands_list([
+            "pair_style granular",
+            _granular_pair_coeff(k_n, eta_n, k_t, eta_t_ratio, mu),
+            "comm_modify vel yes",
+            f"neighbor {_f(skin)} bin",
+            "neigh_modify every 1 delay 0 check yes",
+            "fix integrate all nve/sphere disc",
+            "fix flat all enforce2d",
+            f"fix shear all deform 1 xy erate {_f(rate)} remap v flip yes",
+            f"timestep {_f(dt)}",
+            "compute pv all pressure NULL virial",
+            f"variable ux atom vx-{_f(rate)}*(y-{_f(y_mid)})",
+            "variable kxx atom mass*v_ux*v_ux",
+            "variable kyy atom mass*vy*vy",
+            "variable kxy atom mass*v_ux*vy",
+            "compute kin all reduce sum v_kxx v_kyy v_kxy",
+            f"fix stress all ave/time {every} 1 {every} "
+            f"c_pv[1] c_pv[2] c_pv[4] c_kin[1] c_kin[2] c_kin[3] file {out} format ' %.17g'",
+            "thermo 0",
+        ])
+        t0 = time.perf_counter()
+        lmp.command(f"run {n_steps}")
+        seconds = time.perf_counter() - t0
+        natoms = int(lmp.get_natoms())
+        if natoms != n:
+            raise RuntimeError(f"LAMMPS lost atoms: {natoms} of {n} left")
+        xf, vf = _by_id(lmp, "x", 2), _by_id(lmp, "v", 2)
+        wf = _by_id(lmp, "omega", 3)[:, 2].copy()
+        lmp.command("unfix stress")  # flush and close the file
+        rows = np.loadtxt(out, comments="#", ndmin=2)
+    step = rows[:, 0].astype(np.int64)
+    area = L * L
+    vir = rows[:, 1:4]  # already divided by the area (pressure units)
+    kin = rows[:, 4:7] / area
+    p_xx, p_yy, p_xy = (vir[:, k] + kin[:, k] for k in range(3))
+    return dict(step=step, t=step * float(dt), p_xx=p_xx, p_yy=p_yy, p_xy=p_xy,
+                p=0.5 * (p_xx + p_yy), virial=vir, kinetic=kin, seconds=seconds,
+                natoms_after=natoms, x=xf, v=vf, omega=wf)

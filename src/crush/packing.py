@@ -20,7 +20,7 @@ import numpy as np
 
 from .engine import PairList
 from .kernels.forces import gather_forces, max_overlap, pair_forces, wall_forces
-from .kernels.geometry import CIRCULAR_WALL, OPEN, make_box
+from .kernels.geometry import CIRCULAR_WALL, LEES_EDWARDS, OPEN, make_box
 from .kernels.integrate import (fire_move, fire_sums, max_displacement_count,
                                 pack_kinematics)
 from .params import D_SMALL, SIZE_RATIO, disc_mass
@@ -91,29 +91,42 @@ def z_order(x, y, cell):
     return np.argsort(key, kind="stable")
 
 
-def _largest_overlap(pairs, x, y, rad, box):
-    pair = max_overlap(x, y, rad, pairs.row_ptr, pairs.pair_j, make_box(OPEN))
+def _largest_overlap(pairs, x, y, rad, box, pair_box):
+    pair = max_overlap(x, y, rad, pairs.row_ptr, pairs.pair_j, pair_box)
+    if box[0] != CIRCULAR_WALL:
+        return max(pair, 0.0)
     wall = np.max(np.hypot(x - box[1], y - box[2]) + rad - box[3])
     return max(pair, wall, 0.0)
 
 
 def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, dt0=0.05, dt_max=0.25,
                progress=None):
-    """Minimise the elastic energy (normal springs, k_n = 1, and the wall) with FIRE until
-    the largest overlap is at most ``tol`` [d]. Positions are updated in place. Returns
-    ``(steps, largest overlap)``; raises PackingError after ``max_steps``."""
+    """Minimise the elastic energy (normal springs, k_n = 1) with FIRE until the largest
+    overlap is at most ``tol`` [d]. ``box``: a circular wall (kind 1; pairs in open space,
+    plus the wall) or a periodic box (kind 2 with zero offset; positions kept in [0, L)).
+    Positions are updated in place. Returns ``(steps, largest overlap)``; raises
+    PackingError after ``max_steps``."""
     n = x.size
     m = disc_mass(2.0 * rad)
     vx, vy = np.zeros(n), np.zeros(n)
     fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
     zeros = np.zeros(n)
-    pairs = PairList(skin, make_box(OPEN))
+    periodic = box[0] == LEES_EDWARDS
+    pair_box = box if periodic else make_box(OPEN)
+
+    def wrap():
+        if periodic:
+            x[:] %= box[1]
+            y[:] %= box[2]
+
+    pairs = PairList(skin, pair_box)
+    wrap()
     pairs.build(x, y, rad)
-    open_box = make_box(OPEN)
     dt, alpha, n_pos = dt0, 0.1, 0
     worst = np.inf
     for it in range(max_steps):
         if max_displacement_count(x, y, pairs.x_ref, pairs.y_ref, 0.5 * skin):
+            wrap()
             pairs.build(x, y, rad)
         # static forces: springs only (no dashpots, no friction, dt = 0 switches off the
         # contact averaging window)
@@ -121,16 +134,18 @@ def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, dt0=0.05, dt_max=0.25,
         pair_forces(kin, rad, pairs.blocks,
                     pairs.row_ptr, pairs.pair_j, pairs.xi,
                     pairs.bond, pairs.L0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0, 0.0, 0.0,
-                    open_box, fx, fy, tq, pairs.pfx, pairs.pfy, pairs.ptq_j,
+                    pair_box, fx, fy, tq, pairs.pfx, pairs.pfy, pairs.ptq_j,
                     pairs.crit_n, pairs.crit_t, np.inf, np.zeros(4))
         gather_forces(pairs.t_ptr, pairs.t_pair, pairs.pfx, pairs.pfy, pairs.ptq_j,
                       fx, fy, tq)
-        wall_forces(x, y, rad, box, fx, fy)
+        if not periodic:
+            wall_forces(x, y, rad, box, fx, fy)
         if it % 50 == 0:
-            worst = _largest_overlap(pairs, x, y, rad, box)
+            worst = _largest_overlap(pairs, x, y, rad, box, pair_box)
             if progress is not None and it % 5000 == 0:
                 progress(it, worst)
             if worst <= tol:
+                wrap()
                 return it, worst
         power, v2, f2 = fire_sums(vx, vy, fx, fy)
         if power > 0.0:

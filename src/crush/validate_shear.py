@@ -1,0 +1,312 @@
+"""Validation of simple shear against LAMMPS (issue 4): mean P_xy of a bond-free packing.
+
+Run as ``python -m crush.validate_shear [options]`` (``--help`` lists them). It
+
+1. builds a dense bidisperse packing (N/2 discs of d = 1 and N/2 of d = 1.4, masses d^2,
+   area fraction ``phi``) in a periodic square box: seeded random centres, then staged
+   inflation, each stage relaxed by FIRE on the normal springs alone (crush's force
+   kernel, periodic box) until the largest overlap is at most 1e-6 d;
+2. starts every disc on the streaming profile ``v_x = rate (y - L/2)``, no spin;
+3. shears the same discs with the paper's contact law (``ContactLaw()``: k_n = k_t = 1,
+   eta_n = eta_t = 1, mu = 0.3) at the same rate and time step in crush (Lees-Edwards box,
+   ``crush.engine.Simulation``) and in LAMMPS (``lammps_ref.run_shear``: triclinic box
+   tilted by ``fix deform xy erate rate remap v``);
+4. drops the transient (strain below ``--skip-strain``) and compares the means of the
+   pressure tensor (kinetic part on the peculiar velocity plus pair virial, over L^2;
+   compression positive, so P_xy < 0 and the shear stress is -P_xy) with block-averaged
+   standard errors; with several ``--seeds`` (independent packings) the verdict uses the
+   seed-to-seed standard errors of the means instead, which do not depend on the
+   correlation strain of the stress (at gamma_dot = 1e-3 blocks of a strain-1.2 window
+   underestimate the error: the per-seed means scatter by twice their block errors).
+
+Measured (see the issue-4 report): N = 1000, phi = 0.83, dt = 0.02, strain 0.3..5,
+gamma_dot = 1e-2, seed 1: P_xy -6.74e-3 +- 1.1e-4 (crush) against -6.58e-3 +- 1.5e-4
+(LAMMPS), P 1.926e-2 +- 3.4e-4 against 1.885e-2 +- 3.7e-4. gamma_dot = 1e-3, strain
+0.3..1.5, seeds 1-8: P_xy -2.373e-3 +- 6.8e-5 against -2.437e-3 +- 3.4e-5 (LAMMPS at
+dt/2: -2.351e-3 +- 2.7e-5), P 8.24e-3 +- 2.1e-4 against 8.53e-3 +- 1.0e-4 (8.34e-3 +-
+0.7e-4).
+
+Runs the two engines one after the other, never at once.
+"""
+
+import argparse
+import sys
+import time
+
+import numba
+import numpy as np
+
+from . import lammps_ref
+from .engine import Discs, Simulation, stress_tensor
+from .kernels.geometry import LEES_EDWARDS, make_box
+from .packing import fire_relax, z_order
+from .params import D_SMALL, SIZE_RATIO, ContactLaw, disc_mass
+
+OVERLAP_TOL = 1e-6  #: largest overlap of the relaxed packing [d]
+
+
+def box_side(d, phi):
+    """Side L [d] of the square box in which discs of diameters d fill area fraction phi."""
+    return float(np.sqrt(np.pi / 4.0 * np.sum(np.asarray(d) ** 2) / phi))
+
+
+def periodic_fire(x, y, rad, L, tol, max_steps, skin=0.3):
+    """FIRE relaxation in the periodic square box [0, L)^2 (``packing.fire_relax``)."""
+    return fire_relax(x, y, rad, make_box(LEES_EDWARDS, L, L, 0.0, 0.0), tol, max_steps,
+                      skin=skin)
+
+
+def make_packing(n, phi, seed, stages=(0.7, 0.8, 0.9, 0.95, 1.0), tol=OVERLAP_TOL,
+                 max_steps=200_000):
+    """Relaxed bond-free bidisperse packing of N discs at area fraction phi in a periodic
+    square box. Returns ``(x, y, d, L, info)``; positions in [0, L)^2, Z-ordered."""
+    if n % 2 or n < 2:
+        raise ValueError(f"N must be even and >= 2, got {n}")
+    rng = np.random.default_rng(seed)
+    d = np.repeat([D_SMALL, SIZE_RATIO * D_SMALL], n // 2)
+    rng.shuffle(d)
+    L = box_side(d, phi)
+    x, y = L * rng.random(n), L * rng.random(n)
+    order = z_order(x, y, cell=SIZE_RATIO * D_SMALL)
+    x, y, d = x[order].copy(), y[order].copy(), d[order].copy()
+    steps = []
+    worst = np.inf
+    for k, s in enumerate(stages):
+        last = k == len(stages) - 1
+        it, worst = periodic_fire(x, y, 0.5 * s * d, L, tol if last else 1e-3, max_steps)
+        steps.append(it)
+    return x, y, d, L, {"fire_steps": steps, "max_overlap": worst}
+
+
+def block_mean(a, n_blocks=10):
+    """Mean of a correlated series and its standard error from ``n_blocks`` equal blocks
+    (the tail that does not fill a block is dropped)."""
+    a = np.asarray(a, float)
+    size = a.size // n_blocks
+    if size < 1:
+        raise ValueError(f"need at least {n_blocks} samples, got {a.size}")
+    blocks = a[: size * n_blocks].reshape(n_blocks, size).mean(axis=1)
+    return float(blocks.mean()), float(blocks.std(ddof=1) / np.sqrt(n_blocks))
+
+
+def run_crush(x, y, d, L, rate, dt, n_steps, sample_every, law=ContactLaw(), skin=0.3,
+              overlap_limit=0.3):
+    """Shear in crush from v_x = rate (y - L/2); pressure tensor every ``sample_every``
+    steps (step 0 included). Returns a dict like ``lammps_ref.run_shear``'s.
+
+    ``overlap_limit`` [d] is only the engine's blow-up guard: at gamma_dot = 1e-2 and
+    phi = 0.83 the mean contact overlap is about 0.02 d and the strongest contacts of the
+    force chains pass 0.1 d (the engine's default limit)."""
+    discs = Discs.make(x, y, d, vx=rate * (np.asarray(y) - 0.5 * L))
+    box = make_box(LEES_EDWARDS, L, L, 0.0, rate * L)
+    t0 = time.perf_counter()
+    sim = Simulation(discs, law, dt=dt, box=box, skin=skin, overlap_limit=overlap_limit)
+    rows = [stress_tensor(sim, L * L, rate, 0.5 * L)]
+    for _ in range(n_steps // sample_every):
+        sim.run(sample_every)
+        rows.append(stress_tensor(sim, L * L, rate, 0.5 * L))
+    seconds = time.perf_counter() - t0
+    p = np.array(rows)
+    step = sample_every * np.arange(len(rows))
+    return dict(step=step, t=step * dt, p_xx=p[:, 0, 0], p_yy=p[:, 1, 1], p_xy=p[:, 0, 1],
+                p=0.5 * (p[:, 0, 0] + p[:, 1, 1]), seconds=seconds, sim=sim)
+
+
+def run_lammps(x, y, d, L, rate, dt, n_steps, sample_every, law=ContactLaw(), skin=0.3):
+    """The same shear in LAMMPS (``lammps_ref.run_shear``)."""
+    xy = np.column_stack([x, y])
+    v = np.column_stack([rate * (np.asarray(y) - 0.5 * L), np.zeros(len(x))])
+    return lammps_ref.run_shear(xy, d, disc_mass(d), v, L, rate, dt, n_steps, sample_every,
+                                k_n=law.k_n, eta_n=law.eta_n, k_t=law.k_t,
+                                eta_t_ratio=law.eta_t / law.eta_n, mu=law.mu, skin=skin)
+
+
+def compare(res_a, res_b, rate, skip_strain, n_blocks=10):
+    """Block means after the transient, for P_xy, P, P_xx, P_yy, per engine, and the
+    agreement |mean_a - mean_b| / sqrt(err_a^2 + err_b^2) (in combined standard errors).
+
+    Each engine's error is the larger of the ``n_blocks`` and the ``n_blocks // 2``
+    block estimates: the pressure's correlation strain is a sizeable fraction of a block,
+    and too short blocks underestimate the error."""
+    out = {}
+    for key in ("p_xy", "p", "p_xx", "p_yy"):
+        stats = []
+        for res in (res_a, res_b):
+            keep = rate * res["t"] >= skip_strain
+            mean, err = block_mean(res[key][keep], n_blocks)
+            _, err_half = block_mean(res[key][keep], max(2, n_blocks // 2))
+            stats.append((mean, max(err, err_half), err, err_half))
+        a, b = stats
+        comb = float(np.hypot(a[1], b[1]))
+        out[key] = dict(a=a, b=b, diff=a[0] - b[0], comb_err=comb,
+                        z=abs(a[0] - b[0]) / comb if comb > 0 else np.inf)
+    return out
+
+
+def divergence_strain(res_a, res_b, rate, rel=0.05):
+    """Strain at which the two P_xy series first differ by more than ``rel`` of the
+    first's magnitude (the same initial state, so they stay together until the
+    trajectories separate chaotically); and the largest relative difference before."""
+    pa, pb = res_a["p_xy"], res_b["p_xy"]
+    start = 1  # step 0: contacts just opening carry their full dashpot force in LAMMPS
+    r = np.abs(pa[start:] - pb[start:]) / np.maximum(np.abs(pa[start:]), 1e-300)
+    bad = np.nonzero(r > rel)[0]
+    k = bad[0] if bad.size else r.size
+    return float(rate * res_a["t"][start + k - 1]) if k else 0.0, float(
+        r[:k].max() if k else np.nan)
+
+
+def _row(label, r):
+    return (f"{label:6s} {r['a'][0]:12.4e} +- {r['a'][1]:8.2e} "
+            f"{r['b'][0]:12.4e} +- {r['b'][1]:8.2e} {r['diff']:11.3e} {r['z']:9.2f}")
+
+
+_HEAD = f"{'':6s} {'crush':>24s} {'LAMMPS':>24s} {'diff':>11s} {'/comb.err':>9s}"
+_KEYS = (("p_xy", "P_xy"), ("p", "P"), ("p_xx", "P_xx"), ("p_yy", "P_yy"))
+
+
+def ensemble(per_seed, key, which):
+    """Mean over seeds of the per-seed means and its standard error (seed-to-seed
+    standard deviation / sqrt(n_seeds)): independent packings, so no correlation issue."""
+    a = np.array([r[key][which][0] for r in per_seed])
+    return float(a.mean()), float(a.std(ddof=1) / np.sqrt(a.size))
+
+
+def _ensemble_rows(per_seed, which_a, which_b):
+    out = {}
+    for key, _ in _KEYS:
+        ma, ea = ensemble(per_seed, key, which_a)
+        mb, eb = ensemble(per_seed, key, which_b)
+        comb = float(np.hypot(ea, eb))
+        out[key] = dict(a=(ma, ea), b=(mb, eb), diff=ma - mb, comb_err=comb,
+                        z=abs(ma - mb) / comb if comb > 0 else np.inf)
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m crush.validate_shear", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--n", type=int, default=1000, help="number of discs (even)")
+    ap.add_argument("--phi", type=float, default=0.83, help="area fraction")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1],
+                    help="placement seeds; with several, the verdict uses the seed-to-seed "
+                    "errors of the means (independent packings)")
+    ap.add_argument("--rate", type=float, default=1e-2, help="shear rate gamma_dot")
+    ap.add_argument("--dt", type=float, default=0.02, help="time step (both engines)")
+    ap.add_argument("--strain", type=float, default=5.0, help="total strain")
+    ap.add_argument("--skip-strain", type=float, default=0.3,
+                    help="transient strain dropped from the averages")
+    ap.add_argument("--sample-every", type=int, default=20, help="steps between samples")
+    ap.add_argument("--blocks", type=int, default=10, help="blocks for the standard error")
+    ap.add_argument("--tol", type=float, default=3.0,
+                    help="agreement threshold in combined standard errors")
+    ap.add_argument("--threads", type=int, default=1,
+                    help="Numba threads for crush (default 1: serial like LAMMPS, and "
+                    "robust on a shared machine)")
+    ap.add_argument("--lammps-half-dt", action="store_true",
+                    help="also run LAMMPS at dt/2 (its contact onset is first order in dt)")
+    ap.add_argument("--save", metavar="NPZ", help="write the stress time series here "
+                    "(first seed)")
+    args = ap.parse_args(argv)
+    numba.set_num_threads(args.threads)
+
+    shown = sys.argv[1:] if argv is None else list(argv)
+    print("command: python -m crush.validate_shear " + " ".join(shown))
+    n_steps = int(round(args.strain / (args.rate * args.dt)))
+    n_steps -= n_steps % args.sample_every
+    strain_end = args.rate * args.dt * n_steps
+    law = ContactLaw()
+    print(f"parameters: N = {args.n} (N/2 of d = 1 and 1.4, m = d^2, I = m d^2/8), "
+          f"phi = {args.phi}, seeds = {args.seeds}, gamma_dot = {args.rate:g}, "
+          f"dt = {args.dt:g}, {n_steps} steps (strain {strain_end:g}), "
+          f"sample every {args.sample_every} steps, strain < {args.skip_strain:g} dropped, "
+          f"{args.blocks} blocks; k_n = {law.k_n:g}, k_t = {law.k_t:g}, "
+          f"eta_n = {law.eta_n:g}, eta_t = {law.eta_t:g}, mu = {law.mu:g}, no bonds; "
+          f"crush on {numba.get_num_threads()} Numba thread(s), LAMMPS serial")
+
+    per_seed, per_seed_half, per_seed_lm = [], [], []
+    ok = True
+    for seed in args.seeds:
+        print(f"\n--- seed {seed}")
+        t0 = time.perf_counter()
+        x, y, d, L, info = make_packing(args.n, args.phi, seed)
+        print(f"packing: L = {L:.6g} d, area fraction "
+              f"{np.pi / 4 * np.sum(d**2) / L**2:.4f}, FIRE steps per inflation stage "
+              f"{info['fire_steps']}, largest overlap {info['max_overlap']:.2e} d, "
+              f"{time.perf_counter() - t0:.1f} s")
+        if not info["max_overlap"] < 1e-3:
+            raise SystemExit("packing not relaxed")
+
+        cr = run_crush(x, y, d, L, args.rate, args.dt, n_steps, args.sample_every, law)
+        print(f"crush:  {cr['seconds']:.1f} s wall "
+              f"({args.n * n_steps / cr['seconds']:.3g} particle-steps/s)")
+        lm = run_lammps(x, y, d, L, args.rate, args.dt, n_steps, args.sample_every, law)
+        print(f"LAMMPS: {lm['seconds']:.1f} s wall "
+              f"({args.n * n_steps / lm['seconds']:.3g} particle-steps/s)")
+        lm2 = None
+        if args.lammps_half_dt:
+            lm2 = run_lammps(x, y, d, L, args.rate, 0.5 * args.dt, 2 * n_steps,
+                             2 * args.sample_every, law)
+            print(f"LAMMPS at dt/2: {lm2['seconds']:.1f} s wall")
+
+        g_div, r_max = divergence_strain(cr, lm, args.rate)
+        print(f"same initial state: P_xy of the two codes within 5 % up to strain "
+              f"{g_div:.3g} (largest relative difference before: {r_max:.2e}); then "
+              "the trajectories separate (chaos) and only the means can agree")
+
+        res = compare(cr, lm, args.rate, args.skip_strain, args.blocks)
+        per_seed.append(res)
+        print(f"means over strain {args.skip_strain:g}..{strain_end:g} +- standard error "
+              f"(larger of the {args.blocks}- and {max(2, args.blocks // 2)}-block "
+              "estimates) [k_n]; P = (P_xx + P_yy)/2, compression positive, shear "
+              "stress = -P_xy:")
+        print(_HEAD)
+        for key, label in _KEYS:
+            print(_row(label, res[key]))
+        mu_a = -res["p_xy"]["a"][0] / res["p"]["a"][0]
+        mu_b = -res["p_xy"]["b"][0] / res["p"]["b"][0]
+        print(f"macroscopic friction -P_xy/P: crush {mu_a:.4f}, LAMMPS {mu_b:.4f}")
+        if lm2 is not None:
+            res2 = compare(lm, lm2, args.rate, args.skip_strain, args.blocks)
+            per_seed_lm.append(res2)
+            per_seed_half.append(compare(cr, lm2, args.rate, args.skip_strain, args.blocks))
+            print("LAMMPS dt (first column) against LAMMPS dt/2:")
+            for key, label in _KEYS[:2]:
+                print(_row(label, res2[key]))
+            print("crush dt against LAMMPS dt/2:")
+            for key, label in _KEYS[:2]:
+                print(_row(label, per_seed_half[-1][key]))
+        if len(args.seeds) == 1:
+            ok = all(res[key]["z"] < args.tol for key in ("p_xy", "p"))
+        if args.save and seed == args.seeds[0]:
+            series = {f"crush_{k}": cr[k] for k in ("t", "p_xy", "p_xx", "p_yy")}
+            series.update({f"lammps_{k}": lm[k] for k in ("t", "p_xy", "p_xx", "p_yy")})
+            if lm2 is not None:
+                series.update({f"lammps_half_dt_{k}": lm2[k]
+                               for k in ("t", "p_xy", "p_xx", "p_yy")})
+            np.savez(args.save, L=L, rate=args.rate, dt=args.dt, seed=seed, **series)
+
+    if len(args.seeds) > 1:
+        ens = _ensemble_rows(per_seed, "a", "b")
+        print(f"\n=== {len(args.seeds)} seeds: mean of the per-seed means +- seed-to-seed "
+              "standard error [k_n]:")
+        print(_HEAD)
+        for key, label in _KEYS:
+            print(_row(label, ens[key]))
+        ok = all(ens[key]["z"] < args.tol for key in ("p_xy", "p"))
+        if per_seed_half:
+            ens2 = _ensemble_rows(per_seed_half, "a", "b")
+            ens3 = _ensemble_rows(per_seed_lm, "a", "b")
+            print("LAMMPS dt (first column) against LAMMPS dt/2:")
+            for key, label in _KEYS[:2]:
+                print(_row(label, ens3[key]))
+            print("crush dt (first column) against LAMMPS dt/2:")
+            for key, label in _KEYS[:2]:
+                print(_row(label, ens2[key]))
+    print(f"\nP_xy and P agree within {args.tol:g} combined standard errors: "
+          f"{'YES' if ok else 'NO'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
