@@ -95,6 +95,14 @@ def _stencil(xi, yi, grid, box, out):
     return m
 
 
+@njit(inline="always", cache=True)
+def _listed(i, j, x, y, rad, skin, box):
+    """Whether pair (i, j) belongs in the list: |r_ij| < d_ij + skin under the boundary."""
+    dx, dy, _ = min_image(x[i] - x[j], y[i] - y[j], box)
+    cut = rad[i] + rad[j] + skin
+    return dx * dx + dy * dy < cut * cut
+
+
 @njit(parallel=True, cache=True)
 def count_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, counts):
     """Number of listed partners j > i of each disc, into ``counts`` (length N)."""
@@ -106,11 +114,7 @@ def count_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, counts):
         for q in range(m):
             for a in range(cell_start[cells[q]], cell_start[cells[q] + 1]):
                 j = cell_items[a]
-                if j <= i:
-                    continue
-                dx, dy, _ = min_image(x[i] - x[j], y[i] - y[j], box)
-                cut = rad[i] + rad[j] + skin
-                if dx * dx + dy * dy < cut * cut:
+                if j > i and _listed(i, j, x, y, rad, skin, box):
                     c += 1
         counts[i] = c
 
@@ -126,11 +130,7 @@ def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair
         for q in range(m):
             for a in range(cell_start[cells[q]], cell_start[cells[q] + 1]):
                 j = cell_items[a]
-                if j <= i:
-                    continue
-                dx, dy, _ = min_image(x[i] - x[j], y[i] - y[j], box)
-                cut = rad[i] + rad[j] + skin
-                if dx * dx + dy * dy < cut * cut:
+                if j > i and _listed(i, j, x, y, rad, skin, box):
                     pair_j[p] = j
                     p += 1
         # insertion sort of the (short) row
