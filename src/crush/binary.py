@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .engine import Discs, Simulation
-from .params import ContactLaw, disc_inertia, disc_mass
+from .params import ContactLaw, disc_mass
 
 PRODUCTION_DT = 0.04  #: production time step [sqrt(m/k_n)]; see README "Time step"
 
@@ -126,8 +126,6 @@ def collide_lammps(start: BinarySetup, law=ContactLaw(), dt=PRODUCTION_DT, n_ste
     """The same collision in LAMMPS ``pair_style granular`` (same dt, same start)."""
     from .lammps_ref import run_binary
 
-    if law.k_t != law.k_n or law.spring_only:
-        pass  # k_t is passed explicitly; spring_only concerns bonds only
     n_steps = run_steps(start, law, dt) if n_steps is None else n_steps
     out = run_binary(start.d, start.m, start.x, start.v, start.w, dt, n_steps,
                      k_n=law.k_n, eta_n=law.eta_n, k_t=law.k_t,
@@ -142,4 +140,4 @@ def analytic_head_on(law: ContactLaw, d1, d2):
 
 
 __all__ = ["setup", "collide", "collide_lammps", "observables", "analytic_head_on",
-           "PRODUCTION_DT", "disc_inertia"]
+           "PRODUCTION_DT"]
