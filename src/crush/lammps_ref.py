@@ -117,6 +117,21 @@ def _granular_pair_coeff(k_n, eta_n, k_t, eta_t_ratio, mu) -> str:
     )
 
 
+def _granular_disc_commands(k_n, eta_n, k_t, eta_t_ratio, mu, skin, dt) -> list[str]:
+    """The contact law, neighbour list and 2D disc integrator shared by every run:
+    ``pair_style granular`` (see ``_granular_pair_coeff``), ``fix nve/sphere disc``
+    (I = 0.5 m r^2 = m d^2 / 8), ``fix enforce2d``, time step ``dt``."""
+    return [
+        "pair_style granular",
+        _granular_pair_coeff(k_n, eta_n, k_t, eta_t_ratio, mu),
+        f"neighbor {_f(skin)} bin",
+        "neigh_modify every 1 delay 0 check yes",
+        "fix integrate all nve/sphere disc",
+        "fix flat all enforce2d",
+        f"timestep {_f(dt)}",
+    ]
+
+
 def _by_id(lmp, name: str, ncol: int | None) -> np.ndarray:
     """Per-atom array `name` as a float64 copy, rows ordered by atom id (serial run)."""
     ids = np.asarray(lmp.numpy.extract_atom("id"))
@@ -158,16 +173,8 @@ def run_binary(d, m, x, v, omega, dt, n_steps, k_n=1.0, eta_n=1.0, k_t=1.0,
                 f"set atom {a} vx {_f(v[i, 0])} vy {_f(v[i, 1])} vz 0.0",
                 f"set atom {a} omega 0.0 0.0 {_f(omega[i])}",
             ])
-        lmp.commands_list([
-            "pair_style granular",
-            _granular_pair_coeff(k_n, eta_n, k_t, eta_t_ratio, mu),
-            "comm_modify vel yes",
-            "neighbor 0.5 bin",
-            "neigh_modify every 1 delay 0 check yes",
-            "fix integrate all nve/sphere disc",  # I = 0.5 m r^2 = m d^2 / 8
-            "fix flat all enforce2d",
-            f"timestep {_f(dt)}",
-        ])
+        lmp.commands_list(["comm_modify vel yes",
+                           *_granular_disc_commands(k_n, eta_n, k_t, eta_t_ratio, mu, 0.5, dt)])
         if not np.allclose(_by_id(lmp, "rmass", None), m, rtol=1e-15, atol=0):
             raise RuntimeError("LAMMPS per-atom masses differ from the requested ones")
         lmp.command(f"run {int(n_steps)}")
@@ -253,15 +260,9 @@ def run_bonded_benchmark(x, d, m, bonds, v, dt, n_steps, k_n=1.0, eta_n=1.0, mu=
         lmp.commands_list([
             bond_style,  # after the box exists (its history fix needs one)
             f"bond_coeff 1 {_f(k_n)} {_f(ecrit)} {_f(eta_n)}",
-            "pair_style granular",
-            _granular_pair_coeff(k_n, eta_n, k_t, eta_t_ratio, mu),
             # ghost cutoff covering the longest bond and the largest contact
             f"comm_modify vel yes cutoff {_f(max(2.0 * d.max(), 1.5 * r0.max(initial=0.0)) + skin)}",
-            f"neighbor {_f(skin)} bin",
-            "neigh_modify every 1 delay 0 check yes",
-            "fix integrate all nve/sphere disc",
-            "fix flat all enforce2d",
-            f"timestep {_f(dt)}",
+            *_granular_disc_commands(k_n, eta_n, k_t, eta_t_ratio, mu, skin, dt),
         ])
         if not np.allclose(_by_id(lmp, "rmass", None), m, rtol=1e-12, atol=0):
             raise RuntimeError("LAMMPS per-atom masses differ from the requested ones")
@@ -359,15 +360,9 @@ def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.
         if not np.allclose(_by_id(lmp, "rmass", None), m, rtol=1e-12, atol=0):
             raise RuntimeError("LAMMPS per-atom masses differ from the requested ones")
         lmp.commands_list([
-            "pair_style granular",
-            _granular_pair_coeff(k_n, eta_n, k_t, eta_t_ratio, mu),
             "comm_modify vel yes",
-            f"neighbor {_f(skin)} bin",
-            "neigh_modify every 1 delay 0 check yes",
-            "fix integrate all nve/sphere disc",
-            "fix flat all enforce2d",
+            *_granular_disc_commands(k_n, eta_n, k_t, eta_t_ratio, mu, skin, dt),
             f"fix shear all deform 1 xy erate {_f(rate)} remap v flip yes",
-            f"timestep {_f(dt)}",
             "compute pv all pressure NULL virial",
             f"variable ux atom vx-{_f(rate)}*(y-{_f(y_mid)})",
             "variable kxx atom mass*v_ux*v_ux",
