@@ -146,16 +146,6 @@ def pack_kinematics(x, y, vx, vy, w, rad):
 
 
 @njit(parallel=True, cache=True)
-def kick(vx, vy, w, fx, fy, tq, inv_m, inv_inertia, dt):
-    """Second half kick: v += F dt/2m, w += torque dt/2I."""
-    for i in prange(vx.size):
-        hm = 0.5 * dt * inv_m[i]
-        vx[i] += hm * fx[i]
-        vy[i] += hm * fy[i]
-        w[i] += 0.5 * dt * tq[i] * inv_inertia[i]
-
-
-@njit(parallel=True, cache=True)
 def fire_sums(vx, vy, fx, fy):
     """Return ``(P, |v|^2, |F|^2)`` with ``P = F.v`` over all discs, summed in fixed chunks."""
     n = vx.size
