@@ -19,9 +19,8 @@ def cmd_pack(args):
     from .io import write_dataset
 
     _threads(args.threads)
-    placed = P.place(args.n, args.seed, args.phi)
-    relaxed, info = P.relax(placed, verbose=args.verbose)
-    bi, bj, rest = P.detect_bonds(relaxed, args.u)
+    relaxed, (bi, bj, rest), info = P.bonded_particle(args.n, args.seed, args.phi, args.u,
+                                                      verbose=args.verbose)
     ds = bonded_dataset(relaxed, bi, bj, rest, args.u, info["max_overlap"])
     config = {"packing": {"N": args.n, "phi": args.phi, "u": args.u}}
     write_dataset(ds, args.output, config, args.seed, "pack: place, relax (FIRE), bonds")

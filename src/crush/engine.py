@@ -271,8 +271,7 @@ class Simulation:
 
     def _check(self, status):
         if status == st.DEEP_OVERLAP:
-            worst = max_overlap(self.discs.x, self.discs.y, self.rad, self.pairs.row_ptr,
-                                self.pairs.pair_j, self.box)
+            worst = self.max_overlap()
             raise BlowUpError(f"t = {self.t:.6g}: overlap {worst:.4g} d exceeds the limit "
                               f"{self.overlap_limit} d (time step too long or speeds too high)")
         if status == st.BAD_STATE:
@@ -281,6 +280,11 @@ class Simulation:
             fast = np.hypot(s.vx, s.vy) > self.speed_limit
             raise BlowUpError(f"t = {self.t:.6g}: {bad.sum()} disc(s) with non-finite state, "
                               f"{fast.sum()} faster than {self.speed_limit:.4g} d/time unit")
+
+    def max_overlap(self):
+        """Largest overlap of any listed pair (bonded or not) now [d]."""
+        return max_overlap(self.discs.x, self.discs.y, self.rad, self.pairs.row_ptr,
+                           self.pairs.pair_j, self.box)
 
     def refresh(self):
         """Rebuild the list and recompute the forces after the caller moved discs by hand

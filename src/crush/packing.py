@@ -218,6 +218,13 @@ def detect_bonds(packing: Packing, u=5e-3):
     return i[keep], j[keep], r[keep]
 
 
+def bonded_particle(n, seed, phi=0.80, u=5e-3, verbose=False):
+    """The whole factory for one crushable particle: ``place``, ``relax``, ``detect_bonds``.
+    Returns ``(packing, (bi, bj, L0), relax_info)``; raises PackingError like ``relax``."""
+    relaxed, info = relax(place(n, seed, phi), verbose=verbose)
+    return relaxed, detect_bonds(relaxed, u), info
+
+
 def bonds_per_disc_by_layer(packing: Packing, bi, bj, layer=None):
     """N_bond/N over all discs, over the outer layer (centres within ``layer`` [d] of the
     wall, default 1.4 d) and over the interior. Each bond counts half for each disc."""

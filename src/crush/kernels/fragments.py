@@ -47,8 +47,11 @@ def label_fragments(n, bi, bj):
     return labels, sizes
 
 
-def mean_fragment_sizes(sizes):
-    """Number mean ``<k> = N / n_fragments`` and the size-weighted mean
-    ``sum k^2 / sum k`` of fragment sizes [discs]."""
+def mean_fragment_sizes(sizes, masses=None):
+    """Number mean ``<k> = N / n_fragments`` [discs] and the mass-weighted mean
+    ``sum_f M_f k_f / sum_f M_f`` [discs], ``M_f`` the fragment masses [m] (``masses``;
+    by default every disc has the same mass, ``M_f = k_f``, and it is ``sum k^2 / sum k``).
+    Plain numpy: it runs once per sample, not per step."""
     sizes = np.asarray(sizes, dtype=np.float64)
-    return float(sizes.sum() / sizes.size), float((sizes**2).sum() / sizes.sum())
+    masses = sizes if masses is None else np.asarray(masses, dtype=np.float64)
+    return float(sizes.sum() / sizes.size), float((masses * sizes).sum() / masses.sum())

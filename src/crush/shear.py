@@ -1,0 +1,365 @@
+"""Many crushable particles under simple shear with Lees-Edwards boundaries (paper 3.2).
+
+Setup (``setup``): M bonded particles from the factory, each turned by a random angle,
+placed without overlap of their circles (diameter D) at random in a periodic square box at
+a low macroscopic fraction (random sequential addition), brought in one jump to the point
+where the two closest circles touch, then compressed to the target macroscopic area
+fraction ``phi_M = sum(pi D^2/4) / L^2`` with the dynamics running: every few steps the
+box shrinks by a small factor and every particle is moved rigidly with its centre of mass
+(the particles are never strained by the box), at a rate set by the speed at which
+neighbouring centres approach (``compress_speed``, well below the breakage threshold
+V_c ~ 1e-2). The box is then held fixed for ``settle_time`` and the velocities are set to
+zero. Bonds can break where particles press on each other; the setup reports how many did.
+
+Run (``run_shear``): the particles start with their centres of mass on the linear profile
+``v_x = gamma_dot (y - L/2)`` (each particle moves rigidly: a velocity gradient inside a
+particle would load its bonds through the dashpots); the image offset and velocity jump
+follow Lees & Edwards. Time series every ``sample_strain``: strain, P_xy, P = (P_xx +
+P_yy)/2 (pressure tensor, compression positive; under this shear P_xy < 0 and the shear
+stress is -P_xy), kinetic energy relative to the profile, N_bond, number mean fragment
+size <k> and mass-weighted <k>_m; snapshots at given strains; the fragment size
+distribution at the end.
+"""
+
+import os
+import pickle
+import time
+
+import numpy as np
+import xarray as xr
+
+from .engine import Discs, Simulation, stress_tensor
+from .kernels.fragments import label_fragments, mean_fragment_sizes
+from .kernels.geometry import LEES_EDWARDS, make_box
+from .packing import PackingError, fire_relax
+from .params import ContactLaw
+
+#: rigid shift [d] of a particle relative to its neighbours in one step of the compression
+SHIFT_PER_STEP = 2e-4
+
+
+class SetupError(RuntimeError):
+    """The particles could not be placed or compressed as asked."""
+
+
+def fragment_stats(labels, m):
+    """``(<k>, <k>_m, sizes)`` of a fragment labelling: number mean and mass-weighted mean
+    fragment size [discs] (``kernels.fragments.mean_fragment_sizes``) and the sizes."""
+    sizes = np.bincount(labels)
+    k_mean, k_mass = mean_fragment_sizes(sizes, np.bincount(labels, weights=m))
+    return k_mean, k_mass, sizes
+
+
+def _min_image(d, side):
+    return d - np.round(d / side) * side
+
+
+def _place_rsa(radii, side, rng, tries=100_000):
+    """Random sequential addition of circles of ``radii`` [d] in a periodic square."""
+    centres = np.zeros((len(radii), 2))
+    for k, r in enumerate(radii):
+        for _ in range(tries):
+            c = rng.random(2) * side
+            gap = np.hypot(*_min_image(centres[:k] - c, side).T) - (radii[:k] + r)
+            if np.all(gap > 0):
+                centres[k] = c
+                break
+        else:
+            raise SetupError(f"could not place circle {k} of {len(radii)} without overlap in "
+                             f"a box of side {side:.4g} d")
+    return centres
+
+
+def _precompress(centres, radii, side, target_side, factor=0.98, refine=4, margin=0.05):
+    """Compress circles of ``radii`` [d] (plus ``margin``) in a periodic square as soft
+    frictionless discs: shrink the box by ``factor``, relax the overlaps with FIRE, repeat
+    until the box reaches ``target_side`` or the circles jam (FIRE cannot remove the
+    overlaps: the last overlap-free state is kept and the step is halved, ``refine``
+    times). Returns ``(centres, side)``."""
+    unit = 2.0 * float(np.mean(radii))  # FIRE in units of the circles' diameter
+    x, y = centres[:, 0] / unit, centres[:, 1] / unit
+    rad = (radii + margin) / unit
+    side, target_side = side / unit, target_side / unit
+    while side > target_side and refine >= 0:
+        new = max(target_side, side * factor)
+        tx, ty = x * new / side, y * new / side
+        try:
+            fire_relax(tx, ty, rad, make_box(LEES_EDWARDS, new, new, 0.0, 0.0),
+                       tol=1e-3 * margin / unit, max_steps=3_000)
+        except PackingError:
+            factor, refine = np.sqrt(factor), refine - 1
+            continue
+        x, y, side = tx, ty, new
+    return unit * np.column_stack([x, y]), unit * side
+
+
+def body_centres(discs, side):
+    """Centre of mass of each crushable particle (by ``discs.body``) in a periodic square
+    of side ``side`` [d] with zero image offset, shape (M, 2), in [0, side)."""
+    body = discs.body
+    first = np.zeros(body.max() + 1, np.int64)
+    first[body[::-1]] = np.arange(body.size)[::-1]
+    mass = np.bincount(body, weights=discs.m)
+    out = np.empty((mass.size, 2))
+    for col, coord in enumerate((discs.x, discs.y)):
+        ref = coord[first]
+        rel = _min_image(coord - ref[body], side)
+        out[:, col] = (ref + np.bincount(body, weights=discs.m * rel) / mass) % side
+    return out
+
+
+def _rescale(discs, side, new_side):
+    """Scale the particles' centres of mass by new_side/side, each particle moved rigidly,
+    positions wrapped into the new box."""
+    com = body_centres(discs, side)
+    scale = new_side / side
+    for col, coord in enumerate((discs.x, discs.y)):
+        c = com[discs.body, col]
+        coord[:] = (scale * c + _min_image(coord - c, side)) % new_side
+
+
+def assemble(particles, phi_M, seed, phi_start=0.4, phi_pre=None):
+    """M particles turned at random and placed at random (no overlap of their circles),
+    then packed closer as soft discs (``_precompress``) up to the macroscopic fraction
+    ``phi_pre`` (default ``phi_M``) or until the circles jam, whichever comes first.
+
+    ``particles``: list of ``(Packing, (bi, bj, L0))``. Returns ``(discs, bonds, side)``.
+    """
+    rng = np.random.default_rng(seed)
+    area = sum(np.pi * p.D**2 / 4 for p, _ in particles)
+    reach = np.array([np.max(np.hypot(p.x, p.y) + p.d / 2) for p, _ in particles])
+    target = float(np.sqrt(area / phi_M))
+    side = float(np.sqrt(np.sum(np.pi * reach**2) / min(phi_start, phi_M)))
+    centres = _place_rsa(reach, side, rng)
+    pre_side = target if phi_pre is None else float(np.sqrt(area / min(phi_pre, phi_M)))
+    centres, side = _precompress(centres, reach, side, pre_side)
+    xs, ys, ds, body, bi, bj, rest = [], [], [], [], [], [], []
+    offset = 0
+    for k, ((p, bonds), c) in enumerate(zip(particles, centres)):
+        a = rng.random() * 2 * np.pi
+        ca, sa = np.cos(a), np.sin(a)
+        xs.append((c[0] + ca * p.x - sa * p.y) % side)
+        ys.append((c[1] + sa * p.x + ca * p.y) % side)
+        ds.append(p.d)
+        body.append(np.full(p.n, k, np.int32))
+        bi.append(bonds[0] + offset)
+        bj.append(bonds[1] + offset)
+        rest.append(bonds[2])
+        offset += p.n
+    discs = Discs.make(np.concatenate(xs), np.concatenate(ys), np.concatenate(ds),
+                       body=np.concatenate(body))
+    bonds = (np.concatenate(bi), np.concatenate(bj), np.concatenate(rest))
+    return discs, bonds, side
+
+
+def macroscopic_fraction(particles, side):
+    """phi_M = sum(pi D^2 / 4) / L^2 of the particles' circles in the box of side L [d]."""
+    return float(sum(np.pi * p.D**2 / 4 for p, _ in particles) / side**2)
+
+
+def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3,
+          settle_time=500.0, phi_start=0.4, progress=None):
+    """Build the sheared system at macroscopic fraction ``phi_M`` (module docstring).
+
+    ``particles``: list of ``(Packing, (bi, bj, L0))``; ``compress_speed``
+    [d sqrt(k_n/m)]: approach speed of neighbouring centres in the compression;
+    ``settle_time`` [sqrt(m/k_n)]: run with the box fixed afterwards. ``progress(phi_M,
+    n_bond, P)`` is called as the compression goes. Returns ``(discs, bonds, side, info)``:
+    positions in [0, side)^2, zero velocities, ``info`` the bonds before and after, the
+    time spent, the pressure and largest overlap after settling.
+    """
+    if not 0 < phi_M < 1:
+        raise ValueError(f"phi_M must lie in (0, 1), got {phi_M}")
+    if not compress_speed > 0:
+        raise ValueError(f"compress_speed must be > 0, got {compress_speed}")
+    discs, bonds, side = assemble(particles, phi_M, seed, phi_start)
+    target = float(np.sqrt(sum(np.pi * p.D**2 / 4 for p, _ in particles) / phi_M))
+    D_mean = float(np.mean([p.D for p, _ in particles]))
+    strain_rate = compress_speed / D_mean  # 1/L dL/dt [sqrt(k_n/m)]
+    every = max(1, int(SHIFT_PER_STEP / (compress_speed * dt)))
+    box = make_box(LEES_EDWARDS, side, side, 0.0, 0.0)
+    sim = Simulation(discs, law, dt, box=box, bonds=bonds)
+    n0 = sim.pairs.n_intact()
+    phi_jump = macroscopic_fraction(particles, side)
+    while box[1] > target:
+        new = max(target, box[1] * (1.0 - strain_rate * every * dt))
+        _rescale(discs, box[1], new)
+        box[1] = box[2] = new
+        sim.refresh()
+        sim.run(every)
+        if progress is not None:
+            p = stress_tensor(sim, new * new)
+            progress(macroscopic_fraction(particles, new), sim.pairs.n_intact(),
+                     0.5 * (p[0, 0] + p[1, 1]))
+    t_compress = sim.t
+    sim.run(int(round(settle_time / dt)))
+    p = stress_tensor(sim, box[1] * box[2])
+    info = {"bonds_initial": n0, "bonds_after_setup": int(sim.pairs.n_intact()),
+            "phi_M_precompressed": phi_jump, "compression_time": t_compress,
+            "settle_time": sim.t - t_compress, "P_settled": 0.5 * (p[0, 0] + p[1, 1]),
+            "kinetic_settled": discs.kinetic_energy(),
+            "max_overlap": sim.max_overlap(), "L": float(box[1])}
+    discs.vx[:] = discs.vy[:] = discs.w[:] = 0.0
+    return discs, sim.pairs.bonds(), float(box[1]), info
+
+
+def com_profile_velocities(discs, rate, side):
+    """Give every particle (``discs.body``) the velocity of the linear profile
+    ``v_x = rate (y - side/2)`` at its centre of mass, no spin: each moves rigidly.
+
+    The image offset must be zero (start of a run). A particle that straddles the sheared
+    boundary has its wrapped discs in the image below or above; those carry the velocity
+    of that image of the centre (the Lees-Edwards jump), so the particle is rigid across
+    the boundary."""
+    cy = body_centres(discs, side)[discs.body, 1]
+    cy_image = discs.y - _min_image(discs.y - cy, side)  # the centre's image next to the disc
+    discs.vx[:] = rate * (cy_image - side / 2)
+    discs.vy[:] = 0.0
+    discs.w[:] = 0.0
+
+
+def observe(sim, side, rate):
+    """One sample of the shear observables (module docstring) as a dict."""
+    s = sim.discs
+    p = stress_tensor(sim, side * side, rate, side / 2)
+    bi, bj, _ = sim.pairs.bonds()
+    labels, _ = label_fragments(s.n, bi, bj)
+    k_mean, k_mass, _ = fragment_stats(labels, s.m)
+    ux = s.vx - rate * (s.y - side / 2)
+    kinetic = 0.5 * float(np.sum(s.m * (ux**2 + s.vy**2)) + np.sum(s.inertia * s.w**2))
+    return {"strain": rate * sim.t, "P_xy": p[0, 1], "P": 0.5 * (p[0, 0] + p[1, 1]),
+            "kinetic": kinetic, "n_bond": int(bi.size), "k_mean": k_mean, "k_mass": k_mass}
+
+
+def _snapshot(sim, rate):
+    bi, bj, _ = sim.pairs.bonds()
+    labels, _ = label_fragments(sim.discs.n, bi, bj)
+    return (rate * sim.t, sim.discs.x.copy(), sim.discs.y.copy(), labels)
+
+
+def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=0.04,
+              sample_strain=0.01, snapshot_strains=(), restart=None, checkpoint=None,
+              checkpoint_every_s=600.0, progress=None):
+    """Shear at ``rate`` [sqrt(k_n/m)] to ``strain_end``; returns an ``xr.Dataset``.
+
+    ``discs``, ``bonds``, ``side`` [d]: from ``setup`` (velocities are set here), or
+    ignored when ``restart`` is given: the state passed to ``checkpoint``, from which the
+    run continues bitwise as if it had never stopped. ``checkpoint(state)`` is called
+    after the first sample at least ``checkpoint_every_s`` seconds of wall time after the
+    last one (0: after every sample). ``progress(t, n_bond)``: a ``crush.progress.Progress``.
+    """
+    if not rate > 0:
+        raise ValueError(f"shear rate must be > 0, got {rate}")
+    if not strain_end > 0:
+        raise ValueError(f"strain_end must be > 0, got {strain_end}")
+    if any(not 0 <= g <= strain_end for g in snapshot_strains):
+        raise ValueError(f"snapshot strains {list(snapshot_strains)} must lie in "
+                         f"[0, strain_end = {strain_end:g}]")
+    every = max(1, int(round(sample_strain / rate / dt)))
+    total = int(np.ceil(strain_end / rate / dt))
+    snap_steps = sorted({min(total, int(round(g / rate / dt))) for g in snapshot_strains})
+    if restart is None:
+        discs = discs.copy()
+        com_profile_velocities(discs, rate, side)
+        box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
+        sim = Simulation(discs, law, dt, box=box, bonds=bonds)
+        series, snaps, snap_done = [observe(sim, side, rate)], [], -1
+    else:
+        discs = restart["discs"].copy()
+        sim = Simulation(discs, law, dt, box=restart["sim"]["box"], bonds=restart["bonds"],
+                         restart=restart["sim"])
+        series, snaps = [dict(row) for row in restart["series"]], list(restart["snaps"])
+        snap_done = restart["snap_done"]
+        snap_steps = [k for k in snap_steps if k > snap_done]
+    last_ck = time.perf_counter()
+    while True:
+        while snap_steps and snap_steps[0] <= sim.steps:
+            snaps.append(_snapshot(sim, rate))
+            snap_done = snap_steps.pop(0)
+        if sim.steps >= total:
+            break
+        nxt = min(total, (sim.steps // every + 1) * every, *snap_steps[:1])
+        sim.run(nxt - sim.steps)
+        if sim.steps % every == 0 or sim.steps == total:
+            series.append(observe(sim, side, rate))
+            if progress is not None:
+                progress(sim.t, series[-1]["n_bond"])
+            if (checkpoint is not None and sim.steps < total
+                    and time.perf_counter() - last_ck >= checkpoint_every_s):
+                checkpoint({"sim": sim.checkpoint(), "discs": sim.discs.copy(),
+                            "bonds": sim.pairs.bonds(), "series": [dict(r) for r in series],
+                            "snaps": list(snaps),
+                            "snap_done": snap_done})
+                last_ck = time.perf_counter()
+    if progress is not None:
+        progress.done(sim.t, series[-1]["n_bond"])
+    return _dataset(sim, series, snaps, side, rate)
+
+
+def write_checkpoint(path, state, key):
+    """Save a ``run_shear`` checkpoint atomically (a temporary file, then ``os.replace``);
+    ``key`` identifies the run (inputs and parameters) it belongs to."""
+    tmp = f"{path}.tmp"
+    with open(tmp, "wb") as fh:
+        pickle.dump({"key": key, "state": state}, fh, protocol=pickle.HIGHEST_PROTOCOL)
+    os.replace(tmp, path)
+
+
+def read_checkpoint(path, key):
+    """The state saved at ``path`` if there is one for the run ``key``, else None (with
+    the reason as the second value)."""
+    if not os.path.exists(path):
+        return None, "no checkpoint"
+    with open(path, "rb") as fh:
+        saved = pickle.load(fh)
+    if saved.get("key") != key:
+        return None, f"checkpoint {path} is from another run (inputs or parameters changed)"
+    return saved["state"], f"resuming from {path} at t = {saved['state']['sim']['t']:.6g}"
+
+
+def _dataset(sim, series, snaps, side, rate):
+    s = sim.discs
+    bi, bj, _ = sim.pairs.bonds()
+    labels, _ = label_fragments(s.n, bi, bj)
+    _, _, sizes = fragment_stats(labels, s.m)
+    hist = np.bincount(sizes)
+
+    def col(k):
+        return np.array([row[k] for row in series])
+
+    def var(dims, data, units, long_name, **kw):
+        return xr.Variable(dims, data, {"units": units, "long_name": long_name, **kw})
+
+    n_snap = len(snaps)
+    data = {
+        "strain": var("time", col("strain"), "1", "shear strain gamma_dot t"),
+        "time": var("time", col("strain") / rate, "sqrt(m/k_n)", "time"),
+        "P_xy": var("time", col("P_xy"), "k_n", "pressure tensor P_xy (compression "
+                    "positive; shear stress is -P_xy)"),
+        "P": var("time", col("P"), "k_n", "pressure (P_xx + P_yy)/2"),
+        "kinetic_energy": var("time", col("kinetic"), "k_n d^2",
+                              "kinetic energy relative to the linear profile"),
+        "n_bond": var("time", col("n_bond"), "1", "intact bonds N_bond"),
+        "k_mean": var("time", col("k_mean"), "1", "number mean fragment size <k> [discs]"),
+        "k_mass": var("time", col("k_mass"), "1", "mass-weighted mean fragment size [discs]"),
+        "fragment_size": var("size", np.arange(hist.size), "1", "fragment size k [discs]"),
+        "fragment_count": var("size", hist, "1", "number of fragments of size k at the end"),
+        "diameter": var("disc", s.d, "d", "disc diameter"),
+        "body": var("disc", s.body, "1", "crushable particle the disc was built into"),
+        "snapshot_strain": var("snapshot", np.array([x[0] for x in snaps]), "1",
+                               "strain of the snapshot"),
+        "snap_x": var(("snapshot", "disc"), np.array([x[1] for x in snaps]).reshape(n_snap, s.n),
+                      "d", "disc centre x"),
+        "snap_y": var(("snapshot", "disc"), np.array([x[2] for x in snaps]).reshape(n_snap, s.n),
+                      "d", "disc centre y"),
+        "fragment": var(("snapshot", "disc"), np.array([x[3] for x in snaps]).reshape(n_snap, s.n),
+                        "1", "fragment label"),
+        "L": var((), side, "d", "side of the periodic square box"),
+        "gamma_dot": var((), rate, "sqrt(k_n/m)", "shear rate"),
+        "dt": var((), sim.dt, "sqrt(m/k_n)", "time step"),
+        "n_particles": var((), int(s.body.max()) + 1, "1", "crushable particles M"),
+        "N": var((), s.n // (int(s.body.max()) + 1), "1", "constituents per particle"),
+        "phi": var((), float(np.sum(s.d**2) * np.pi / 4 / side**2), "1",
+                   "area fraction of the discs"),
+    }
+    return xr.Dataset(data, attrs={"title": "crush: crushable particles under shear"})

@@ -1,0 +1,123 @@
+"""Many crushable particles under Lees-Edwards shear (crush.shear): the setup, the start on
+the shear profile, fragment statistics, resuming from a checkpoint, and the paper's trend
+(more breakage at a higher rate)."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from crush import shear
+from crush.kernels.geometry import LEES_EDWARDS, make_box, min_image_array
+from crush.packing import bonded_particle, particle_diameter
+
+N, M, PHI_M = 160, 8, 0.82  # 8 circles jam near 0.79-0.80 (20 near 0.82-0.83)
+
+
+@pytest.fixture(scope="module")
+def particles():
+    return [bonded_particle(N, 100 + k)[:2] for k in range(M)]
+
+
+@pytest.fixture(scope="module")
+def system(particles):
+    return shear.setup(particles, PHI_M, seed=1, settle_time=200.0)
+
+
+def test_setup_reaches_the_macroscopic_fraction_with_particles_pressing(particles, system):
+    """The box has the side of phi_M exactly; no disc overlaps by more than 2 % of d (the
+    overlaps of particles pressed at P ~ 1e-4 k_n are ~1e-2 d); the pressure is positive
+    (the particles touch and press); almost all bonds survive (under 3 %); at rest."""
+    discs, bonds, side, info = system
+    D = particle_diameter(N, 0.8)
+    assert side == pytest.approx(np.sqrt(M * np.pi * D**2 / 4 / PHI_M), rel=1e-12)
+    assert shear.macroscopic_fraction(particles, side) == pytest.approx(PHI_M, rel=1e-12)
+    assert np.all((discs.x >= 0) & (discs.x < side) & (discs.y >= 0) & (discs.y < side))
+    assert info["max_overlap"] < 0.02
+    assert info["P_settled"] > 0
+    assert info["bonds_after_setup"] >= 0.97 * info["bonds_initial"]
+    assert bonds[0].size == info["bonds_after_setup"]
+    assert not np.any(discs.vx) and not np.any(discs.vy) and not np.any(discs.w)
+
+
+def test_setup_rejects_bad_parameters(particles):
+    with pytest.raises(ValueError, match="phi_M"):
+        shear.setup(particles, 1.2, seed=0)
+    with pytest.raises(ValueError, match="compress_speed"):
+        shear.setup(particles, 0.8, seed=0, compress_speed=0.0)
+
+
+def test_start_moves_every_particle_rigidly_on_the_profile(system):
+    """Every bonded pair has zero relative velocity once the Lees-Edwards jump is counted
+    for pairs across the sheared boundary, and each particle's centre moves at
+    rate (y_c - L/2)."""
+    discs, (bi, bj, _), side, _ = system
+    d = discs.copy()
+    rate = 1e-3
+    shear.com_profile_velocities(d, rate, side)
+    box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
+    dy = d.y[bi] - d.y[bj]
+    crossing = np.floor(dy / side + 0.5)
+    assert np.any(crossing != 0), "no particle straddles the sheared boundary in this setup"
+    dvx = d.vx[bi] - d.vx[bj] - crossing * box[4]
+    np.testing.assert_allclose(dvx, 0.0, atol=1e-15)
+    centres = shear.body_centres(d, side)
+    for k in range(M):
+        inside = (d.body == k) & (np.abs(d.y - centres[k, 1]) < 0.25 * side)
+        np.testing.assert_allclose(d.vx[inside], rate * (centres[k, 1] - side / 2), rtol=1e-12)
+    dx, _ = min_image_array(d.x[bi] - d.x[bj], dy, box)
+    assert np.all(np.abs(dx) < 2.0)  # bonded partners stay neighbours in the minimum image
+
+
+def test_fragment_stats_by_hand():
+    """Discs 0-1-2 bonded (masses 1, 1, 1.96), disc 3 alone (1.96): fragments of 3 and 1
+    discs; <k> = 2, mass-weighted <k> = (3.96 * 3 + 1.96 * 1) / 5.92."""
+    from crush.kernels.fragments import label_fragments
+
+    labels, _ = label_fragments(4, np.array([0, 1]), np.array([1, 2]))
+    k_mean, k_mass, sizes = shear.fragment_stats(labels, np.array([1.0, 1.0, 1.96, 1.96]))
+    assert sizes.tolist() == [3, 1]
+    assert k_mean == 2.0
+    assert k_mass == pytest.approx((3.96 * 3 + 1.96) / 5.92, rel=1e-14)
+
+
+def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path):
+    """Interrupted after a checkpoint, then resumed from the file: the dataset is identical
+    (bitwise) to the run that never stopped, snapshots included."""
+    discs, bonds, side, _ = system
+    kw = dict(rate=10**-2.5, strain_end=0.06, sample_strain=0.01, snapshot_strains=(0.0, 0.05))
+    whole = shear.run_shear(discs, bonds, side, **kw)
+
+    path = tmp_path / "run.ckpt"
+    key = {"run": "test"}
+    saved = []
+
+    def checkpoint(state):
+        shear.write_checkpoint(path, state, key)
+        saved.append(state["sim"]["t"])
+        if len(saved) == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        shear.run_shear(discs, bonds, side, checkpoint=checkpoint, checkpoint_every_s=0.0, **kw)
+    state, why = shear.read_checkpoint(path, key)
+    assert state is not None, why
+    assert shear.read_checkpoint(path, {"run": "other"})[0] is None
+    resumed = shear.run_shear(None, None, side, restart=state, **kw)
+    xr.testing.assert_identical(resumed, whole)
+    assert len(saved) == 3 and whole.sizes["snapshot"] == 2
+    assert 0.06 <= float(whole.strain[-1]) < 0.06 + kw["rate"] * float(whole.dt)
+    np.testing.assert_allclose(whole.snapshot_strain, [0.0, 0.05], atol=kw["rate"] * 0.04)
+
+
+def test_higher_rate_breaks_more(system):
+    """The paper's finding at the start of shear: at the same strain, the mean fragment
+    size has fallen further at gamma_dot* = 10^-2.5 than at 10^-3.5."""
+    discs, bonds, side, _ = system
+    fast = shear.run_shear(discs, bonds, side, 10**-2.5, 0.2, sample_strain=0.1)
+    slow = shear.run_shear(discs, bonds, side, 10**-3.5, 0.2, sample_strain=0.1)
+    assert fast.k_mean[0] == slow.k_mean[0]
+    assert fast.k_mean[-1] < slow.k_mean[-1] < slow.k_mean[0]
+    assert fast.n_bond[-1] < slow.n_bond[-1]
+    for ds in (fast, slow):
+        assert ds.P_xy.attrs["units"] == "k_n" and np.all(np.isfinite(ds.P_xy))
+        assert float(ds.P_xy[1:].mean()) < 0  # compression-positive convention: P_xy < 0
