@@ -1,6 +1,7 @@
-# crush: two-body collisions of crushable particles (Ishikawa & Takada, section 3.1).
+# crush: crushable particles, two-body collisions and many-body shear (Ishikawa & Takada,
+# sections 3.1 and 3.2).
 #   snakemake --cores 2                 everything (config/config.yaml)
-#   snakemake --cores 2 fig3            only what Fig. 3 needs (targets: fig1 ... fig4,
+#   snakemake --cores 2 fig3            only what Fig. 3 needs (targets: fig1 ... fig6,
 #                                       threshold, all)
 #   snakemake --report results/report.html
 # Rules by stage in workflow/rules/, helpers and config validation in common.smk.
@@ -19,6 +20,7 @@ report: "workflow/report/workflow.rst"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/packing.smk"
 include: "workflow/rules/collision.smk"
+include: "workflow/rules/shear.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
 
@@ -27,10 +29,13 @@ localrules:
     all,
     collision_table,
     threshold_table,
+    shear_table,
     fig1,
     fig2,
     fig3,
     fig4,
+    fig5,
+    fig6,
     threshold,
 
 
@@ -44,3 +49,6 @@ rule all:
         rules.threshold.output,
         rules.collision_table.output,
         rules.threshold_table.output,
+        rules.fig5.output,
+        rules.fig6.output,
+        rules.shear_table.output,

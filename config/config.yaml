@@ -1,4 +1,4 @@
-# Small default configuration: the whole study (Figs. 1-4 and the threshold) at N = 500
+# Small default configuration: the whole study (Figs. 1-6, the threshold, the tables) at N = 500
 # constituents per crushable particle, 3 samples; `snakemake --cores 2` runs it.
 # Every key is described in workflow/schemas/config.schema.yaml (reduced units: d = 1,
 # m = 1, k_n = 1). Write floats with a dot (5.0e-3, not 5e-3).
@@ -39,3 +39,29 @@ fig1:               # snapshots of the run (V, b, sample) at t = 0 and t = 150 d
 fig2:
   V: [0.004, 0.008, 0.012, 0.02, 0.032]
   b: 0.0
+
+shear:              # many-body shear (paper 3.2): M particles of N discs, Lees-Edwards
+  N: [200]          # paper: [500, 1000]
+  M: 20
+  samples: 2        # sample s: particle seeds seed_base + sM ... + M - 1, placement seed s
+  seed_base: 1000
+  phi_M: 0.85       # above the jamming of the 20 circles (0.82-0.83): particles press
+  rates_log10: [-2.5, -3.5, -4.5]
+  strain_end: 0.5   # paper: 10 (config/paper.yaml); ~4 min of the default run on 2 cores
+  sample_strain: 0.005
+  snapshot_strains: [0.0, 0.5]
+  dt: 0.04
+  compress_speed: 1.0e-3
+  settle_time: 200.0
+  checkpoint_minutes: 5.0
+
+fig5:               # snapshots of the run (N, rate, sample) at the strains
+  N: 200
+  rate_log10: -4.0
+  sample: 0
+  strains: [0.0, 0.5]
+
+fig6:
+  N: 200
+  rates_log10: [-2.5, -3.5, -4.5]
+  smooth_strain: 0.025

@@ -40,3 +40,29 @@ fig1:               # the paper's Fig. 1: V* = 3.2e-2, b = 0.6 D, t = 0 and 150 
 fig2:
   V: [0.002, 0.004, 0.008, 0.012, 0.02, 0.032, 0.06]
   b: 0.0
+
+shear:              # the paper's section 3.2: 20 particles of 500 and 1000 discs, to strain 10
+  N: [500, 1000]
+  M: 20
+  samples: 10
+  seed_base: 1000
+  phi_M: 0.85
+  rates_log10: [-2.5, -3.5, -4.5]
+  strain_end: 10.0
+  sample_strain: 0.01
+  snapshot_strains: [0.0, 1.0, 5.0, 10.0]
+  dt: 0.04
+  compress_speed: 1.0e-3
+  settle_time: 500.0
+  checkpoint_minutes: 30.0
+
+fig5:               # the paper's Fig. 5: gamma_dot* = 1e-4, strains 0 and 10
+  N: 1000
+  rate_log10: -4.0
+  sample: 0
+  strains: [0.0, 10.0]
+
+fig6:
+  N: 1000
+  rates_log10: [-2.5, -3.5, -4.5]
+  smooth_strain: 0.1

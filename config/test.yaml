@@ -39,3 +39,29 @@ fig1:
 fig2:
   V: [0.01, 0.03]
   b: 0.0
+
+shear:              # 4 particles of 160 discs (120 jams in the factory for some seeds), two rates, a short strain
+  N: [160]
+  M: 4
+  samples: 1
+  seed_base: 1000
+  phi_M: 0.75
+  rates_log10: [-2.0, -2.5]
+  strain_end: 0.05
+  sample_strain: 0.005
+  snapshot_strains: [0.0, 0.05]
+  dt: 0.04
+  compress_speed: 1.0e-3
+  settle_time: 20.0
+  checkpoint_minutes: 5.0
+
+fig5:
+  N: 160
+  rate_log10: -2.0
+  sample: 0
+  strains: [0.0, 0.05]
+
+fig6:
+  N: 160
+  rates_log10: [-2.0, -2.5]
+  smooth_strain: 0.01

@@ -14,6 +14,7 @@ import time
 import warnings
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import xarray as xr
@@ -75,8 +76,28 @@ def label(x):
     return f"{x:g}"
 
 
+def shear_jobs(cfg, target):
+    """Jobs of the shear rules that ``target`` (fig5, fig6, shear_table, all) needs."""
+    sh, fig5, fig6 = cfg["shear"], cfg["fig5"], cfg["fig6"]
+    s, m = sh["samples"], sh["M"]
+    if target == "fig5":
+        return {"grain": m, "shear_setup": 1, "shear_run": 1, "fig5": 1}
+    if target == "fig6":
+        return {"grain": m * s, "shear_setup": s, "shear_run": len(fig6["rates_log10"]) * s,
+                "fig6": 1}
+    runs = {(n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(s)}
+    jobs = {"grain": m * s * len(sh["N"]), "shear_setup": s * len(sh["N"]),
+            "shear_run": len(runs), "shear_table": 1}
+    if target == "all":
+        runs.add((fig5["N"], fig5["rate_log10"], fig5["sample"]))
+        jobs.update(shear_run=len(runs), fig5=1, fig6=1)
+    return jobs
+
+
 def expected_jobs(cfg, target):
     """Jobs per rule that ``target`` needs from scratch, computed from the config."""
+    if target in ("fig5", "fig6", "shear_table"):
+        return shear_jobs(cfg, target)
     s = cfg["samples"]
     grid = len(cfg["collision"]["V"]) * len(cfg["collision"]["b"]) * s
     packings = {"place": 2 * s, "relax": 2 * s, "bond": 2 * s}
@@ -93,7 +114,7 @@ def expected_jobs(cfg, target):
         return {**packings, "collide": grid, **tables, "threshold": 1}
     assert target == "all"
     return {**packings, "collide": grid, **tables, "fig1": 1, "fig2": 1, "fig3": 1,
-            "fig4": 1, "threshold": 1, "all": 1}
+            "fig4": 1, "threshold": 1, **shear_jobs(cfg, "all"), "all": 1}
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +125,7 @@ def clean(tmp_path_factory):
 
 # --- dry runs -------------------------------------------------------------------------
 
-TARGETS = ["all", "fig1", "fig2", "fig3", "fig4", "threshold"]
+TARGETS = ["all", "fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "shear_table"]
 
 
 @pytest.mark.parametrize("target", TARGETS)
@@ -168,6 +189,17 @@ BAD_CONFIGS = [
     ({"fig1": {"sample": 3}}, "fig1.sample"),
     ({"fig2": {"V": [0.004, 0.07]}}, "fig2.V"),
     ({"fig2": {"b": 0.5}}, "fig2.b"),
+    ({"shear": {"N": [99]}}, "shear.N[0]"),
+    ({"shear": {"M": 1}}, "shear.M"),
+    ({"shear": {"phi_M": 1.0}}, "shear.phi_M"),
+    ({"shear": {"rates_log10": [-2.5, 0.0]}}, "shear.rates_log10[1]"),
+    ({"shear": {"dt": 0.1}}, "shear.dt"),
+    ({"shear": {"snapshot_strains": [0.0, 0.7]}}, "shear.snapshot_strains"),
+    ({"shear": {"bogus": 1}}, "shear.bogus"),
+    ({"fig5": {"N": 500}}, "fig5.N"),
+    ({"fig5": {"sample": 2}}, "fig5.sample"),
+    ({"fig5": {"strains": [0.0, 0.25]}}, "fig5.strains"),
+    ({"fig6": {"rates_log10": [-2.5, -4.0]}}, "fig6.rates_log10"),
 ]
 
 
@@ -224,11 +256,11 @@ def grid(cfg):
 def test_e2e_targets_exist(e2e):
     work, cfg, _, _ = e2e
     res = work / "results"
-    for name in ("fig1", "fig2", "fig3", "fig4", "threshold"):
+    for name in ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6"):
         for ext in ("png", "pdf"):
             path = res / "figures" / f"{name}.{ext}"
             assert path.stat().st_size > 1000, path
-    for name in ("collisions", "threshold"):
+    for name in ("collisions", "threshold", "shear"):
         assert (res / "tables" / f"{name}.csv").exists()
         assert (res / "tables" / f"{name}.units.csv").exists()
     for seed in range(2 * cfg["samples"]):
@@ -248,7 +280,9 @@ def test_e2e_targets_exist(e2e):
 def test_e2e_netcdf_units_and_provenance(e2e):
     work, cfg, _, _ = e2e
     files = sorted((work / "results").rglob("*.nc"))
-    assert len(files) == 3 * 2 * cfg["samples"] + len(grid(cfg))
+    sh = cfg["shear"]
+    shear_files = len(sh["N"]) * sh["samples"] * (sh["M"] + 1) + len(shear_grid(cfg))
+    assert len(files) == 3 * 2 * cfg["samples"] + len(grid(cfg)) + shear_files
     for path in files:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             for name, var in ds.variables.items():
@@ -258,8 +292,11 @@ def test_e2e_netcdf_units_and_provenance(e2e):
             for key in ("Conventions", "source", "history", "seed", "date_created"):
                 assert key in ds.attrs, f"{path.name}: no {key}"
             assert "git" in ds.attrs["source"]
-            assert ds.attrs["config.packing.N"] == cfg["packing"]["N"]
-            assert ds.attrs["config.packing.phi"] == cfg["packing"]["phi"]
+            if "shear" in path.parts:
+                assert ds.attrs["config.packing.N"] in cfg["shear"]["N"]
+            else:
+                assert ds.attrs["config.packing.N"] == cfg["packing"]["N"]
+                assert ds.attrs["config.packing.phi"] == cfg["packing"]["phi"]
     # a collision file: its own run in config.*, the history of both bodies before it
     v, b, s = cfg["fig1"]["V"], cfg["fig1"]["b"], cfg["fig1"]["sample"]
     path = work / "results" / "collision" / f"V{label(v)}_b{label(b)}_s{s}.nc"
@@ -281,6 +318,91 @@ def test_e2e_netcdf_units_and_provenance(e2e):
         assert float(ds.V) == v and float(ds.b) == b
 
 
+def shear_grid(cfg):
+    sh, fig5 = cfg["shear"], cfg["fig5"]
+    runs = {(n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(sh["samples"])}
+    return runs | {(fig5["N"], fig5["rate_log10"], fig5["sample"])}
+
+
+def shear_path(work, n, rate, sample):
+    return work / "results" / "shear" / "runs" / f"N{n}" / f"rate1e{rate:g}_s{sample}.nc"
+
+
+def test_e2e_shear_run_provenance_and_series(e2e):
+    """A shear run: its config (setup and run keys), the history of its M particles and
+    the setup, the series with units, the snapshots Fig. 5 needs."""
+    work, cfg, _, _ = e2e
+    sh, fig5 = cfg["shear"], cfg["fig5"]
+    path = shear_path(work, fig5["N"], fig5["rate_log10"], fig5["sample"])
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        assert ds.attrs["config.shear.phi_M"] == sh["phi_M"]
+        assert ds.attrs["config.shear.rate_log10"] == fig5["rate_log10"]
+        assert ds.attrs["config.shear.strain_end"] == sh["strain_end"]
+        history = ds.attrs["history"].splitlines()
+        seeds = range(sh["seed_base"], sh["seed_base"] + sh["M"])
+        assert all(sum(f"grain: seed {seed}," in line for line in history) == 1 for seed in seeds)
+        assert "shear_setup:" in history[-2] and "shear_run:" in history[-1]
+        assert float(ds.gamma_dot) == pytest.approx(10 ** fig5["rate_log10"], rel=1e-12)
+        assert float(ds.strain[0]) == 0.0 and float(ds.strain[-1]) >= sh["strain_end"]
+        assert ds.P_xy.attrs["units"] == "k_n" and "shear stress is -P_xy" in ds.P_xy.attrs["long_name"]
+        assert ds["snapshot_strain"].values == pytest.approx(sh["snapshot_strains"], abs=1e-3)
+        assert int(ds.n_particles) == sh["M"] and ds.sizes["disc"] == sh["M"] * fig5["N"]
+        assert np.all(np.diff(ds.n_bond.values) <= 0)  # bonds only break
+
+
+def test_e2e_shear_run_resumes_after_interruption(e2e, tmp_path):
+    """Kill a shear run (the whole Snakemake process group) once it has written a
+    checkpoint; the same rule started again resumes there and writes the same series and
+    snapshots as the run that was never stopped."""
+    import os
+    import signal
+
+    done, cfg, _, _ = e2e
+    work = tmp_path / "interrupted"  # a copy: the other e2e tests see the e2e run as it was
+    shutil.copytree(done, work, symlinks=True)
+    sh = cfg["shear"]
+    n, rate = sh["N"][0], sh["rates_log10"][-1]
+    override = tmp_path / "long.yaml"
+    override.write_text(yaml.safe_dump({"shear": {**sh, "strain_end": 1.0,
+                                                  "snapshot_strains": [0.0, 1.0],
+                                                  "checkpoint_minutes": 1e-4},
+                                        "fig5": {**cfg["fig5"], "strains": [0.0, 1.0]}}))
+    target = shear_path(work, n, rate, 0).relative_to(work)
+    args = [sys.executable, "-m", "snakemake", "--cores", "2", target, "--configfile",
+            "config/test.yaml", override]
+    ckpt = work / "results" / "shear" / "checkpoints" / f"N{n}_rate1e{rate:g}_s0.pkl"
+    proc = subprocess.Popen(args, cwd=work, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.perf_counter() + 120
+        while not ckpt.exists() and proc.poll() is None and time.perf_counter() < deadline:
+            time.sleep(0.02)
+        assert ckpt.exists(), "no checkpoint appeared"
+        os.killpg(proc.pid, signal.SIGKILL)
+    finally:
+        proc.wait()
+    assert not (work / target).exists()
+    snakemake(work, "--unlock", "--configfile", "config/test.yaml", override)
+    out = snakemake(work, "--cores", "2", target, "--configfile", "config/test.yaml", override)
+    assert out.returncode == 0, out.stdout
+    log = (work / "results" / "logs" / "shear" / "runs" / f"N{n}_rate1e{rate:g}_s0.log")
+    assert "resuming from" in log.read_text()
+    assert not ckpt.exists()
+    resumed = xr.load_dataset(work / target, engine="netcdf4")
+    assert "resumed from a checkpoint" in resumed.attrs["history"]
+    # the same run, never stopped, in a fresh copy that shares the setup
+    fresh = copy_workflow(tmp_path / "fresh")
+    shutil.copytree(work / "results" / "shear" / "setup", fresh / "results" / "shear" / "setup")
+    shutil.copytree(work / "results" / "shear" / "grains",
+                    fresh / "results" / "shear" / "grains")
+    out = snakemake(fresh, "--cores", "2", target, "--rerun-triggers", "mtime",
+                    "--configfile", "config/test.yaml", override)
+    assert out.returncode == 0, out.stdout
+    whole = xr.load_dataset(fresh / target, engine="netcdf4")
+    assert "resumed" not in whole.attrs["history"]
+    xr.testing.assert_equal(resumed, whole)
+
+
 def test_e2e_tables(e2e):
     work, cfg, _, _ = e2e
     table = pd.read_csv(work / "results" / "tables" / "collisions.csv")
@@ -291,7 +413,12 @@ def test_e2e_tables(e2e):
     assert (table["seed_b"] == 2 * table["sample"] + 1).all()
     thresholds = pd.read_csv(work / "results" / "tables" / "threshold.csv")
     assert sorted(thresholds["b"]) == sorted(cfg["collision"]["b"])
-    for name, frame in (("collisions", table), ("threshold", thresholds)):
+    shear = pd.read_csv(work / "results" / "tables" / "shear.csv")
+    sh = cfg["shear"]
+    assert sorted(zip(shear["N"], shear["rate_log10"], shear["sample"])) == sorted(
+        (n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(sh["samples"]))
+    assert (shear["phi_M"] == sh["phi_M"]).all() and (shear["M"] == sh["M"]).all()
+    for name, frame in (("collisions", table), ("threshold", thresholds), ("shear", shear)):
         units = pd.read_csv(work / "results" / "tables" / f"{name}.units.csv",
                             keep_default_na=False)
         assert list(units["column"]) == list(frame.columns)
@@ -350,6 +477,6 @@ def test_e2e_report(e2e):
     assert out.returncode == 0, out.stdout
     html = (work / "results" / "report.html").read_text(errors="replace")
     for name in ("fig1.png", "fig2.png", "fig3.png", "fig4.png", "threshold.png",
-                 "collisions.csv", "threshold.csv"):
+                 "fig5.png", "fig6.png", "collisions.csv", "threshold.csv", "shear.csv"):
         assert name in html, name
     assert "ERROR/" not in out.stdout, out.stdout  # captions are valid reStructuredText

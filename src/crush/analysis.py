@@ -1,9 +1,11 @@
-"""Tables and derived numbers of the collision study (tidy pandas tables).
+"""Tables and derived numbers of the collision and shear studies (tidy pandas tables).
 
 * ``collision_table``: one row per collision run, from the runs' NetCDF files;
 * ``seed_means``: mean and standard error over samples per (N, b, V);
 * ``threshold``: the breakage threshold V_c per impact parameter, with an uncertainty,
-  beside the energy estimate ``V_c ~ u sqrt(4 N_bond/N)`` and the paper's values.
+  beside the energy estimate ``V_c ~ u sqrt(4 N_bond/N)`` and the paper's values;
+* ``shear_table``: one row per shear run; ``shear_means``: time series averaged over
+  samples per rate (Fig. 6).
 
 Threshold method: below the threshold the broken fraction grows like the kinetic energy,
 f ~ V^2 (each broken bond costs about the same energy), above it much more slowly as the
@@ -144,3 +146,84 @@ THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "V_c": "d sqrt(k_n/m)",
                    "broken_fraction_at_V_c": "1", "bonds_per_disc": "1",
                    "V_c_energy_estimate": "d sqrt(k_n/m)", "V_c_paper_seen": "d sqrt(k_n/m)",
                    "V_c_paper_estimate": "d sqrt(k_n/m)", "method": "-"}
+
+
+#: units of the shear table's columns
+SHEAR_UNITS = {"N": "1", "M": "1", "rate_log10": "1", "gamma_dot": "sqrt(k_n/m)",
+               "sample": "1", "L": "d", "phi_M": "1", "P_settled": "k_n",
+               "bonds_initial": "1", "n_bond_start": "1", "n_bond_end": "1",
+               "broken_fraction": "1", "k_mean_start": "1", "k_mean_end": "1",
+               "k_mass_start": "1", "k_mass_end": "1", "strain_end": "1",
+               "shear_stress": "k_n", "shear_stress_err": "k_n", "P": "k_n",
+               "P_err": "k_n"}
+BLOCKS = 5  #: blocks of the second half of a run for the standard errors of its means
+
+
+def block_mean(x, blocks=BLOCKS):
+    """Mean of a time series and its standard error from ``blocks`` block means (the
+    samples are correlated; blocks much longer than the correlation time are not)."""
+    x = np.asarray(x, dtype=np.float64)
+    parts = np.array_split(x, blocks)
+    means = np.array([p.mean() for p in parts if p.size])
+    return float(x.mean()), float(means.std(ddof=1) / np.sqrt(means.size))
+
+
+def shear_row(ds: xr.Dataset):
+    """The scalars of one shear run (``crush.shear.run_shear``) as a dict. Stress means
+    are over the second half of the run in strain; shear stress = -P_xy (P compression
+    positive)."""
+    late = ds.strain.values >= 0.5 * float(ds.strain[-1])
+    tau, tau_err = block_mean(-ds.P_xy.values[late])
+    p, p_err = block_mean(ds.P.values[late])
+    n0, n1 = int(ds.n_bond[0]), int(ds.n_bond[-1])
+    return {"N": int(ds.N), "M": int(ds.n_particles), "rate_log10": float(ds.attrs["rate_log10"]),
+            "gamma_dot": float(ds.gamma_dot), "sample": int(ds.attrs["sample"]),
+            "L": float(ds.L), "phi_M": float(ds.phi_M), "P_settled": float(ds.P_settled),
+            "bonds_initial": int(ds.bonds_initial), "n_bond_start": n0, "n_bond_end": n1,
+            "broken_fraction": (n0 - n1) / n0, "k_mean_start": float(ds.k_mean[0]),
+            "k_mean_end": float(ds.k_mean[-1]), "k_mass_start": float(ds.k_mass[0]),
+            "k_mass_end": float(ds.k_mass[-1]), "strain_end": float(ds.strain[-1]),
+            "shear_stress": tau, "shear_stress_err": tau_err, "P": p, "P_err": p_err}
+
+
+def shear_table(paths):
+    """One row per shear run, sorted by N, rate (fastest first), sample."""
+    rows = []
+    for path in paths:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            rows.append(shear_row(ds))
+    table = pd.DataFrame(rows)
+    return table.sort_values(["N", "rate_log10", "sample"],
+                             ascending=[True, False, True]).reset_index(drop=True)
+
+
+def running_mean(x, width):
+    """Centred running mean over ``width`` samples (odd; shrinking at the ends)."""
+    x = np.asarray(x, dtype=np.float64)
+    half = max(0, int(width) // 2)
+    c = np.concatenate([[0.0], np.cumsum(x)])
+    lo = np.maximum(np.arange(x.size) - half, 0)
+    hi = np.minimum(np.arange(x.size) + half + 1, x.size)
+    return (c[hi] - c[lo]) / (hi - lo)
+
+
+def shear_means(runs, smooth_strain=0.0):
+    """Mean over the samples of one rate: a DataFrame of strain, shear stress -P_xy
+    (running mean over ``smooth_strain`` of strain, after the sample mean), <k> and
+    mass-weighted <k>, with ``n_samples``. The runs share their sampling grid; a longer
+    run is cut to the shortest."""
+    n = min(ds.sizes["time"] for ds in runs)
+    strain = runs[0].strain.values[:n]
+    for ds in runs[1:]:
+        if not np.allclose(ds.strain.values[:n], strain, rtol=1e-12, atol=1e-15):
+            raise ValueError("shear_means: runs sampled at different strains")
+
+    def mean(name, sign=1.0):
+        return sign * np.mean([ds[name].values[:n] for ds in runs], axis=0)
+
+    step = float(strain[1] - strain[0]) if n > 1 else 1.0
+    tau = mean("P_xy", -1.0)
+    return pd.DataFrame({"strain": strain,
+                         "shear_stress": running_mean(tau, round(smooth_strain / step) | 1),
+                         "shear_stress_raw": tau, "k_mean": mean("k_mean"),
+                         "k_mass": mean("k_mass"), "n_samples": len(runs)})

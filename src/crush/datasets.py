@@ -64,3 +64,52 @@ def read_bonds(ds):
     """Bonds ``(i, j, L0)`` of a bonded-particle dataset."""
     return (ds["bond_i"].values.astype(np.int64), ds["bond_j"].values.astype(np.int64),
             ds["bond_L0"].values.astype(np.float64))
+
+
+def shear_setup_dataset(discs, bonds, side, info, phi_M):
+    """Dataset of a shear setup (``crush.shear.setup``): the discs at rest in the periodic
+    box, their particles, the intact bonds, and the setup's diagnostics."""
+    bi, bj, rest = bonds
+    data = {
+        "x": _var("disc", discs.x, "d", "disc centre x, in [0, L)"),
+        "y": _var("disc", discs.y, "d", "disc centre y, in [0, L)"),
+        "diameter": _var("disc", discs.d, "d", "disc diameter"),
+        "body": _var("disc", discs.body.astype(np.int32), "1",
+                     "crushable particle the disc was built into (index)"),
+        "bond_i": _var("bond", np.asarray(bi, np.int64), "1", "first disc of the bond (index)"),
+        "bond_j": _var("bond", np.asarray(bj, np.int64), "1", "second disc of the bond (index)"),
+        "bond_L0": _var("bond", np.asarray(rest, np.float64), "d", "bond rest length"),
+        "L": _var((), float(side), "d", "side of the periodic square box"),
+        "phi_M": _var((), float(phi_M), "1",
+                      "macroscopic area fraction of the particles' circles M pi D^2/4 / L^2"),
+        "phi": _var((), float(np.pi / 4 * np.sum(discs.d**2) / side**2), "1",
+                    "area fraction of the discs"),
+        "phi_M_precompressed": _var((), info["phi_M_precompressed"], "1",
+                                    "phi_M reached by the soft-disc precompression (the "
+                                    "circles jam there or it is phi_M)"),
+        "bonds_initial": _var((), info["bonds_initial"], "1", "bonds of the particles as made"),
+        "bonds_after_setup": _var((), info["bonds_after_setup"], "1",
+                                  "bonds intact after the compression and settling"),
+        "compression_time": _var((), info["compression_time"], "sqrt(m/k_n)",
+                                 "duration of the compression with the dynamics"),
+        "settle_time": _var((), info["settle_time"], "sqrt(m/k_n)",
+                            "duration of the run with the box fixed"),
+        "P_settled": _var((), float(info["P_settled"]), "k_n",
+                          "pressure (P_xx + P_yy)/2 after settling (compression positive)"),
+        "kinetic_settled": _var((), float(info["kinetic_settled"]), "k_n d^2",
+                                "kinetic energy after settling (then set to zero)"),
+        "max_overlap": _var((), float(info["max_overlap"]), "d",
+                            "largest overlap of any pair after settling"),
+    }
+    ds = xr.Dataset(data)
+    ds.attrs["title"] = "crush: crushable particles packed for shear"
+    return ds
+
+
+def read_shear_setup(ds):
+    """``(discs, bonds, side)`` of a shear setup dataset; the discs at rest."""
+    from .engine import Discs
+
+    discs = Discs.make(ds["x"].values.copy(), ds["y"].values.copy(),
+                       ds["diameter"].values.copy(), body=ds["body"].values.astype(np.int32))
+    return discs, read_bonds(ds), float(ds["L"])

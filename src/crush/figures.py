@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
-from .analysis import seed_means  # noqa: E402
+from .analysis import seed_means, shear_means  # noqa: E402
 
 BODY_COLOURS = ("#6baed6", "#fdae6b")  # A, B: intact discs
 BROKEN_COLOURS = ("#08306b", "#a63603")  # A, B: discs that lost a bond
@@ -26,6 +26,15 @@ def draw_discs(ax, x, y, d, colours):
     ax.set_xlim(x.min() - pad, x.max() + pad)
     ax.set_ylim(y.min() - pad, y.max() + pad)
     ax.set_aspect("equal")
+
+
+def fragment_colours(labels, sizes):
+    """A colour per disc from its fragment label: lone discs (size 1) light grey, the
+    other fragments from a 20-colour palette in a fixed shuffled order."""
+    palette = plt.get_cmap("tab20")(np.random.default_rng(0).permutation(20))
+    colours = palette[labels % 20]
+    colours[sizes[labels] == 1] = (0.82, 0.82, 0.82, 1.0)
+    return colours
 
 
 def fig1(ds):
@@ -154,5 +163,73 @@ def threshold_figure(table, thresholds):
     ax.set_xlabel("V*")
     ax.set_ylabel("broken fraction")
     ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def _snapshot_index(ds, strain):
+    strains = ds["snapshot_strain"].values
+    k = int(np.argmin(np.abs(strains - strain)))
+    if abs(strains[k] - strain) > 1e-6 * max(1.0, strain):
+        raise ValueError(f"no snapshot at strain {strain:g} (have {strains.tolist()})")
+    return k
+
+
+def fig5(ds, strains):
+    """Snapshots of a shear run at ``strains``: discs to scale in the periodic box,
+    coloured by fragment (lone discs grey), the shear direction marked by the arrows at
+    the top and bottom boundaries (the image above moves to +x)."""
+    side = float(ds.L)
+    d = ds["diameter"].values
+    fig, axes = plt.subplots(1, len(strains), figsize=(5.2 * len(strains), 5.4), squeeze=False)
+    for n, (ax, strain) in enumerate(zip(axes[0], strains)):
+        k = _snapshot_index(ds, strain)
+        labels = ds["fragment"].values[k].astype(np.int64)
+        sizes = np.bincount(labels)
+        draw_discs(ax, ds["snap_x"].values[k], ds["snap_y"].values[k], d,
+                   fragment_colours(labels, sizes))
+        ax.plot([0, side, side, 0, 0], [0, 0, side, side, 0], color="k", lw=0.8)
+        for y, sign in ((side, 1.0), (0.0, -1.0)):
+            ax.annotate("", xy=(0.5 * side + sign * 0.2 * side, y + sign * 0.04 * side),
+                        xytext=(0.5 * side - sign * 0.2 * side, y + sign * 0.04 * side),
+                        arrowprops={"arrowstyle": "->", "lw": 1.5}, annotation_clip=False)
+        ax.set_xlim(-0.02 * side, 1.02 * side)
+        ax.set_ylim(-0.09 * side, 1.09 * side)
+        ax.set_title(f"({'abcdefgh'[n]}) strain {float(ds.snapshot_strain[k]):.3g}: "
+                     f"{sizes.size} fragments, <k> = {labels.size / sizes.size:.3g}")
+        ax.set_xlabel("x [d]")
+        ax.set_ylabel("y [d]")
+    fig.suptitle(f"M = {int(ds.n_particles)} particles of N = {int(ds.N)}, "
+                 f"gamma_dot* = 10^{float(ds.attrs['rate_log10']):g}, phi_M = "
+                 f"{float(ds.phi_M):.3g}; colour: fragment (grey: lone discs); "
+                 "arrows: shear direction")
+    fig.tight_layout()
+    return fig
+
+
+def fig6(runs_by_rate, smooth_strain):
+    """Shear stress -P_xy* (P compression positive, so -P_xy > 0 is the stress the
+    material resists shear with) against the mean fragment size <k>, mean over samples,
+    one curve per rate, arrows along time. ``runs_by_rate``: {log10 rate: [datasets]}."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    for n, (lg, runs) in enumerate(sorted(runs_by_rate.items(), reverse=True)):
+        m = shear_means(runs, smooth_strain)
+        colour = f"C{n}"
+        ax.plot(m.k_mean, m.shear_stress, color=colour, lw=1.2,
+                label=f"gamma_dot* = 10^{lg:g} ({int(m.n_samples[0])} samples, to strain "
+                      f"{m.strain.iloc[-1]:.3g})")
+        ax.plot(m.k_mean.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
+        for f in (0.2, 0.45, 0.7, 0.95):
+            i = int(f * (len(m) - 1))
+            j = min(i + max(1, len(m) // 50), len(m) - 1)
+            if j > i:
+                ax.annotate("", xy=(m.k_mean.iloc[j], m.shear_stress.iloc[j]),
+                            xytext=(m.k_mean.iloc[i], m.shear_stress.iloc[i]),
+                            arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2})
+    ax.set_xscale("log")
+    ax.set_xlabel("mean fragment size <k> [discs]")
+    ax.set_ylabel("shear stress -P_xy* [k_n]")
+    ax.set_title("shear stress against <k>; dots: strain 0, arrows: time")
+    ax.legend(fontsize=8)
     fig.tight_layout()
     return fig

@@ -145,8 +145,63 @@ def check_config(config):
         errors.append(
             f"config key 'fig2.b' = {fig2['b']:g} is not one of collision.b = {coll['b']}"
         )
+    errors += shear_config_errors(config, limit)
     if errors:
         raise WorkflowError("invalid configuration:\n  " + "\n  ".join(errors))
+
+
+def rate_label(lg):
+    """The file-name label of a shear rate given as log10(gamma_dot*): -2.5 -> '1e-2.5'."""
+    return f"1e{lg:g}"
+
+
+def shear_config_errors(config, dt_limit):
+    """The checks of the shear, fig5 and fig6 sections that the schema cannot express."""
+    errors = []
+    sh, fig5, fig6 = config["shear"], config["fig5"], config["fig6"]
+    if sh["dt"] >= dt_limit:
+        errors.append(
+            f"config key 'shear.dt' = {sh['dt']:g}: at or beyond the engine's stable "
+            f"limit {dt_limit:.4g} sqrt(m/k_n) for this physics"
+        )
+    rates = sh["rates_log10"] + [fig5["rate_log10"]]
+    if len({rate_label(x) for x in rates}) != len(set(rates)):
+        errors.append(
+            f"config key 'shear.rates_log10' = {sh['rates_log10']}: values must differ in "
+            "their first 6 significant digits (file names use them)"
+        )
+    late = [g for g in sh["snapshot_strains"] if g > sh["strain_end"]]
+    if late:
+        errors.append(
+            f"config key 'shear.snapshot_strains': {late} beyond shear.strain_end = "
+            f"{sh['strain_end']:g}"
+        )
+    if sh["sample_strain"] > sh["strain_end"]:
+        errors.append(
+            f"config key 'shear.sample_strain' = {sh['sample_strain']:g} exceeds "
+            f"shear.strain_end = {sh['strain_end']:g}"
+        )
+    for name, fig in (("fig5", fig5), ("fig6", fig6)):
+        if fig["N"] not in sh["N"]:
+            errors.append(f"config key '{name}.N' = {fig['N']} is not one of shear.N = {sh['N']}")
+    if fig5["sample"] >= sh["samples"]:
+        errors.append(
+            f"config key 'fig5.sample' = {fig5['sample']}: shear samples run from 0 to "
+            f"shear.samples - 1 = {sh['samples'] - 1}"
+        )
+    missing = [g for g in fig5["strains"] if g not in sh["snapshot_strains"]]
+    if missing:
+        errors.append(
+            f"config key 'fig5.strains': {missing} not in shear.snapshot_strains = "
+            f"{sh['snapshot_strains']} (the runs record snapshots only there)"
+        )
+    missing = [x for x in fig6["rates_log10"] if x not in sh["rates_log10"]]
+    if missing:
+        errors.append(
+            f"config key 'fig6.rates_log10': {missing} not in shear.rates_log10 = "
+            f"{sh['rates_log10']}"
+        )
+    return errors
 
 
 check_config(config)
@@ -161,11 +216,16 @@ PHYSICS = config["physics"]
 COLLISION = config["collision"]
 FIG1 = config["fig1"]
 FIG2 = config["fig2"]
+SHEAR = config["shear"]
+FIG5 = config["fig5"]
+FIG6 = config["fig6"]
 
 V_OF = {label(v): v for v in COLLISION["V"]}
 B_OF = {label(b): b for b in COLLISION["b"]}
 SAMPLES = list(range(config["samples"]))
 SEEDS = list(range(2 * config["samples"]))  # sample s: seeds 2s (body A), 2s + 1 (B)
+RATE_OF = {rate_label(x): x for x in SHEAR["rates_log10"] + [FIG5["rate_log10"]]}
+SHEAR_SAMPLES = list(range(SHEAR["samples"]))
 
 
 wildcard_constraints:
@@ -173,6 +233,8 @@ wildcard_constraints:
     sample=r"\d+",
     V="|".join(re.escape(x) for x in V_OF),
     b="|".join(re.escape(x) for x in B_OF),
+    N=r"\d+",
+    rate="|".join(re.escape(x) for x in RATE_OF),
 
 
 def packing_params(*keys):
@@ -233,6 +295,44 @@ def fig1_run():
     )[0]
 
 
+def grain_seeds(sample):
+    """Particle seeds of shear sample s: seed_base + s M ... seed_base + s M + M - 1."""
+    first = SHEAR["seed_base"] + int(sample) * SHEAR["M"]
+    return list(range(first, first + SHEAR["M"]))
+
+
+def shear_setup_inputs(wildcards):
+    return expand(rules.grain.output.particle, N=wildcards.N, seed=grain_seeds(wildcards.sample))
+
+
+def shear_run_params(wildcards):
+    """What identifies one shear run: gamma_dot* [sqrt(k_n/m)] and its log10, the sample,
+    and the run control of the shear section."""
+    keys = ("dt", "strain_end", "sample_strain", "snapshot_strains")
+    lg = RATE_OF[wildcards.rate]
+    return {"gamma_dot": 10.0**lg, "rate_log10": lg, "sample": int(wildcards.sample),
+            "N": int(wildcards.N), **{k: SHEAR[k] for k in keys}}
+
+
+def shear_runs(sizes, rates):
+    """Shear run files for every (N, rate, sample) with N in ``sizes``, rates as log10."""
+    return expand(
+        rules.shear_run.output.run,
+        N=sizes,
+        rate=[rate_label(x) for x in rates],
+        sample=SHEAR_SAMPLES,
+    )
+
+
+def fig5_run():
+    return expand(
+        rules.shear_run.output.run,
+        N=FIG5["N"],
+        rate=rate_label(FIG5["rate_log10"]),
+        sample=FIG5["sample"],
+    )[0]
+
+
 # ---------------------------------------------------------------------------------------
 # Resource estimates (what a cluster job asks for; a profile may override them). Wall
 # time from the engine's speed on one thread (README, "Speed": ~1.5e7 particle-steps/s),
@@ -263,3 +363,19 @@ def relax_runtime(wildcards, attempt):
 def engine_mem_mb(factor=1):
     """Memory request of an engine job [MB]: interpreter and Numba, plus the discs."""
     return 1000 + math.ceil(factor * PACKING["N"] / 10)
+
+
+SHEAR_ENGINE_RATE = 1.0e7  # particle-steps per second, one thread, bonded shear (README)
+
+
+def shear_run_runtime(wildcards, threads, attempt):
+    """Wall-time request of a shear run [minutes] (a run that hits it resumes from its
+    checkpoint on the retry)."""
+    steps = SHEAR["strain_end"] / (10.0 ** RATE_OF[wildcards.rate] * SHEAR["dt"])
+    seconds = SHEAR["M"] * int(wildcards.N) * steps / (SHEAR_ENGINE_RATE * min(max(threads, 1), 2))
+    return attempt * (STARTUP_MIN + math.ceil(RUNTIME_SAFETY * seconds / 60))
+
+
+def shear_mem_mb(wildcards):
+    """Memory request of a shear setup or run [MB]."""
+    return 1000 + math.ceil(SHEAR["M"] * int(wildcards.N) / 5)

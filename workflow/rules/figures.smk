@@ -99,3 +99,45 @@ rule threshold:
         "../envs/crush.yaml"
     script:
         "../scripts/figure.py"
+
+
+rule fig5:
+    input:
+        run=fig5_run(),
+    output:
+        png=report(
+            "results/figures/fig5.png",
+            caption="../report/fig5.rst",
+            category="Figures",
+            labels={"figure": "Fig. 5"},
+        ),
+        pdf="results/figures/fig5.pdf",
+    params:
+        strains=FIG5["strains"],
+    log:
+        "results/logs/fig5.log",
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/figure.py"
+
+
+rule fig6:
+    input:
+        runs=shear_runs([FIG6["N"]], FIG6["rates_log10"]),
+    output:
+        png=report(
+            "results/figures/fig6.png",
+            caption="../report/fig6.rst",
+            category="Figures",
+            labels={"figure": "Fig. 6"},
+        ),
+        pdf="results/figures/fig6.pdf",
+    params:
+        smooth_strain=FIG6["smooth_strain"],
+    log:
+        "results/logs/fig6.log",
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/figure.py"

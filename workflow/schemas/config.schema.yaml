@@ -204,3 +204,161 @@ properties:
         exclusiveMaximum: 1
         default: 0.0
         description: impact parameter [D], one of collision.b
+  shear:
+    description: >
+      Many crushable particles under simple shear with Lees-Edwards boundaries (paper
+      section 3.2; crush.shear). One setup per (N, sample): M particles from the factory,
+      packed to the macroscopic fraction phi_M; one run per (N, rate, sample).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      N:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: integer
+          minimum: 100
+          multipleOf: 2
+        default: [200]
+        description: >
+          constituent discs per crushable particle (the paper: 500 and 1000); below ~150
+          the factory's relaxation at phi = 0.80 jams for some seeds (PackingError)
+      M:
+        type: integer
+        minimum: 2
+        default: 20
+        description: crushable particles in the box (the paper's 20)
+      samples:
+        type: integer
+        minimum: 1
+        default: 2
+        description: >
+          independent samples per (N, rate); sample s is built from the particles of
+          seeds seed_base + s M ... seed_base + s M + M - 1 and placed with seed s
+      seed_base:
+        type: integer
+        minimum: 0
+        default: 1000
+        description: first particle seed of the shear runs (their particles are made apart from the collisions')
+      phi_M:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.85
+        description: >
+          macroscopic area fraction of the particles' circles, M pi D^2 / 4 / L^2 [1]. The
+          paper does not give it; 0.85 lies above the fraction at which the 20 circles jam
+          as frictionless discs (0.82-0.83), so the particles press on each other
+      rates_log10:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: number
+          minimum: -8
+          maximum: -1
+        default: [-2.5, -3.5, -4.5]
+        description: shear rates as log10(gamma_dot*) (the paper's 10^-2.5, 10^-3.5, 10^-4.5)
+      strain_end:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.5
+        description: strain gamma_dot t at which a run ends [1] (the paper goes to 10)
+      sample_strain:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.005
+        description: strain between two samples of the time series [1]
+      snapshot_strains:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: number
+          minimum: 0
+        default: [0.0, 0.5]
+        description: strains at which every run records positions and fragment labels [1]
+      dt:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.04
+        description: time step [sqrt(m/k_n)], below crush.params.stable_dt_limit
+      compress_speed:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-3
+        description: >
+          speed at which neighbouring centres approach in the setup's compression
+          [d sqrt(k_n/m)], well below the breakage threshold V_c ~ 1e-2
+      settle_time:
+        type: number
+        minimum: 0
+        default: 200.0
+        description: run with the box fixed after the compression [sqrt(m/k_n)]
+      checkpoint_minutes:
+        type: number
+        exclusiveMinimum: 0
+        default: 5.0
+        description: >
+          wall time between checkpoints of a shear run [min]; an interrupted run resumes
+          from its last checkpoint and ends bitwise as if it had not stopped
+  fig5:
+    description: >
+      Fig. 5, snapshots of one shear run coloured by fragment; the rate may lie outside
+      shear.rates_log10 (the paper's Fig. 5 is at 1e-4), and the strains must be among
+      shear.snapshot_strains.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      N:
+        type: integer
+        default: 200
+        description: constituents per particle of the run, one of shear.N
+      rate_log10:
+        type: number
+        minimum: -8
+        maximum: -1
+        default: -4.0
+        description: log10(gamma_dot*) of the run
+      sample:
+        type: integer
+        minimum: 0
+        default: 0
+        description: sample of the run, below shear.samples
+      strains:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: number
+          minimum: 0
+        default: [0.0, 0.5]
+        description: strains of the panels [1], each one of shear.snapshot_strains
+  fig6:
+    description: Fig. 6, shear stress against mean fragment size for several rates (mean over samples).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      N:
+        type: integer
+        default: 200
+        description: constituents per particle, one of shear.N
+      rates_log10:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: number
+          minimum: -8
+          maximum: -1
+        default: [-2.5, -3.5, -4.5]
+        description: rates to plot as log10(gamma_dot*), each one of shear.rates_log10
+      smooth_strain:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.025
+        description: width of the running mean applied to the stress before plotting [1]

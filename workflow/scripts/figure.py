@@ -1,4 +1,4 @@
-"""Rules fig1 ... fig4 and threshold: draw the figure of the rule (crush.figures) and save
+"""Rules fig1 ... fig6 and threshold: draw the figure of the rule (crush.figures) and save
 it as png (dpi 150, for the report) and pdf."""
 
 import os
@@ -26,6 +26,14 @@ elif rule == "fig4":
     fig = figures.fig4(pd.read_csv(inp.table), e_n)
 elif rule == "threshold":
     fig = figures.threshold_figure(pd.read_csv(inp.table), pd.read_csv(inp.thresholds))
+elif rule == "fig5":
+    fig = figures.fig5(read_dataset(inp.run), snakemake.params.strains)
+elif rule == "fig6":
+    by_rate = {}
+    for path in inp.runs:
+        ds = read_dataset(path)
+        by_rate.setdefault(float(ds.attrs["rate_log10"]), []).append(ds)
+    fig = figures.fig6(by_rate, snakemake.params.smooth_strain)
 else:
     raise ValueError(f"no figure for rule {rule!r}")
 

@@ -1,0 +1,92 @@
+# Many crushable particles under shear (paper section 3.2): the particles (the factory in
+# one job per seed), one setup per (N, sample), one Lees-Edwards run per (N, rate, sample),
+# and the table of runs. A run checkpoints to results/shear/checkpoints/ (not an output)
+# and resumes from there when it is started again after an interruption.
+
+
+rule grain:
+    output:
+        particle="results/shear/grains/N{N}/seed{seed}.nc",
+    params:
+        config=lambda w: {"packing": {"N": int(w.N), "phi": PACKING["phi"], "u": PACKING["u"]}},
+    log:
+        "results/logs/shear/grains/N{N}_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/shear/grains/N{N}_seed{seed}.tsv"
+    threads: 1
+    resources:
+        mem_mb=engine_mem_mb(),
+        runtime=lambda w, attempt: attempt * (STARTUP_MIN + math.ceil(int(w.N) / 100)),
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/grain.py"
+
+
+rule shear_setup:
+    input:
+        particles=shear_setup_inputs,
+    output:
+        setup="results/shear/setup/N{N}_s{sample}.nc",
+    params:
+        physics=PHYSICS,
+        shear=lambda w: {
+            k: SHEAR[k] for k in ("M", "phi_M", "dt", "compress_speed", "settle_time")
+        },
+        seeds=lambda w: grain_seeds(w.sample),
+    log:
+        "results/logs/shear/setup/N{N}_s{sample}.log",
+    benchmark:
+        "results/benchmarks/shear/setup/N{N}_s{sample}.tsv"
+    threads: 1
+    resources:
+        mem_mb=shear_mem_mb,
+        runtime=lambda w, attempt: attempt * (STARTUP_MIN + math.ceil(SHEAR["M"] * int(w.N) / 500)),
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/shear_setup.py"
+
+
+rule shear_run:
+    input:
+        setup=rules.shear_setup.output.setup,
+    output:
+        run="results/shear/runs/N{N}/rate{rate}_s{sample}.nc",
+    params:
+        physics=PHYSICS,
+        run=shear_run_params,
+        checkpoint="results/shear/checkpoints/N{N}_rate{rate}_s{sample}.pkl",
+    log:
+        "results/logs/shear/runs/N{N}_rate{rate}_s{sample}.log",
+    benchmark:
+        "results/benchmarks/shear/runs/N{N}_rate{rate}_s{sample}.tsv"
+    threads: 2
+    resources:
+        mem_mb=shear_mem_mb,
+        runtime=shear_run_runtime,
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/shear_run.py"
+
+
+rule shear_table:
+    input:
+        runs=shear_runs(SHEAR["N"], SHEAR["rates_log10"]),
+    output:
+        table=report(
+            "results/tables/shear.csv",
+            caption="../report/shear_table.rst",
+            category="Tables",
+        ),
+        units="results/tables/shear.units.csv",
+    log:
+        "results/logs/shear_table.log",
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/shear_table.py"

@@ -1,0 +1,25 @@
+"""Rule grain: one crushable particle of N discs for the shear runs, the whole factory in
+one job (crush.packing.bonded_particle: place, relax, bonds; the same functions as the
+place/relax/bond rules of the collisions)."""
+
+import os
+import sys
+
+os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+
+from crush.datasets import bonded_dataset  # noqa: E402
+from crush.io import write_dataset  # noqa: E402
+from crush.packing import bonded_particle  # noqa: E402
+
+config = snakemake.params.config
+seed = int(snakemake.wildcards.seed)
+N, phi, u = (config["packing"][k] for k in ("N", "phi", "u"))
+
+packing, (bi, bj, rest), info = bonded_particle(N, seed, phi, u, verbose=True)
+ds = bonded_dataset(packing, bi, bj, rest, u, info["max_overlap"])
+write_dataset(ds, snakemake.output.particle, config, seed,
+              f"grain: seed {seed}, N = {N}: place, relax (FIRE), bonds where "
+              f"|r_ij| <= (1 + {u:g}) d_ij")
+print(f"N = {N}, D = {packing.D:.6g} d, N_bond/N = {float(ds.bonds_per_disc):.4f}, "
+      f"largest overlap {info['max_overlap']:.3g} d, {info['wall_time_s']:.1f} s")

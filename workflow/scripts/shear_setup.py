@@ -1,0 +1,49 @@
+"""Rule shear_setup: M crushable particles packed in the periodic box at the macroscopic
+fraction phi_M (crush.shear.setup), at rest, ready to shear."""
+
+import os
+import sys
+import time
+
+os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+
+from crush import shear  # noqa: E402
+from crush.datasets import read_bonds, read_packing, shear_setup_dataset  # noqa: E402
+from crush.io import read_dataset, write_dataset  # noqa: E402
+from crush.params import ContactLaw  # noqa: E402
+
+params = snakemake.params
+sh = params.shear
+sample, N = int(snakemake.wildcards.sample), int(snakemake.wildcards.N)
+particles = []
+for path in snakemake.input.particles:
+    ds = read_dataset(path)
+    particles.append((read_packing(ds), read_bonds(ds)))
+print(f"shear setup: sample {sample}, M = {len(particles)} particles of N = {N} "
+      f"(seeds {params.seeds[0]}..{params.seeds[-1]}), phi_M = {sh['phi_M']:g}, "
+      f"compress_speed = {sh['compress_speed']:g}, settle_time = {sh['settle_time']:g}")
+
+last = [0.0]
+
+
+def progress(phi_M, n_bond, P):
+    if time.perf_counter() - last[0] > 10.0:
+        last[0] = time.perf_counter()
+        print(f"{time.strftime('%H:%M:%S')} compression: phi_M = {phi_M:.4f}, N_bond = {n_bond}, "
+              f"P = {P:.3g} k_n")
+
+
+discs, bonds, side, info = shear.setup(
+    particles, sh["phi_M"], sample, law=ContactLaw(**params.physics), dt=sh["dt"],
+    compress_speed=sh["compress_speed"], settle_time=sh["settle_time"], progress=progress)
+config = {"physics": params.physics, "packing": {"N": N},
+          "shear": {**sh, "sample": sample, "seeds": params.seeds}}
+write_dataset(shear_setup_dataset(discs, bonds, side, info, sh["phi_M"]), snakemake.output.setup,
+              config, sample, f"shear_setup: sample {sample}, {len(particles)} particles of "
+              f"N = {N} at phi_M = {sh['phi_M']:g}", parents=list(snakemake.input.particles))
+print(f"L = {side:.6g} d; soft-disc precompression to phi_M = {info['phi_M_precompressed']:.4f}, "
+      f"then {info['compression_time']:.4g} time units of compression and "
+      f"{info['settle_time']:.4g} of settling; bonds {info['bonds_initial']} -> "
+      f"{info['bonds_after_setup']}; P = {info['P_settled']:.3g} k_n; largest overlap "
+      f"{info['max_overlap']:.3g} d")
