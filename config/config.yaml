@@ -45,11 +45,11 @@ shear:              # many-body shear (paper 3.2): M particles of N discs, Lees-
   M: 20
   samples: 2        # sample s: particle seeds seed_base + sM ... + M - 1, placement seed s
   seed_base: 1000
-  phi_M: 0.85       # above the jamming of the 20 circles (0.82-0.83): particles press
+  phi_M: 0.82       # particles press (P ~ 5e-5 k_n), almost no bond breaks in the setup
   rates_log10: [-2.5, -3.5, -4.5]
-  strain_end: 0.5   # paper: 10 (config/paper.yaml); ~4 min of the default run on 2 cores
+  strain_end: 1.0   # paper: 10 (config/paper.yaml)
   sample_strain: 0.005
-  snapshot_strains: [0.0, 0.5]
+  snapshot_strains: [0.0, 1.0]
   dt: 0.04
   compress_speed: 1.0e-3
   settle_time: 200.0
@@ -59,7 +59,7 @@ fig5:               # snapshots of the run (N, rate, sample) at the strains
   N: 200
   rate_log10: -4.0
   sample: 0
-  strains: [0.0, 0.5]
+  strains: [0.0, 1.0]
 
 fig6:
   N: 200

@@ -46,7 +46,7 @@ shear:              # the paper's section 3.2: 20 particles of 500 and 1000 disc
   M: 20
   samples: 10
   seed_base: 1000
-  phi_M: 0.85
+  phi_M: 0.82
   rates_log10: [-2.5, -3.5, -4.5]
   strain_end: 10.0
   sample_strain: 0.01

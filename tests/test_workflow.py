@@ -194,7 +194,7 @@ BAD_CONFIGS = [
     ({"shear": {"phi_M": 1.0}}, "shear.phi_M"),
     ({"shear": {"rates_log10": [-2.5, 0.0]}}, "shear.rates_log10[1]"),
     ({"shear": {"dt": 0.1}}, "shear.dt"),
-    ({"shear": {"snapshot_strains": [0.0, 0.7]}}, "shear.snapshot_strains"),
+    ({"shear": {"snapshot_strains": [0.0, 1.5]}}, "shear.snapshot_strains"),
     ({"shear": {"bogus": 1}}, "shear.bogus"),
     ({"fig5": {"N": 500}}, "fig5.N"),
     ({"fig5": {"sample": 2}}, "fig5.sample"),

@@ -10,7 +10,8 @@ latency-wait: 60          # shared file systems can show outputs late
 rerun-incomplete: true
 printshellcmds: true
 retries: 1                # a job that fails (e.g. hits its wall time) is submitted once
-                          # more; the packing and collision rules then ask for 2x runtime
+                          # more; the packing, collision and shear rules then ask for 2x
+                          # runtime, and a shear run resumes from its checkpoint
 
 default-resources:        # for rules that declare none of their own
   slurm_partition: "<partition>"
@@ -21,6 +22,7 @@ default-resources:        # for rules that declare none of their own
 set-threads:              # the engine's thread count (NUMBA_NUM_THREADS) is the job's
   relax: 2
   collide: 8
+  shear_run: 8
 
 set-resources:
   relax:
@@ -32,3 +34,8 @@ set-resources:
     # N = 10^4 on 8 threads, ~20 min at V = 6e-2). A fixed limit replaces the estimate:
     # runtime: 6h
     # slurm_partition: "<long partition>"
+  shear_run:
+    mem_mb: 4000
+    # Estimated per run from M, N, the rate, strain_end and dt (common.smk:
+    # shear_run_runtime; strain 10 at 10^-4.5 with M N = 2 x 10^4 is ~1.6e11
+    # particle-steps, several hours). It checkpoints every shear.checkpoint_minutes.

@@ -84,9 +84,9 @@ def shear_setup_dataset(discs, bonds, side, info, phi_M):
                       "macroscopic area fraction of the particles' circles M pi D^2/4 / L^2"),
         "phi": _var((), float(np.pi / 4 * np.sum(discs.d**2) / side**2), "1",
                     "area fraction of the discs"),
-        "phi_M_precompressed": _var((), info["phi_M_precompressed"], "1",
-                                    "phi_M reached by the soft-disc precompression (the "
-                                    "circles jam there or it is phi_M)"),
+        "phi_M_quenched": _var((), info["phi_M_quenched"], "1",
+                               "phi_M of the random placement quenched as soft discs, "
+                               "before the compression with the dynamics"),
         "bonds_initial": _var((), info["bonds_initial"], "1", "bonds of the particles as made"),
         "bonds_after_setup": _var((), info["bonds_after_setup"], "1",
                                   "bonds intact after the compression and settling"),

@@ -225,7 +225,8 @@ def fig6(runs_by_rate, smooth_strain):
             if j > i:
                 ax.annotate("", xy=(m.k_mean.iloc[j], m.shear_stress.iloc[j]),
                             xytext=(m.k_mean.iloc[i], m.shear_stress.iloc[i]),
-                            arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2})
+                            arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2,
+                                           "mutation_scale": 16})
     ax.set_xscale("log")
     ax.set_xlabel("mean fragment size <k> [discs]")
     ax.set_ylabel("shear stress -P_xy* [k_n]")

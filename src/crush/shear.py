@@ -1,10 +1,11 @@
 """Many crushable particles under simple shear with Lees-Edwards boundaries (paper 3.2).
 
 Setup (``setup``): M bonded particles from the factory, each turned by a random angle,
-placed without overlap of their circles (diameter D) at random in a periodic square box at
-a low macroscopic fraction (random sequential addition), brought in one jump to the point
-where the two closest circles touch, then compressed to the target macroscopic area
-fraction ``phi_M = sum(pi D^2/4) / L^2`` with the dynamics running: every few steps the
+placed at random in a periodic square box at the macroscopic fraction ``phi_quench`` =
+0.80 (the particles' circles at random centres, their overlaps removed by a FIRE quench as
+soft discs: disordered, where a slow stepwise compression of these equal circles
+crystallises them), then compressed to the target macroscopic area fraction
+``phi_M = sum(pi D^2/4) / L^2`` with the dynamics running: every few steps the
 box shrinks by a small factor and every particle is moved rigidly with its centre of mass
 (the particles are never strained by the box), at a rate set by the speed at which
 neighbouring centres approach (``compress_speed``, well below the breakage threshold
@@ -54,43 +55,21 @@ def _min_image(d, side):
     return d - np.round(d / side) * side
 
 
-def _place_rsa(radii, side, rng, tries=100_000):
-    """Random sequential addition of circles of ``radii`` [d] in a periodic square."""
-    centres = np.zeros((len(radii), 2))
-    for k, r in enumerate(radii):
-        for _ in range(tries):
-            c = rng.random(2) * side
-            gap = np.hypot(*_min_image(centres[:k] - c, side).T) - (radii[:k] + r)
-            if np.all(gap > 0):
-                centres[k] = c
-                break
-        else:
-            raise SetupError(f"could not place circle {k} of {len(radii)} without overlap in "
-                             f"a box of side {side:.4g} d")
-    return centres
-
-
-def _precompress(centres, radii, side, target_side, factor=0.98, refine=4, margin=0.05):
-    """Compress circles of ``radii`` [d] (plus ``margin``) in a periodic square as soft
-    frictionless discs: shrink the box by ``factor``, relax the overlaps with FIRE, repeat
-    until the box reaches ``target_side`` or the circles jam (FIRE cannot remove the
-    overlaps: the last overlap-free state is kept and the step is halved, ``refine``
-    times). Returns ``(centres, side)``."""
+def _place_quenched(radii, side, rng, margin=0.05):
+    """Circles of ``radii`` [d] (plus ``margin``) at uniformly random centres in a
+    periodic square of side ``side`` [d], their overlaps then removed by FIRE as soft
+    frictionless discs (a quench: the arrangement stays disordered; a slow stepwise
+    compression of equal circles crystallises them). Returns the centres, (M, 2)."""
     unit = 2.0 * float(np.mean(radii))  # FIRE in units of the circles' diameter
-    x, y = centres[:, 0] / unit, centres[:, 1] / unit
-    rad = (radii + margin) / unit
-    side, target_side = side / unit, target_side / unit
-    while side > target_side and refine >= 0:
-        new = max(target_side, side * factor)
-        tx, ty = x * new / side, y * new / side
-        try:
-            fire_relax(tx, ty, rad, make_box(LEES_EDWARDS, new, new, 0.0, 0.0),
-                       tol=1e-3 * margin / unit, max_steps=3_000)
-        except PackingError:
-            factor, refine = np.sqrt(factor), refine - 1
-            continue
-        x, y, side = tx, ty, new
-    return unit * np.column_stack([x, y]), unit * side
+    x, y = rng.random(radii.size) * side / unit, rng.random(radii.size) * side / unit
+    try:
+        fire_relax(x, y, (radii + margin) / unit,
+                   make_box(LEES_EDWARDS, side / unit, side / unit, 0.0, 0.0),
+                   tol=1e-3 * margin / unit, max_steps=50_000)
+    except PackingError as err:
+        raise SetupError(f"the {radii.size} particles' circles do not fit without overlap at "
+                         f"this fraction ({err}); lower phi_quench") from None
+    return unit * np.column_stack([x, y])
 
 
 def body_centres(discs, side):
@@ -118,21 +97,17 @@ def _rescale(discs, side, new_side):
         coord[:] = (scale * c + _min_image(coord - c, side)) % new_side
 
 
-def assemble(particles, phi_M, seed, phi_start=0.4, phi_pre=None):
-    """M particles turned at random and placed at random (no overlap of their circles),
-    then packed closer as soft discs (``_precompress``) up to the macroscopic fraction
-    ``phi_pre`` (default ``phi_M``) or until the circles jam, whichever comes first.
+def assemble(particles, phi_M, seed, phi_quench=0.8):
+    """M particles turned at random and placed without overlap of their circles at the
+    macroscopic fraction min(phi_M, phi_quench) (``_place_quenched``).
 
     ``particles``: list of ``(Packing, (bi, bj, L0))``. Returns ``(discs, bonds, side)``.
     """
     rng = np.random.default_rng(seed)
     area = sum(np.pi * p.D**2 / 4 for p, _ in particles)
     reach = np.array([np.max(np.hypot(p.x, p.y) + p.d / 2) for p, _ in particles])
-    target = float(np.sqrt(area / phi_M))
-    side = float(np.sqrt(np.sum(np.pi * reach**2) / min(phi_start, phi_M)))
-    centres = _place_rsa(reach, side, rng)
-    pre_side = target if phi_pre is None else float(np.sqrt(area / min(phi_pre, phi_M)))
-    centres, side = _precompress(centres, reach, side, pre_side)
+    side = float(np.sqrt(area / min(phi_quench, phi_M)))
+    centres = _place_quenched(reach, side, rng)
     xs, ys, ds, body, bi, bj, rest = [], [], [], [], [], [], []
     offset = 0
     for k, ((p, bonds), c) in enumerate(zip(particles, centres)):
@@ -158,7 +133,7 @@ def macroscopic_fraction(particles, side):
 
 
 def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3,
-          settle_time=500.0, phi_start=0.4, progress=None):
+          settle_time=500.0, phi_quench=0.8, progress=None):
     """Build the sheared system at macroscopic fraction ``phi_M`` (module docstring).
 
     ``particles``: list of ``(Packing, (bi, bj, L0))``; ``compress_speed``
@@ -172,7 +147,7 @@ def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3
         raise ValueError(f"phi_M must lie in (0, 1), got {phi_M}")
     if not compress_speed > 0:
         raise ValueError(f"compress_speed must be > 0, got {compress_speed}")
-    discs, bonds, side = assemble(particles, phi_M, seed, phi_start)
+    discs, bonds, side = assemble(particles, phi_M, seed, phi_quench)
     target = float(np.sqrt(sum(np.pi * p.D**2 / 4 for p, _ in particles) / phi_M))
     D_mean = float(np.mean([p.D for p, _ in particles]))
     strain_rate = compress_speed / D_mean  # 1/L dL/dt [sqrt(k_n/m)]
@@ -180,7 +155,7 @@ def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3
     box = make_box(LEES_EDWARDS, side, side, 0.0, 0.0)
     sim = Simulation(discs, law, dt, box=box, bonds=bonds)
     n0 = sim.pairs.n_intact()
-    phi_jump = macroscopic_fraction(particles, side)
+    phi_quenched = macroscopic_fraction(particles, side)
     while box[1] > target:
         new = max(target, box[1] * (1.0 - strain_rate * every * dt))
         _rescale(discs, box[1], new)
@@ -195,7 +170,7 @@ def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3
     sim.run(int(round(settle_time / dt)))
     p = stress_tensor(sim, box[1] * box[2])
     info = {"bonds_initial": n0, "bonds_after_setup": int(sim.pairs.n_intact()),
-            "phi_M_precompressed": phi_jump, "compression_time": t_compress,
+            "phi_M_quenched": phi_quenched, "compression_time": t_compress,
             "settle_time": sim.t - t_compress, "P_settled": 0.5 * (p[0, 0] + p[1, 1]),
             "kinetic_settled": discs.kinetic_energy(),
             "max_overlap": sim.max_overlap(), "L": float(box[1])}

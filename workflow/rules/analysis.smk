@@ -19,7 +19,7 @@ rule collision_table:
     conda:
         "../envs/crush.yaml"
     script:
-        "../scripts/collision_table.py"
+        "../scripts/table.py"
 
 
 rule threshold_table:

@@ -1,10 +1,13 @@
 # Many crushable particles under shear (paper section 3.2): the particles (the factory in
 # one job per seed), one setup per (N, sample), one Lees-Edwards run per (N, rate, sample),
 # and the table of runs. A run checkpoints to results/shear/checkpoints/ (not an output)
-# and resumes from there when it is started again after an interruption.
+# and resumes from there when it is started again after an interruption. The shear chain
+# has priority over the collisions: its runs are the longest jobs, and started first they
+# overlap with the many short collisions instead of running alone at the end.
 
 
 rule grain:
+    priority: 1
     output:
         particle="results/shear/grains/N{N}/seed{seed}.nc",
     params:
@@ -24,6 +27,7 @@ rule grain:
 
 
 rule shear_setup:
+    priority: 1
     input:
         particles=shear_setup_inputs,
     output:
@@ -49,6 +53,7 @@ rule shear_setup:
 
 
 rule shear_run:
+    priority: 1
     input:
         setup=rules.shear_setup.output.setup,
     output:
@@ -89,4 +94,4 @@ rule shear_table:
     conda:
         "../envs/crush.yaml"
     script:
-        "../scripts/shear_table.py"
+        "../scripts/table.py"

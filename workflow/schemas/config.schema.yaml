@@ -246,11 +246,12 @@ properties:
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
-        default: 0.85
+        default: 0.82
         description: >
           macroscopic area fraction of the particles' circles, M pi D^2 / 4 / L^2 [1]. The
-          paper does not give it; 0.85 lies above the fraction at which the 20 circles jam
-          as frictionless discs (0.82-0.83), so the particles press on each other
+          paper does not give it. At 0.82 (M = 20, N = 200, 3 placements) the particles
+          press on each other (pressure 1e-5 to 6e-5 k_n after settling) and at most 4 of
+          6974 bonds break in the setup; at 0.83, 0.4-2 % break, at 0.85, 3-6 %
       rates_log10:
         type: array
         minItems: 1
@@ -264,7 +265,7 @@ properties:
       strain_end:
         type: number
         exclusiveMinimum: 0
-        default: 0.5
+        default: 1.0
         description: strain gamma_dot t at which a run ends [1] (the paper goes to 10)
       sample_strain:
         type: number
@@ -278,7 +279,7 @@ properties:
         items:
           type: number
           minimum: 0
-        default: [0.0, 0.5]
+        default: [0.0, 1.0]
         description: strains at which every run records positions and fragment labels [1]
       dt:
         type: number
@@ -335,7 +336,7 @@ properties:
         items:
           type: number
           minimum: 0
-        default: [0.0, 0.5]
+        default: [0.0, 1.0]
         description: strains of the panels [1], each one of shear.snapshot_strains
   fig6:
     description: Fig. 6, shear stress against mean fragment size for several rates (mean over samples).

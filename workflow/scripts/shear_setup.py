@@ -42,7 +42,7 @@ config = {"physics": params.physics, "packing": {"N": N},
 write_dataset(shear_setup_dataset(discs, bonds, side, info, sh["phi_M"]), snakemake.output.setup,
               config, sample, f"shear_setup: sample {sample}, {len(particles)} particles of "
               f"N = {N} at phi_M = {sh['phi_M']:g}", parents=list(snakemake.input.particles))
-print(f"L = {side:.6g} d; soft-disc precompression to phi_M = {info['phi_M_precompressed']:.4f}, "
+print(f"L = {side:.6g} d; random placement quenched at phi_M = {info['phi_M_quenched']:.4f}, "
       f"then {info['compression_time']:.4g} time units of compression and "
       f"{info['settle_time']:.4g} of settling; bonds {info['bonds_initial']} -> "
       f"{info['bonds_after_setup']}; P = {info['P_settled']:.3g} k_n; largest overlap "

@@ -1,0 +1,22 @@
+"""Rules collision_table and shear_table: one row per run (crush.analysis.collision_table,
+shear_table), and the columns' units beside it."""
+
+import os
+import sys
+
+os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+
+import pandas as pd  # noqa: E402
+
+from crush import analysis  # noqa: E402
+
+make, units = {"collision_table": (analysis.collision_table, analysis.UNITS),
+               "shear_table": (analysis.shear_table, analysis.SHEAR_UNITS)}[snakemake.rule]
+table = make(list(snakemake.input.runs))
+table.to_csv(snakemake.output.table, index=False)
+pd.DataFrame({"column": table.columns,
+              "units": [units.get(c, "") for c in table.columns]}).to_csv(
+    snakemake.output.units, index=False)
+print(f"{len(table)} runs, columns without units: "
+      f"{[c for c in table.columns if c not in units] or 'none'}")
