@@ -66,7 +66,7 @@ rule shear_run:
         "results/logs/shear/runs/N{N}_rate{rate}_s{sample}.log",
     benchmark:
         "results/benchmarks/shear/runs/N{N}_rate{rate}_s{sample}.tsv"
-    threads: 2
+    threads: 1
     resources:
         mem_mb=shear_mem_mb,
         runtime=shear_run_runtime,
