@@ -4,6 +4,7 @@ Axis labels carry the paper's symbols and units; ensemble means carry standard e
 """
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -30,9 +31,10 @@ def draw_discs(ax, x, y, d, colours):
 
 def fragment_colours(labels, sizes):
     """A colour per disc from its fragment label: lone discs (size 1) light grey, the
-    other fragments from a 20-colour palette in a fixed shuffled order."""
-    palette = plt.get_cmap("tab20")(np.random.default_rng(0).permutation(20))
-    colours = palette[labels % 20]
+    other fragments from the 18 non-grey colours of tab20 in a fixed shuffled order."""
+    palette = plt.get_cmap("tab20")(np.delete(np.arange(20), [14, 15]))
+    palette = palette[np.random.default_rng(0).permutation(len(palette))]
+    colours = palette[labels % len(palette)]
     colours[sizes[labels] == 1] = (0.82, 0.82, 0.82, 1.0)
     return colours
 
@@ -201,8 +203,8 @@ def fig5(ds, strains):
         ax.set_ylabel("y [d]")
     fig.suptitle(f"M = {int(ds.n_particles)} particles of N = {int(ds.N)}, "
                  f"gamma_dot* = 10^{float(ds.attrs['rate_log10']):g}, phi_M = "
-                 f"{float(ds.phi_M):.3g}; colour: fragment (grey: lone discs); "
-                 "arrows: shear direction")
+                 f"{float(ds.phi_M):.3g}\ncolour: fragment (grey: lone discs); "
+                 "arrows: shear direction", fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -228,6 +230,10 @@ def fig6(runs_by_rate, smooth_strain):
                             arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2,
                                            "mutation_scale": 16})
     ax.set_xscale("log")
+    ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.set_xticks([k for k in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000)
+                   if ax.get_xlim()[0] <= k <= ax.get_xlim()[1]])
     ax.set_xlabel("mean fragment size <k> [discs]")
     ax.set_ylabel("shear stress -P_xy* [k_n]")
     ax.set_title("shear stress against <k>; dots: strain 0, arrows: time")
