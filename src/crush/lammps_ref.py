@@ -184,24 +184,31 @@ def run_binary(d, m, x, v, omega, dt, n_steps, k_n=1.0, eta_n=1.0, k_t=1.0,
                     omega=_by_id(lmp, "omega", 3)[:, 2].copy())
 
 
-def _write_bpm_data(path, x, d, m, v, bonds, margin):
-    """LAMMPS data file for atom_style bpm/sphere: id mol type diameter density x y z."""
+def _write_data(path, title, x, d, m, v, lo, hi, bonded, omega=None, bonds=(),
+                triclinic=False):
+    """LAMMPS data file of discs in the box [lo, hi] (x, y): atoms (``bonded``: atom_style
+    bpm/sphere, id mol type diameter density x y z, then the bond header and ``bonds``;
+    else atom_style sphere, id type diameter density x y z), velocities and spins
+    ``omega`` (zero by default). ``triclinic``: a zero tilt line, so that fix deform may
+    tilt the box."""
     n = len(x)
-    lo = x.min(axis=0) - margin
-    hi = x.max(axis=0) + margin
-    # bpm/sphere turns the density column into mass with the 3D volume 4/3 pi r^3
-    # (also in 2D); the caller checks the masses read back.
+    omega = np.zeros(n) if omega is None else omega
+    # sphere and bpm/sphere turn the density column into mass with the 3D volume
+    # 4/3 pi r^3 (also in 2D); the callers check the masses read back.
     dens = m / (np.pi / 6.0 * d**3)
+    mol = " 1" if bonded else ""
     with open(path, "w") as f:
-        f.write("crush bonded benchmark\n\n")
-        f.write(f"{n} atoms\n1 atom types\n{len(bonds)} bonds\n1 bond types\n\n")
-        f.write(f"{_f(lo[0])} {_f(hi[0])} xlo xhi\n{_f(lo[1])} {_f(hi[1])} ylo yhi\n-0.5 0.5 zlo zhi\n\n")
-        f.write("Atoms # bpm/sphere\n\n")
+        f.write(f"{title}\n\n{n} atoms\n1 atom types\n")
+        if bonded:
+            f.write(f"{len(bonds)} bonds\n1 bond types\n")
+        f.write(f"\n{_f(lo[0])} {_f(hi[0])} xlo xhi\n{_f(lo[1])} {_f(hi[1])} ylo yhi\n"
+                "-0.5 0.5 zlo zhi\n" + ("0.0 0.0 0.0 xy xz yz\n" if triclinic else ""))
+        f.write(f"\nAtoms # {'bpm/sphere' if bonded else 'sphere'}\n\n")
         for i in range(n):
-            f.write(f"{i + 1} 1 1 {_f(d[i])} {_f(dens[i])} {_f(x[i, 0])} {_f(x[i, 1])} 0.0\n")
+            f.write(f"{i + 1}{mol} 1 {_f(d[i])} {_f(dens[i])} {_f(x[i, 0])} {_f(x[i, 1])} 0.0\n")
         f.write("\nVelocities\n\n")
         for i in range(n):
-            f.write(f"{i + 1} {_f(v[i, 0])} {_f(v[i, 1])} 0.0 0.0 0.0 0.0\n")
+            f.write(f"{i + 1} {_f(v[i, 0])} {_f(v[i, 1])} 0.0 0.0 0.0 {_f(omega[i])}\n")
         if len(bonds):
             f.write("\nBonds\n\n")
             for b, (i, j) in enumerate(bonds):
@@ -248,7 +255,9 @@ def run_bonded_benchmark(x, d, m, bonds, v, dt, n_steps, k_n=1.0, eta_n=1.0, mu=
     with _session() as lmp:
         with tempfile.TemporaryDirectory() as tmp:
             data = os.path.join(tmp, "bonded.data")
-            _write_bpm_data(data, x, d, m, v, bonds, margin=2 * d.max() + 1.0)
+            margin = 2 * d.max() + 1.0
+            _write_data(data, "crush bonded benchmark", x, d, m, v, x.min(axis=0) - margin,
+                        x.max(axis=0) + margin, bonded=True, bonds=bonds)
             lmp.commands_list([
                 "units lj",
                 "dimension 2",
@@ -280,26 +289,6 @@ def run_bonded_benchmark(x, d, m, bonds, v, dt, n_steps, k_n=1.0, eta_n=1.0, mu=
                     n=n, n_bonds=len(bonds), momentum_before=p_before,
                     momentum_after=p_after, natoms_after=int(lmp.get_natoms()),
                     bonds_after=nbond)
-
-
-def _write_sphere_data(path, x, d, m, v, omega, L):
-    """LAMMPS data file for atom_style sphere in a square triclinic box [0, L)^2 with
-    zero tilt: id type diameter density x y z, then velocities and spins."""
-    n = len(x)
-    # atom_style sphere turns the density column into mass with the 3D volume 4/3 pi r^3
-    # (also in 2D); the caller checks the masses read back.
-    dens = m / (np.pi / 6.0 * d**3)
-    with open(path, "w") as f:
-        f.write("crush sheared packing\n\n")
-        f.write(f"{n} atoms\n1 atom types\n\n")
-        f.write(f"0.0 {_f(L)} xlo xhi\n0.0 {_f(L)} ylo yhi\n-0.5 0.5 zlo zhi\n"
-                "0.0 0.0 0.0 xy xz yz\n\n")
-        f.write("Atoms # sphere\n\n")
-        for i in range(n):
-            f.write(f"{i + 1} 1 {_f(d[i])} {_f(dens[i])} {_f(x[i, 0])} {_f(x[i, 1])} 0.0\n")
-        f.write("\nVelocities\n\n")
-        for i in range(n):
-            f.write(f"{i + 1} {_f(v[i, 0])} {_f(v[i, 1])} 0.0 0.0 0.0 {_f(omega[i])}\n")
 
 
 def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.0,
@@ -348,7 +337,8 @@ def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.
     with _session() as lmp, tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "shear.data")
         out = os.path.join(tmp, "stress.txt")
-        _write_sphere_data(data, x, d, m, v, omega, L)
+        _write_data(data, "crush sheared packing", x, d, m, v, (0.0, 0.0), (L, L),
+                    bonded=False, omega=omega, triclinic=True)
         lmp.commands_list([
             "units lj",
             "dimension 2",
