@@ -52,6 +52,8 @@ def fragment_stats(labels, m):
 
 
 def _min_image(d, side):
+    """Periodic minimum image along one axis of length ``side`` (no image offset; the
+    Lees-Edwards pair geometry is ``kernels.geometry.min_image_array``)."""
     return d - np.round(d / side) * side
 
 
@@ -104,7 +106,7 @@ def assemble(particles, phi_M, seed, phi_quench=0.8):
     ``particles``: list of ``(Packing, (bi, bj, L0))``. Returns ``(discs, bonds, side)``.
     """
     rng = np.random.default_rng(seed)
-    area = sum(np.pi * p.D**2 / 4 for p, _ in particles)
+    area = circles_area(particles)
     reach = np.array([np.max(np.hypot(p.x, p.y) + p.d / 2) for p, _ in particles])
     side = float(np.sqrt(area / min(phi_quench, phi_M)))
     centres = _place_quenched(reach, side, rng)
@@ -127,9 +129,14 @@ def assemble(particles, phi_M, seed, phi_quench=0.8):
     return discs, bonds, side
 
 
+def circles_area(particles):
+    """sum(pi D^2 / 4) [d^2] of the particles' circles."""
+    return float(sum(np.pi * p.D**2 / 4 for p, _ in particles))
+
+
 def macroscopic_fraction(particles, side):
     """phi_M = sum(pi D^2 / 4) / L^2 of the particles' circles in the box of side L [d]."""
-    return float(sum(np.pi * p.D**2 / 4 for p, _ in particles) / side**2)
+    return circles_area(particles) / side**2
 
 
 def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3,
@@ -148,7 +155,7 @@ def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3
     if not compress_speed > 0:
         raise ValueError(f"compress_speed must be > 0, got {compress_speed}")
     discs, bonds, side = assemble(particles, phi_M, seed, phi_quench)
-    target = float(np.sqrt(sum(np.pi * p.D**2 / 4 for p, _ in particles) / phi_M))
+    target = float(np.sqrt(circles_area(particles) / phi_M))
     D_mean = float(np.mean([p.D for p, _ in particles]))
     strain_rate = compress_speed / D_mean  # 1/L dL/dt [sqrt(k_n/m)]
     every = max(1, int(SHIFT_PER_STEP / (compress_speed * dt)))
