@@ -9,7 +9,11 @@ v/(k dt) ~ 2e-4 d, far below F0_n/k_n.)
 
 Geometry: disc 0 at the origin, disc 1 at (L0, 0), so the engine's pair is (i, j) = (0, 1),
 ``n = (x_0 - x_1)/|r| = (-1, 0)``, ``t = z x n = (0, -1)``; separating at relative speed v
-gives ``v_n = +v``; equal spins w give ``v_t = -(r_0 + r_1) w = -w``.
+gives ``v_n = +v``; equal spins w give ``v_t = -(a_0 + a_1) w = -|r| w``, the lever arms
+``a_i = d_i/2 - delta/2`` adding up to the distance of the centres (docs/model.md).
+
+Laws: the paper's (``k_t = k_n``, ``F0_n = F0_t``) and ``UNEQUAL`` (``k_t != k_n``,
+``F0_n != F0_t``), so that a swapped stiffness or strength cannot pass.
 
 Discretisation tolerance: the load grows by ``k v dt`` per step, so the first step at
 which eq. 1 holds overshoots 1 by at most ``k v dt / F0`` (plus the dashpot terms, which
@@ -25,6 +29,16 @@ from crush.params import ContactLaw
 HEAVY = 1e12
 DT = 0.05
 L0 = 1.003  # a gap bond, as most bonds of a relaxed packing are (|r| up to 1.005 d_ij)
+UNEQUAL = ContactLaw(k_t=0.6, eta_t=0.7, F0_n=4.0e-3, F0_t=7.0e-3)
+LAWS = pytest.mark.parametrize("law", [ContactLaw(), UNEQUAL], ids=["paper", "unequal"])
+
+
+def arms(sim):
+    """Lever arms (a_0, a_1) [d] of the pair (0, 1): d_i/2 - delta/2."""
+    d = sim.discs
+    r = np.hypot(d.x[0] - d.x[1], d.y[0] - d.y[1])
+    delta = 0.5 * (d.d[0] + d.d[1]) - r
+    return 0.5 * (d.d[0] - delta), 0.5 * (d.d[1] - delta)
 
 
 def pair_sim(v_rel=(0.0, 0.0), w=(0.0, 0.0), law=ContactLaw(), dt=DT, rest=L0):
@@ -54,7 +68,8 @@ def criterion(sim, s, law, rest=L0):
     nx, ny = dx / r, dy / r
     rvx, rvy = d.vx[0] - d.vx[1], d.vy[0] - d.vy[1]
     v_n = rvx * nx + rvy * ny
-    v_t = -rvx * ny + rvy * nx - 0.5 * (d.w[0] + d.w[1])
+    a0, a1 = arms(sim)
+    v_t = -rvx * ny + rvy * nx - (a0 * d.w[0] + a1 * d.w[1])
     fn_s = law.k_n * (rest - r)
     ft_s = -law.k_t * s
     fn = fn_s - law.eta_n * v_n
@@ -67,13 +82,14 @@ def v_t_of(sim):
     dx, dy = d.x[0] - d.x[1], d.y[0] - d.y[1]
     r = np.hypot(dx, dy)
     rvx, rvy = d.vx[0] - d.vx[1], d.vy[0] - d.vy[1]
-    return (-rvx * dy + rvy * dx) / r - 0.5 * (d.w[0] + d.w[1])
+    a0, a1 = arms(sim)
+    return (-rvx * dy + rvy * dx) / r - (a0 * d.w[0] + a1 * d.w[1])
 
 
 # -- (a) pure tension ---------------------------------------------------------------------
+@LAWS
 @pytest.mark.parametrize("v", [1e-5, 1e-4])
-def test_pure_tension_breaks_at_F0n(v):
-    law = ContactLaw()
+def test_pure_tension_breaks_at_F0n(v, law):
     sim = pair_sim(v_rel=(v, 0.0), law=law)
     steps = run_until_break(sim, 20000)
     t, ij, crit = sim.breaks.records()
@@ -90,20 +106,22 @@ def test_pure_tension_breaks_at_F0n(v):
 
 
 # -- (b) pure shear -----------------------------------------------------------------------
+@LAWS
 @pytest.mark.parametrize("w", [1e-5, 1e-4])
-def test_pure_shear_breaks_at_F0t(w):
-    """Equal spins shear the bond with no change of distance: crit_n is exactly 0."""
-    law = ContactLaw()
+def test_pure_shear_breaks_at_F0t(w, law):
+    """Equal spins shear the bond with no change of distance: crit_n is exactly 0. The
+    contact points slide at ``|v_t| = (a_0 + a_1) w = L0 w``."""
     sim = pair_sim(w=(w, w), law=law)
-    steps = run_until_break(sim, 20000)
+    steps = run_until_break(sim, 40000)
     _, _, crit = sim.breaks.records()
-    inc = law.k_t * w * DT / law.F0_t
+    v_t = L0 * w
+    inc = law.k_t * v_t * DT / law.F0_t
     assert abs(crit[0, 0]) < 1e-12
     assert 1.0 <= crit[0, 1] <= 1.0 + inc * (1 + 1e-6)
     # |F_t| = k_t |xi| + eta_t |v_t| with xi = v_t t (the tangential spring is the sliding
-    # displacement since the bond was made) reaches F0_t at t* = (F0 - eta w)/(k w); the
-    # break is the first step at or past t* (rounding may push an exact hit one step on)
-    t_star = (law.F0_t - law.eta_t * w) / (law.k_t * w)
+    # displacement since the bond was made) reaches F0_t at t* = (F0 - eta v_t)/(k v_t);
+    # the break is the first step at or past t* (rounding may push an exact hit one step on)
+    t_star = (law.F0_t - law.eta_t * v_t) / (law.k_t * v_t)
     assert t_star * (1 - 1e-9) <= steps * DT <= t_star + DT * (1 + 1e-6)
     # distance unchanged: the heavy discs only spin
     assert sim.discs.x[1] - sim.discs.x[0] == L0
@@ -124,21 +142,22 @@ def test_pure_shear_by_translation_has_small_normal_term():
 
 
 # -- (c) combined loads -------------------------------------------------------------------
-@pytest.mark.parametrize("load", ["translation_40deg", "separation_and_spin"])
-def test_combined_load_breaks_on_first_step_with_eq1(load):
+@LAWS
+@pytest.mark.parametrize("load", ["translation_50deg", "separation_and_spin"])
+def test_combined_load_breaks_on_first_step_with_eq1(load, law):
     """Both terms contribute; the bond breaks at the first step at which eq. 1, evaluated
     on the pair's state (positions, velocities, the engine's tangential spring), reaches 1,
     and the logged terms are that evaluation (relative 1e-9: the same float64 formula,
-    written once in the kernel and once here)."""
-    law = ContactLaw()
-    if load == "translation_40deg":
-        a = np.radians(40.0)
+    written once in the kernel and once here). The overshoot past 1 is at most one step's
+    load increment, ``dt (k_n v_n / F0_n + k_t |v_t| / F0_t)``."""
+    if load == "translation_50deg":
+        a = np.radians(50.0)
         sim = pair_sim(v_rel=(1e-4 * np.cos(a), 1e-4 * np.sin(a)), law=law)
-        rate = 1e-4 * (np.cos(a) + np.sin(a))
+        rate_n, rate_t = 1e-4 * np.cos(a), 1e-4 * np.sin(a)
     else:
         sim = pair_sim(v_rel=(6e-5, 0.0), w=(8e-5, 8e-5), law=law)
-        rate = 6e-5 + 8e-5
-    inc = law.k_n * rate * DT / law.F0_n  # both strengths equal here
+        rate_n, rate_t = 6e-5, 8e-5 * 1.01 * L0  # the arms grow with the stretch (< 1 %)
+    inc = DT * (law.k_n * rate_n / law.F0_n + law.k_t * rate_t / law.F0_t)
     prev_xi = sim.pairs.xi[0]
     assert prev_xi == 0.0  # no sliding yet at t = 0
     for k in range(1, 20000):
@@ -169,6 +188,37 @@ def test_broken_bond_is_an_ordinary_contact():
     sim.run(10)
     assert sim.fx[0] == 0.0 and sim.fx[1] == 0.0 and sim.tq[0] == 0.0
     assert sim.pairs.bond[0] == 0
+
+
+@LAWS
+def test_bond_broken_in_compression_and_shear_becomes_a_contact(law):
+    """The discs approach at 1e-4 while spinning: the bond is compressed (normal term of
+    eq. 1 negative) and breaks by shear once ``|F_t| >= F0_t (1 + F_n/F0_n)``, with the
+    discs overlapping (|r| < d_ij). From then on the pair is an ordinary contact: it repels
+    while overlapping, and its tangential force, which as a bond exceeded ``mu F_n``, is
+    capped at ``mu |F_n|`` (the cap bites once the new contact's spring has grown).
+
+    Forces on disc 0 along n = r_01/|r_01| (~(-1, 0)) and t = z x n."""
+    v, w = 1e-4, 2.5e-4 * law.F0_t / 5e-3
+    sim = pair_sim(v_rel=(-v, 0.0), w=(w, w), law=law)
+    run_until_break(sim, 5000)
+    _, _, crit = sim.breaks.records()
+    assert crit[0, 0] < -0.5 and crit[0, 1] >= 1.0 - crit[0, 0]  # compressed, broken in shear
+    gap = sim.discs.x[1] - sim.discs.x[0] - 1.0
+    assert gap < 0.0  # overlapping when it broke
+    f_n, f_t = [], []
+    for _ in range(600):
+        sim.run(1)
+        d = sim.discs
+        r = np.hypot(d.x[0] - d.x[1], d.y[0] - d.y[1])
+        nx, ny = (d.x[0] - d.x[1]) / r, (d.y[0] - d.y[1]) / r
+        f_n.append(sim.fx[0] * nx + sim.fy[0] * ny)
+        f_t.append(-sim.fx[0] * ny + sim.fy[0] * nx)
+    f_n, f_t = np.array(f_n), np.array(f_t)
+    assert np.all(f_n > 0.0)  # repulsive while overlapping
+    assert np.all(np.abs(f_t) <= law.mu * f_n * (1 + 1e-12))
+    assert np.any(np.abs(f_t) >= law.mu * f_n * (1 - 1e-12))  # the cap bites
+    assert sim.pairs.bond[0] == 0 and sim.pairs.n_intact() == 0
 
 
 # -- (d) spring-only reading of eq. 1 -----------------------------------------------------

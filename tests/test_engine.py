@@ -97,21 +97,30 @@ def test_momentum_conserved_in_breaking_collision(triangular_patch, bonds_within
 
 
 # -- (b) energy with the dashpots off -----------------------------------------------------
-def _energy_deviation(patch, bonds_within, dt, k_t, drop, T=100.0, seed=0):
+def _energy_deviation(patch, bonds_within, dt, k_t, drop, T=100.0, seed=0, gap=False,
+                      omega=0.0):
     """Max |E(t) - E(0)|/E(0) over t in (0, T], and the same over the first and second
     halves, for a bonded perfect triangular patch (109 small discs, spacing = d = L0,
     so no bond starts with an overlap) with random velocities and spins ~1e-3, dashpots
     off, no friction cap, unbreakable bonds. A fraction ``drop`` of the bonds is left out:
-    those pairs touch at rest and make and break contact as the patch vibrates."""
+    those pairs touch at rest and make and break contact as the patch vibrates.
+
+    ``gap``: spacing 1.0025 d and rest lengths drawn uniformly in [d_ij, (1 + u) d_ij]
+    (u = 5e-3), so every bond has a gap (delta < 0) and a rest length that differs from
+    both d_ij and the distance; ``omega`` [sqrt(k_n/m)]: the patch also turns rigidly at
+    that rate (velocities omega z x r, spins omega) on top of the noise."""
     rng = np.random.default_rng(seed)
-    pos = patch(5.5, 1.0)
+    pos = patch(5.5, 1.0025 if gap else 1.0)
     n = len(pos)
     d = np.ones(n)
     bi, bj, L0 = bonds_within(pos[:, 0], pos[:, 1], d)
+    if gap:
+        L0 = rng.uniform(1.0, 1.005, bi.size)
     keep = rng.random(bi.size) >= drop
     vx, vy, w = rng.normal(0.0, 1e-3, (3, n))
     vx -= vx.mean()
     vy -= vy.mean()
+    vx, vy, w = vx - omega * pos[:, 1], vy + omega * pos[:, 0], w + omega
     discs = Discs.make(pos[:, 0], pos[:, 1], d, vx, vy, w)
     law = ContactLaw(k_t=k_t, eta_n=0.0, eta_t=0.0, mu=1e9, F0_n=1e9, F0_t=1e9)
     sim = Simulation(discs, law, dt=dt, bonds=(bi[keep], bj[keep], L0[keep]))
@@ -130,9 +139,12 @@ def _energy_deviation(patch, bonds_within, dt, k_t, drop, T=100.0, seed=0):
     return dev.max(), dev[:half].max(), dev[half:].max(), np.array(touching)
 
 
-@pytest.mark.parametrize("k_t, drop", [(0.0, 0.1), (1.0, 0.0)],
-                         ids=["normal-springs-and-contacts", "full-bond-law"])
-def test_energy_conserved_without_damping(triangular_patch, bonds_within, k_t, drop):
+@pytest.mark.parametrize("k_t, drop, gap, omega",
+                         [(0.0, 0.1, False, 0.0), (1.0, 0.0, False, 0.0), (0.7, 0.0, True, 2e-3)],
+                         ids=["normal-springs-and-contacts", "full-bond-law",
+                              "spinning-gap-bonds"])
+def test_energy_conserved_without_damping(triangular_patch, bonds_within, k_t, drop, gap,
+                                          omega):
     """Velocity Verlet keeps a shadow energy: |E - E0| stays bounded (no drift) and
     shrinks as dt^2. Tolerances: the ratio of the max deviations at dt = 0.04 and 0.02
     must lie in [3, 5.5] (4 for second order; measured 4.00 and 4.02); no secular drift:
@@ -142,11 +154,18 @@ def test_energy_conserved_without_damping(triangular_patch, bonds_within, k_t, d
 
     The tangential springs are only tested on bonds (``full-bond-law``): for a contact that
     opens with xi != 0 and no Coulomb cap the spring energy 0.5 k_t xi^2 is dropped with the
-    history, which is the model (MODEL.md), not an integration error, so intermittent
-    contacts are tested with k_t = 0."""
+    history, which is the model (docs/model.md), not an integration error, so intermittent
+    contacts are tested with k_t = 0.
+
+    ``spinning-gap-bonds``: every bond has a gap and a rest length of its own, k_t != k_n,
+    and the patch turns by 0.2 rad. The tangential spring's work equals the power of the
+    tangential force only if the sliding velocity uses the torques' lever arms
+    ``a_i = d_i/2 - delta/2``; with the full radii the spring winds up by ~(|r| - d_ij)
+    per radian and the energy drifts."""
     coarse, c1, c2, touching = _energy_deviation(triangular_patch, bonds_within, 0.04, k_t,
-                                                 drop)
-    fine = _energy_deviation(triangular_patch, bonds_within, 0.02, k_t, drop)[0]
+                                                 drop, gap=gap, omega=omega)
+    fine = _energy_deviation(triangular_patch, bonds_within, 0.02, k_t, drop, gap=gap,
+                             omega=omega)[0]
     assert coarse < 5e-3
     assert c2 <= 1.5 * c1
     assert 3.0 <= coarse / fine <= 5.5, (coarse, fine)
@@ -318,3 +337,34 @@ def test_checkpoint_restart_is_bitwise_identical(triangular_patch, bonds_within)
     for a, b in zip(full.breaks.records(), second.breaks.records()):
         assert np.array_equal(a, b)
     assert full.breaks.n > 0  # the noise is strong enough to break some bonds
+
+
+# -- (e) frame indifference -----------------------------------------------------------------
+def test_rigid_rotation_does_not_strain_bonds():
+    """A factory particle (N = 300, 95 % of its bonds with a gap) turning rigidly in open
+    space at Omega = 5e-4 sqrt(k_n/m) (v = Omega z x (r - r_com), w = Omega on every disc):
+    nothing loads its bonds but the centripetal acceleration, which deforms it by ~3e-5 d
+    once and for all. So no bond may break in two turns, and the largest tangential spring
+    displacement after one turn and after two must agree to 1e-6 d (measured: 3.0e-5 d
+    both, differing by 1e-8 d). With the full radii in the sliding velocity each gap bond
+    winds up by ~(|r| - d_ij) per radian: 4.2e-3 d after one turn, 17 bonds broken after
+    two."""
+    from crush.packing import bonded_particle
+
+    omega, dt = 5e-4, DT
+    packing, bonds, _ = bonded_particle(300, 7)
+    discs = Discs.make(packing.x, packing.y, packing.d)
+    cx = np.sum(discs.m * discs.x) / discs.m.sum()
+    cy = np.sum(discs.m * discs.y) / discs.m.sum()
+    discs.vx[:] = -omega * (discs.y - cy)
+    discs.vy[:] = omega * (discs.x - cx)
+    discs.w[:] = omega
+    sim = Simulation(discs, ContactLaw(), dt, bonds=bonds)
+    turn = int(round(2.0 * np.pi / (omega * dt)))
+    worst = []
+    for _ in range(2):
+        sim.run(turn)
+        worst.append(np.abs(sim.pairs.xi[sim.pairs.bond == 1]).max())
+    assert sim.breaks.n == 0
+    assert worst[0] < 0.1 * ContactLaw().F0_t / ContactLaw().k_t
+    assert abs(worst[1] - worst[0]) < 1e-6, worst

@@ -6,7 +6,8 @@ here adds physics: the contact law is LAMMPS ``pair_style granular`` with
 
     pair_coeff * * hooke k_n eta_n tangential linear_history k_t eta_t_ratio mu damping velocity
 
-which is the model's contact law (see /work/shared/MODEL.md), integrated by
+which is the model's contact law (``docs/model.md``) but for the lever arms of the sliding
+velocity (LAMMPS uses the full radii; for contacts the difference is O(delta/d)), integrated by
 ``fix nve/sphere disc`` (moment of inertia m d^2/8) plus ``fix enforce2d``.
 
 Units are the model's: small diameter d = 1, small mass m = 1, k_n = 1; time in

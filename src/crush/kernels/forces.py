@@ -1,14 +1,17 @@
 """Contact and bond forces: the only place where the interaction law is written.
 
-Model (``shared/MODEL.md``; identical to LAMMPS ``pair_style granular`` with
-``hooke k_n eta_n tangential linear_history k_t 1 mu damping velocity``):
+Model (``docs/model.md``; LAMMPS ``pair_style granular`` with ``hooke k_n eta_n tangential
+linear_history k_t 1 mu damping velocity`` but for the lever arms in ``v_t``, below):
 
 * normal: ``F_n = k_n delta - eta_n v_n`` while ``delta = d_ij - |r_ij| > 0`` (contact) or
   ``F_n = k_n (L0 - |r_ij|) - eta_n v_n`` (intact bond, tension too), positive repulsive;
 * tangential: spring on the accumulated tangential displacement ``xi`` plus dashpot on the
-  contact-point sliding velocity ``v_t = (v_i - v_j).t - (r_i w_i + r_j w_j)``, capped at
+  contact-point sliding velocity ``v_t = (v_i - v_j).t - (a_i w_i + a_j w_j)``, capped at
   ``mu |F_n|`` for contacts (Cundall-Strack; the spring is reset to the capped elastic
-  part), uncapped for bonds;
+  part), uncapped for bonds. The lever arms ``a_i = d_i/2 - delta/2`` (so ``a_i + a_j =
+  |r_ij|``) are the same in ``v_t`` and in the torques ``-a_i F_t``: any rigid motion of a
+  bonded pair, gap bonds (``delta < 0``) included, has ``v_t = 0``, and the tangential
+  spring's work equals the power of the tangential force;
 * bond breakage (paper eq. 1): ``-F_n/F0_n + |F_t|/F0_t >= 1``, on the total forces or on
   the spring parts alone (``spring_only``).
 
@@ -46,15 +49,16 @@ _FAST = {"contract"}
 
 
 @njit(inline="always", cache=True, fastmath=_FAST)
-def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, w_sum, wh_sum, rad_i, rad_j, p, xi, bond, L0,
+def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, xi, bond, L0,
                k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt,
                crit_n, crit_t):
     """Force of one pair on disc i, updating the pair's state (``xi``, ``bond``).
 
     ``dx, dy`` = r_i - r_j [d]; ``rvx, rvy`` = v_i - v_j predicted at t and ``rvhx, rvhy``
-    at t - dt/2 [d sqrt(k_n/m)]; ``w_sum = r_i w_i + r_j w_j`` for the dashpot and
-    ``wh_sum`` for the spring, both at mid-step [d sqrt(k_n/m)]; ``p`` the pair's index
-    into the state arrays.
+    at t - dt/2 [d sqrt(k_n/m)]; ``rim_sum = r_i w_i + r_j w_j`` [d sqrt(k_n/m)] and
+    ``w_pair = w_i + w_j`` [sqrt(k_n/m)], spins at mid-step, from which the spins' share
+    of ``v_t`` is ``a_i w_i + a_j w_j = rim_sum - (delta/2) w_pair`` (dashpot and spring
+    alike); ``p`` the pair's index into the state arrays.
     Returns ``(f_x, f_y, f_t, delta, broke)``: force on i [k_n d] (j gets the opposite),
     its tangential component (torques are ``-(r - delta/2) f_t`` on each disc), the overlap
     [d] and whether the bond broke in this call. An untouched pair returns zeros.
@@ -72,9 +76,11 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, w_sum, wh_sum, rad_i, rad_j, p, xi,
     ny = dy * inv_r
     delta = d_ij - r
     v_n = rvx * nx + rvy * ny
-    v_t = -rvx * ny + rvy * nx - w_sum
+    # spins' share of the contact-point velocity, on the arms a_i = r_i - delta/2
+    w_arm = rim_sum - 0.5 * delta * w_pair
+    v_t = -rvx * ny + rvy * nx - w_arm
     # sliding velocity at mid-step: the increment of the tangential spring
-    v_th = -rvhx * ny + rvhy * nx - wh_sum
+    v_th = -rvhx * ny + rvhy * nx - w_arm
     broke = False
     if bonded:
         s = xi[p] + v_th * hist_dt
@@ -138,7 +144,8 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
     t; velocity vx, vy [d sqrt(k_n/m)] predicted at t (for the dashpots); velocity vx, vy
     and rim speed r w [d sqrt(k_n/m)] at t - dt/2 (for the increment of the tangential
     spring over [t - dt, t], second order, and the spins' share of the tangential
-    dashpot); column 7 unused; radii ``rad`` [d]; CSR pair list; per-pair
+    dashpot); column 7 the spin w [sqrt(k_n/m)] at t - dt/2; radii ``rad`` [d]; CSR
+    pair list; per-pair
     state ``xi`` (tangential spring displacement along t [d], updated in place), ``bond``
     (1 intact, 0 none; set to -1 when it breaks here) and ``L0`` (rest length [d]).
     Parameters in reduced units; ``spring_only`` 1 to test eq. 1 on the spring forces
@@ -190,7 +197,7 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
                                            offset, jump)
                 f_x, f_y, f_t, delta, broke = pair_force(
                     dx, dy, ki[2] - kj[2] + dvx, ki[3] - kj[3], ki[4] - kj[4] + dvx,
-                    ki[5] - kj[5], ki[6] + kj[6], ki[6] + kj[6],  # spins at mid-step
+                    ki[5] - kj[5], ki[6] + kj[6], ki[7] + kj[7],  # spins at mid-step
                     rad[i], rad[j], p, xi, bond, L0, k_n, eta_n, k_t, eta_t, mu,
                     inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t)
                 n_broken += broke

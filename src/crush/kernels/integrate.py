@@ -64,6 +64,7 @@ def _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt,
     k[4] = vxi
     k[5] = vyi
     k[6] = rad[i] * wi
+    k[7] = wi
     ex = xi - x_ref[i]
     ey = yi - y_ref[i]
     if le:
@@ -141,8 +142,7 @@ def gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, 
 def pack_kinematics(x, y, vx, vy, w, rad):
     """``kin`` rows (see ``forces.pair_forces``) for a state whose velocities serve as
     both the predicted and the half-step ones (the start of a run, or statics)."""
-    return np.ascontiguousarray(np.column_stack([x, y, vx, vy, vx, vy, rad * w,
-                                                 np.zeros_like(x)]))
+    return np.ascontiguousarray(np.column_stack([x, y, vx, vy, vx, vy, rad * w, w]))
 
 
 @njit(parallel=True, cache=True)
