@@ -8,6 +8,7 @@ from crush import analysis as A
 from crush import packing as P
 from crush.collision import assemble, restitution, run_collision
 from crush.kernels.fragments import label_fragments, mean_fragment_sizes
+from crush.params import ContactLaw
 
 
 @pytest.fixture(scope="module")
@@ -76,13 +77,27 @@ def test_restitution_observables(runs):
 
 
 def test_energy_balance_and_momentum(runs):
-    """Energy: dissipated + kinetic + stored = initial (by construction) and the dissipated
-    part is never negative beyond round-off; momentum of the two bodies stays zero."""
+    """Momentum of the two bodies stays zero, and by the end energy has been dissipated."""
     for ds in runs.values():
-        diss = ds.dissipated_energy.values
-        assert diss.min() > -1e-9 * float(ds.energy_initial)
+        assert ds.dissipated_energy.values[-1] > 0.0
         total_px = ds.com_vx.values @ np.ones(2)  # equal masses: sum of COM velocities ~ 0
         assert np.max(np.abs(total_px)) < 1e-3 * float(ds.V)
+
+
+@pytest.mark.parametrize("b", [0.0, 0.6])
+def test_dissipated_energy_never_negative_without_sliding(particles, b):
+    """Energy: dissipated = initial - kinetic - stored, which dashpots, broken bonds and
+    opening contacts can only increase: never negative beyond round-off. Tested with
+    no Coulomb cap (mu = 1e9): the slider's spring reset (docs/model.md) sets the spring to
+    the capped force plus the dashpot's, so a new contact whose dashpot alone exceeds
+    mu |F_n| stores spring energy that no deformation supplied (measured: dissipated
+    -2.6e-4 of E0 at V = 0.06, b = 0 for these particles with mu = 0.3)."""
+    (pa, ba), (pb, bb) = particles
+    V = 0.06
+    ds = run_collision(pa, ba, pb, bb, V, b, t_max=2.0 * pa.D / V, law=ContactLaw(mu=1e9))
+    diss = ds.dissipated_energy.values
+    assert diss.min() > -1e-9 * float(ds.energy_initial)
+    assert diss[-1] > 0.1 * float(ds.energy_initial)
 
 
 def test_run_records_units_and_break_log(runs):
@@ -113,11 +128,48 @@ def test_restitution_definitions():
     com_x = np.array([[[-1, 0], [1, 0]], [[-1, 0], [1, 0]], [[0, 1], [0, -1]], [[0, 1], [0, -1]]], float)
     com_v = np.array([[[0.5, 0], [-0.5, 0]], [[0.5, 0], [-0.5, 0]], [[0, 0.25], [0, -0.25]],
                       [[0, 0.25], [0, -0.25]]], float)
-    e, e_t, v_n, t0, t1 = restitution(time, contacts, com_x, com_v)
+    e, e_t, v_n, t0, t1, note = restitution(time, contacts, com_x, com_v)
     assert v_n == pytest.approx(1.0)
     assert e == pytest.approx(0.0, abs=1e-15)
     assert e_t == pytest.approx(0.5)
-    assert (t0, t1) == (1.0, 3.0)
+    assert (t0, t1, note) == (1.0, 3.0, "")
+    # still touching at the last sample: no end of contact, so no e and no e~
+    e, e_t, v_n, t0, t1, note = restitution(time, np.array([0, 1, 1, 1]), com_x, com_v)
+    assert np.isnan(e) and np.isnan(e_t) and np.isnan(t1)
+    assert v_n == pytest.approx(1.0) and t0 == 1.0 and "still in contact" in note
+
+
+def test_run_ending_in_contact_has_no_restitution(particles):
+    """A run cut at t_max while the bodies still press on each other writes NaN for e, e~
+    and t_c, with the reason, and flags itself; the table keeps its row, Fig. 4's means
+    leave it out."""
+    ds = run_collision(*particles[0], *particles[1], 0.02, 0.0, t_max=150.0)  # touch at 100
+    assert int(ds.in_contact_at_end) == 1 and int(ds.contacts_between_bodies[-1]) > 0
+    for name in ("e", "e_tilde", "t_contact_end"):
+        assert np.isnan(float(ds[name])) and "still in contact" in ds[name].attrs["comment"]
+    assert np.isfinite(float(ds.V_n))
+    row = A.collision_row(ds)
+    table = pd.DataFrame([row, {**row, "e": 0.5, "e_tilde": 0.4, "in_contact_at_end": 0,
+                                "sample": 1}])
+    means = A.seed_means(table)
+    assert means["e"].iloc[0] == 0.5 and means["e_count"].iloc[0] == 1
+    assert means["n_samples"].iloc[0] == 2
+
+
+def test_impact_parameter_is_offset_of_centres_of_mass(particles):
+    """b is measured between the bodies' centres of mass (not their circles' centres,
+    from which a packing's centre of mass is off by a fraction of d)."""
+    (pa, ba), (pb, bb) = particles
+    for b in (0.0, 0.3):
+        discs, _ = assemble(pa, ba, pb, bb, V=0.01, b=b)
+        com = [[np.sum(discs.m[sel] * c[sel]) / discs.m[sel].sum() for c in (discs.x, discs.y)]
+               for sel in (discs.body == 0, discs.body == 1)]
+        big_d = 0.5 * (pa.D + pb.D)
+        assert com[0][1] - com[1][1] == pytest.approx(b * big_d, abs=1e-12)
+        # the rims are apart: no inter-body pair within d_ij
+        a, c = np.flatnonzero(discs.body == 0), np.flatnonzero(discs.body == 1)
+        gap = np.hypot(discs.x[a, None] - discs.x[c], discs.y[a, None] - discs.y[c])
+        assert np.all(gap > 0.5 * (discs.d[a, None] + discs.d[c]))
 
 
 def _brute_components(n, bi, bj):

@@ -29,7 +29,8 @@ MIN_SPEEDS = 4  #: speeds with broken bonds that the threshold fit needs
 
 SCALARS = ["N", "V", "b", "n_bond_initial", "n_bond_final", "broken_fraction",
            "bonds_per_disc_initial", "V_n", "e", "e_tilde", "t_contact_start",
-           "t_contact_end", "energy_initial", "energy_final", "reached_t_max", "touched"]
+           "t_contact_end", "energy_initial", "energy_final", "reached_t_max", "touched",
+           "in_contact_at_end"]
 
 #: units of the table columns (also written next to the CSV by the workflow)
 UNITS = {"N": "1", "V": "d sqrt(k_n/m)", "b": "D", "sample": "1", "seed_a": "1",
@@ -37,7 +38,7 @@ UNITS = {"N": "1", "V": "d sqrt(k_n/m)", "b": "D", "sample": "1", "seed_a": "1",
          "bonds_per_disc_initial": "1", "V_n": "d sqrt(k_n/m)", "e": "1", "e_tilde": "1",
          "t_contact_start": "sqrt(m/k_n)", "t_contact_end": "sqrt(m/k_n)",
          "energy_initial": "k_n d^2", "energy_final": "k_n d^2", "reached_t_max": "1",
-         "touched": "1"}
+         "touched": "1", "in_contact_at_end": "1"}
 
 
 def collision_row(ds: xr.Dataset):
@@ -65,11 +66,14 @@ def collision_table(paths):
 
 
 def seed_means(table, columns=("broken_fraction", "e", "e_tilde", "V_n")):
-    """Mean, standard error (``<col>_se``; NaN for one sample) and count per (N, b, V)."""
+    """Mean, standard error (``<col>_se``; NaN for one sample) and number of defined
+    values (``<col>_count``) of each column per (N, b, V), over the runs where it is
+    defined (NaN values, e.g. e of a run still in contact at its end, are left out), and
+    the number of runs ``n_samples``."""
     g = table.groupby(["N", "b", "V"])
-    out = g[list(columns)].mean()
-    se = g[list(columns)].sem()
-    out = out.join(se.add_suffix("_se")).join(g.size().rename("n_samples"))
+    cols = list(columns)
+    out = g[cols].mean().join(g[cols].sem().add_suffix("_se"))
+    out = out.join(g[cols].count().add_suffix("_count")).join(g.size().rename("n_samples"))
     return out.reset_index()
 
 

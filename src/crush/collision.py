@@ -1,15 +1,16 @@
 """Two-body collision of crushable particles (paper section 3.1).
 
 Particles A and B (bonded packings from the factory) start a small ``gap`` apart along x,
-offset in y by the impact parameter ``b`` (in units of D), with relative speed ``V``
-along x in their centre-of-mass frame and no spin. The run records time series (bond
+their centres of mass offset in y by the impact parameter ``b`` (in units of D), with
+relative speed ``V`` along x in their centre-of-mass frame and no spin. The run records time series (bond
 count, centres of mass and velocities of A and B by their original constituents,
 inter-body contacts, energies), snapshots, the broken-bond log, and the derived scalars:
 
 * broken fraction ``(N_bond_ini - N_bond_fin) / N_bond_ini``;
 * ``e = -V(t_c).n(0) / V(0).n(0)`` and ``e~ = -V(t_c).n(t_c) / V(0).n(0)`` (Saitoh et al.
   2010), V the relative velocity of the centres of mass, n the unit vector from B's
-  centre to A's, t = 0 the first inter-body contact, t_c the last;
+  centre to A's, t = 0 the first inter-body contact, t_c the last; both undefined (NaN,
+  with the reason in ``restitution_note``) if the bodies still touch when the run ends;
 * ``V_n = -V(0).n(0)`` (positive on approach).
 
 The run ends when, after the bodies have touched, there has been no inter-body contact and
@@ -23,13 +24,26 @@ import xarray as xr
 from .engine import Discs, Simulation, elastic_state
 from .kernels.fragments import label_fragments
 from .packing import Packing
-from .params import ContactLaw
+from .params import ContactLaw, disc_mass
+
+#: why e and e~ are NaN for a run whose bodies still touch at its end
+STILL_IN_CONTACT = "bodies still in contact at the end of the run (t_max): no t_c"
+
+
+def _about_com(p: Packing):
+    """Disc centres of ``p`` relative to its centre of mass [d], and the largest reach of
+    a rim from it [d]."""
+    m = disc_mass(p.d)
+    x = p.x - np.sum(m * p.x) / m.sum()
+    y = p.y - np.sum(m * p.y) / m.sum()
+    return x, y, float(np.max(np.hypot(x, y) + p.d / 2))
 
 
 def assemble(pa: Packing, bonds_a, pb: Packing, bonds_b, V, b, gap=2.0):
     """Discs and bonds of A (body 0, moving +x) and B (body 1, moving -x).
 
-    ``b`` [D], ``V`` [d sqrt(k_n/m)], ``gap`` [d] between the particles' rims along x.
+    ``b`` [D] the offset in y of the two centres of mass, ``V`` [d sqrt(k_n/m)], ``gap``
+    [d] between the particles' rims along x (measured from the centres of mass).
     Returns ``(discs, (bi, bj, L0))``.
     """
     if not np.isfinite(V) or V <= 0:
@@ -37,13 +51,13 @@ def assemble(pa: Packing, bonds_a, pb: Packing, bonds_b, V, b, gap=2.0):
     if not 0 <= b < 1:
         raise ValueError(f"impact parameter b must lie in [0, 1) (units of D), got {b}")
     big_d = 0.5 * (pa.D + pb.D)
-    ra = np.max(np.hypot(pa.x, pa.y) + pa.d / 2)
-    rb = np.max(np.hypot(pb.x, pb.y) + pb.d / 2)
+    xa, ya, ra = _about_com(pa)
+    xb, yb, rb = _about_com(pb)
     sep = np.sqrt(max((ra + rb) ** 2 - (b * big_d) ** 2, 0.0)) + gap
-    ma, mb = np.sum(pa.d**2), np.sum(pb.d**2)
+    ma, mb = np.sum(disc_mass(pa.d)), np.sum(disc_mass(pb.d))
     na = pa.n
-    x = np.concatenate([pa.x - sep * mb / (ma + mb), pb.x + sep * ma / (ma + mb)])
-    y = np.concatenate([pa.y + 0.5 * b * big_d, pb.y - 0.5 * b * big_d])
+    x = np.concatenate([xa - sep * mb / (ma + mb), xb + sep * ma / (ma + mb)])
+    y = np.concatenate([ya + 0.5 * b * big_d, yb - 0.5 * b * big_d])
     vx = np.concatenate([np.full(na, V * mb / (ma + mb)), np.full(pb.n, -V * ma / (ma + mb))])
     discs = Discs.make(x, y, np.concatenate([pa.d, pb.d]), vx=vx,
                        body=np.concatenate([np.zeros(na, np.int32), np.ones(pb.n, np.int32)]))
@@ -142,20 +156,25 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=0.04, t_m
 
 
 def restitution(time, contacts, com_x, com_v):
-    """``(e, e~, V_n, t_start, t_end)`` from the time series (see module docstring);
-    NaNs if the bodies never touched."""
+    """``(e, e~, V_n, t_start, t_end, note)`` from the time series (see module docstring).
+
+    All NaN if the bodies never touched; e, e~ and t_end NaN if they still touch at the
+    last sample (the contact has no end t_c yet). ``note`` says why a value is NaN ("" if
+    none is)."""
     touching = np.flatnonzero(contacts > 0)
     if touching.size == 0:
-        return (np.nan,) * 5
+        return (np.nan,) * 5 + ("bodies never touched",)
     k0 = touching[0]
-    k1 = min(touching[-1] + 1, time.size - 1)
     rel_x = com_x[:, 0] - com_x[:, 1]
     rel_v = com_v[:, 0] - com_v[:, 1]
     n0 = rel_x[k0] / np.linalg.norm(rel_x[k0])
-    n1 = rel_x[k1] / np.linalg.norm(rel_x[k1])
     v0n = rel_v[0] @ n0  # free flight before contact: V(0) is the initial velocity
+    if touching[-1] == time.size - 1:
+        return np.nan, np.nan, float(-v0n), float(time[k0]), np.nan, STILL_IN_CONTACT
+    k1 = touching[-1] + 1
+    n1 = rel_x[k1] / np.linalg.norm(rel_x[k1])
     return (float(-(rel_v[k1] @ n0) / v0n), float(-(rel_v[k1] @ n1) / v0n), float(-v0n),
-            float(time[k0]), float(time[k1]))
+            float(time[k0]), float(time[k1]), "")
 
 
 def _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, reached_t_max, touched):
@@ -166,7 +185,8 @@ def _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, reached_t_
     contacts = np.array(series["contacts"])
     kinetic = np.array(series["kinetic"])
     stored = np.array(series["bond_e"]) + np.array(series["contact_e"])
-    e, e_tilde, v_n, t0, t1 = restitution(time, contacts, com_x, com_v)
+    e, e_tilde, v_n, t0, t1, note = restitution(time, contacts, com_x, com_v)
+    undefined = {"comment": note} if note else {}
     n_bond = np.array(series["n_bond"])
     bt, bij, bcrit = sim.breaks.records()
 
@@ -224,10 +244,16 @@ def _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, reached_t_
                                "broken fraction (N_bond_ini - N_bond_fin) / N_bond_ini"),
         "bonds_per_disc_initial": var((), n_bond[0] / discs.n, "1", "N_bond/N at the start"),
         "V_n": var((), v_n, "d sqrt(k_n/m)", "normal impact speed -V(0).n(0)"),
-        "e": var((), e, "1", "macroscopic restitution -V(t_c).n(0) / V(0).n(0)"),
-        "e_tilde": var((), e_tilde, "1", "modified restitution -V(t_c).n(t_c) / V(0).n(0)"),
+        "e": var((), e, "1", "macroscopic restitution -V(t_c).n(0) / V(0).n(0)",
+                 **undefined),
+        "e_tilde": var((), e_tilde, "1", "modified restitution -V(t_c).n(t_c) / V(0).n(0)",
+                       **undefined),
         "t_contact_start": var((), t0, "sqrt(m/k_n)", "first inter-body contact"),
-        "t_contact_end": var((), t1, "sqrt(m/k_n)", "end of the last inter-body contact"),
+        "t_contact_end": var((), t1, "sqrt(m/k_n)", "end of the last inter-body contact",
+                             **undefined),
+        "in_contact_at_end": var((), int(contacts[-1] > 0), "1",
+                                 "1 if the bodies still touch at the end of the run "
+                                 "(then e, e~ and t_contact_end are undefined, NaN)"),
         "energy_initial": var((), e0, "k_n d^2", "total mechanical energy at the start"),
         "energy_final": var((), kinetic[-1] + stored[-1], "k_n d^2",
                             "kinetic plus stored elastic energy at the end"),

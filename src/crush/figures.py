@@ -114,9 +114,14 @@ def fig3(table, thresholds):
 
 
 def fig4(table, e_n):
-    """(a) e and (b) e~ against V_n* for each b (means over samples), dashed at e_n."""
+    """(a) e and (b) e~ against V_n* for each b (means over the samples where they are
+    defined), dashed at e_n. Runs still in contact at their end have no e, e~; the
+    figure says how many were left out."""
     means = seed_means(table)
+    left_out = int(np.count_nonzero(~np.isfinite(table["e"])))
     fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.0))
+    fig.text(0.5, 0.005, f"{left_out} of {len(table)} runs left out: bodies still in "
+             "contact at t_max (e, e~ undefined)", ha="center", va="bottom", fontsize=8)
     for name, ax, label in ((("e"), axes[0], "(a) e"), ("e_tilde", axes[1], "(b) e~")):
         for b, grp in means.groupby("b"):
             ax.errorbar(grp["V_n"], grp[name], yerr=grp[name + "_se"], marker="o", capsize=3,
@@ -128,7 +133,7 @@ def fig4(table, e_n):
         ax.set_ylabel(label[4:])
         ax.set_title(label)
         ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))
     return fig
 
 
