@@ -27,7 +27,7 @@ def test_setup_reaches_the_macroscopic_fraction_with_particles_pressing(particle
     """The box has the side of phi_M exactly; no disc overlaps by more than 2 % of d (the
     overlaps of particles pressed at P ~ 1e-4 k_n are ~1e-2 d); the pressure is positive
     (the particles touch and press); almost all bonds survive (under 3 %); at rest."""
-    discs, bonds, side, info = system
+    discs, bonds, springs, side, info = system
     D = particle_diameter(N, 0.8)
     assert side == pytest.approx(np.sqrt(M * np.pi * D**2 / 4 / PHI_M), rel=1e-12)
     assert shear.macroscopic_fraction(particles, side) == pytest.approx(PHI_M, rel=1e-12)
@@ -37,6 +37,29 @@ def test_setup_reaches_the_macroscopic_fraction_with_particles_pressing(particle
     assert info["bonds_after_setup"] >= 0.97 * info["bonds_initial"]
     assert bonds[0].size == info["bonds_after_setup"]
     assert not np.any(discs.vx) and not np.any(discs.vy) and not np.any(discs.w)
+    assert springs[2].size > bonds[0].size // 2  # bonds and contacts carry their springs
+
+
+def test_shear_starts_from_the_setup_stress(system):
+    """Nothing is released at strain 0: the first sample of a run (at a vanishing rate, so
+    that neither the profile's kinetic stress nor the dashpots count) has the stress that
+    the setup ended with, tangential springs included (to 1e-6 of P). Started without the
+    springs it would not: the friction the setup built up would be dropped (measured on
+    this system: P_xy = 1.53e-6 k_n with the springs, 1.18e-6 without, P = 2.19e-6)."""
+    from crush.engine import Simulation, stress_tensor
+
+    discs, bonds, springs, side, _ = system
+    box = make_box(LEES_EDWARDS, side, side, 0.0, 0.0)
+    at_rest = Simulation(discs.copy(), bonds=bonds, springs=springs, box=box, dt=0.04)
+    p = stress_tensor(at_rest, side * side)
+    run = shear.run_shear(discs, bonds, side, 1e-12, 1e-12 * 0.04, springs=springs,
+                          sample_strain=1e-12 * 0.04)
+    scale = 1e-6 * abs(0.5 * (p[0, 0] + p[1, 1]))
+    assert abs(float(run.P_xy[0]) - p[0, 1]) < scale
+    assert abs(float(run.P[0]) - 0.5 * (p[0, 0] + p[1, 1])) < scale
+    dropped = shear.run_shear(discs, bonds, side, 1e-12, 1e-12 * 0.04,
+                              sample_strain=1e-12 * 0.04)
+    assert abs(float(dropped.P_xy[0]) - p[0, 1]) > 100 * scale
 
 
 def test_setup_rejects_bad_parameters(particles):
@@ -50,7 +73,7 @@ def test_start_moves_every_particle_rigidly_on_the_profile(system):
     """Every bonded pair has zero relative velocity once the Lees-Edwards jump is counted
     for pairs across the sheared boundary, and each particle's centre moves at
     rate (y_c - L/2)."""
-    discs, (bi, bj, _), side, _ = system
+    discs, (bi, bj, _), _, side, _ = system
     d = discs.copy()
     rate = 1e-3
     shear.com_profile_velocities(d, rate, side)
@@ -83,9 +106,9 @@ def test_fragment_stats_by_hand():
 def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path):
     """Interrupted after a checkpoint, then resumed from the file: the dataset is identical
     (bitwise) to the run that never stopped, snapshots included."""
-    discs, bonds, side, _ = system
+    discs, bonds, springs, side, _ = system
     kw = dict(rate=10**-2.5, strain_end=0.06, sample_strain=0.01, snapshot_strains=(0.0, 0.05))
-    whole = shear.run_shear(discs, bonds, side, **kw)
+    whole = shear.run_shear(discs, bonds, side, springs=springs, **kw)
 
     path = tmp_path / "run.ckpt"
     key = {"run": "test"}
@@ -98,7 +121,8 @@ def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path):
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        shear.run_shear(discs, bonds, side, checkpoint=checkpoint, checkpoint_every_s=0.0, **kw)
+        shear.run_shear(discs, bonds, side, springs=springs, checkpoint=checkpoint,
+                        checkpoint_every_s=0.0, **kw)
     state, why = shear.read_checkpoint(path, key)
     assert state is not None, why
     assert shear.read_checkpoint(path, {"run": "other"})[0] is None
@@ -112,9 +136,9 @@ def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path):
 def test_higher_rate_breaks_more(system):
     """The paper's finding at the start of shear: at the same strain, the mean fragment
     size has fallen further at gamma_dot* = 10^-2.5 than at 10^-3.5."""
-    discs, bonds, side, _ = system
-    fast = shear.run_shear(discs, bonds, side, 10**-2.5, 0.2, sample_strain=0.1)
-    slow = shear.run_shear(discs, bonds, side, 10**-3.5, 0.2, sample_strain=0.1)
+    discs, bonds, springs, side, _ = system
+    fast = shear.run_shear(discs, bonds, side, 10**-2.5, 0.2, sample_strain=0.1, springs=springs)
+    slow = shear.run_shear(discs, bonds, side, 10**-3.5, 0.2, sample_strain=0.1, springs=springs)
     assert fast.k_mean[0] == slow.k_mean[0]
     assert fast.k_mean[-1] < slow.k_mean[-1] < slow.k_mean[0]
     assert fast.n_bond[-1] < slow.n_bond[-1]

@@ -66,10 +66,12 @@ def read_bonds(ds):
             ds["bond_L0"].values.astype(np.float64))
 
 
-def shear_setup_dataset(discs, bonds, side, info, phi_M):
+def shear_setup_dataset(discs, bonds, springs, side, info, phi_M):
     """Dataset of a shear setup (``crush.shear.setup``): the discs at rest in the periodic
-    box, their particles, the intact bonds, and the setup's diagnostics."""
+    box, their particles, the intact bonds, the tangential springs of bonds and contacts,
+    and the setup's diagnostics."""
     bi, bj, rest = bonds
+    si, sj, xi = springs
     data = {
         "x": _var("disc", discs.x, "d", "disc centre x, in [0, L)"),
         "y": _var("disc", discs.y, "d", "disc centre y, in [0, L)"),
@@ -79,6 +81,12 @@ def shear_setup_dataset(discs, bonds, side, info, phi_M):
         "bond_i": _var("bond", np.asarray(bi, np.int64), "1", "first disc of the bond (index)"),
         "bond_j": _var("bond", np.asarray(bj, np.int64), "1", "second disc of the bond (index)"),
         "bond_L0": _var("bond", np.asarray(rest, np.float64), "d", "bond rest length"),
+        "spring_i": _var("spring", np.asarray(si, np.int64), "1",
+                         "first disc of a pair with a tangential spring (index, i < j)"),
+        "spring_j": _var("spring", np.asarray(sj, np.int64), "1",
+                         "second disc of a pair with a tangential spring (index)"),
+        "spring_xi": _var("spring", np.asarray(xi, np.float64), "d",
+                          "tangential spring displacement along t = z x n, n from j to i"),
         "L": _var((), float(side), "d", "side of the periodic square box"),
         "phi_M": _var((), float(phi_M), "1",
                       "macroscopic area fraction of the particles' circles M pi D^2/4 / L^2"),
@@ -107,9 +115,11 @@ def shear_setup_dataset(discs, bonds, side, info, phi_M):
 
 
 def read_shear_setup(ds):
-    """``(discs, bonds, side)`` of a shear setup dataset; the discs at rest."""
+    """``(discs, bonds, springs, side)`` of a shear setup dataset; the discs at rest."""
     from .engine import Discs
 
     discs = Discs.make(ds["x"].values.copy(), ds["y"].values.copy(),
                        ds["diameter"].values.copy(), body=ds["body"].values.astype(np.int32))
-    return discs, read_bonds(ds), float(ds["L"])
+    springs = (ds["spring_i"].values.astype(np.int64), ds["spring_j"].values.astype(np.int64),
+               ds["spring_xi"].values.astype(np.float64))
+    return discs, read_bonds(ds), springs, float(ds["L"])

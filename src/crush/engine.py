@@ -170,6 +170,24 @@ class PairList:
         """Intact bonds as ``(i, j, L0)`` arrays."""
         return st.intact_bonds(self.row_ptr, self.pair_j, self.bond, self.L0)
 
+    def springs(self):
+        """Tangential springs of the listed pairs that carry one, bonds and contacts, as
+        ``(i, j, xi)`` arrays (xi [d] along t = z x n, n from j to i)."""
+        keep = self.xi != 0.0
+        return pair_indices(self)[keep], self.pair_j[keep].copy(), self.xi[keep].copy()
+
+    def set_springs(self, si, sj, xi):
+        """Give the listed pairs (si[k], sj[k]) the tangential springs ``xi[k]`` [d] (the
+        pairs as ``springs`` returns them: i < j in the list's order)."""
+        n = self.row_ptr.size - 1
+        key = pair_indices(self) * n + self.pair_j
+        want = np.asarray(si, np.int64) * n + np.asarray(sj, np.int64)
+        pos = np.searchsorted(key, want)
+        if want.size and (np.any(pos >= key.size)
+                          or np.any(key[np.minimum(pos, key.size - 1)] != want)):
+            raise ValueError("a pair with a tangential spring is not in the neighbour list")
+        self.xi[pos] = xi
+
 
 @dataclass
 class BreakLog:
@@ -206,13 +224,15 @@ class Simulation:
     ``skin`` [d] of the neighbour list, ``bonds`` ``(i, j, L0)`` arrays or None,
     ``overlap_limit`` [d]: an overlap beyond it is a blow-up, ``speed_limit``
     [d sqrt(k_n/m)]: a disc faster than it is a blow-up (default 0.05 d per step).
-    ``restart``: a dict from ``checkpoint()`` to continue a run exactly where it was
-    (forces, tangential springs, time, break log); the discs and bonds must be the
-    checkpoint's.
+    ``springs``: ``(i, j, xi)`` tangential springs to start from (``PairList.springs`` of
+    an earlier run of the same discs), e.g. to continue from a prepared state without
+    releasing its friction; ``restart``: a dict from ``checkpoint()`` to continue a run
+    exactly where it was (forces, tangential springs, time, break log); the discs and
+    bonds must be the checkpoint's.
     """
 
     def __init__(self, discs, law=ContactLaw(), dt=0.05, box=None, skin=0.3, bonds=None,
-                 overlap_limit=0.1, speed_limit=None, restart=None):
+                 overlap_limit=0.1, speed_limit=None, springs=None, restart=None):
         if not dt > 0:
             raise ValueError(f"time step dt must be > 0, got {dt}")
         self.discs = discs
@@ -237,6 +257,8 @@ class Simulation:
         self.pairs.build(discs.x, discs.y, self.rad)
         if bonds is not None:
             self.pairs.set_bonds(*bonds)
+        if springs is not None:
+            self.pairs.set_springs(*springs)
         self.breaks = BreakLog()
         self.breaks.reserve(max(1, self.pairs.n_intact()))
         self.n_bonds_initial = self.pairs.n_intact()
@@ -297,12 +319,11 @@ class Simulation:
     def checkpoint(self):
         """Everything beyond the discs and bonds that a restart needs, as plain arrays:
         forces, the tangential springs of the listed pairs, time, steps, box, break log."""
-        p = self.pairs
         t, ij, crit = self.breaks.records()
-        keep = p.xi != 0.0
+        pair_i, pair_j, pair_xi = self.pairs.springs()
         return {"fx": self.fx.copy(), "fy": self.fy.copy(), "tq": self.tq.copy(),
-                "pair_i": pair_indices(p)[keep], "pair_j": p.pair_j[keep].copy(),
-                "pair_xi": p.xi[keep].copy(), "t": self.t, "steps": self.steps,
+                "pair_i": pair_i, "pair_j": pair_j, "pair_xi": pair_xi,
+                "t": self.t, "steps": self.steps,
                 "box": self.box.copy(), "virial": self.virial.copy(),
                 "n_bonds_initial": self.n_bonds_initial,
                 "break_t": t.copy(), "break_ij": ij.copy(), "break_crit": crit.copy()}
@@ -313,14 +334,7 @@ class Simulation:
         self.virial[:] = c["virial"]
         self.t, self.steps = float(c["t"]), int(c["steps"])
         self.n_bonds_initial = int(c["n_bonds_initial"])
-        p = self.pairs
-        rows = pair_indices(p)
-        key = rows * self.discs.n + p.pair_j
-        want = np.asarray(c["pair_i"]) * self.discs.n + np.asarray(c["pair_j"])
-        pos = np.searchsorted(key, want)
-        if want.size and (np.any(pos >= key.size) or np.any(key[np.minimum(pos, key.size - 1)] != want)):
-            raise ValueError("restart: a pair with a tangential spring is not in the list")
-        p.xi[pos] = c["pair_xi"]
+        self.pairs.set_springs(c["pair_i"], c["pair_j"], c["pair_xi"])
         k = len(c["break_t"])
         self.breaks.reserve(max(k + self.pairs.n_intact(), 1))
         self.breaks.t[:k], self.breaks.ij[:k], self.breaks.crit[:k] = (

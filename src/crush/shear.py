@@ -4,13 +4,15 @@ Setup (``setup``): M bonded particles from the factory, each turned by a random 
 placed at random in a periodic square box at the macroscopic fraction ``phi_quench`` =
 0.80 (the particles' circles at random centres, their overlaps removed by a FIRE quench as
 soft discs: disordered, where a slow stepwise compression of these equal circles
-crystallises them), then compressed to the target macroscopic area fraction
+crystallises them), then compressed to the macroscopic area fraction
 ``phi_M = sum(pi D^2/4) / L^2`` with the dynamics running: every few steps the
 box shrinks by a small factor and every particle is moved rigidly with its centre of mass
 (the particles are never strained by the box), at a rate set by the speed at which
 neighbouring centres approach (``compress_speed``, well below the breakage threshold
 V_c ~ 1e-2). The box is then held fixed for ``settle_time`` and the velocities are set to
-zero. Bonds can break where particles press on each other; the setup reports how many did.
+zero; the tangential springs of bonds and contacts are kept with the state, so that a run
+starts from the forces the setup ended with. Bonds can break where particles press on
+each other; the setup reports how many did.
 
 Run (``run_shear``): the particles start with their centres of mass on the linear profile
 ``v_x = gamma_dot (y - L/2)`` (each particle moves rigidly: a velocity gradient inside a
@@ -146,9 +148,10 @@ def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3
     ``particles``: list of ``(Packing, (bi, bj, L0))``; ``compress_speed``
     [d sqrt(k_n/m)]: approach speed of neighbouring centres in the compression;
     ``settle_time`` [sqrt(m/k_n)]: run with the box fixed afterwards. ``progress(phi_M,
-    n_bond, P)`` is called as the compression goes. Returns ``(discs, bonds, side, info)``:
-    positions in [0, side)^2, zero velocities, ``info`` the bonds before and after, the
-    time spent, the pressure and largest overlap after settling.
+    n_bond, P)`` is called as the compression goes. Returns ``(discs, bonds, springs,
+    side, info)``: positions in [0, side)^2, zero velocities, the intact bonds ``(i, j,
+    L0)``, the tangential springs ``(i, j, xi)`` of bonds and contacts, ``info`` the bonds
+    before and after, the time spent, the pressure and largest overlap after settling.
     """
     if not 0 < phi_M < 1:
         raise ValueError(f"phi_M must lie in (0, 1), got {phi_M}")
@@ -182,7 +185,7 @@ def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3
             "kinetic_settled": discs.kinetic_energy(),
             "max_overlap": sim.max_overlap(), "L": float(box[1])}
     discs.vx[:] = discs.vy[:] = discs.w[:] = 0.0
-    return discs, sim.pairs.bonds(), float(box[1]), info
+    return discs, sim.pairs.bonds(), sim.pairs.springs(), float(box[1]), info
 
 
 def com_profile_velocities(discs, rate, side):
@@ -220,12 +223,13 @@ def _snapshot(sim, rate):
 
 
 def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=0.04,
-              sample_strain=0.01, snapshot_strains=(), restart=None, checkpoint=None,
-              checkpoint_every_s=600.0, progress=None):
+              sample_strain=0.01, snapshot_strains=(), springs=None, restart=None,
+              checkpoint=None, checkpoint_every_s=600.0, progress=None):
     """Shear at ``rate`` [sqrt(k_n/m)] to ``strain_end``; returns an ``xr.Dataset``.
 
-    ``discs``, ``bonds``, ``side`` [d]: from ``setup`` (velocities are set here), or
-    ignored when ``restart`` is given: the state passed to ``checkpoint``, from which the
+    ``discs``, ``bonds``, ``springs``, ``side`` [d]: from ``setup`` (velocities are set
+    here; the tangential springs carry on, so a run of zero strain starts from the
+    setup's stress), or ignored when ``restart`` is given: the state passed to ``checkpoint``, from which the
     run continues bitwise as if it had never stopped. ``checkpoint(state)`` is called
     after the first sample at least ``checkpoint_every_s`` seconds of wall time after the
     last one (0: after every sample). ``progress(t, n_bond)``: a ``crush.progress.Progress``.
@@ -244,7 +248,7 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=0.04,
         discs = discs.copy()
         com_profile_velocities(discs, rate, side)
         box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
-        sim = Simulation(discs, law, dt, box=box, bonds=bonds)
+        sim = Simulation(discs, law, dt, box=box, bonds=bonds, springs=springs)
         series, snaps, snap_done = [observe(sim, side, rate)], [], -1
     else:
         discs = restart["discs"].copy()

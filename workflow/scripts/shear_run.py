@@ -23,7 +23,7 @@ params = snakemake.params
 run = params.run
 rate, sample = run["gamma_dot"], run["sample"]
 setup = read_dataset(snakemake.input.setup)
-discs, bonds, side = read_shear_setup(setup)
+discs, bonds, springs, side = read_shear_setup(setup)
 
 with open(snakemake.input.setup, "rb") as fh:
     setup_hash = hashlib.sha256(fh.read()).hexdigest()
@@ -51,7 +51,7 @@ progress = Progress(t_end, run["dt"], label=f"rate=1e{run['rate_log10']:g} s={sa
 ds = shear.run_shear(discs, bonds, side, rate, run["strain_end"],
                      law=ContactLaw(**params.physics), dt=run["dt"],
                      sample_strain=run["sample_strain"],
-                     snapshot_strains=run["snapshot_strains"], restart=state,
+                     snapshot_strains=run["snapshot_strains"], springs=springs, restart=state,
                      checkpoint=checkpoint, checkpoint_every_s=60.0 * minutes,
                      progress=progress)
 for k in ("phi_M", "P_settled", "bonds_initial", "bonds_after_setup"):

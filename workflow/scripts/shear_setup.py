@@ -34,12 +34,13 @@ def progress(phi_M, n_bond, P):
               f"P = {P:.3g} k_n")
 
 
-discs, bonds, side, info = shear.setup(
+discs, bonds, springs, side, info = shear.setup(
     particles, sh["phi_M"], sample, law=ContactLaw(**params.physics), dt=sh["dt"],
     compress_speed=sh["compress_speed"], settle_time=sh["settle_time"], progress=progress)
 config = {"physics": params.physics, "packing": {"N": N},
           "shear": {**sh, "sample": sample, "seeds": params.seeds}}
-write_dataset(shear_setup_dataset(discs, bonds, side, info, sh["phi_M"]), snakemake.output.setup,
+write_dataset(shear_setup_dataset(discs, bonds, springs, side, info, sh["phi_M"]),
+              snakemake.output.setup,
               config, sample, f"shear_setup: sample {sample}, {len(particles)} particles of "
               f"N = {N} at phi_M = {sh['phi_M']:g}", parents=list(snakemake.input.particles))
 print(f"L = {side:.6g} d; random placement quenched at phi_M = {info['phi_M_quenched']:.4f}, "
