@@ -46,3 +46,19 @@ def test_binary_with_lammps_and_angle():
                "--lammps")
     assert res.returncode == 0, res.stderr
     assert "LAMMPS (same dt)" in res.stdout
+
+
+def test_binary_refuses_an_unstable_time_step():
+    """dt = 0.5 is far beyond the stable limit (0.083 for the paper's law): an error, not a
+    number (the run would print e_n = 0.055 for a scheme that has blown up)."""
+    res = _run("binary", "--dt", "0.5")
+    assert res.returncode == 2
+    assert "stable limit" in res.stderr and "e_n" not in res.stdout
+
+
+def test_binary_head_on_prints_n_a_for_the_undefined_ratio():
+    """Head-on without spin: no sliding before or after, so the tangential ratio 0/0 has
+    no meaning and is printed as n/a, never as nan."""
+    res = _run("binary")
+    assert res.returncode == 0, res.stderr
+    assert "tangential ratio = n/a" in res.stdout and "nan" not in res.stdout

@@ -7,7 +7,8 @@ contact, so they do not depend on which step the contact started or ended in:
 
 * ``e_n = -(v_rel(t_c).n(t_c)) / (v_rel(0).n(0))``, normal restitution, n from 1 to 0;
 * ``tangential_ratio = v_t(t_c) / v_t(0)``, contact-point sliding velocity
-  ``v_t = v_rel.t - (r_0 w_0 + r_1 w_1)``, ``t = z x n``;
+  ``v_t = v_rel.t - (r_0 w_0 + r_1 w_1)``, ``t = z x n`` (at touching, delta = 0, the lever
+  arms ``r_i - delta/2`` of the contact law are the radii);
 * contact duration ``t_c - t_0`` and the spins after the contact.
 
 The same function serves our engine and LAMMPS (``crush.lammps_ref``).
@@ -18,9 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .engine import Discs, Simulation
-from .params import ContactLaw, disc_mass
+from .params import ContactLaw, check_time_step, disc_mass
 
-PRODUCTION_DT = 0.04  #: production time step [sqrt(m/k_n)]; see README "Time step"
+PRODUCTION_DT = 0.04  #: production time step [sqrt(m/k_n)]; see docs/model.md
 
 
 @dataclass
@@ -111,7 +112,9 @@ def run_steps(start: BinarySetup, law: ContactLaw, dt):
 
 
 def collide(start: BinarySetup, law=ContactLaw(), dt=PRODUCTION_DT, n_steps=None):
-    """Run the collision with crush's engine; return ``(observables, n_steps)``."""
+    """Run the collision with crush's engine; return ``(observables, n_steps)``. ``dt``
+    must be below the engine's stable limit (``params.stable_dt_limit``)."""
+    check_time_step(dt, law)
     n_steps = run_steps(start, law, dt) if n_steps is None else n_steps
     discs = Discs.make(start.x[:, 0], start.x[:, 1], start.d, vx=start.v[:, 0],
                        vy=start.v[:, 1], w=start.w, m=start.m)

@@ -33,6 +33,11 @@ def cmd_pack(args):
     print(f"written      : {args.output}")
 
 
+def _num(value, fmt=".6f"):
+    """``value`` formatted, or "n/a" where it has no meaning (NaN)."""
+    return "n/a" if not np.isfinite(value) else format(value, fmt)
+
+
 def cmd_binary(args):
     from . import binary as B
     from .params import ContactLaw
@@ -47,7 +52,7 @@ def cmd_binary(args):
           f"(impact angle {np.degrees(np.arcsin(b / d_ij)):.3g} deg); dt = {args.dt}; "
           f"{n_steps} steps")
     print(f"e_n              = {obs['e_n']:.6f}   (head-on analytic {e_an:.6f})")
-    print(f"tangential ratio = {obs['tangential_ratio']:.6f}   "
+    print(f"tangential ratio = {_num(obs['tangential_ratio'])}   "
           f"(v_t before {obs['v_t_before']:.4g}, after {obs['v_t_after']:.4g} d sqrt(k_n/m))")
     print(f"spins after      = {obs['w_after'][0]:.6g}, {obs['w_after'][1]:.6g} sqrt(k_n/m)")
     print(f"contact duration = {obs['contact_duration']:.6f} sqrt(m/k_n)   "
@@ -55,7 +60,7 @@ def cmd_binary(args):
     if args.lammps:
         lmp, _ = B.collide_lammps(start, law, args.dt, n_steps)
         print(f"LAMMPS (same dt) : e_n {lmp['e_n']:.6f}, tangential ratio "
-              f"{lmp['tangential_ratio']:.6f}, spins {lmp['w_after'][0]:.6g}, "
+              f"{_num(lmp['tangential_ratio'])}, spins {lmp['w_after'][0]:.6g}, "
               f"{lmp['w_after'][1]:.6g}, duration {lmp['contact_duration']:.6f}")
 
 

@@ -1,7 +1,7 @@
 """Physical parameters of the model, with the paper's values as defaults.
 
 Reduced units: small-disc diameter d = 1, small-disc mass m = 1, k_n = 1; time in
-sqrt(m/k_n), force in k_n d (``shared/MODEL.md``).
+sqrt(m/k_n), force in k_n d (``docs/model.md``).
 """
 
 from dataclasses import asdict, dataclass
@@ -91,3 +91,12 @@ def stable_dt_limit(law: ContactLaw):
     if law.eta_t > 0:
         limits.append(1.0 / (12.0 * law.eta_t))
     return float(min(limits))
+
+
+def check_time_step(dt, law: ContactLaw):
+    """Raise ``ValueError`` unless ``0 < dt < stable_dt_limit(law)`` [sqrt(m/k_n)]: beyond
+    the limit the scheme is unstable, and a run would print numbers that mean nothing."""
+    limit = stable_dt_limit(law)
+    if not (np.isfinite(dt) and 0 < dt < limit):
+        raise ValueError(f"time step dt = {dt:g} must lie in (0, {limit:.4g}) sqrt(m/k_n), "
+                         "the engine's stable limit for this law (crush.params.stable_dt_limit)")
