@@ -1,5 +1,5 @@
 """Simple shear of a bond-free packing: crush's Lees-Edwards box against LAMMPS
-``fix deform xy erate ... remap v`` (``crush.lammps_ref.run_shear``, issue 4).
+``fix deform xy erate ... remap v`` (``crush.lammps_ref.run_shear``).
 
 Like tests/test_lammps_ref.py these fail (never skip) when LAMMPS cannot be loaded.
 """

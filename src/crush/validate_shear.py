@@ -1,4 +1,4 @@
-"""Validation of simple shear against LAMMPS (issue 4): mean P_xy of a bond-free packing.
+"""Validation of simple shear against LAMMPS: mean P_xy of a bond-free packing.
 
 Run as ``python -m crush.validate_shear [options]`` (``--help`` lists them). It
 

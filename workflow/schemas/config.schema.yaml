@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: crush workflow configuration
 description: >
-  The science of a run: physics parameters (shared/MODEL.md, paper values as defaults),
+  The science of a run: physics parameters (docs/model.md, paper values as defaults),
   the crushable-particle factory, the collision grid and the figure selections. Units are
   the model's reduced units: d = 1, m = 1, k_n = 1 (time sqrt(m/k_n), speed d sqrt(k_n/m),
   force k_n d). Threads, resources and output folders are not configuration: they come
