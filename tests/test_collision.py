@@ -237,3 +237,12 @@ def test_threshold_with_too_few_speeds_says_so():
     thr = A.threshold(pd.DataFrame(rows), u=5e-3)
     assert np.isnan(thr.loc[0, "V_c"])
     assert "not fitted" in thr.loc[0, "method"]
+
+
+def test_overlap_limit_grows_with_the_impact_speed():
+    """An impact at V presses discs by up to ~1.4 V d (0.10-0.11 d at V = 0.08): the
+    collision's blow-up limit is the engine's 0.1 d up to V = 0.04 and 2.5 V above."""
+    from crush.collision import overlap_limit
+
+    assert overlap_limit(0.004) == 0.1 and overlap_limit(0.04) == 0.1
+    assert overlap_limit(0.08) == pytest.approx(0.2)

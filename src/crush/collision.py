@@ -26,6 +26,12 @@ from .kernels.fragments import label_fragments
 from .packing import Packing
 from .params import ContactLaw, disc_mass
 
+#: overlap limit of a collision run, in units of V sqrt(m/k_n) [d]: two discs meeting
+#: head-on at V overlap by up to ~0.7 V sqrt(m/k_n), and the discs of a particle pressed
+#: by the impact by up to ~1.4 V sqrt(m/k_n) (measured at V = 0.08, N = 500, b = 0.3 D:
+#: 0.10-0.11 d); beyond 2.5 V the overlap is a blow-up, not an impact
+OVERLAP_PER_SPEED = 2.5
+
 #: why e and e~ are NaN for a run whose bodies still touch at its end
 STILL_IN_CONTACT = "bodies still in contact at the end of the run (t_max): no t_c"
 
@@ -92,7 +98,7 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=0.04, t_m
     snapshot_times = np.sort(np.asarray(snapshot_times, dtype=float))
     if np.any(snapshot_times > t_max) or np.any(snapshot_times < 0):
         raise ValueError(f"snapshot times must lie in [0, t_max = {t_max:.6g}]")
-    sim = Simulation(discs, law, dt, bonds=bonds)
+    sim = Simulation(discs, law, dt, bonds=bonds, overlap_limit=overlap_limit(V))
     n_disc = discs.n
     bonds0 = np.bincount(bonds[0], minlength=n_disc) + np.bincount(bonds[1], minlength=n_disc)
     e0 = discs.kinetic_energy() + sum(
@@ -153,6 +159,13 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=0.04, t_m
     if progress is not None:
         progress.done(sim.t, st["n_bond"])
     return _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, reached_t_max, touched)
+
+
+def overlap_limit(V):
+    """Overlap [d] beyond which a collision at relative speed ``V`` [d sqrt(k_n/m)] is a
+    blow-up: the engine's 0.1 d, or ``OVERLAP_PER_SPEED V`` d at speeds where the impact
+    itself presses discs that deep (V > 0.04; unit m = k_n = 1)."""
+    return max(0.1, OVERLAP_PER_SPEED * V)
 
 
 def restitution(time, contacts, com_x, com_v):
