@@ -17,6 +17,22 @@ BODY_COLOURS = ("#6baed6", "#fdae6b")  # A, B: intact discs
 BROKEN_COLOURS = ("#08306b", "#a63603")  # A, B: discs that lost a bond
 
 
+#: tick values of a logarithmic axis, 1-2-5 in every decade
+LOG_TICKS = [m * 10.0**e for e in range(-6, 5) for m in (1, 2, 5)]
+
+
+def plain_log_axis(ax, axis="x"):
+    """Log scale on ``axis`` with plain labels at 1-2-5 ticks inside the data range and no
+    minor labels (matplotlib's minor labels overlap on a range of one or two decades)."""
+    getattr(ax, f"set_{axis}scale")("log")
+    lo, hi = getattr(ax, f"get_{axis}lim")()
+    along = getattr(ax, f"{axis}axis")
+    along.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    along.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    getattr(ax, f"set_{axis}ticks")([t for t in LOG_TICKS if lo <= t <= hi])
+    getattr(ax, f"set_{axis}lim")(lo, hi)
+
+
 def draw_discs(ax, x, y, d, colours):
     """Discs to scale (diameters ``d`` in data units) on ``ax``."""
     coll = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=np.column_stack([x, y]),
@@ -105,7 +121,7 @@ def fig3(table, thresholds):
         err = np.nan_to_num(vc["V_c_err"])
         ax.axvspan(vc["V_c"] - err, vc["V_c"] + err, color="0.85", zorder=0,
                    label=f"measured V_c (b = {vc['b']:.2g} D): {vc['V_c']:.3g} +- {err:.2g}")
-    ax.set_xscale("log")
+    plain_log_axis(ax)
     ax.set_xlabel("V*")
     ax.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
     ax.legend(fontsize=7)
@@ -128,7 +144,7 @@ def fig4(table, e_n):
                         label=f"b = {b:.2g} D")
         ax.axhline(e_n, ls="--", color="k", label=f"e_n = {e_n:.3g}")
         ax.axhline(0.0, color="0.6", lw=0.5)
-        ax.set_xscale("log")
+        plain_log_axis(ax)
         ax.set_xlabel("V_n*")
         ax.set_ylabel(label[4:])
         ax.set_title(label)
@@ -165,7 +181,7 @@ def threshold_figure(table, thresholds):
     ax.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
     ax.axvline(float(thresholds["V_c_paper_seen"].iloc[0]), ls="-.", color="0.4",
                label=f"paper, seen {float(thresholds['V_c_paper_seen'].iloc[0]):.2g}")
-    ax.set_xscale("log")
+    plain_log_axis(ax)
     ax.set_yscale("log")
     ax.set_xlabel("V*")
     ax.set_ylabel("broken fraction")
@@ -234,11 +250,7 @@ def fig6(runs_by_rate, smooth_strain):
                             xytext=(m.k_mean.iloc[i], m.shear_stress.iloc[i]),
                             arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2,
                                            "mutation_scale": 16})
-    ax.set_xscale("log")
-    ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    ax.set_xticks([k for k in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000)
-                   if ax.get_xlim()[0] <= k <= ax.get_xlim()[1]])
+    plain_log_axis(ax)
     ax.set_xlabel("mean fragment size <k> [discs]")
     ax.set_ylabel("shear stress -P_xy* [k_n]")
     ax.set_title("shear stress against <k>; dots: strain 0, arrows: time")
