@@ -1,25 +1,52 @@
-"""``python -m crush bench``: engine speed on the bonded workload, LAMMPS in the same run.
+"""``python -m crush bench``: engine speed on the bonded and the shear workloads, a
+per-kernel breakdown against the core's limits, and LAMMPS on the bonded one.
 
-Workload: a crushable particle of N discs from the factory (phi = 0.80, bonds at
+Bonded workload: a crushable particle of N discs from the factory (phi = 0.80, bonds at
 (1 + u) d_ij, u = 5e-3), every disc given a random velocity (normal, sigma =
 ``V_THERMAL``) so that bonds and contacts work, the production time step, ``steps`` steps.
 crush runs with each requested thread count; LAMMPS (``pair_style granular`` with
 ``bond_style bpm/spring`` overlaid, one MPI rank, one thread) runs the same configuration.
-Figures are particle-steps per second (crush: best of ``REPEATS`` consecutive runs;
-LAMMPS: one run after a warm-up); the last line is the crush/LAMMPS ratio. Run it on an
-otherwise idle machine: with two busy processes on two cores, OpenMP threads wait on each
-other and the two-thread figures collapse.
-Packings are cached in ``--cache`` so a rerun only times.
+
+Shear workload: M crushable particles of N discs packed at phi_M = ``SHEAR_PHI_M`` in the
+Lees-Edwards box (``crush.shear.setup``, the default configuration's compression and
+settling) and sheared by ``crush.shear.run_shear`` at the given rate for ``steps`` steps,
+observed every ``SHEAR_SAMPLE_STRAIN`` of strain as in a production run (no LAMMPS: its
+reference shear has no bonds).
+
+Figures are particle-steps per second (discs x steps / wall time; crush: best of
+``REPEATS`` consecutive runs; LAMMPS: one run after a warm-up); the last line is the
+crush/LAMMPS ratio. The breakdown (``kernel_breakdown``, one thread) gives ns per disc per
+step for each part of a step, next to the times the pair and integration kernels'
+bytes and flops (``crush.roofline``) need at this core's measured bandwidth and peak.
+Run it on an otherwise idle machine: with two busy processes on two cores, OpenMP threads
+wait on each other and the two-thread figures collapse.
+Packings and shear setups are cached in ``--cache`` so a rerun only times.
 """
 
+import copy
 import os
 import time
 from pathlib import Path
 
 import numpy as np
+from numba import njit
+
+from .kernels.integrate import gather_kick_drift
+from .kernels.step import _forces
 
 V_THERMAL = 1e-3  #: standard deviation of the initial velocity components [d sqrt(k_n/m)]
 REPEATS = 3  #: crush timings: best of this many consecutive runs of ``steps`` steps
+
+# shear workload: the default configuration (config/config.yaml, shear)
+SHEAR_PHI_M = 0.82  #: macroscopic area fraction of the particles' circles
+SHEAR_DT = 0.04  #: time step [sqrt(m/k_n)]
+SHEAR_SAMPLE_STRAIN = 0.005  #: strain between two observations
+SHEAR_COMPRESS_SPEED = 1e-3  #: setup: approach speed of the centres [d sqrt(k_n/m)]
+SHEAR_SETTLE_TIME = 200.0  #: setup: run with the box fixed [sqrt(m/k_n)]
+SHEAR_SEED_BASE = 1000  #: particle k of the shear workload is packed with seed base + k
+
+BREAKDOWN_THREADS = 1  #: the breakdown's thread count (the roofline limits are one core's)
+KERNEL_SECONDS = 0.05  #: breakdown: length of one timed batch of kernel calls [s]
 
 
 def bench_packing(n, cache, seed=0):
@@ -48,7 +75,10 @@ def _velocities(n, seed=1):
 
 
 def time_crush(packing, bonds, steps, threads, dt):
-    """Particle-steps per second of crush's engine with ``threads`` numba threads."""
+    """Particle-steps per second of crush's engine with ``threads`` numba threads.
+
+    Returns ``(rate, sim, builds_per_step)``: the simulation after the timed runs and the
+    neighbour-list builds per step counted over them."""
     import numba
 
     from .engine import Discs, Simulation
@@ -58,12 +88,13 @@ def time_crush(packing, bonds, steps, threads, dt):
     discs = Discs.make(packing.x, packing.y, packing.d, vx=v[:, 0], vy=v[:, 1])
     sim = Simulation(discs, dt=dt, bonds=bonds)
     sim.run(20)  # compiled already; touches the buffers
+    builds = sim.pairs.n_builds
     best = np.inf
     for _ in range(REPEATS):
         t0 = time.perf_counter()
         sim.run(steps)
         best = min(best, time.perf_counter() - t0)
-    return packing.n * steps / best, sim
+    return packing.n * steps / best, sim, (sim.pairs.n_builds - builds) / (REPEATS * steps)
 
 
 def time_lammps(packing, bonds, steps, dt):
@@ -76,23 +107,287 @@ def time_lammps(packing, bonds, steps, dt):
     return out["particle_steps_per_s"]
 
 
-def main(args):
-    from .binary import PRODUCTION_DT
+# -- shear workload -------------------------------------------------------------------
 
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    dt = PRODUCTION_DT
+def bench_shear_setup(m, n, cache, seed=0):
+    """The shear workload's start, ``(discs, bonds, springs, side)``: M particles of N
+    discs (seeds ``SHEAR_SEED_BASE + k``) packed by ``crush.shear.setup``, from the cache
+    or made (and cached)."""
+    from . import shear
+    from .datasets import read_shear_setup, shear_setup_dataset
+    from .io import read_dataset, write_dataset
+
+    path = Path(cache) / f"bench_shear_M{m}_N{n}_phi{SHEAR_PHI_M}_seed{seed}.nc"
+    if path.exists():
+        return read_shear_setup(read_dataset(path))
+    particles = [bench_packing(n, cache, SHEAR_SEED_BASE + k) for k in range(m)]
+    t0 = time.perf_counter()
+    discs, bonds, springs, side, info = shear.setup(
+        particles, SHEAR_PHI_M, seed, dt=SHEAR_DT, compress_speed=SHEAR_COMPRESS_SPEED,
+        settle_time=SHEAR_SETTLE_TIME)
+    config = {"packing": {"N": n}, "shear": {
+        "M": m, "phi_M": SHEAR_PHI_M, "dt": SHEAR_DT, "compress_speed": SHEAR_COMPRESS_SPEED,
+        "settle_time": SHEAR_SETTLE_TIME, "seed_base": SHEAR_SEED_BASE}}
+    write_dataset(shear_setup_dataset(discs, bonds, springs, side, info, SHEAR_PHI_M), path,
+                  config, seed, "bench shear setup")
+    print(f"# shear setup M = {m}, N = {n} in {time.perf_counter() - t0:.1f} s "
+          f"(bonds {info['bonds_initial']} -> {info['bonds_after_setup']})", flush=True)
+    return discs, bonds, springs, side
+
+
+def shear_sample_every(rate):
+    """Steps between two observations of a shear run at ``rate`` (as ``run_shear``)."""
+    return max(1, int(round(SHEAR_SAMPLE_STRAIN / rate / SHEAR_DT)))
+
+
+def time_shear(start, rate, steps, threads):
+    """Particle-steps per second of ``crush.shear.run_shear`` from ``start`` (see
+    ``bench_shear_setup``) at ``rate`` [sqrt(k_n/m)] for ``steps`` steps with ``threads``
+    numba threads; the run's own start (velocities, neighbour list, first forces) and
+    observations included, the setup not. Returns ``(rate, steps run)``."""
+    import numba
+
+    from .shear import run_shear
+
+    numba.set_num_threads(threads)
+    discs, bonds, springs, side = start
+
+    def run(n_steps):
+        return run_shear(discs, bonds, side, rate, n_steps * rate * SHEAR_DT, dt=SHEAR_DT,
+                         sample_strain=SHEAR_SAMPLE_STRAIN, springs=springs)
+
+    run(20)  # compiled already; touches the buffers
+    best = np.inf
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        ds = run(steps)
+        best = min(best, time.perf_counter() - t0)
+    done = int(round(float(ds["time"][-1]) / SHEAR_DT))
+    return discs.n * done / best, done
+
+
+def shear_simulation(start, rate, steps):
+    """The simulation of a shear run, started as ``run_shear`` starts it (particles on
+    the velocity profile, image offset 0) and run ``steps`` steps without observations
+    (the observations do not change the state). Returns ``(sim, builds_per_step)``."""
+    from .engine import Simulation
+    from .kernels.geometry import LEES_EDWARDS, make_box
+    from .shear import com_profile_velocities
+
+    discs, bonds, springs, side = start
+    discs = discs.copy()
+    com_profile_velocities(discs, rate, side)
+    box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
+    sim = Simulation(discs, dt=SHEAR_DT, box=box, bonds=bonds, springs=springs)
+    builds = sim.pairs.n_builds
+    sim.run(steps)
+    return sim, (sim.pairs.n_builds - builds) / max(steps, 1)
+
+
+# -- breakdown ------------------------------------------------------------------------
+
+@njit(cache=True)
+def _repeat_forces(k, args):
+    """``k`` force evaluations from compiled code (no Python dispatch per call)."""
+    for _ in range(k):
+        _forces(*args)
+
+
+@njit(cache=True)
+def _repeat_integration(k, args):
+    """``k`` integration passes from compiled code (no Python dispatch per call)."""
+    for _ in range(k):
+        gather_kick_drift(*args)
+
+
+def _seconds_per_call(call, seconds=KERNEL_SECONDS, batches=3):
+    """Wall time of one ``call(k)`` divided by k [s]: best of ``batches`` batches of about
+    ``seconds`` each (the first call compiles and sizes the batch)."""
+    t0 = time.perf_counter()
+    call(1)
+    one = max(time.perf_counter() - t0, 1e-7)
+    t0 = time.perf_counter()
+    call(1)
+    one = min(one, max(time.perf_counter() - t0, 1e-7))
+    k = max(1, int(seconds / one))
+    best = np.inf
+    for _ in range(batches):
+        t0 = time.perf_counter()
+        call(k)
+        best = min(best, (time.perf_counter() - t0) / k)
+    return best
+
+
+def kernel_breakdown(sim, builds_per_step, observe=None, observe_every=1):
+    """Cost of each part of a step of ``sim``, measured on a deep copy of it with the
+    current numba thread count. Returns ``{part: (ns per disc per step, seconds per call,
+    calls per step)}`` for the parts
+
+    * ``pair forces``: one force evaluation, ``kernels.step._forces`` (``pair_forces`` and
+      the break bookkeeping), with the tangential springs' increment off (``hist_dt`` 0)
+      so that repeated calls leave springs and bonds as they are; the arithmetic is that
+      of a step;
+    * ``integration``: one ``gather_kick_drift`` pass with the next drift, on zeroed
+      forces so that repeated passes only move the copy at constant velocity;
+    * ``neighbour list``: one ``PairList.build`` at the current positions times
+      ``builds_per_step`` (count it over a timed run with ``sim.pairs.n_builds``);
+    * ``observation``: one ``observe(sim)`` divided by ``observe_every`` steps (absent
+      when ``observe`` is None).
+
+    The kernels are called repeatedly from a compiled loop, as the engine calls them, with
+    the argument lists of ``Simulation._finish`` and ``Simulation.run`` built from
+    ``sim._pair_args()`` and ``sim._tail_args()``.
+    """
+    work = copy.deepcopy(sim)
+    s, p, n = work.discs, work.pairs, work.discs.n
+    out = {}  # part: (seconds per call, calls per step)
+    if observe is not None:
+        out["observation"] = (_seconds_per_call(lambda k: [observe(work) for _ in range(k)]),
+                              1.0 / observe_every)
+    out["neighbour list"] = (
+        _seconds_per_call(lambda k: [p.build(s.x, s.y, work.rad) for _ in range(k)]),
+        builds_per_step)
+
+    (blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
+     pfx, pfy, ptq_j, crit_n, crit_t) = work._pair_args()
+    law, spring_only, dt, limit, *log_and_virial = work._tail_args()
+    force_args = (work.t, work._kin, work.fx, work.fy, work.tq, work.rad, work.box,
+                  blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
+                  law, spring_only, dt, 0.0, limit, *log_and_virial)
+    out["pair forces"] = (_seconds_per_call(lambda k: _repeat_forces(k, force_args)), 1.0)
+
+    for a in (work.fx, work.fy, work.tq, pfx, pfy, ptq_j):
+        a[:] = 0.0
+    integ_args = (s.x, s.y, s.vx, s.vy, s.w, work.fx, work.fy, work.tq, work.inv_m,
+                  work.inv_inertia, work.rad, dt, work.box, t_ptr, t_pair, pfx, pfy, ptq_j,
+                  True, p.x_ref, p.y_ref, work.half_skin, work.speed_limit, work._kin)
+    out["integration"] = (_seconds_per_call(lambda k: _repeat_integration(k, integ_args)),
+                          1.0)
+    order = ("pair forces", "integration", "neighbour list", "observation")
+    return {k: (1e9 * out[k][0] * out[k][1] / n, *out[k]) for k in order if k in out}
+
+
+def core_limits():
+    """This core's memory bandwidth [B/s] and peak flop rate [flop/s], one thread each
+    (``crush.roofline``), and the line that reports them."""
+    from .roofline import memory_bandwidth, peak_flops
+
+    bandwidth, nbytes = memory_bandwidth()
+    peak = peak_flops()
+    line = (f"# this core, 1 thread: memory bandwidth {bandwidth / 1e9:.1f} GB/s (STREAM "
+            f"triad over {nbytes / 2**20:.0f} MiB), peak {peak / 1e9:.1f} Gflop/s "
+            f"(independent FMA chains)")
+    return bandwidth, peak, line
+
+
+def print_breakdown(title, sim, parts, limits, whole_ns=None):
+    """Print ``kernel_breakdown``'s ``parts``, with the roofline bounds of the pair and
+    integration kernels at ``limits = (bandwidth [B/s], peak [flop/s])``; ``whole_ns``: a
+    whole step in the timed run at the breakdown's thread count [ns/disc], if measured."""
+    from .roofline import kernel_traffic, pair_census, working_set_bytes
+
+    c = pair_census(sim)
+    print(f"# breakdown, {title}, {BREAKDOWN_THREADS} thread, ns per disc per step "
+          f"({c['pairs']:.2f} listed pairs/disc: {c['bonded']:.2f} bonded, "
+          f"{c['touching']:.2f} touching, {c['near']:.2f} near, {c['far']:.2f} far; "
+          f"{c['cross']:.2f} cross-block; working set {working_set_bytes(sim) / 2**20:.2f} "
+          f"MiB, the memory bound is DRAM's)")
+    bandwidth, peak = limits
+    traffic = kernel_traffic(sim)
+    for name, (ns, call_s, per_step) in parts.items():
+        line = f"  {name + ':':<16}{ns:8.2f} ns/disc"
+        if name in traffic:
+            nbytes, flops = traffic[name]
+            line += (f" measured; memory bound {1e9 * nbytes / bandwidth:.2f} ns "
+                     f"({nbytes:.0f} B at {bandwidth / 1e9:.1f} GB/s), compute bound "
+                     f"{1e9 * flops / peak:.2f} ns ({flops:.0f} flop at {peak / 1e9:.1f} "
+                     f"Gflop/s)")
+        else:
+            every = f"every {1 / per_step:.0f} steps" if per_step > 0 else "none in the run"
+            line += f" (one call {1e3 * call_s:.3g} ms, {every})"
+        print(line)
+    total = f"  {'sum of parts:':<16}{sum(v[0] for v in parts.values()):8.2f} ns/disc"
+    if whole_ns is not None:
+        total += f"; whole step in the timed run {whole_ns:.2f} ns/disc"
+    print(total, flush=True)
+
+
+def _whole_ns(rates, threads):
+    """ns per disc per step of the timed run at the breakdown's thread count, if run."""
+    if BREAKDOWN_THREADS in threads:
+        return 1e9 / rates[list(threads).index(BREAKDOWN_THREADS)]
+    return None
+
+
+# -- the command ----------------------------------------------------------------------
+
+def run_bonded(args, dt, limits):
+    """The bonded table (and breakdowns); returns the last size and its rates."""
+    import numba
+
     print(f"# crush bench: bonded crushable particle, phi = 0.80, u = 5e-3, dt = {dt}, "
           f"{args.steps} steps, initial velocities sigma = {V_THERMAL}")
     cols = [f"crush {t} thr" for t in args.threads] + ([] if args.no_lammps else ["LAMMPS 1 thr"])
     print(f"{'N':>8} {'bonds':>8} " + " ".join(f"{c:>14}" for c in cols) + "   (particle-steps/s)")
-    last = None
+    last, runs = None, []
     for n in args.sizes:
         packing, bonds = bench_packing(n, args.cache)
-        rates = [time_crush(packing, bonds, args.steps, t, dt)[0] for t in args.threads]
+        timed = [time_crush(packing, bonds, args.steps, t, dt) for t in args.threads]
+        rates = [r for r, _, _ in timed]
         if not args.no_lammps:
             rates.append(time_lammps(packing, bonds, args.steps, dt))
         print(f"{n:>8} {bonds[0].size:>8} " + " ".join(f"{r:>14.3e}" for r in rates), flush=True)
+        runs.append((n, timed[-1][1], timed[-1][2], rates))
         last = (n, rates)
+    if args.breakdown:
+        numba.set_num_threads(BREAKDOWN_THREADS)
+        for n, sim, builds_per_step, rates in runs:
+            print_breakdown(f"bonded N = {n}", sim, kernel_breakdown(sim, builds_per_step),
+                            limits, _whole_ns(rates, args.threads))
+    return last
+
+
+def run_shear_workload(args, limits):
+    """The shear line (and breakdown)."""
+    import numba
+
+    from .shear import observe
+
+    m, n, rate = args.shear_M, args.shear_N, 10.0**args.shear_rate_log10
+    every = shear_sample_every(rate)
+    start = bench_shear_setup(m, n, args.cache)
+    discs, side = start[0], start[3]
+    print(f"# crush bench: shear (Lees-Edwards), M = {m} particles of N = {n}, phi_M = "
+          f"{SHEAR_PHI_M}, gamma_dot = 10^{args.shear_rate_log10:g}, dt = {SHEAR_DT}, "
+          f"observed every {SHEAR_SAMPLE_STRAIN} strain ({every} steps), {args.steps} steps")
+    timed = [time_shear(start, rate, args.steps, t) for t in args.threads]
+    rates = [r for r, _ in timed]
+    print(f"shear M = {m}, N = {n}: {discs.n} discs, {start[1][0].size} bonds; " + ", ".join(
+        f"crush {t} thr {r:.3e}" for t, r in zip(args.threads, rates)) + " particle-steps/s",
+        flush=True)
+    if args.breakdown:
+        numba.set_num_threads(BREAKDOWN_THREADS)
+        sim, builds_per_step = shear_simulation(start, rate, timed[0][1])
+        parts = kernel_breakdown(sim, builds_per_step, lambda s: observe(s, side, rate), every)
+        print_breakdown(f"shear M = {m}, N = {n}", sim, parts, limits,
+                        _whole_ns(rates, args.threads))
+    return rates
+
+
+def main(args):
+    from .binary import PRODUCTION_DT
+
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    limits = None
+    if args.breakdown:
+        bandwidth, peak, line = core_limits()
+        limits = (bandwidth, peak)
+        print(line, flush=True)
+    last = None
+    if args.workload in ("bonded", "both"):
+        last = run_bonded(args, PRODUCTION_DT, limits)
+    if args.workload in ("shear", "both"):
+        run_shear_workload(args, limits)
     if last is not None:
         n, rates = last
         nthr = len(args.threads)

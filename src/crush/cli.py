@@ -100,13 +100,24 @@ def build_parser():
     p.add_argument("--lammps", action="store_true", help="also run it in LAMMPS")
     p.set_defaults(func=cmd_binary)
 
-    p = sub.add_parser("bench", help="engine speed on the bonded workload, against LAMMPS")
+    p = sub.add_parser("bench", help="engine speed on the bonded and shear workloads, "
+                       "per-kernel breakdown, against LAMMPS")
+    p.add_argument("--workload", choices=["bonded", "shear", "both"], default="both",
+                   help="which workloads to time (default both)")
     p.add_argument("--sizes", type=int, nargs="+", default=[5000, 20000, 80000],
-                   help="numbers of discs")
+                   help="numbers of discs of the bonded workload")
     p.add_argument("--steps", type=int, default=2000, help="time steps per timing")
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="thread counts")
     p.add_argument("--no-lammps", action="store_true", help="skip the LAMMPS reference")
-    p.add_argument("--cache", default="results/bench", help="folder for the packings")
+    p.add_argument("--breakdown", action=argparse.BooleanOptionalAction, default=True,
+                   help="per-kernel ns per disc per step against the core's bandwidth and "
+                   "peak (default on)")
+    p.add_argument("--shear-M", type=int, default=20, help="shear: crushable particles M")
+    p.add_argument("--shear-N", type=int, default=200, help="shear: discs per particle N")
+    p.add_argument("--shear-rate-log10", type=float, default=-3.5,
+                   help="shear: log10 of the shear rate [sqrt(k_n/m)] (default -3.5)")
+    p.add_argument("--cache", default="results/bench",
+                   help="folder for the packings and shear setups")
     p.set_defaults(func=cmd_bench)
     return parser
 

@@ -1,0 +1,197 @@
+"""Roofline limits for the engine's two per-step kernels: one core's measured memory
+bandwidth and peak flop rate, and the bytes and flops each kernel needs per disc.
+
+Counting rule (the counts below were read off ``kernels/forces.py`` ``pair_force`` and
+``pair_forces`` and ``kernels/integrate.py`` ``gather_kick_drift`` and
+``_kick_drift_one``; they must follow those kernels when they change):
+
+* bytes: the compulsory memory traffic of one pass, every array element the pass touches
+  counted once at its width, twice if it is both read and written; a disc's own data
+  (its ``kin`` row, (N, 8) float64 = 64 B, radius, forces) counted once per disc, the
+  neighbour j's data assumed to be in the cache (the discs are spatially ordered, so j's
+  row came in for a nearby i). Write-allocate reads are not counted, as in STREAM's own
+  count of the triad that measures the bandwidth. The time these bytes need at the DRAM
+  bandwidth is an upper bound for a working set that fits in the caches.
+* flops: additions, subtractions, multiplications, divisions, square roots and floors,
+  one each (a fused multiply-add is two; a division or square root costs several cycles,
+  so the compute bound is optimistic where they are frequent); comparisons, abs,
+  negations folded into a multiply-add and integer work are not counted; a loop-invariant
+  subexpression (``0.5 * dt``) is counted once per pass, i.e. not at all per disc.
+  A pair's flops depend on the branch it takes in ``pair_force``: bonded, touching
+  contact (the elastic path, the Coulomb cap not taken), near (listed, within 1.1 d_ij,
+  not touching) or far (beyond 1.1 d_ij: rejected after the distance test).
+
+Pair forces per disc: ``row_ptr`` 8 B, ``kin`` row 64 B, ``rad`` 8 B, ``fx, fy, tq`` 24 B
+written; per listed pair: ``pair_j`` int64 8 B, ``xi`` float64 read and written 16 B,
+``bond`` int8 1 B, ``L0`` float64 8 B (its cache lines are fetched whole, so it is counted
+for every pair, not only the bonded ones); a pair whose j lies in a later block also
+writes ``pfx, pfy, ptq_j`` (24 B).
+Integration (``gather_kick_drift`` with the next drift) per disc: ``t_ptr`` 8 B, ``fx, fy,
+tq`` read and written 48 B, ``inv_m, inv_inertia`` 16 B, ``vx, vy, w`` read and written
+48 B, ``x, y`` read and written 32 B, ``x_ref, y_ref`` 16 B, ``rad`` 8 B, the ``kin`` row
+written 64 B; per cross-block pair gathered: ``t_pair`` 8 B and ``pfx, pfy, ptq_j`` 24 B.
+"""
+
+import glob
+import time
+
+import numpy as np
+from numba import njit
+
+from .kernels.geometry import LEES_EDWARDS, min_image_array
+
+#: flops inside ``pair_force`` by the branch a pair takes
+PAIR_FORCE_FLOPS = {"bonded": 41, "touching": 52, "near": 29, "far": 6}
+#: flops per pair in ``pair_forces``' loop: separation, relative velocities, spins, the
+#: two torques, the virial and the sums onto disc i
+PAIR_LOOP_FLOPS = 26
+#: flops per pair whose j is in the same block: its force summed onto disc j
+PAIR_J_SUM_FLOPS = 3
+#: flops per pair of the Lees-Edwards minimum image (``geometry.min_image_le``)
+LE_IMAGE_FLOPS = 13
+PAIR_DISC_BYTES = 104  #: pair forces, per disc [B]
+PAIR_BYTES = 33  #: pair forces, per listed pair [B]
+CROSS_PAIR_BYTES = 24  #: pair forces, per pair whose j is in a later block [B]
+
+#: flops per disc of the gather, closing half kick and next drift
+INTEGRATION_FLOPS = 38
+#: flops per disc of the Lees-Edwards wrap and image of the displacement check
+LE_INTEGRATION_FLOPS = 16
+GATHER_FLOPS = 3  #: per cross-block pair gathered onto its disc j
+INTEGRATION_DISC_BYTES = 240  #: integration, per disc [B]
+GATHER_BYTES = 32  #: integration, per cross-block pair gathered [B]
+
+FMA_CHAIN_FLOPS = 2 * 8 * 16 + 14  #: flops per element of ``_fma_chains``
+
+
+def pair_census(sim):
+    """Listed pairs of ``sim`` per disc, by the branch they take in ``pair_force`` now:
+    dict of ``pairs, bonded, touching, near, far`` and ``cross`` (j in a later block).
+    Touching is judged by the overlap at the current positions (``pair_force`` looks at
+    both ends of the step)."""
+    from .engine import pair_indices
+
+    p, s, n = sim.pairs, sim.discs, sim.discs.n
+    i, j = pair_indices(p), p.pair_j
+    dx, dy = min_image_array(s.x[i] - s.x[j], s.y[i] - s.y[j], sim.box)
+    r2 = dx * dx + dy * dy
+    d_ij = sim.rad[i] + sim.rad[j]
+    bonded = p.bond == 1
+    far = ~bonded & (r2 >= 1.21 * d_ij * d_ij)
+    touching = ~bonded & (r2 < d_ij * d_ij)
+    block_end = p.blocks[np.searchsorted(p.blocks, i, side="right")]
+    counts = {"pairs": i.size, "bonded": bonded.sum(), "touching": touching.sum(),
+              "near": (~bonded & ~far & ~touching).sum(), "far": far.sum(),
+              "cross": np.count_nonzero(j >= block_end)}
+    return {k: float(v) / n for k, v in counts.items()}
+
+
+def kernel_traffic(sim):
+    """Bytes and flops per disc per step of the pair forces and of the integration pass
+    at ``sim``'s current state (module docstring), as ``{name: (bytes, flops)}``."""
+    c = pair_census(sim)
+    sheared = sim.box[0] == LEES_EDWARDS
+    pair_flops = (sum(PAIR_FORCE_FLOPS[k] * c[k] for k in PAIR_FORCE_FLOPS)
+                  + (PAIR_LOOP_FLOPS + sheared * LE_IMAGE_FLOPS) * c["pairs"]
+                  + PAIR_J_SUM_FLOPS * (c["pairs"] - c["cross"]))
+    pair_bytes = PAIR_DISC_BYTES + PAIR_BYTES * c["pairs"] + CROSS_PAIR_BYTES * c["cross"]
+    integ_flops = (INTEGRATION_FLOPS + sheared * LE_INTEGRATION_FLOPS
+                   + GATHER_FLOPS * c["cross"])
+    integ_bytes = INTEGRATION_DISC_BYTES + GATHER_BYTES * c["cross"]
+    return {"pair forces": (pair_bytes, pair_flops), "integration": (integ_bytes, integ_flops)}
+
+
+def working_set_bytes(sim):
+    """Bytes of the arrays a step of ``sim`` touches (disc state, forces, ``kin``, the
+    list and its per-pair state): compare with the caches to judge the memory bound."""
+    s, p = sim.discs, sim.pairs
+    arrays = (s.x, s.y, s.vx, s.vy, s.w, sim.fx, sim.fy, sim.tq, sim.inv_m, sim.inv_inertia,
+              sim.rad, sim._kin, p.x_ref, p.y_ref, p.row_ptr, p.t_ptr, p.t_pair, p.pair_j,
+              p.xi, p.bond, p.L0, p.pfx, p.pfy, p.ptq_j)
+    return sum(a.nbytes for a in arrays)
+
+
+@njit(cache=True)
+def _triad(a, b, c, s):
+    """STREAM triad a = b + s c (one thread)."""
+    for i in range(a.size):
+        a[i] = b[i] + s * c[i]
+
+
+def _cache_bytes():
+    """Size of the largest cache of CPU 0 [B] as Linux reports it (64 MiB if it does not)."""
+    sizes = []
+    for path in glob.glob("/sys/devices/system/cpu/cpu0/cache/index*/size"):
+        with open(path) as fh:
+            text = fh.read().strip()
+        scale = {"K": 1 << 10, "M": 1 << 20, "G": 1 << 30}.get(text[-1:], 1)
+        digits = text.rstrip("KMG")
+        if digits.isdigit():
+            sizes.append(int(digits) * scale)
+    return max(sizes, default=64 << 20)
+
+
+def memory_bandwidth(repeats=3):
+    """One thread's memory bandwidth [B/s]: the best of ``repeats`` STREAM triads (24 B per
+    element) over three arrays that together hold twice the largest cache (at least
+    384 MiB, at most 1 GiB: a virtual machine may report its host's whole cache, and
+    touching the pages is slow there). Returns ``(bandwidth, bytes of the three arrays)``."""
+    total = min(max(2 * _cache_bytes(), 384 << 20), 1 << 30)
+    n = total // 24
+    a, b, c = np.zeros(n), np.ones(n), np.full(n, 2.0)
+    _triad(a, b, c, 3.0)  # compiled, pages touched
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        _triad(a, b, c, 3.0)
+        best = min(best, time.perf_counter() - t0)
+    return 24 * n / best, 24 * n
+
+
+@njit(cache=True, fastmath={"contract"})
+def _fma_chains(y, a, b, reps):
+    """``reps`` sweeps over ``y`` (small: it stays in L1); per element eight independent
+    chains of 16 multiply-adds, vectorised across elements by LLVM."""
+    for _ in range(reps):
+        for k in range(y.size):
+            v0 = y[k]
+            v1 = v0 + 1.0
+            v2 = v0 + 2.0
+            v3 = v0 + 3.0
+            v4 = v0 + 4.0
+            v5 = v0 + 5.0
+            v6 = v0 + 6.0
+            v7 = v0 + 7.0
+            for _ in range(16):
+                v0 = v0 * a + b
+                v1 = v1 * a + b
+                v2 = v2 * a + b
+                v3 = v3 * a + b
+                v4 = v4 * a + b
+                v5 = v5 * a + b
+                v6 = v6 * a + b
+                v7 = v7 * a + b
+            y[k] = ((v0 + v1) + (v2 + v3)) + ((v4 + v5) + (v6 + v7))
+
+
+def peak_flops(seconds=0.1, repeats=3):
+    """One thread's double-precision peak as compiled numba code reaches it [flop/s]: the
+    best of ``repeats`` runs of ``_fma_chains`` of about ``seconds`` each."""
+    y = np.ones(256)
+    _fma_chains(y, 1.0 - 1e-9, 1e-9, 1)
+    reps = 1
+    while True:  # grow the run until it lasts long enough to time
+        t0 = time.perf_counter()
+        _fma_chains(y, 1.0 - 1e-9, 1e-9, reps)
+        took = time.perf_counter() - t0
+        if took > 0.01:
+            break
+        reps *= 4
+    reps = max(1, int(reps * seconds / took))
+    best = np.inf
+    for _ in range(repeats):
+        y[:] = 1.0
+        t0 = time.perf_counter()
+        _fma_chains(y, 1.0 - 1e-9, 1e-9, reps)
+        best = min(best, time.perf_counter() - t0)
+    return FMA_CHAIN_FLOPS * y.size * reps / best
