@@ -86,7 +86,9 @@ class PairList:
 
     Buffers are grown (x1.5) when a build needs more pairs than they hold; a build never
     drops a pair. Per-pair state (tangential spring ``xi``, ``bond`` flag, rest length
-    ``L0``) is carried over from the previous build.
+    ``L0``) is carried over from the previous build. Each row lists the pairs of the bond
+    graph (every pair ever bonded, ``set_bonds``) first, up to ``bond_end[i]``, then the
+    others (``kernels.neighbours``).
     """
 
     def __init__(self, skin, box, cells_per_disc=4):
@@ -99,6 +101,8 @@ class PairList:
         self.n_pairs = 0
         self.n_builds = 0
         self.row_ptr = np.zeros(1, np.int64)
+        self.graph_ptr = None  # bond graph (CSR over discs, rows sorted), set on first build
+        self.graph_j = np.zeros(0, np.int64)
         self._alloc(0)
 
     def _alloc(self, capacity):
@@ -121,6 +125,9 @@ class PairList:
     def build(self, x, y, rad):
         """(Re)build the list for positions ``x, y`` [d] and radii ``rad`` [d]."""
         n = x.size
+        if self.graph_ptr is None or self.graph_ptr.size != n + 1:
+            self.graph_ptr = np.zeros(n + 1, np.int64)
+            self.graph_j = np.zeros(0, np.int64)
         cell_start, cell_items, grid = nb.bin_particles(
             x, y, self.box, 2.0 * rad.max() + self.skin, max(1024, self.cells_per_disc * n))
         counts = np.empty(n, np.int64)
@@ -136,8 +143,9 @@ class PairList:
             self._alloc(int(1.5 * n_new) + 64)
         self.n_pairs = n_new
         self.row_ptr = row_ptr
+        self.bond_end = np.empty(n, np.int64)
         nb.fill_pairs(x, y, rad, self.skin, self.box, cell_start, cell_items, grid,
-                      row_ptr, self.pair_j)
+                      row_ptr, self.pair_j, self.graph_ptr, self.graph_j, self.bond_end)
         if old is None:
             self.xi[:] = 0.0
             self.bond[:] = 0
@@ -157,14 +165,39 @@ class PairList:
         self.n_builds += 1
 
     def set_bonds(self, bi, bj, rest):
-        """Make the pairs (bi, bj) intact bonds with rest lengths ``rest`` [d]."""
+        """Make the pairs (bi, bj) intact bonds with rest lengths ``rest`` [d]; they join
+        the bond graph."""
         bi, bj = np.asarray(bi, np.int64), np.asarray(bj, np.int64)
         lo, hi = np.minimum(bi, bj), np.maximum(bi, bj)
+        gi, gj = self.graph()
+        self.set_graph(np.concatenate([gi, lo]), np.concatenate([gj, hi]))
         missing = st.mark_bonds(self.row_ptr, self.pair_j, lo, hi,
                                 np.asarray(rest, np.float64), self.bond, self.L0)
         if missing:
             raise ValueError(f"{missing} bond(s) join discs farther apart than the "
                              f"neighbour cutoff d_ij + {self.skin} d")
+
+    def graph(self):
+        """The bond graph, every pair ever bonded (intact or broken), as ``(i, j)``
+        arrays, i < j, sorted."""
+        n = self.graph_ptr.size - 1
+        return np.repeat(np.arange(n), np.diff(self.graph_ptr)), self.graph_j.copy()
+
+    def set_graph(self, gi, gj):
+        """Replace the bond graph by the pairs ``(gi, gj)``, i < j, and reorder the rows
+        (graph pairs first) with their per-pair state."""
+        n = self.graph_ptr.size - 1
+        key = np.unique(np.asarray(gi, np.int64) * n + np.asarray(gj, np.int64))
+        counts = np.bincount(key // n, minlength=n)
+        self.graph_ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        self.graph_j = (key % n).astype(np.int64)
+        order = np.empty(self.n_pairs, np.int64)
+        nb.partition_rows(self.row_ptr, self.pair_j, self.graph_ptr, self.graph_j,
+                          self.bond_end, order)
+        for name in ("xi", "bond", "L0"):
+            view = getattr(self, name)
+            view[:] = view[order]
+        self.t_ptr, self.t_pair = nb.transpose_pairs(n, self.row_ptr, self.pair_j, self.blocks)
 
     def bonds(self):
         """Intact bonds as ``(i, j, L0)`` arrays."""
@@ -181,12 +214,13 @@ class PairList:
         pairs as ``springs`` returns them: i < j in the list's order)."""
         n = self.row_ptr.size - 1
         key = pair_indices(self) * n + self.pair_j
+        order = np.argsort(key)
         want = np.asarray(si, np.int64) * n + np.asarray(sj, np.int64)
-        pos = np.searchsorted(key, want)
+        pos = np.searchsorted(key, want, sorter=order)
         if want.size and (np.any(pos >= key.size)
-                          or np.any(key[np.minimum(pos, key.size - 1)] != want)):
+                          or np.any(key[order[np.minimum(pos, key.size - 1)]] != want)):
             raise ValueError("a pair with a tangential spring is not in the neighbour list")
-        self.xi[pos] = xi
+        self.xi[order[pos]] = xi
 
 
 @dataclass
@@ -272,13 +306,31 @@ class Simulation:
     # -- kernels' argument lists ------------------------------------------------------
     def _pair_args(self):
         p = self.pairs
-        return (p.blocks, p.row_ptr, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr, p.t_pair,
-                p.pfx, p.pfy, p.ptq_j, p.crit_n, p.crit_t)
+        return (p.blocks, p.row_ptr, p.bond_end, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr,
+                p.t_pair, p.pfx, p.pfy, p.ptq_j, p.crit_n, p.crit_t)
 
     def _tail_args(self):
         b = self.breaks
         return (self._law, int(self.law.spring_only), self.dt, self.overlap_limit,
                 b.t, b.ij, b.crit, b.count, self.virial)
+
+    def _force_args(self, hist_dt):
+        """Arguments of ``kernels.step._forces`` for this state (the springs grow over
+        ``hist_dt``; 0 for a force evaluation only)."""
+        s, p, b = self.discs, self.pairs, self.breaks
+        return (self.t, self._kin, self.fx, self.fy, self.tq, self.rad, self.box,
+                p.blocks, p.row_ptr, p.bond_end, p.pair_j, p.xi, p.bond, p.L0,
+                p.pfx, p.pfy, p.ptq_j, p.crit_n, p.crit_t, self._law,
+                int(self.law.spring_only), self.dt, hist_dt, self.overlap_limit,
+                b.t, b.ij, b.crit, b.count, self.virial)
+
+    def _integration_args(self, kick_dt, drift):
+        """Arguments of ``kernels.integrate.gather_kick_drift`` for this state."""
+        s, p = self.discs, self.pairs
+        return (s.x, s.y, s.vx, s.vy, s.w, self.fx, self.fy, self.tq, self.inv_m,
+                self.inv_inertia, self.rad, kick_dt, self.box, p.t_ptr, p.t_pair, p.pfx,
+                p.pfy, p.ptq_j, drift, p.x_ref, p.y_ref, self.half_skin, self.speed_limit,
+                self._kin)
 
     def _finish(self, apply_kick=True):
         """Forces at the current (drifted) positions and, unless this is the force
@@ -321,8 +373,10 @@ class Simulation:
         forces, the tangential springs of the listed pairs, time, steps, box, break log."""
         t, ij, crit = self.breaks.records()
         pair_i, pair_j, pair_xi = self.pairs.springs()
+        graph_i, graph_j = self.pairs.graph()
         return {"fx": self.fx.copy(), "fy": self.fy.copy(), "tq": self.tq.copy(),
                 "pair_i": pair_i, "pair_j": pair_j, "pair_xi": pair_xi,
+                "graph_i": graph_i, "graph_j": graph_j,
                 "t": self.t, "steps": self.steps,
                 "box": self.box.copy(), "virial": self.virial.copy(),
                 "n_bonds_initial": self.n_bonds_initial,
@@ -334,6 +388,7 @@ class Simulation:
         self.virial[:] = c["virial"]
         self.t, self.steps = float(c["t"]), int(c["steps"])
         self.n_bonds_initial = int(c["n_bonds_initial"])
+        self.pairs.set_graph(c["graph_i"], c["graph_j"])  # broken bonds keep their place
         self.pairs.set_springs(c["pair_i"], c["pair_j"], c["pair_xi"])
         k = len(c["break_t"])
         self.breaks.reserve(max(k + self.pairs.n_intact(), 1))

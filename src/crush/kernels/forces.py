@@ -66,10 +66,13 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
     bonded = bond[p] == INTACT
     d_ij = rad_i + rad_j
     r2 = dx * dx + dy * dy
-    if not bonded and r2 >= d_ij * d_ij * 1.21:
-        # more than 0.1 d_ij apart: cannot touch within the step (speeds < d/dt)
-        xi[p] = 0.0
-        return 0.0, 0.0, 0.0, -1.0, False
+    if not bonded:
+        # apart by more than the step window can close, |v_n| dt/2 <= (|v_x| + |v_y|) dt/2:
+        # no contact anywhere in the window (the contact path would give zeros too)
+        reach = d_ij + 0.5 * dt * (abs(rvx) + abs(rvy))
+        if r2 > reach * reach:
+            xi[p] = 0.0
+            return 0.0, 0.0, 0.0, -1.0, False
     r = np.sqrt(r2)
     inv_r = 1.0 / r
     nx = dx * inv_r
@@ -134,8 +137,21 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
     return fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, broke
 
 
+@njit(inline="always", cache=True, fastmath=_FAST)
+def _one_pair(i, j, p, ki, kj, rad, sheared, lx, ly, offset, jump, xi, bond, L0, k_n, eta_n,
+              k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t):
+    """``pair_force`` of the listed pair p = (i, j) from the discs' ``kin`` rows."""
+    dx, dy, dvx = min_image_le(ki[0] - kj[0], ki[1] - kj[1], sheared, lx, ly, offset, jump)
+    f_x, f_y, f_t, delta, broke = pair_force(
+        dx, dy, ki[2] - kj[2] + dvx, ki[3] - kj[3], ki[4] - kj[4] + dvx,
+        ki[5] - kj[5], ki[6] + kj[6], ki[7] + kj[7],  # spins at mid-step
+        rad[i], rad[j], p, xi, bond, L0, k_n, eta_n, k_t, eta_t, mu,
+        inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t)
+    return dx, dy, f_x, f_y, f_t, delta, broke
+
+
 @njit(parallel=True, cache=True, fastmath=_FAST)
-def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
+def pair_forces(kin, rad, blocks, row_ptr, bond_end, pair_j, xi, bond, L0,
                 k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
                 fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial):
     """Forces of every listed pair (``pair_force``), summed onto the discs.
@@ -146,7 +162,9 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
     spring over [t - dt, t], second order, and the spins' share of the tangential
     dashpot); column 7 the spin w [sqrt(k_n/m)] at t - dt/2; radii ``rad`` [d]; CSR
     pair list; per-pair
-    state ``xi`` (tangential spring displacement along t [d], updated in place), ``bond``
+    state ``xi`` (tangential spring displacement along t [d], updated in place); each row
+    lists the bond graph's pairs first, up to ``bond_end[i]``, and is run as two loops
+    (bonds, then the rest), so that neither loop branches on the kind of pair; ``bond``
     (1 intact, 0 none; set to -1 when it breaks here) and ``L0`` (rest length [d]).
     Parameters in reduced units; ``spring_only`` 1 to test eq. 1 on the spring forces
     alone; ``dt`` the step [sqrt(m/k_n)] (window of the contact average), ``hist_dt`` the
@@ -190,16 +208,12 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
             sy = fy[i]
             st = tq[i]
             ki = kin[i]
-            for p in range(row_ptr[i], row_ptr[i + 1]):
+            for p in range(row_ptr[i], row_ptr[i + 1]):  # bond graph first, then contacts
                 j = pair_j[p]
-                kj = kin[j]
-                dx, dy, dvx = min_image_le(ki[0] - kj[0], ki[1] - kj[1], sheared, lx, ly,
-                                           offset, jump)
-                f_x, f_y, f_t, delta, broke = pair_force(
-                    dx, dy, ki[2] - kj[2] + dvx, ki[3] - kj[3], ki[4] - kj[4] + dvx,
-                    ki[5] - kj[5], ki[6] + kj[6], ki[7] + kj[7],  # spins at mid-step
-                    rad[i], rad[j], p, xi, bond, L0, k_n, eta_n, k_t, eta_t, mu,
-                    inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t)
+                dx, dy, f_x, f_y, f_t, delta, broke = _one_pair(
+                    i, j, p, ki, kin[j], rad, sheared, lx, ly, offset, jump, xi, bond, L0,
+                    k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt,
+                    hist_dt, crit_n, crit_t)
                 n_broken += broke
                 n_deep += delta > overlap_limit
                 tq_j = -(rad[j] - 0.5 * delta) * f_t

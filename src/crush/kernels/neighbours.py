@@ -1,11 +1,16 @@
 """Cell list + Verlet list (half list in CSR form), O(N).
 
-Pairs are stored once, ``i < j``, row ``i`` of a CSR structure with its ``j`` sorted
-ascending: ``pair_j[row_ptr[i]:row_ptr[i+1]]``. A pair is listed while
-``|r_ij| < (d_i + d_j)/2 + skin``. The caller owns the buffers: ``count_pairs`` reports
-how many pairs there are, the caller grows ``pair_j`` if needed and then ``fill_pairs``
-writes them; nothing is ever dropped. Per-pair state (tangential spring, bond) survives a
-rebuild through ``carry_pair_state``, which merges the old sorted rows into the new.
+Pairs are stored once, ``i < j``, row ``i`` of a CSR structure:
+``pair_j[row_ptr[i]:row_ptr[i+1]]``. A pair is listed while
+``|r_ij| < (d_i + d_j)/2 + skin``. Each row holds first the pairs of the bond graph (the
+pairs ever bonded, given as a CSR ``graph_ptr, graph_j`` with sorted rows; intact or
+broken), then the others, each part sorted by j; ``bond_end[i]`` is where the row's graph
+part ends. The force kernel runs the two parts as two loops, so that neither loop branches
+on the pair's kind, and the order of every sum depends on the bond graph and the positions
+only, never on when the list was built. The caller owns the buffers: ``count_pairs``
+reports how many pairs there are, the caller grows ``pair_j`` if needed and then
+``fill_pairs`` writes them; nothing is ever dropped. Per-pair state (tangential spring,
+bond) survives a rebuild through ``carry_pair_state``.
 """
 
 import numpy as np
@@ -120,8 +125,10 @@ def count_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, counts):
 
 
 @njit(parallel=True, cache=True)
-def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair_j):
-    """Write the partners of each disc into its row of ``pair_j``, sorted by j."""
+def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair_j,
+               graph_ptr, graph_j, bond_end):
+    """Write the partners of each disc into its row of ``pair_j``: the bond graph's pairs
+    first, then the others, each part sorted by j (``partition_rows``)."""
     n = x.size
     for i in prange(n):
         cells = np.empty(15, dtype=np.int64)
@@ -133,20 +140,76 @@ def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair
                 if j > i and _listed(i, j, x, y, rad, skin, box):
                     pair_j[p] = j
                     p += 1
-        # insertion sort of the (short) row
-        for a in range(row_ptr[i] + 1, row_ptr[i + 1]):
-            v = pair_j[a]
+        bond_end[i] = _order_row(i, row_ptr, pair_j, graph_ptr, graph_j)
+
+
+@njit(inline="always", cache=True)
+def _in_graph(i, j, graph_ptr, graph_j):
+    for g in range(graph_ptr[i], graph_ptr[i + 1]):
+        if graph_j[g] == j:
+            return True
+    return False
+
+
+@njit(inline="always", cache=True)
+def _order_row(i, row_ptr, pair_j, graph_ptr, graph_j):
+    """Sort row i of ``pair_j`` with the bond graph's pairs first, each part by j
+    (insertion sort on the key (not in graph, j) of the short row); return where the
+    graph part ends."""
+    lo, hi = row_ptr[i], row_ptr[i + 1]
+    n = graph_ptr.size - 1
+    for a in range(lo + 1, hi):
+        v = pair_j[a]
+        kv = v + (0 if _in_graph(i, v, graph_ptr, graph_j) else n)
+        b = a - 1
+        while b >= lo:
+            u = pair_j[b]
+            if u + (0 if _in_graph(i, u, graph_ptr, graph_j) else n) <= kv:
+                break
+            pair_j[b + 1] = u
+            b -= 1
+        pair_j[b + 1] = v
+    end = lo
+    while end < hi and _in_graph(i, pair_j[end], graph_ptr, graph_j):
+        end += 1
+    return end
+
+
+@njit(cache=True)
+def partition_rows(row_ptr, pair_j, graph_ptr, graph_j, bond_end, order):
+    """Reorder every row as ``fill_pairs`` does (graph pairs first) after the graph has
+    changed; ``order`` (length n_pairs) receives the old index of each pair's new slot,
+    so that the caller can permute its per-pair state the same way."""
+    n = row_ptr.size - 1
+    for p in range(order.size):
+        order[p] = p
+    for i in range(n):
+        lo, hi = row_ptr[i], row_ptr[i + 1]
+        # the same insertion sort as _order_row, carrying the old indices along
+        for a in range(lo + 1, hi):
+            v, ov = pair_j[a], order[a]
+            kv = v + (0 if _in_graph(i, v, graph_ptr, graph_j) else n)
             b = a - 1
-            while b >= row_ptr[i] and pair_j[b] > v:
-                pair_j[b + 1] = pair_j[b]
+            while b >= lo:
+                u = pair_j[b]
+                if u + (0 if _in_graph(i, u, graph_ptr, graph_j) else n) <= kv:
+                    break
+                pair_j[b + 1] = u
+                order[b + 1] = order[b]
                 b -= 1
             pair_j[b + 1] = v
+            order[b + 1] = ov
+        end = lo
+        while end < hi and _in_graph(i, pair_j[end], graph_ptr, graph_j):
+            end += 1
+        bond_end[i] = end
 
 
 @njit(parallel=True, cache=True)
 def carry_pair_state(old_ptr, old_j, old_xi, old_bond, old_L0,
                      new_ptr, new_j, new_xi, new_bond, new_L0):
-    """Copy per-pair state (tangential spring, bond flag, rest length) from the old list.
+    """Copy per-pair state (tangential spring, bond flag, rest length) from the old list
+    (rows of a few pairs each, searched linearly: their order is not by j alone).
 
     Pairs new to the list start with no history and no bond. Returns the number of intact
     bonds found in the new list; the caller compares it with the old count, so a bonded
@@ -155,21 +218,19 @@ def carry_pair_state(old_ptr, old_j, old_xi, old_bond, old_L0,
     n = old_ptr.size - 1
     kept = 0
     for i in prange(n):
-        a, a_end = old_ptr[i], old_ptr[i + 1]
         for p in range(new_ptr[i], new_ptr[i + 1]):
             j = new_j[p]
-            while a < a_end and old_j[a] < j:
-                a += 1
-            if a < a_end and old_j[a] == j:
-                new_xi[p] = old_xi[a]
-                new_bond[p] = old_bond[a]
-                new_L0[p] = old_L0[a]
-                if old_bond[a] == 1:
-                    kept += 1
-            else:
-                new_xi[p] = 0.0
-                new_bond[p] = 0
-                new_L0[p] = 0.0
+            new_xi[p] = 0.0
+            new_bond[p] = 0
+            new_L0[p] = 0.0
+            for a in range(old_ptr[i], old_ptr[i + 1]):
+                if old_j[a] == j:
+                    new_xi[p] = old_xi[a]
+                    new_bond[p] = old_bond[a]
+                    new_L0[p] = old_L0[a]
+                    if old_bond[a] == 1:
+                        kept += 1
+                    break
     return kept
 
 

@@ -21,7 +21,7 @@ DEEP_OVERLAP = 3  # an overlap beyond the limit
 
 @njit(cache=True)
 def _forces(t, kin, fx, fy, tq, rad, box,
-            blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
+            blocks, row_ptr, bond_end, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
             law, spring_only, dt, hist_dt, overlap_limit, log_t, log_ij, log_c, log_n,
             virial):
     """Pair forces at the drifted positions (time ``t``) and bond-break bookkeeping.
@@ -31,7 +31,7 @@ def _forces(t, kin, fx, fy, tq, rad, box,
     ``log_n[0]`` the number recorded so far. Returns the number of too-deep overlaps.
     """
     n_broken, n_deep = pair_forces(
-        kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
+        kin, rad, blocks, row_ptr, bond_end, pair_j, xi, bond, L0,
         law[0], law[2], law[1], law[3], law[4], law[5], law[6], spring_only, dt, hist_dt,
         box,
         fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial)
@@ -53,13 +53,13 @@ def _forces(t, kin, fx, fy, tq, rad, box,
 
 @njit(cache=True)
 def finish_step(t, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, box,
-                blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
+                blocks, row_ptr, bond_end, pair_j, xi, bond, L0, t_ptr, t_pair,
                 pfx, pfy, ptq_j, crit_n, crit_t,
                 law, spring_only, dt, kick_dt, overlap_limit, log_t, log_ij, log_c, log_n,
                 virial):
     """Forces at the drifted positions and the closing half kick (of ``kick_dt``; 0 for
     the force evaluation at the start of a run). Returns a status code."""
-    n_deep = _forces(t, kin, fx, fy, tq, rad, box, blocks, row_ptr, pair_j, xi,
+    n_deep = _forces(t, kin, fx, fy, tq, rad, box, blocks, row_ptr, bond_end, pair_j, xi,
                      bond, L0, pfx, pfy, ptq_j, crit_n, crit_t, law, spring_only, dt, kick_dt,
                      overlap_limit, log_t, log_ij, log_c, log_n, virial)
     gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, kick_dt, box,
@@ -70,7 +70,7 @@ def finish_step(t, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
 @njit(cache=True)
 def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, box,
             x_ref, y_ref, half_skin, speed_limit,
-            blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
+            blocks, row_ptr, bond_end, pair_j, xi, bond, L0, t_ptr, t_pair,
             pfx, pfy, ptq_j, crit_n, crit_t,
             law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n, virial):
     """Run up to ``n`` steps from time ``t0``. Returns ``(steps_completed, status)``.
@@ -92,7 +92,7 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
         if n_moved > 0:
             return s, REBUILD
         n_deep = _forces(t0 + (s + 1) * dt, kin, fx, fy, tq, rad, box,
-                         blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
+                         blocks, row_ptr, bond_end, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
                          law, spring_only, dt, dt, overlap_limit, log_t, log_ij, log_c,
                          log_n, virial)
         more = s + 1 < n and n_deep == 0
