@@ -170,15 +170,10 @@ def shear_simulation(start, rate, steps):
     """The simulation of a shear run, started as ``run_shear`` starts it (particles on
     the velocity profile, image offset 0) and run ``steps`` steps without observations
     (the observations do not change the state). Returns ``(sim, builds_per_step)``."""
-    from .engine import Simulation
-    from .kernels.geometry import LEES_EDWARDS, make_box
-    from .shear import com_profile_velocities
+    from .shear import start_simulation
 
     discs, bonds, springs, side = start
-    discs = discs.copy()
-    com_profile_velocities(discs, rate, side)
-    box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
-    sim = Simulation(discs, dt=SHEAR_DT, box=box, bonds=bonds, springs=springs)
+    sim = start_simulation(discs, bonds, side, rate, dt=SHEAR_DT, springs=springs)
     builds = sim.pairs.n_builds
     sim.run(steps)
     return sim, (sim.pairs.n_builds - builds) / max(steps, 1)
@@ -236,7 +231,7 @@ def kernel_breakdown(sim, builds_per_step, observe=None, observe_every=1):
 
     The kernels are called repeatedly from a compiled loop, as the engine calls them, with
     the argument lists of ``Simulation._finish`` and ``Simulation.run`` built from
-    ``sim._pair_args()`` and ``sim._tail_args()``.
+    ``sim._force_args`` and ``sim._integration_args``.
     """
     work = copy.deepcopy(sim)
     s, p, n = work.discs, work.pairs, work.discs.n
@@ -248,19 +243,12 @@ def kernel_breakdown(sim, builds_per_step, observe=None, observe_every=1):
         _seconds_per_call(lambda k: [p.build(s.x, s.y, work.rad) for _ in range(k)]),
         builds_per_step)
 
-    (blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
-     pfx, pfy, ptq_j, crit_n, crit_t) = work._pair_args()
-    law, spring_only, dt, limit, *log_and_virial = work._tail_args()
-    force_args = (work.t, work._kin, work.fx, work.fy, work.tq, work.rad, work.box,
-                  blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
-                  law, spring_only, dt, 0.0, limit, *log_and_virial)
+    force_args = work._force_args(0.0)
     out["pair forces"] = (_seconds_per_call(lambda k: _repeat_forces(k, force_args)), 1.0)
 
-    for a in (work.fx, work.fy, work.tq, pfx, pfy, ptq_j):
+    for a in (work.fx, work.fy, work.tq, p.pfx, p.pfy, p.ptq_j):
         a[:] = 0.0
-    integ_args = (s.x, s.y, s.vx, s.vy, s.w, work.fx, work.fy, work.tq, work.inv_m,
-                  work.inv_inertia, work.rad, dt, work.box, t_ptr, t_pair, pfx, pfy, ptq_j,
-                  True, p.x_ref, p.y_ref, work.half_skin, work.speed_limit, work._kin)
+    integ_args = work._integration_args(work.dt, True)
     out["integration"] = (_seconds_per_call(lambda k: _repeat_integration(k, integ_args)),
                           1.0)
     order = ("pair forces", "integration", "neighbour list", "observation")

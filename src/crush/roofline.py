@@ -18,8 +18,9 @@ Counting rule (the counts below were read off ``kernels/forces.py`` ``pair_force
   negations folded into a multiply-add and integer work are not counted; a loop-invariant
   subexpression (``0.5 * dt``) is counted once per pass, i.e. not at all per disc.
   A pair's flops depend on the branch it takes in ``pair_force``: bonded, touching
-  contact (the elastic path, the Coulomb cap not taken), near (listed, within 1.1 d_ij,
-  not touching) or far (beyond 1.1 d_ij: rejected after the distance test).
+  contact (the elastic path, the Coulomb cap not taken), near (listed, not touching, but
+  within the reach of the step window, ``d_ij + (|v_x| + |v_y|) dt/2``) or far (beyond it:
+  rejected after the distance test).
 
 Pair forces per disc: ``row_ptr`` 8 B, ``kin`` row 64 B, ``rad`` 8 B, ``fx, fy, tq`` 24 B
 written; per listed pair: ``pair_j`` int64 8 B, ``xi`` float64 read and written 16 B,
@@ -41,7 +42,7 @@ from numba import njit
 from .kernels.geometry import LEES_EDWARDS, min_image_array
 
 #: flops inside ``pair_force`` by the branch a pair takes
-PAIR_FORCE_FLOPS = {"bonded": 41, "touching": 52, "near": 29, "far": 6}
+PAIR_FORCE_FLOPS = {"bonded": 41, "touching": 52, "near": 29, "far": 12}
 #: flops per pair in ``pair_forces``' loop: separation, relative velocities, spins, the
 #: two torques, the virial and the sums onto disc i
 PAIR_LOOP_FLOPS = 26
@@ -77,7 +78,8 @@ def pair_census(sim):
     r2 = dx * dx + dy * dy
     d_ij = sim.rad[i] + sim.rad[j]
     bonded = p.bond == 1
-    far = ~bonded & (r2 >= 1.21 * d_ij * d_ij)
+    reach = d_ij + 0.5 * sim.dt * (np.abs(s.vx[i] - s.vx[j]) + np.abs(s.vy[i] - s.vy[j]))
+    far = ~bonded & (r2 > reach * reach)
     touching = ~bonded & (r2 < d_ij * d_ij)
     block_end = p.blocks[np.searchsorted(p.blocks, i, side="right")]
     counts = {"pairs": i.size, "bonded": bonded.sum(), "touching": touching.sum(),

@@ -203,6 +203,17 @@ def com_profile_velocities(discs, rate, side):
     discs.w[:] = 0.0
 
 
+def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=0.04, springs=None):
+    """The ``Simulation`` of a shear run at its start: a copy of the setup's ``discs`` on
+    the velocity profile (``com_profile_velocities``), its bonds and tangential springs,
+    in the Lees-Edwards box of side ``side`` [d] with image offset 0 and jump
+    ``rate side``."""
+    discs = discs.copy()
+    com_profile_velocities(discs, rate, side)
+    box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
+    return Simulation(discs, law, dt, box=box, bonds=bonds, springs=springs)
+
+
 def observe(sim, side, rate):
     """One sample of the shear observables (module docstring) as a dict."""
     s = sim.discs
@@ -245,10 +256,7 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=0.04,
     total = int(np.ceil(strain_end / rate / dt))
     snap_steps = sorted({min(total, int(round(g / rate / dt))) for g in snapshot_strains})
     if restart is None:
-        discs = discs.copy()
-        com_profile_velocities(discs, rate, side)
-        box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
-        sim = Simulation(discs, law, dt, box=box, bonds=bonds, springs=springs)
+        sim = start_simulation(discs, bonds, side, rate, law, dt, springs)
         series, snaps, snap_done = [observe(sim, side, rate)], [], -1
     else:
         discs = restart["discs"].copy()
