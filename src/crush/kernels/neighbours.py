@@ -130,6 +130,7 @@ def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair
     """Write the partners of each disc into its row of ``pair_j``: the bond graph's pairs
     first, then the others, each part sorted by j (``partition_rows``)."""
     n = x.size
+    no_order = np.empty(0, dtype=np.int64)
     for i in prange(n):
         cells = np.empty(15, dtype=np.int64)
         m = _stencil(x[i], y[i], grid, box, cells)
@@ -140,7 +141,7 @@ def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair
                 if j > i and _listed(i, j, x, y, rad, skin, box):
                     pair_j[p] = j
                     p += 1
-        bond_end[i] = _order_row(i, row_ptr, pair_j, graph_ptr, graph_j)
+        bond_end[i] = _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, no_order)
 
 
 @njit(inline="always", cache=True)
@@ -152,14 +153,17 @@ def _in_graph(i, j, graph_ptr, graph_j):
 
 
 @njit(inline="always", cache=True)
-def _order_row(i, row_ptr, pair_j, graph_ptr, graph_j):
+def _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, order):
     """Sort row i of ``pair_j`` with the bond graph's pairs first, each part by j
-    (insertion sort on the key (not in graph, j) of the short row); return where the
-    graph part ends."""
+    (insertion sort on the key (not in graph, j) of the short row), moving the entries of
+    ``order`` along with their pairs unless it is empty; return where the graph part
+    ends."""
     lo, hi = row_ptr[i], row_ptr[i + 1]
     n = graph_ptr.size - 1
+    carry = order.size > 0
     for a in range(lo + 1, hi):
         v = pair_j[a]
+        ov = order[a] if carry else 0
         kv = v + (0 if _in_graph(i, v, graph_ptr, graph_j) else n)
         b = a - 1
         while b >= lo:
@@ -167,8 +171,12 @@ def _order_row(i, row_ptr, pair_j, graph_ptr, graph_j):
             if u + (0 if _in_graph(i, u, graph_ptr, graph_j) else n) <= kv:
                 break
             pair_j[b + 1] = u
+            if carry:
+                order[b + 1] = order[b]
             b -= 1
         pair_j[b + 1] = v
+        if carry:
+            order[b + 1] = ov
     end = lo
     while end < hi and _in_graph(i, pair_j[end], graph_ptr, graph_j):
         end += 1
@@ -180,29 +188,10 @@ def partition_rows(row_ptr, pair_j, graph_ptr, graph_j, bond_end, order):
     """Reorder every row as ``fill_pairs`` does (graph pairs first) after the graph has
     changed; ``order`` (length n_pairs) receives the old index of each pair's new slot,
     so that the caller can permute its per-pair state the same way."""
-    n = row_ptr.size - 1
     for p in range(order.size):
         order[p] = p
-    for i in range(n):
-        lo, hi = row_ptr[i], row_ptr[i + 1]
-        # the same insertion sort as _order_row, carrying the old indices along
-        for a in range(lo + 1, hi):
-            v, ov = pair_j[a], order[a]
-            kv = v + (0 if _in_graph(i, v, graph_ptr, graph_j) else n)
-            b = a - 1
-            while b >= lo:
-                u = pair_j[b]
-                if u + (0 if _in_graph(i, u, graph_ptr, graph_j) else n) <= kv:
-                    break
-                pair_j[b + 1] = u
-                order[b + 1] = order[b]
-                b -= 1
-            pair_j[b + 1] = v
-            order[b + 1] = ov
-        end = lo
-        while end < hi and _in_graph(i, pair_j[end], graph_ptr, graph_j):
-            end += 1
-        bond_end[i] = end
+    for i in range(row_ptr.size - 1):
+        bond_end[i] = _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, order)
 
 
 @njit(parallel=True, cache=True)
