@@ -66,7 +66,7 @@ def test_bonds_are_all_pairs_within_bond_distance(relaxed500):
 
 def test_bonds_per_disc_near_paper_value():
     """N_bond/N ~ 1.7 (paper). Band for the mean of seeds 0-2 at N = 500: 1.6-1.85.
-    Seed-to-seed scatter at N = 500 is sigma = 0.04 (10 seeds; README), the paper gives
+    Seed-to-seed scatter at N = 500 is sigma = 0.04 (10 seeds; docs/validation.md), the paper gives
     1.7 without an error, and the same protocol in LAMMPS gives 1.76-1.79: the band is
     the paper's 1.7 +- 0.1 widened up by that LAMMPS offset."""
     values = []
