@@ -8,7 +8,7 @@ import pytest
 from crush.engine import BlowUpError, Discs, Simulation
 from crush.params import ContactLaw
 
-#: the production time step (crush.binary.PRODUCTION_DT); the tests that need a bonded
+#: the production time step (crush.params.PRODUCTION_DT); the tests that need a bonded
 #: triangular patch of small discs run at it, see test_bonded_lattice_stable
 DT = 0.04
 

@@ -33,13 +33,13 @@ from numba import njit
 
 from .kernels.integrate import gather_kick_drift
 from .kernels.step import _forces
+from .params import PRODUCTION_DT
 
 V_THERMAL = 1e-3  #: standard deviation of the initial velocity components [d sqrt(k_n/m)]
 REPEATS = 3  #: crush timings: best of this many consecutive runs of ``steps`` steps
 
 # shear workload: the default configuration (config/config.yaml, shear)
 SHEAR_PHI_M = 0.82  #: macroscopic area fraction of the particles' circles
-SHEAR_DT = 0.04  #: time step [sqrt(m/k_n)]
 SHEAR_SAMPLE_STRAIN = 0.005  #: strain between two observations
 SHEAR_COMPRESS_SPEED = 1e-3  #: setup: approach speed of the centres [d sqrt(k_n/m)]
 SHEAR_SETTLE_TIME = 200.0  #: setup: run with the box fixed [sqrt(m/k_n)]
@@ -123,10 +123,10 @@ def bench_shear_setup(m, n, cache, seed=0):
     particles = [bench_packing(n, cache, SHEAR_SEED_BASE + k) for k in range(m)]
     t0 = time.perf_counter()
     discs, bonds, springs, side, info = shear.setup(
-        particles, SHEAR_PHI_M, seed, dt=SHEAR_DT, compress_speed=SHEAR_COMPRESS_SPEED,
+        particles, SHEAR_PHI_M, seed, dt=PRODUCTION_DT, compress_speed=SHEAR_COMPRESS_SPEED,
         settle_time=SHEAR_SETTLE_TIME)
     config = {"packing": {"N": n}, "shear": {
-        "M": m, "phi_M": SHEAR_PHI_M, "dt": SHEAR_DT, "compress_speed": SHEAR_COMPRESS_SPEED,
+        "M": m, "phi_M": SHEAR_PHI_M, "dt": PRODUCTION_DT, "compress_speed": SHEAR_COMPRESS_SPEED,
         "settle_time": SHEAR_SETTLE_TIME, "seed_base": SHEAR_SEED_BASE}}
     write_dataset(shear_setup_dataset(discs, bonds, springs, side, info, SHEAR_PHI_M), path,
                   config, seed, "bench shear setup")
@@ -137,7 +137,7 @@ def bench_shear_setup(m, n, cache, seed=0):
 
 def shear_sample_every(rate):
     """Steps between two observations of a shear run at ``rate`` (as ``run_shear``)."""
-    return max(1, int(round(SHEAR_SAMPLE_STRAIN / rate / SHEAR_DT)))
+    return max(1, int(round(SHEAR_SAMPLE_STRAIN / rate / PRODUCTION_DT)))
 
 
 def time_shear(start, rate, steps, threads):
@@ -153,7 +153,7 @@ def time_shear(start, rate, steps, threads):
     discs, bonds, springs, side = start
 
     def run(n_steps):
-        return run_shear(discs, bonds, side, rate, n_steps * rate * SHEAR_DT, dt=SHEAR_DT,
+        return run_shear(discs, bonds, side, rate, n_steps * rate * PRODUCTION_DT, dt=PRODUCTION_DT,
                          sample_strain=SHEAR_SAMPLE_STRAIN, springs=springs)
 
     run(20)  # compiled already; touches the buffers
@@ -162,7 +162,7 @@ def time_shear(start, rate, steps, threads):
         t0 = time.perf_counter()
         ds = run(steps)
         best = min(best, time.perf_counter() - t0)
-    done = int(round(float(ds["time"][-1]) / SHEAR_DT))
+    done = int(round(float(ds["time"][-1]) / PRODUCTION_DT))
     return discs.n * done / best, done
 
 
@@ -173,7 +173,7 @@ def shear_simulation(start, rate, steps):
     from .shear import start_simulation
 
     discs, bonds, springs, side = start
-    sim = start_simulation(discs, bonds, side, rate, dt=SHEAR_DT, springs=springs)
+    sim = start_simulation(discs, bonds, side, rate, dt=PRODUCTION_DT, springs=springs)
     builds = sim.pairs.n_builds
     sim.run(steps)
     return sim, (sim.pairs.n_builds - builds) / max(steps, 1)
@@ -346,7 +346,7 @@ def run_shear_workload(args, limits):
     start = bench_shear_setup(m, n, args.cache)
     discs, side = start[0], start[3]
     print(f"# crush bench: shear (Lees-Edwards), M = {m} particles of N = {n}, phi_M = "
-          f"{SHEAR_PHI_M}, gamma_dot = 10^{args.shear_rate_log10:g}, dt = {SHEAR_DT}, "
+          f"{SHEAR_PHI_M}, gamma_dot = 10^{args.shear_rate_log10:g}, dt = {PRODUCTION_DT}, "
           f"observed every {SHEAR_SAMPLE_STRAIN} strain ({every} steps), {args.steps} steps")
     timed = [time_shear(start, rate, args.steps, t) for t in args.threads]
     rates = [r for r, _ in timed]
@@ -363,7 +363,6 @@ def run_shear_workload(args, limits):
 
 
 def main(args):
-    from .binary import PRODUCTION_DT
 
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     limits = None

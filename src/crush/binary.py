@@ -19,9 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .engine import Discs, Simulation
-from .params import ContactLaw, check_time_step, disc_mass
-
-PRODUCTION_DT = 0.04  #: production time step [sqrt(m/k_n)]; see docs/model.md
+from .params import PRODUCTION_DT, ContactLaw, check_time_step, disc_mass
 
 
 @dataclass

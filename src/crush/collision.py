@@ -2,9 +2,10 @@
 
 Particles A and B (bonded packings from the factory) start a small ``gap`` apart along x,
 their centres of mass offset in y by the impact parameter ``b`` (in units of D), with
-relative speed ``V`` along x in their centre-of-mass frame and no spin. The run records time series (bond
-count, centres of mass and velocities of A and B by their original constituents,
-inter-body contacts, energies), snapshots, the broken-bond log, and the derived scalars:
+relative speed ``V`` along x in their centre-of-mass frame and no spin. The run records
+time series (bond count, centres of mass and velocities of A and B by their original
+constituents, inter-body contacts, energies), snapshots, the broken-bond log, and the
+derived scalars:
 
 * broken fraction ``(N_bond_ini - N_bond_fin) / N_bond_ini``;
 * ``e = -V(t_c).n(0) / V(0).n(0)`` and ``e~ = -V(t_c).n(t_c) / V(0).n(0)`` (Saitoh et al.
@@ -24,7 +25,7 @@ import xarray as xr
 from .engine import Discs, Simulation, elastic_state
 from .kernels.fragments import label_fragments
 from .packing import Packing
-from .params import ContactLaw, disc_mass
+from .params import PRODUCTION_DT, ContactLaw, disc_mass
 
 #: overlap limit of a collision run, in units of V sqrt(m/k_n) [d]: two discs meeting
 #: head-on at V overlap by up to ~0.7 V sqrt(m/k_n), and the discs of a particle pressed
@@ -83,7 +84,7 @@ def _body_com(discs):
     return out_x, out_v
 
 
-def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=0.04, t_max=None,
+def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTION_DT, t_max=None,
                   sample_dt=1.0, snapshot_times=(), quiet=None, gap=2.0, progress=None):
     """Collide A and B; return an ``xr.Dataset`` with the time series and scalars.
 

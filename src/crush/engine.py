@@ -10,8 +10,8 @@ import numpy as np
 
 from .kernels import neighbours as nb
 from .kernels import step as st
-from .kernels.forces import max_overlap
-from .kernels.geometry import OPEN, make_box
+from .kernels.forces import INTACT, max_overlap
+from .kernels.geometry import LEES_EDWARDS, OPEN, make_box, min_image_array
 from .kernels.integrate import pack_kinematics
 from .params import ContactLaw, disc_inertia, disc_mass
 
@@ -120,7 +120,7 @@ class PairList:
         raise AttributeError(name)
 
     def n_intact(self):
-        return int(np.count_nonzero(self.bond == 1))
+        return int(np.count_nonzero(self.bond == INTACT))
 
     def build(self, x, y, rad):
         """(Re)build the list for positions ``x, y`` [d] and radii ``rad`` [d]."""
@@ -151,7 +151,7 @@ class PairList:
             self.bond[:] = 0
             self.L0[:] = 0.0
         else:
-            n_old_bonds = int(np.count_nonzero(old[3] == 1))
+            n_old_bonds = int(np.count_nonzero(old[3] == INTACT))
             kept = nb.carry_pair_state(*old, row_ptr, self.pair_j, self.xi, self.bond,
                                        self.L0)
             if kept != n_old_bonds:
@@ -436,12 +436,10 @@ def elastic_state(sim):
     p, s, law = sim.pairs, sim.discs, sim.law
     i, j = pair_indices(p), p.pair_j
     dx, dy = s.x[i] - s.x[j], s.y[i] - s.y[j]
-    if sim.box[0] == 2:  # Lees-Edwards: minimum image
-        from .kernels.geometry import min_image_array
-
+    if sim.box[0] == LEES_EDWARDS:
         dx, dy = min_image_array(dx, dy, sim.box)
     r = np.hypot(dx, dy)
-    bonded = p.bond == 1
+    bonded = p.bond == INTACT
     delta = sim.rad[i] + sim.rad[j] - r
     touching = ~bonded & (delta > 0)
     xi2 = p.xi**2

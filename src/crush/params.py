@@ -10,6 +10,9 @@ import numpy as np
 
 D_SMALL = 1.0  #: small-disc diameter d [d]
 SIZE_RATIO = 1.4  #: large/small diameter ratio [1]
+#: production time step [sqrt(m/k_n)]: about half the stable limit of the paper's law, with
+#: head-on restitution errors below 0.3 % (docs/model.md, "Time discretisation")
+PRODUCTION_DT = 0.04
 
 
 @dataclass(frozen=True)

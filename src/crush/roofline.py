@@ -39,6 +39,7 @@ import time
 import numpy as np
 from numba import njit
 
+from .kernels.forces import INTACT
 from .kernels.geometry import LEES_EDWARDS, min_image_array
 
 #: flops inside ``pair_force`` by the branch a pair takes
@@ -77,7 +78,7 @@ def pair_census(sim):
     dx, dy = min_image_array(s.x[i] - s.x[j], s.y[i] - s.y[j], sim.box)
     r2 = dx * dx + dy * dy
     d_ij = sim.rad[i] + sim.rad[j]
-    bonded = p.bond == 1
+    bonded = p.bond == INTACT
     reach = d_ij + 0.5 * sim.dt * (np.abs(s.vx[i] - s.vx[j]) + np.abs(s.vy[i] - s.vy[j]))
     far = ~bonded & (r2 > reach * reach)
     touching = ~bonded & (r2 < d_ij * d_ij)

@@ -35,7 +35,7 @@ from .engine import Discs, Simulation, stress_tensor
 from .kernels.fragments import label_fragments, mean_fragment_sizes
 from .kernels.geometry import LEES_EDWARDS, make_box
 from .packing import PackingError, fire_relax
-from .params import ContactLaw
+from .params import PRODUCTION_DT, ContactLaw
 
 #: rigid shift [d] of a particle relative to its neighbours in one step of the compression
 SHIFT_PER_STEP = 2e-4
@@ -141,7 +141,7 @@ def macroscopic_fraction(particles, side):
     return circles_area(particles) / side**2
 
 
-def setup(particles, phi_M, seed, law=ContactLaw(), dt=0.04, compress_speed=1e-3,
+def setup(particles, phi_M, seed, law=ContactLaw(), dt=PRODUCTION_DT, compress_speed=1e-3,
           settle_time=500.0, phi_quench=0.8, progress=None):
     """Build the sheared system at macroscopic fraction ``phi_M`` (module docstring).
 
@@ -203,7 +203,7 @@ def com_profile_velocities(discs, rate, side):
     discs.w[:] = 0.0
 
 
-def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=0.04, springs=None):
+def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_DT, springs=None):
     """The ``Simulation`` of a shear run at its start: a copy of the setup's ``discs`` on
     the velocity profile (``com_profile_velocities``), its bonds and tangential springs,
     in the Lees-Edwards box of side ``side`` [d] with image offset 0 and jump
@@ -233,15 +233,15 @@ def _snapshot(sim, rate):
     return (rate * sim.t, sim.discs.x.copy(), sim.discs.y.copy(), labels)
 
 
-def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=0.04,
+def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCTION_DT,
               sample_strain=0.01, snapshot_strains=(), springs=None, restart=None,
               checkpoint=None, checkpoint_every_s=600.0, progress=None):
     """Shear at ``rate`` [sqrt(k_n/m)] to ``strain_end``; returns an ``xr.Dataset``.
 
     ``discs``, ``bonds``, ``springs``, ``side`` [d]: from ``setup`` (velocities are set
     here; the tangential springs carry on, so a run of zero strain starts from the
-    setup's stress), or ignored when ``restart`` is given: the state passed to ``checkpoint``, from which the
-    run continues bitwise as if it had never stopped. ``checkpoint(state)`` is called
+    setup's stress), or ignored when ``restart`` is given: the state passed to
+    ``checkpoint``, from which the run continues bitwise as if it had never stopped. ``checkpoint(state)`` is called
     after the first sample at least ``checkpoint_every_s`` seconds of wall time after the
     last one (0: after every sample). ``progress(t, n_bond)``: a ``crush.progress.Progress``.
     """

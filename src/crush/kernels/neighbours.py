@@ -16,6 +16,7 @@ bond) survives a rebuild through ``carry_pair_state``.
 import numpy as np
 from numba import njit, prange
 
+from .forces import INTACT
 from .geometry import LEES_EDWARDS, min_image
 
 
@@ -217,7 +218,7 @@ def carry_pair_state(old_ptr, old_j, old_xi, old_bond, old_L0,
                     new_xi[p] = old_xi[a]
                     new_bond[p] = old_bond[a]
                     new_L0[p] = old_L0[a]
-                    if old_bond[a] == 1:
+                    if old_bond[a] == INTACT:
                         kept += 1
                     break
     return kept

@@ -9,7 +9,7 @@ pair index, into a log whose capacity is the number of bonds (a bond breaks once
 import numpy as np
 from numba import njit
 
-from .forces import BROKEN_NOW, NO_BOND, pair_forces
+from .forces import BROKEN_NOW, INTACT, NO_BOND, pair_forces
 from .geometry import LEES_EDWARDS
 from .integrate import gather_kick_drift, kick_drift
 
@@ -92,7 +92,8 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
         if n_moved > 0:
             return s, REBUILD
         n_deep = _forces(t0 + (s + 1) * dt, kin, fx, fy, tq, rad, box,
-                         blocks, row_ptr, bond_end, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
+                         blocks, row_ptr, bond_end, pair_j, xi, bond, L0, pfx, pfy, ptq_j,
+                         crit_n, crit_t,
                          law, spring_only, dt, dt, overlap_limit, log_t, log_ij, log_c,
                          log_n, virial)
         more = s + 1 < n and n_deep == 0
@@ -124,7 +125,7 @@ def mark_bonds(row_ptr, pair_j, bi, bj, rest, bond, L0):
         found = False
         for p in range(row_ptr[i], row_ptr[i + 1]):
             if pair_j[p] == j:
-                bond[p] = 1
+                bond[p] = INTACT
                 L0[p] = rest[k]
                 found = True
                 break
@@ -138,7 +139,7 @@ def intact_bonds(row_ptr, pair_j, bond, L0):
     """The intact bonds as arrays ``(i, j, L0)``, i < j, in pair order."""
     count = 0
     for p in range(bond.size):
-        if bond[p] == 1:
+        if bond[p] == INTACT:
             count += 1
     bi = np.empty(count, dtype=np.int64)
     bj = np.empty(count, dtype=np.int64)
@@ -146,7 +147,7 @@ def intact_bonds(row_ptr, pair_j, bond, L0):
     k = 0
     for i in range(row_ptr.size - 1):
         for p in range(row_ptr[i], row_ptr[i + 1]):
-            if bond[p] == 1:
+            if bond[p] == INTACT:
                 bi[k] = i
                 bj[k] = pair_j[p]
                 rest[k] = L0[p]

@@ -1,0 +1,78 @@
+"""The analysis helpers on hand-made data: seed means, running mean, shear means, block
+means, and the stable time step (crush.analysis, crush.params)."""
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+from crush import analysis as A
+from crush.params import ContactLaw, check_time_step, stable_dt_limit
+
+
+def test_seed_means_over_defined_values():
+    """Mean, standard error and count per (N, b, V); a NaN (a run with no e) is left out
+    of its column only."""
+    table = pd.DataFrame({"N": 500, "b": 0.0, "V": [0.01, 0.01, 0.01, 0.02],
+                          "broken_fraction": [0.1, 0.2, 0.3, 0.5],
+                          "e": [0.4, np.nan, 0.2, 0.1], "e_tilde": 0.3, "V_n": 0.01})
+    m = A.seed_means(table).set_index("V")
+    assert m.loc[0.01, "broken_fraction"] == pytest.approx(0.2)
+    assert m.loc[0.01, "broken_fraction_se"] == pytest.approx(0.1 / np.sqrt(3))
+    assert m.loc[0.01, "e"] == pytest.approx(0.3) and m.loc[0.01, "e_count"] == 2
+    assert m.loc[0.01, "n_samples"] == 3 and m.loc[0.02, "n_samples"] == 1
+    assert np.isnan(m.loc[0.02, "e_se"])  # one sample: no error
+
+
+def test_running_mean_is_centred_and_shrinks_at_the_ends():
+    x = np.array([1.0, 2.0, 3.0, 4.0, 10.0])
+    np.testing.assert_allclose(A.running_mean(x, 3), [1.5, 2.0, 3.0, 17 / 3, 7.0])
+    np.testing.assert_allclose(A.running_mean(x, 1), x)
+    # a linear series is its own centred mean away from the ends
+    y = np.arange(20.0)
+    np.testing.assert_allclose(A.running_mean(y, 5)[2:-2], y[2:-2])
+
+
+def _run(strain, pxy, k):
+    return xr.Dataset({"strain": ("time", strain), "P_xy": ("time", pxy),
+                       "k_mean": ("time", k), "k_mass": ("time", 2 * k)})
+
+
+def test_shear_means_average_samples_then_smooth():
+    """Sample mean of -P_xy, <k> and <k>_m, cut to the shortest run; smoothing over
+    0.02 of strain at a 0.01 spacing is a 3-point running mean."""
+    strain = np.arange(6) * 0.01
+    a = _run(strain, -np.array([1.0, 2, 3, 4, 5, 6]), np.arange(6.0))
+    b = _run(strain[:5], -np.array([3.0, 2, 1, 0, 1]), np.arange(5.0) + 2)
+    m = A.shear_means([a, b], smooth_strain=0.02)
+    assert len(m) == 5 and (m.n_samples == 2).all()
+    raw = np.array([2.0, 2, 2, 2, 3])
+    np.testing.assert_allclose(m.shear_stress_raw, raw)
+    np.testing.assert_allclose(m.shear_stress, A.running_mean(raw, 3))
+    np.testing.assert_allclose(m.k_mean, np.arange(5.0) + 1)
+    np.testing.assert_allclose(m.k_mass, 2 * (np.arange(5.0) + 1))
+    with pytest.raises(ValueError, match="different strains"):
+        A.shear_means([a, _run(strain * 2, a.P_xy.values, a.k_mean.values)])
+
+
+def test_block_mean_error_of_independent_samples():
+    """For uncorrelated samples the block error estimates sigma / sqrt(n)."""
+    x = np.random.default_rng(3).normal(2.0, 1.0, 100_000)
+    mean, err = A.block_mean(x, blocks=10)
+    assert mean == pytest.approx(x.mean())
+    assert err == pytest.approx(1.0 / np.sqrt(x.size), rel=0.5)
+
+
+def test_stable_dt_limit_binding_mode():
+    """The paper's law: the spin mode binds, dt < 1/(12 eta_t) = 0.0833; without the
+    dashpots the springs bind, 2/sqrt(12 k); a stiffer tangential spring binds first."""
+    assert stable_dt_limit(ContactLaw()) == pytest.approx(1 / 12)
+    undamped = ContactLaw(eta_n=0.0, eta_t=0.0)
+    assert stable_dt_limit(undamped) == pytest.approx(2 / np.sqrt(12))
+    stiff = ContactLaw(eta_n=0.0, eta_t=0.0, k_t=4.0)
+    assert stable_dt_limit(stiff) == pytest.approx(2 / np.sqrt(48))
+    assert stable_dt_limit(ContactLaw(eta_n=3.0, eta_t=0.1)) == pytest.approx(1 / 18)
+    check_time_step(0.04, ContactLaw())
+    for bad in (0.0, -0.01, 1 / 12, 0.5, np.nan):
+        with pytest.raises(ValueError, match="stable limit"):
+            check_time_step(bad, ContactLaw())
