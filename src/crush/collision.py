@@ -22,6 +22,7 @@ the output reports (``reached_t_max = 1``).
 import numpy as np
 import xarray as xr
 
+from .datasets import variable as var
 from .engine import Discs, Simulation, elastic_state
 from .kernels.fragments import label_fragments
 from .packing import Packing
@@ -203,9 +204,6 @@ def _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, reached_t_
     undefined = {"comment": note} if note else {}
     n_bond = np.array(series["n_bond"])
     bt, bij, bcrit = sim.breaks.records()
-
-    def var(dims, data, units, long_name, **kw):
-        return xr.Variable(dims, data, {"units": units, "long_name": long_name, **kw})
 
     data = {
         "time": var("time", time, "sqrt(m/k_n)", "time"),

@@ -281,8 +281,7 @@ class Simulation:
         self.half_skin = 0.5 * skin
         self.t = 0.0
         self.steps = 0
-        self._law = np.array([law.k_n, law.k_t, law.eta_n, law.eta_t, law.mu, law.F0_n,
-                              law.F0_t])
+        self._law = law.as_array()
         n = discs.n
         self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
         #: pair virial sum r_ij,a f_ij,b [k_n d^2] of the last force evaluation (xx, xy, yx, yy)

@@ -22,7 +22,9 @@ from __future__ import annotations
 
 import datetime as _dt
 import functools
+import hashlib
 import os
+import pickle
 import subprocess
 import tempfile
 from collections.abc import Iterable, Mapping
@@ -268,3 +270,30 @@ def read_dataset(path: str | os.PathLike) -> xr.Dataset:
     """Read a NetCDF file fully into memory and close it (so it can be replaced)."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+def file_sha256(path: str | os.PathLike) -> str:
+    """SHA-256 of a file's bytes (identifies an input exactly)."""
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()
+
+
+def write_checkpoint(path, state, key):
+    """Save a ``run_shear`` checkpoint atomically (a temporary file, then ``os.replace``);
+    ``key`` identifies the run (inputs and parameters) it belongs to."""
+    tmp = f"{path}.tmp"
+    with open(tmp, "wb") as fh:
+        pickle.dump({"key": key, "state": state}, fh, protocol=pickle.HIGHEST_PROTOCOL)
+    os.replace(tmp, path)
+
+
+def read_checkpoint(path, key):
+    """The state saved at ``path`` if there is one for the run ``key``, else None (with
+    the reason as the second value)."""
+    if not os.path.exists(path):
+        return None, "no checkpoint"
+    with open(path, "rb") as fh:
+        saved = pickle.load(fh)
+    if saved.get("key") != key:
+        return None, f"checkpoint {path} is from another run (inputs or parameters changed)"
+    return saved["state"], f"resuming from {path} at t = {saved['state']['sim']['t']:.6g}"

@@ -45,6 +45,11 @@ class ContactLaw:
     def as_dict(self):
         return asdict(self)
 
+    def as_array(self):
+        """The law as the kernels take it: float64 values at the indices ``LAW_INDEX``
+        names (``spring_only`` travels as its own flag)."""
+        return np.array([getattr(self, name) for name in LAW_FIELDS], dtype=np.float64)
+
     def restitution(self, m_i, m_j):
         """Analytic normal restitution coefficient of a head-on contact between discs of
         masses ``m_i``, ``m_j`` [m]: ``exp(-pi eta / sqrt(4 m_eff k - eta^2))`` with the
@@ -60,6 +65,11 @@ class ContactLaw:
         m_eff = m_i * m_j / (m_i + m_j)
         omega2 = self.k_n / m_eff - (self.eta_n / (2 * m_eff)) ** 2
         return float(np.pi / np.sqrt(omega2)) if omega2 > 0 else float("inf")
+
+
+#: the order of ``ContactLaw.as_array``; kernels read entries by these names' indices
+LAW_FIELDS = ("k_n", "k_t", "eta_n", "eta_t", "mu", "F0_n", "F0_t")
+K_N, K_T, ETA_N, ETA_T, MU, F0_N, F0_T = range(len(LAW_FIELDS))
 
 
 def disc_mass(d):

@@ -25,13 +25,14 @@ distribution at the end.
 """
 
 import os
-import pickle
 import time
 
 import numpy as np
 import xarray as xr
 
+from .datasets import variable as var
 from .engine import Discs, Simulation, stress_tensor
+from .io import file_sha256, git_commit, read_checkpoint, write_checkpoint
 from .kernels.fragments import label_fragments, mean_fragment_sizes
 from .kernels.geometry import LEES_EDWARDS, make_box
 from .packing import PackingError, fire_relax
@@ -290,25 +291,34 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     return _dataset(sim, series, snaps, side, rate)
 
 
-def write_checkpoint(path, state, key):
-    """Save a ``run_shear`` checkpoint atomically (a temporary file, then ``os.replace``);
-    ``key`` identifies the run (inputs and parameters) it belongs to."""
-    tmp = f"{path}.tmp"
-    with open(tmp, "wb") as fh:
-        pickle.dump({"key": key, "state": state}, fh, protocol=pickle.HIGHEST_PROTOCOL)
-    os.replace(tmp, path)
+def checkpoint_key(setup_path, physics, run):
+    """What a checkpoint of a run must match to be resumed: the setup file's SHA-256, the
+    physics and run parameters, and the code version."""
+    return {"setup_sha256": file_sha256(setup_path), "physics": physics, "run": run,
+            "code": git_commit()}
 
 
-def read_checkpoint(path, key):
-    """The state saved at ``path`` if there is one for the run ``key``, else None (with
-    the reason as the second value)."""
-    if not os.path.exists(path):
-        return None, "no checkpoint"
-    with open(path, "rb") as fh:
-        saved = pickle.load(fh)
-    if saved.get("key") != key:
-        return None, f"checkpoint {path} is from another run (inputs or parameters changed)"
-    return saved["state"], f"resuming from {path} at t = {saved['state']['sim']['t']:.6g}"
+def run_checkpointed(path, key, every_s, log=print, **run):
+    """``run_shear(**run)`` with its state saved to ``path`` every ``every_s`` seconds of
+    wall time, resumed from ``path`` if a checkpoint of the run ``key`` is there. Returns
+    ``(dataset, resumed)``; the caller removes the checkpoint (``discard_checkpoint``)
+    once the dataset is written."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    state, why = read_checkpoint(path, key)
+    log(why)
+
+    def checkpoint(st):
+        write_checkpoint(path, st, key)
+        log(f"checkpoint at t = {st['sim']['t']:.6g} -> {path}")
+
+    ds = run_shear(**run, restart=state, checkpoint=checkpoint, checkpoint_every_s=every_s)
+    return ds, state is not None
+
+
+def discard_checkpoint(path):
+    """Remove the checkpoint at ``path``, if any (its run has written its output)."""
+    if os.path.exists(path):
+        os.remove(path)
 
 
 def _dataset(sim, series, snaps, side, rate):
@@ -320,9 +330,6 @@ def _dataset(sim, series, snaps, side, rate):
 
     def col(k):
         return np.array([row[k] for row in series])
-
-    def var(dims, data, units, long_name, **kw):
-        return xr.Variable(dims, data, {"units": units, "long_name": long_name, **kw})
 
     n_snap = len(snaps)
     data = {

@@ -39,10 +39,8 @@ import numpy as np
 from . import lammps_ref
 from .engine import Discs, Simulation, stress_tensor
 from .kernels.geometry import LEES_EDWARDS, make_box
-from .packing import fire_relax, z_order
+from .packing import OVERLAP_TOL, fire_relax, z_order
 from .params import D_SMALL, SIZE_RATIO, ContactLaw, disc_mass
-
-OVERLAP_TOL = 1e-6  #: largest overlap of the relaxed packing [d]
 
 
 def box_side(d, phi):

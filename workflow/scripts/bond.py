@@ -1,11 +1,9 @@
 """Rule bond: bonds between every pair with |r_ij| <= (1 + u) d_ij of a relaxed packing
 (crush.packing.detect_bonds)."""
 
-import os
-import sys
+from crush.script import start
 
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+start(snakemake)
 
 from crush.datasets import bonded_dataset, read_packing  # noqa: E402
 from crush.io import read_dataset, write_dataset  # noqa: E402

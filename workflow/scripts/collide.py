@@ -1,11 +1,11 @@
 """Rule collide: one two-body collision (crush.collision.run_collision) of the bonded
 particles A (seed 2s) and B (seed 2s + 1) at speed V and impact parameter b."""
 
-import os
 import sys
 
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+from crush.script import start
+
+start(snakemake)
 
 import numba  # noqa: E402
 

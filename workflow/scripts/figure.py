@@ -1,12 +1,9 @@
 """Rules fig1 ... fig6 and threshold: draw the figure of the rule (crush.figures) and save
 it as png (dpi 150, for the report) and pdf."""
 
-import os
-import sys
+from crush.script import start
 
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
-os.environ["MPLBACKEND"] = "Agg"
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+start(snakemake)
 
 import pandas as pd  # noqa: E402
 
@@ -14,29 +11,32 @@ from crush import figures  # noqa: E402
 from crush.io import read_dataset  # noqa: E402
 from crush.params import ContactLaw  # noqa: E402
 
-inp, rule = snakemake.input, snakemake.rule
-if rule == "fig1":
-    fig = figures.fig1(read_dataset(inp.run))
-elif rule == "fig2":
-    fig = figures.fig2([read_dataset(path) for path in inp.runs])
-elif rule == "fig3":
-    fig = figures.fig3(pd.read_csv(inp.table), pd.read_csv(inp.thresholds))
-elif rule == "fig4":
-    e_n = ContactLaw(**snakemake.params.physics).restitution(1.0, 1.0)
-    fig = figures.fig4(pd.read_csv(inp.table), e_n)
-elif rule == "threshold":
-    fig = figures.threshold_figure(pd.read_csv(inp.table), pd.read_csv(inp.thresholds))
-elif rule == "fig5":
-    fig = figures.fig5(read_dataset(inp.run), snakemake.params.strains)
-elif rule == "fig6":
-    by_rate = {}
-    for path in inp.runs:
-        ds = read_dataset(path)
-        by_rate.setdefault(float(ds.attrs["rate_log10"]), []).append(ds)
-    fig = figures.fig6(by_rate, snakemake.params.smooth_strain)
-else:
-    raise ValueError(f"no figure for rule {rule!r}")
+inp, params = snakemake.input, snakemake.params
 
+
+def runs_by_rate(paths):
+    """The shear runs grouped by their rate, as Fig. 6 takes them."""
+    out = {}
+    for path in paths:
+        ds = read_dataset(path)
+        out.setdefault(float(ds.attrs["rate_log10"]), []).append(ds)
+    return out
+
+
+#: rule -> how it draws its figure from the rule's inputs and params
+DRAW = {
+    "fig1": lambda: figures.fig1(read_dataset(inp.run)),
+    "fig2": lambda: figures.fig2([read_dataset(path) for path in inp.runs]),
+    "fig3": lambda: figures.fig3(pd.read_csv(inp.table), pd.read_csv(inp.thresholds)),
+    "fig4": lambda: figures.fig4(pd.read_csv(inp.table),
+                                 ContactLaw(**params.physics).restitution(1.0, 1.0)),
+    "threshold": lambda: figures.threshold_figure(pd.read_csv(inp.table),
+                                                  pd.read_csv(inp.thresholds)),
+    "fig5": lambda: figures.fig5(read_dataset(inp.run), params.strains),
+    "fig6": lambda: figures.fig6(runs_by_rate(inp.runs), params.smooth_strain),
+}
+
+fig = DRAW[snakemake.rule]()
 fig.savefig(snakemake.output.png, dpi=150)
 fig.savefig(snakemake.output.pdf, metadata={"CreationDate": None})
-print(f"{rule}: wrote {snakemake.output.png} and {snakemake.output.pdf}")
+print(f"{snakemake.rule}: wrote {snakemake.output.png} and {snakemake.output.pdf}")

@@ -2,11 +2,9 @@
 one job (crush.packing.bonded_particle: place, relax, bonds; the same functions as the
 place/relax/bond rules of the collisions)."""
 
-import os
-import sys
+from crush.script import start
 
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+start(snakemake)
 
 from crush.datasets import bonded_dataset  # noqa: E402
 from crush.io import write_dataset  # noqa: E402

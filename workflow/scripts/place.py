@@ -1,10 +1,8 @@
 """Rule place: N discs at random in the circle of diameter D (crush.packing.place)."""
 
-import os
-import sys
+from crush.script import start
 
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+start(snakemake)
 
 from crush.datasets import packing_dataset  # noqa: E402
 from crush.io import write_dataset  # noqa: E402

@@ -1,11 +1,9 @@
 """Rule relax: inflate and relax a placement inside its wall (crush.packing.relax); a
 packing that does not reach the overlap tolerance fails with PackingError."""
 
-import os
-import sys
+from crush.script import start
 
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+start(snakemake)
 
 from crush.datasets import packing_dataset, read_packing  # noqa: E402
 from crush.io import read_dataset, write_dataset  # noqa: E402

@@ -1,12 +1,11 @@
 """Rule shear_setup: M crushable particles packed in the periodic box at the macroscopic
 fraction phi_M (crush.shear.setup), at rest, ready to shear."""
 
-import os
-import sys
 import time
 
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+from crush.script import start
+
+start(snakemake)
 
 from crush import shear  # noqa: E402
 from crush.datasets import read_bonds, read_packing, shear_setup_dataset  # noqa: E402

@@ -1,11 +1,9 @@
 """Rules collision_table and shear_table: one row per run (crush.analysis.collision_table,
 shear_table), and the columns' units beside it."""
 
-import os
-import sys
+from crush.script import start
 
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
-sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)
+start(snakemake)
 
 import pandas as pd  # noqa: E402
 

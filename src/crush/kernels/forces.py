@@ -49,6 +49,17 @@ _FAST = {"contract"}
 
 
 @njit(inline="always", cache=True, fastmath=_FAST)
+def breakage_terms(fn, ft, fn_spring, ft_spring, inv_F0_n, inv_F0_t, spring_only):
+    """The two terms of paper eq. 1, ``(-F_n/F0_n, |F_t|/F0_t)`` [1], of a bond with
+    total normal and tangential forces ``fn, ft`` and their spring parts ``fn_spring,
+    ft_spring`` [k_n d]: on the total forces (the paper's reading) or, with
+    ``spring_only``, on the springs alone. The bond breaks once their sum reaches 1."""
+    if spring_only:
+        return -fn_spring * inv_F0_n, abs(ft_spring) * inv_F0_t
+    return -fn * inv_F0_n, abs(ft) * inv_F0_t
+
+
+@njit(inline="always", cache=True, fastmath=_FAST)
 def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, xi, bond, L0,
                k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt,
                crit_n, crit_t):
@@ -91,12 +102,7 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
         fn = fn_spring - eta_n * v_n
         ft_spring = -k_t * s
         ft = ft_spring - eta_t * v_t
-        if spring_only:
-            cn = -fn_spring * inv_F0_n
-            ct = abs(ft_spring) * inv_F0_t
-        else:
-            cn = -fn * inv_F0_n
-            ct = abs(ft) * inv_F0_t
+        cn, ct = breakage_terms(fn, ft, fn_spring, ft_spring, inv_F0_n, inv_F0_t, spring_only)
         if cn + ct < 1.0:
             xi[p] = s
             return fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, False

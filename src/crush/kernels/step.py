@@ -12,6 +12,7 @@ from numba import njit
 from .forces import BROKEN_NOW, INTACT, NO_BOND, pair_forces
 from .geometry import LEES_EDWARDS
 from .integrate import gather_kick_drift, kick_drift
+from ..params import ETA_N, ETA_T, F0_N, F0_T, K_N, K_T, MU
 
 OK = 0
 REBUILD = 1
@@ -26,13 +27,15 @@ def _forces(t, kin, fx, fy, tq, rad, box,
             virial):
     """Pair forces at the drifted positions (time ``t``) and bond-break bookkeeping.
 
-    ``law = [k_n, k_t, eta_n, eta_t, mu, F0_n, F0_t]``. Break log: ``log_t``
+    ``law``: ``ContactLaw.as_array()``, read by the names of ``params.LAW_FIELDS``. Break
+    log: ``log_t``
     [sqrt(m/k_n)], ``log_ij`` (pairs), ``log_c`` (the normal and tangential terms of eq. 1),
     ``log_n[0]`` the number recorded so far. Returns the number of too-deep overlaps.
     """
     n_broken, n_deep = pair_forces(
         kin, rad, blocks, row_ptr, bond_end, pair_j, xi, bond, L0,
-        law[0], law[2], law[1], law[3], law[4], law[5], law[6], spring_only, dt, hist_dt,
+        law[K_N], law[ETA_N], law[K_T], law[ETA_T], law[MU], law[F0_N], law[F0_T],
+        spring_only, dt, hist_dt,
         box,
         fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial)
     if n_broken > 0:
