@@ -8,9 +8,8 @@ import json
 import sys
 from pathlib import Path
 
-import yaml
+from .config import SCHEMA, load_schema
 
-SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
 PAGE = Path(__file__).resolve().parents[2] / "config" / "README.md"
 
 _BOUNDS = (("minimum", ">= {}"), ("exclusiveMinimum", "> {}"), ("maximum", "<= {}"),
@@ -53,7 +52,7 @@ def _rows(node, prefix=""):
 
 def markdown(schema_path=SCHEMA):
     """The page for the schema at ``schema_path``."""
-    schema = yaml.safe_load(Path(schema_path).read_text())
+    schema = load_schema(schema_path)
     lines = ["# Configuration keys", "",
              "Written by `python -m crush.config_doc > config/README.md` from "
              "`workflow/schemas/config.schema.yaml`; edit the schema, not this page.", "",

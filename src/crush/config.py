@@ -1,0 +1,221 @@
+"""The workflow's configuration: validation against the schema and the checks a schema
+cannot express (every message names the offending key), and the file-name labels of the
+run grid. ``workflow/rules/common.smk`` calls ``check`` before any job starts; the tests
+call it directly.
+"""
+
+import copy
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from .params import ContactLaw, stable_dt_limit
+
+#: the schema: every key's type, range, default and meaning
+SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+class ConfigError(ValueError):
+    """The configuration is invalid; the message lists every problem, by key."""
+
+
+def load_schema(path=SCHEMA):
+    with open(path) as fh:
+        return yaml.safe_load(fh)
+
+
+def fill_defaults(node, schema):
+    """Fill in the schema's defaults where ``node`` has no value, depth first (an absent
+    section gets its default, then the defaults of its own keys)."""
+    if schema.get("type") != "object" or not isinstance(node, dict):
+        return node
+    for key, sub in schema.get("properties", {}).items():
+        if key not in node and "default" in sub:
+            node[key] = copy.deepcopy(sub["default"])
+        if key in node:
+            fill_defaults(node[key], sub)
+    return node
+
+
+def config_key(path):
+    """Dotted name of a config entry from its path: ('collision', 'V', 2) -> collision.V[2]."""
+    name = ""
+    for part in path:
+        if isinstance(part, int):
+            name += f"[{part}]"
+        else:
+            name += f".{part}" if name else str(part)
+    return name or "(top level)"
+
+
+def coerce_numbers(node, schema):
+    """Strings where the schema asks for a number, integer or boolean, converted.
+
+    YAML 1.1 reads ``5e-3`` (no dot) as a string, and ``--config key='{a: 1.0}'`` hands
+    nested values over as strings; both are meant as numbers.
+    """
+    kind = schema.get("type")
+    if kind == "object" and isinstance(node, dict):
+        props = schema.get("properties", {})
+        for key, value in node.items():
+            if key in props:
+                node[key] = coerce_numbers(value, props[key])
+        return node
+    if kind == "array" and isinstance(node, list):
+        return [coerce_numbers(item, schema.get("items", {})) for item in node]
+    if isinstance(node, str):
+        text = node.strip()
+        try:
+            if kind == "integer":
+                return int(text)
+            if kind == "number":
+                return float(text)
+        except ValueError:
+            return node
+        if kind == "boolean" and text.lower() in ("true", "false"):
+            return text.lower() == "true"
+    return node
+
+
+def schema_errors(config, schema):
+    """One line per schema violation, naming the key."""
+    lines = []
+    validator = jsonschema.Draft202012Validator(schema)
+    for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.path))):
+        path = list(err.absolute_path)
+        if err.validator == "additionalProperties":
+            known = sorted(err.schema.get("properties", {}))
+            for extra in sorted(set(err.instance) - set(known)):
+                lines.append(
+                    f"unknown config key {config_key(path + [extra])!r} "
+                    f"(known keys{' of ' + config_key(path) if path else ''}: "
+                    f"{', '.join(known)})"
+                )
+            continue
+        desc = err.schema.get("description")
+        lines.append(
+            f"config key {config_key(path)!r}: {err.message}"
+            + (f" ({' '.join(str(desc).split())})" if desc else "")
+        )
+    return lines
+
+
+def label(x):
+    """The file-name label of a speed or impact parameter: 0.032 -> '0.032', 0.0 -> '0'."""
+    return f"{x:g}"
+
+
+def check(config, schema_path=SCHEMA):
+    """Validate ``config`` in place (numbers given as strings converted, the schema's
+    defaults filled in); raise ``ConfigError`` naming every bad key."""
+    schema = load_schema(schema_path)
+    coerce_numbers(config, schema)
+    errors = schema_errors(config, schema)
+    if errors:
+        raise ConfigError(
+            "invalid configuration (workflow/schemas/config.schema.yaml):\n  "
+            + "\n  ".join(errors)
+        )
+    fill_defaults(config, schema)
+
+    errors = []
+    coll = config["collision"]
+    limit = stable_dt_limit(ContactLaw(**config["physics"]))
+    if coll["dt"] >= limit:
+        errors.append(
+            f"config key 'collision.dt' = {coll['dt']:g}: at or beyond the engine's stable "
+            f"limit {limit:.4g} sqrt(m/k_n) for this physics (crush.params.stable_dt_limit)"
+        )
+    for key in ("V", "b"):
+        labels = [label(x) for x in coll[key]]
+        if len(set(labels)) != len(labels):
+            errors.append(
+                f"config key 'collision.{key}' = {coll[key]}: values must differ in their "
+                f"first 6 significant digits (file names use {labels})"
+            )
+    grid_v = {label(v) for v in coll["V"]}
+    grid_b = {label(b) for b in coll["b"]}
+    fig1, fig2 = config["fig1"], config["fig2"]
+    if label(fig1["V"]) not in grid_v:
+        errors.append(
+            f"config key 'fig1.V' = {fig1['V']:g} is not one of collision.V = {coll['V']}: "
+            "the Fig. 1 run is a run of the collision grid (add the speed to collision.V)"
+        )
+    if label(fig1["b"]) not in grid_b:
+        errors.append(
+            f"config key 'fig1.b' = {fig1['b']:g} is not one of collision.b = {coll['b']}"
+        )
+    if fig1["sample"] >= config["samples"]:
+        errors.append(
+            f"config key 'fig1.sample' = {fig1['sample']}: samples run from 0 to "
+            f"samples - 1 = {config['samples'] - 1}"
+        )
+    missing = [v for v in fig2["V"] if label(v) not in grid_v]
+    if missing:
+        errors.append(
+            f"config key 'fig2.V': {missing} not in collision.V = {coll['V']} "
+            "(Fig. 2 plots runs of the collision grid)"
+        )
+    if label(fig2["b"]) not in grid_b:
+        errors.append(
+            f"config key 'fig2.b' = {fig2['b']:g} is not one of collision.b = {coll['b']}"
+        )
+    errors += shear_config_errors(config, limit)
+    if errors:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))
+    return config
+
+
+def rate_label(lg):
+    """The file-name label of a shear rate given as log10(gamma_dot*): -2.5 -> '1e-2.5'."""
+    return f"1e{lg:g}"
+
+
+def shear_config_errors(config, dt_limit):
+    """The checks of the shear, fig5 and fig6 sections that the schema cannot express."""
+    errors = []
+    sh, fig5, fig6 = config["shear"], config["fig5"], config["fig6"]
+    if sh["dt"] >= dt_limit:
+        errors.append(
+            f"config key 'shear.dt' = {sh['dt']:g}: at or beyond the engine's stable "
+            f"limit {dt_limit:.4g} sqrt(m/k_n) for this physics"
+        )
+    rates = sh["rates_log10"] + [fig5["rate_log10"]]
+    if len({rate_label(x) for x in rates}) != len(set(rates)):
+        errors.append(
+            f"config key 'shear.rates_log10' = {sh['rates_log10']}: values must differ in "
+            "their first 6 significant digits (file names use them)"
+        )
+    late = [g for g in sh["snapshot_strains"] if g > sh["strain_end"]]
+    if late:
+        errors.append(
+            f"config key 'shear.snapshot_strains': {late} beyond shear.strain_end = "
+            f"{sh['strain_end']:g}"
+        )
+    if sh["sample_strain"] > sh["strain_end"]:
+        errors.append(
+            f"config key 'shear.sample_strain' = {sh['sample_strain']:g} exceeds "
+            f"shear.strain_end = {sh['strain_end']:g}"
+        )
+    for name, fig in (("fig5", fig5), ("fig6", fig6)):
+        if fig["N"] not in sh["N"]:
+            errors.append(f"config key '{name}.N' = {fig['N']} is not one of shear.N = {sh['N']}")
+    if fig5["sample"] >= sh["samples"]:
+        errors.append(
+            f"config key 'fig5.sample' = {fig5['sample']}: shear samples run from 0 to "
+            f"shear.samples - 1 = {sh['samples'] - 1}"
+        )
+    missing = [g for g in fig5["strains"] if g not in sh["snapshot_strains"]]
+    if missing:
+        errors.append(
+            f"config key 'fig5.strains': {missing} not in shear.snapshot_strains = "
+            f"{sh['snapshot_strains']} (the runs record snapshots only there)"
+        )
+    missing = [x for x in fig6["rates_log10"] if x not in sh["rates_log10"]]
+    if missing:
+        errors.append(
+            f"config key 'fig6.rates_log10': {missing} not in shear.rates_log10 = "
+            f"{sh['rates_log10']}"
+        )
+    return errors
