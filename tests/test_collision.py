@@ -125,7 +125,8 @@ def test_restitution_definitions():
     along a normal rotated by 90 degrees -> e = 0 (no velocity along n(0)), e~ = 0.5."""
     time = np.arange(4.0)
     contacts = np.array([0, 1, 1, 0])
-    com_x = np.array([[[-1, 0], [1, 0]], [[-1, 0], [1, 0]], [[0, 1], [0, -1]], [[0, 1], [0, -1]]], float)
+    com_x = np.array([[[-1, 0], [1, 0]], [[-1, 0], [1, 0]], [[0, 1], [0, -1]],
+                      [[0, 1], [0, -1]]], float)
     com_v = np.array([[[0.5, 0], [-0.5, 0]], [[0.5, 0], [-0.5, 0]], [[0, 0.25], [0, -0.25]],
                       [[0, 0.25], [0, -0.25]]], float)
     e, e_t, v_n, t0, t1, note = restitution(time, contacts, com_x, com_v)

@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from crush import __version__
-from crush import io
+from crush import __version__, io
 
 CONFIG = {
     "physics": {"k_n": 1.0, "eta_n": 1.0, "mu": 0.3, "spring_only": False},

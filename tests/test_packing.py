@@ -35,8 +35,9 @@ def test_placement_inside_circle_and_seeded():
 
 
 def test_relaxed_packing_has_no_overlap(relaxed500):
-    """Largest overlap <= 1e-6 d (the factory's tolerance, OVERLAP_TOL), checked by brute force over all pairs and
-    against the wall, independently of the relaxation's own bookkeeping."""
+    """Largest overlap <= 1e-6 d (the factory's tolerance, OVERLAP_TOL), checked by brute
+    force over all pairs and against the wall, independently of the relaxation's own
+    bookkeeping."""
     _, relaxed, info = relaxed500
     rad = relaxed.d / 2
     worst = 0.0

@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 from crush import lammps_ref
-from crush.validate_shear import (compare, divergence_strain, make_packing, run_crush,
-                                  run_lammps)
+from crush.validate_shear import compare, divergence_strain, make_packing, run_crush, run_lammps
 
 
 @pytest.fixture(autouse=True)
@@ -81,7 +80,8 @@ def test_run_shear_small_packing_tracks_crush():
 @pytest.mark.slow
 def test_sheared_packing_mean_stress_agrees_with_lammps():
     """N = 500 bond-free discs (phi = 0.83, seed 2), paper's contact law, gamma_dot =
-    1e-2, dt = 0.02 in both codes, strain 3 (15000 steps; about 1 s crush on one thread, 2 s LAMMPS):
+    1e-2, dt = 0.02 in both codes, strain 3 (15000 steps; about 1 s crush on one thread,
+    2 s LAMMPS):
     after dropping strain < 0.3, the means of P_xy and P = (P_xx + P_yy)/2 agree within
     3 combined standard errors.
 

@@ -344,7 +344,8 @@ def test_e2e_shear_run_provenance_and_series(e2e):
         assert "shear_setup:" in history[-2] and "shear_run:" in history[-1]
         assert float(ds.gamma_dot) == pytest.approx(10 ** fig5["rate_log10"], rel=1e-12)
         assert float(ds.strain[0]) == 0.0 and float(ds.strain[-1]) >= sh["strain_end"]
-        assert ds.P_xy.attrs["units"] == "k_n" and "shear stress is -P_xy" in ds.P_xy.attrs["long_name"]
+        assert ds.P_xy.attrs["units"] == "k_n"
+        assert "shear stress is -P_xy" in ds.P_xy.attrs["long_name"]
         assert ds["snapshot_strain"].values == pytest.approx(sh["snapshot_strains"], abs=1e-3)
         assert int(ds.n_particles) == sh["M"] and ds.sizes["disc"] == sh["M"] * fig5["N"]
         assert np.all(np.diff(ds.n_bond.values) <= 0)  # bonds only break

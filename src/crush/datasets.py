@@ -43,11 +43,13 @@ def bonded_dataset(p: Packing, bi, bj, rest, u, max_overlap):
     ds = packing_dataset(p, "bonded particle")
     n_per, n_outer, n_inner = bonds_per_disc_by_layer(p, bi, bj)
     ds["bond_i"] = variable("bond", np.asarray(bi, np.int64), "1", "first disc of the bond (index)")
-    ds["bond_j"] = variable("bond", np.asarray(bj, np.int64), "1", "second disc of the bond (index)")
+    ds["bond_j"] = variable("bond", np.asarray(bj, np.int64), "1",
+                            "second disc of the bond (index)")
     ds["bond_L0"] = variable("bond", np.asarray(rest, np.float64), "d",
                          "bond rest length (distance at creation)")
     ds["u"] = variable((), float(u), "1", "bond factor: bonds join pairs with |r_ij| <= (1+u) d_ij")
-    ds["max_overlap"] = variable((), float(max_overlap), "d", "largest overlap of any pair or with the wall")
+    ds["max_overlap"] = variable((), float(max_overlap), "d",
+                                 "largest overlap of any pair or with the wall")
     ds["bonds_per_disc"] = variable((), n_per, "1", "N_bond/N")
     ds["bonds_per_disc_outer"] = variable((), n_outer, "1",
                                       "N_bond/N of discs centred within 1.4 d of the rim",
@@ -81,7 +83,8 @@ def shear_setup_dataset(discs, bonds, springs, side, info, phi_M):
         "body": variable("disc", discs.body.astype(np.int32), "1",
                      "crushable particle the disc was built into (index)"),
         "bond_i": variable("bond", np.asarray(bi, np.int64), "1", "first disc of the bond (index)"),
-        "bond_j": variable("bond", np.asarray(bj, np.int64), "1", "second disc of the bond (index)"),
+        "bond_j": variable("bond", np.asarray(bj, np.int64), "1",
+                           "second disc of the bond (index)"),
         "bond_L0": variable("bond", np.asarray(rest, np.float64), "d", "bond rest length"),
         "spring_i": variable("spring", np.asarray(si, np.int64), "1",
                          "first disc of a pair with a tangential spring (index, i < j)"),

@@ -316,7 +316,7 @@ class Simulation:
     def _force_args(self, hist_dt):
         """Arguments of ``kernels.step._forces`` for this state (the springs grow over
         ``hist_dt``; 0 for a force evaluation only)."""
-        s, p, b = self.discs, self.pairs, self.breaks
+        p, b = self.pairs, self.breaks
         return (self.t, self._kin, self.fx, self.fy, self.tq, self.rad, self.box,
                 p.blocks, p.row_ptr, p.bond_end, p.pair_j, p.xi, p.bond, p.L0,
                 p.pfx, p.pfy, p.ptq_j, p.crit_n, p.crit_t, self._law,

@@ -271,7 +271,8 @@ def run_bonded_benchmark(x, d, m, bonds, v, dt, n_steps, k_n=1.0, eta_n=1.0, mu=
             bond_style,  # after the box exists (its history fix needs one)
             f"bond_coeff 1 {_f(k_n)} {_f(ecrit)} {_f(eta_n)}",
             # ghost cutoff covering the longest bond and the largest contact
-            f"comm_modify vel yes cutoff {_f(max(2.0 * d.max(), 1.5 * r0.max(initial=0.0)) + skin)}",
+            "comm_modify vel yes cutoff "
+            f"{_f(max(2.0 * d.max(), 1.5 * r0.max(initial=0.0)) + skin)}",
             *_granular_disc_commands(k_n, eta_n, k_t, eta_t_ratio, mu, skin, dt),
         ])
         if not np.allclose(_by_id(lmp, "rmass", None), m, rtol=1e-12, atol=0):

@@ -21,8 +21,7 @@ import numpy as np
 from .engine import PairList
 from .kernels.forces import gather_forces, max_overlap, pair_forces, wall_forces
 from .kernels.geometry import CIRCULAR_WALL, LEES_EDWARDS, OPEN, make_box
-from .kernels.integrate import (fire_move, fire_sums, max_displacement_count,
-                                pack_kinematics)
+from .kernels.integrate import fire_move, fire_sums, max_displacement_count, pack_kinematics
 from .params import D_SMALL, SIZE_RATIO, disc_mass
 
 OVERLAP_TOL = 1e-6  #: largest overlap of a relaxed packing [d]

@@ -98,7 +98,8 @@ def stable_dt_limit(law: ContactLaw):
 
     With the paper's law (all 1) the spin mode binds: dt < 0.083.
     """
-    limits = [2.0 / np.sqrt(12.0 * law.k_n), 2.0 / np.sqrt(12.0 * law.k_t) if law.k_t > 0 else np.inf]
+    limits = [2.0 / np.sqrt(12.0 * law.k_n),
+              2.0 / np.sqrt(12.0 * law.k_t) if law.k_t > 0 else np.inf]
     if law.eta_n > 0:
         limits.append(1.0 / (6.0 * law.eta_n))
     if law.eta_t > 0:

@@ -242,9 +242,10 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     ``discs``, ``bonds``, ``springs``, ``side`` [d]: from ``setup`` (velocities are set
     here; the tangential springs carry on, so a run of zero strain starts from the
     setup's stress), or ignored when ``restart`` is given: the state passed to
-    ``checkpoint``, from which the run continues bitwise as if it had never stopped. ``checkpoint(state)`` is called
-    after the first sample at least ``checkpoint_every_s`` seconds of wall time after the
-    last one (0: after every sample). ``progress(t, n_bond)``: a ``crush.progress.Progress``.
+    ``checkpoint``, from which the run continues bitwise as if it had never stopped.
+    ``checkpoint(state)`` is called after the first sample at least
+    ``checkpoint_every_s`` seconds of wall time after the last one (0: after every
+    sample). ``progress(t, n_bond)``: a ``crush.progress.Progress``.
     """
     if not rate > 0:
         raise ValueError(f"shear rate must be > 0, got {rate}")

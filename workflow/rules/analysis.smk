@@ -13,11 +13,11 @@ rule collision_table:
         units="results/tables/collisions.units.csv",
     log:
         "results/logs/collision_table.log",
+    conda:
+        "../envs/crush.yaml"
     resources:
         mem_mb=2000,
         runtime=30,
-    conda:
-        "../envs/crush.yaml"
     script:
         "../scripts/table.py"
 
@@ -32,14 +32,14 @@ rule threshold_table:
             category="Tables",
         ),
         units="results/tables/threshold.units.csv",
-    params:
-        u=PACKING["u"],
     log:
         "results/logs/threshold_table.log",
+    conda:
+        "../envs/crush.yaml"
     resources:
         mem_mb=1000,
         runtime=10,
-    conda:
-        "../envs/crush.yaml"
+    params:
+        u=PACKING["u"],
     script:
         "../scripts/threshold_table.py"

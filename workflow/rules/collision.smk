@@ -7,20 +7,20 @@ rule collide:
         unpack(collide_inputs),
     output:
         run="results/collision/V{V}_b{b}_s{sample}.nc",
+    log:
+        "results/logs/collide/V{V}_b{b}_s{sample}.log",
+    benchmark:
+        "results/benchmarks/collide/V{V}_b{b}_s{sample}.tsv"
+    conda:
+        "../envs/crush.yaml"
+    threads: 1
+    resources:
+        mem_mb=engine_mem_mb(2),
+        runtime=collide_runtime,
     params:
         physics=PHYSICS,
         packing=PACKING,
         collision={k: v for k, v in COLLISION.items() if k not in ("V", "b")},
         run=run_params,
-    log:
-        "results/logs/collide/V{V}_b{b}_s{sample}.log",
-    benchmark:
-        "results/benchmarks/collide/V{V}_b{b}_s{sample}.tsv"
-    threads: 1
-    resources:
-        mem_mb=engine_mem_mb(2),
-        runtime=collide_runtime,
-    conda:
-        "../envs/crush.yaml"
     script:
         "../scripts/collide.py"

@@ -111,7 +111,9 @@ def grain_seeds(sample):
 
 
 def shear_setup_inputs(wildcards):
-    return expand(rules.grain.output.particle, N=wildcards.N, seed=grain_seeds(wildcards.sample))
+    return expand(
+        rules.grain.output.particle, N=wildcards.N, seed=grain_seeds(wildcards.sample)
+    )
 
 
 def shear_run_params(wildcards):
@@ -119,8 +121,13 @@ def shear_run_params(wildcards):
     and the run control of the shear section."""
     keys = ("dt", "strain_end", "sample_strain", "snapshot_strains")
     lg = RATE_OF[wildcards.rate]
-    return {"gamma_dot": 10.0**lg, "rate_log10": lg, "sample": int(wildcards.sample),
-            "N": int(wildcards.N), **{k: SHEAR[k] for k in keys}}
+    return {
+        "gamma_dot": 10.0**lg,
+        "rate_log10": lg,
+        "sample": int(wildcards.sample),
+        "N": int(wildcards.N),
+        **{k: SHEAR[k] for k in keys},
+    }
 
 
 def shear_runs(sizes, rates):
@@ -174,14 +181,21 @@ def engine_mem_mb(factor=1):
     return 1000 + math.ceil(factor * PACKING["N"] / 10)
 
 
-SHEAR_ENGINE_RATE = 1.0e7  # particle-steps per second, one thread, bonded shear (README)
+SHEAR_ENGINE_RATE = (
+    1.0e7  # particle-steps per second, one thread, bonded shear (README)
+)
 
 
 def shear_run_runtime(wildcards, threads, attempt):
     """Wall-time request of a shear run [minutes] (a run that hits it resumes from its
     checkpoint on the retry)."""
     steps = SHEAR["strain_end"] / (10.0 ** RATE_OF[wildcards.rate] * SHEAR["dt"])
-    seconds = SHEAR["M"] * int(wildcards.N) * steps / (SHEAR_ENGINE_RATE * min(max(threads, 1), 2))
+    seconds = (
+        SHEAR["M"]
+        * int(wildcards.N)
+        * steps
+        / (SHEAR_ENGINE_RATE * min(max(threads, 1), 2))
+    )
     return attempt * (STARTUP_MIN + math.ceil(RUNTIME_SAFETY * seconds / 60))
 
 

@@ -71,12 +71,12 @@ rule fig4:
             labels={"figure": "Fig. 4"},
         ),
         pdf="results/figures/fig4.pdf",
-    params:
-        physics=PHYSICS,
     log:
         "results/logs/fig4.log",
     conda:
         "../envs/crush.yaml"
+    params:
+        physics=PHYSICS,
     script:
         "../scripts/figure.py"
 
@@ -112,12 +112,12 @@ rule fig5:
             labels={"figure": "Fig. 5"},
         ),
         pdf="results/figures/fig5.pdf",
-    params:
-        strains=FIG5["strains"],
     log:
         "results/logs/fig5.log",
     conda:
         "../envs/crush.yaml"
+    params:
+        strains=FIG5["strains"],
     script:
         "../scripts/figure.py"
 
@@ -133,11 +133,11 @@ rule fig6:
             labels={"figure": "Fig. 6"},
         ),
         pdf="results/figures/fig6.pdf",
-    params:
-        smooth_strain=FIG6["smooth_strain"],
     log:
         "results/logs/fig6.log",
     conda:
         "../envs/crush.yaml"
+    params:
+        smooth_strain=FIG6["smooth_strain"],
     script:
         "../scripts/figure.py"

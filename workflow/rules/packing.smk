@@ -5,18 +5,18 @@
 rule place:
     output:
         packing="results/place/seed{seed}.nc",
-    params:
-        config=packing_params("N", "phi"),
     log:
         "results/logs/place/seed{seed}.log",
     benchmark:
         "results/benchmarks/place/seed{seed}.tsv"
+    conda:
+        "../envs/crush.yaml"
     threads: 1
     resources:
         mem_mb=engine_mem_mb(),
         runtime=10,
-    conda:
-        "../envs/crush.yaml"
+    params:
+        config=packing_params("N", "phi"),
     script:
         "../scripts/place.py"
 
@@ -26,18 +26,18 @@ rule relax:
         packing=rules.place.output.packing,
     output:
         packing="results/relax/seed{seed}.nc",
-    params:
-        config=packing_params("N", "phi"),
     log:
         "results/logs/relax/seed{seed}.log",
     benchmark:
         "results/benchmarks/relax/seed{seed}.tsv"
+    conda:
+        "../envs/crush.yaml"
     threads: 1
     resources:
         mem_mb=engine_mem_mb(),
         runtime=relax_runtime,
-    conda:
-        "../envs/crush.yaml"
+    params:
+        config=packing_params("N", "phi"),
     script:
         "../scripts/relax.py"
 
@@ -47,17 +47,17 @@ rule bond:
         packing=rules.relax.output.packing,
     output:
         particle="results/bond/seed{seed}.nc",
-    params:
-        config=packing_params("N", "phi", "u"),
     log:
         "results/logs/bond/seed{seed}.log",
     benchmark:
         "results/benchmarks/bond/seed{seed}.tsv"
+    conda:
+        "../envs/crush.yaml"
     threads: 1
     resources:
         mem_mb=engine_mem_mb(),
         runtime=10,
-    conda:
-        "../envs/crush.yaml"
+    params:
+        config=packing_params("N", "phi", "u"),
     script:
         "../scripts/bond.py"

@@ -7,71 +7,74 @@
 
 
 rule grain:
-    priority: 1
     output:
         particle="results/shear/grains/N{N}/seed{seed}.nc",
-    params:
-        config=lambda w: {"packing": {"N": int(w.N), "phi": PACKING["phi"], "u": PACKING["u"]}},
     log:
         "results/logs/shear/grains/N{N}_seed{seed}.log",
     benchmark:
         "results/benchmarks/shear/grains/N{N}_seed{seed}.tsv"
+    priority: 1
+    conda:
+        "../envs/crush.yaml"
     threads: 1
     resources:
         mem_mb=engine_mem_mb(),
         runtime=lambda w, attempt: attempt * (STARTUP_MIN + math.ceil(int(w.N) / 100)),
-    conda:
-        "../envs/crush.yaml"
+    params:
+        config=lambda w: {
+            "packing": {"N": int(w.N), "phi": PACKING["phi"], "u": PACKING["u"]}
+        },
     script:
         "../scripts/grain.py"
 
 
 rule shear_setup:
-    priority: 1
     input:
         particles=shear_setup_inputs,
     output:
         setup="results/shear/setup/N{N}_s{sample}.nc",
+    log:
+        "results/logs/shear/setup/N{N}_s{sample}.log",
+    benchmark:
+        "results/benchmarks/shear/setup/N{N}_s{sample}.tsv"
+    priority: 1
+    conda:
+        "../envs/crush.yaml"
+    threads: 1
+    resources:
+        mem_mb=shear_mem_mb,
+        runtime=lambda w, attempt: attempt
+        * (STARTUP_MIN + math.ceil(SHEAR["M"] * int(w.N) / 500)),
     params:
         physics=PHYSICS,
         shear=lambda w: {
             k: SHEAR[k] for k in ("M", "phi_M", "dt", "compress_speed", "settle_time")
         },
         seeds=lambda w: grain_seeds(w.sample),
-    log:
-        "results/logs/shear/setup/N{N}_s{sample}.log",
-    benchmark:
-        "results/benchmarks/shear/setup/N{N}_s{sample}.tsv"
-    threads: 1
-    resources:
-        mem_mb=shear_mem_mb,
-        runtime=lambda w, attempt: attempt * (STARTUP_MIN + math.ceil(SHEAR["M"] * int(w.N) / 500)),
-    conda:
-        "../envs/crush.yaml"
     script:
         "../scripts/shear_setup.py"
 
 
 rule shear_run:
-    priority: 1
     input:
         setup=rules.shear_setup.output.setup,
     output:
         run="results/shear/runs/N{N}/rate{rate}_s{sample}.nc",
-    params:
-        physics=PHYSICS,
-        run=shear_run_params,
-        checkpoint="results/shear/checkpoints/N{N}_rate{rate}_s{sample}.pkl",
     log:
         "results/logs/shear/runs/N{N}_rate{rate}_s{sample}.log",
     benchmark:
         "results/benchmarks/shear/runs/N{N}_rate{rate}_s{sample}.tsv"
+    priority: 1
+    conda:
+        "../envs/crush.yaml"
     threads: 1
     resources:
         mem_mb=shear_mem_mb,
         runtime=shear_run_runtime,
-    conda:
-        "../envs/crush.yaml"
+    params:
+        physics=PHYSICS,
+        run=shear_run_params,
+        checkpoint="results/shear/checkpoints/N{N}_rate{rate}_s{sample}.pkl",
     script:
         "../scripts/shear_run.py"
 
@@ -88,10 +91,10 @@ rule shear_table:
         units="results/tables/shear.units.csv",
     log:
         "results/logs/shear_table.log",
+    conda:
+        "../envs/crush.yaml"
     resources:
         mem_mb=2000,
         runtime=10,
-    conda:
-        "../envs/crush.yaml"
     script:
         "../scripts/table.py"

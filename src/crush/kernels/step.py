@@ -9,10 +9,10 @@ pair index, into a log whose capacity is the number of bonds (a bond breaks once
 import numpy as np
 from numba import njit
 
+from ..params import ETA_N, ETA_T, F0_N, F0_T, K_N, K_T, MU
 from .forces import BROKEN_NOW, INTACT, NO_BOND, pair_forces
 from .geometry import LEES_EDWARDS
 from .integrate import gather_kick_drift, kick_drift
-from ..params import ETA_N, ETA_T, F0_N, F0_T, K_N, K_T, MU
 
 OK = 0
 REBUILD = 1
