@@ -1,5 +1,5 @@
 """The analysis helpers on hand-made data: seed means, running mean, shear means, block
-means, and the stable time step (crush.analysis, crush.params)."""
+means, and the stable time step (crush.analysis, crush.observables, crush.params)."""
 
 import numpy as np
 import pandas as pd
@@ -7,6 +7,7 @@ import pytest
 import xarray as xr
 
 from crush import analysis as A
+from crush.observables import block_mean
 from crush.params import ContactLaw, check_time_step, stable_dt_limit
 
 
@@ -58,7 +59,7 @@ def test_shear_means_average_samples_then_smooth():
 def test_block_mean_error_of_independent_samples():
     """For uncorrelated samples the block error estimates sigma / sqrt(n)."""
     x = np.random.default_rng(3).normal(2.0, 1.0, 100_000)
-    mean, err = A.block_mean(x, blocks=10)
+    mean, err = block_mean(x, blocks=10)
     assert mean == pytest.approx(x.mean())
     assert err == pytest.approx(1.0 / np.sqrt(x.size), rel=0.5)
 

@@ -6,8 +6,9 @@ import pytest
 
 from crush import analysis as A
 from crush import packing as P
-from crush.collision import assemble, restitution, run_collision
+from crush.collision import assemble, run_collision
 from crush.kernels.fragments import label_fragments, mean_fragment_sizes
+from crush.observables import restitution
 from crush.params import ContactLaw
 
 

@@ -293,7 +293,7 @@ def test_stress_of_hand_built_configuration():
     dashpot at rest) plus a third disc far away moving at (0.2, 0.1): in an area of 100 d^2,
     P_xx = (r f + m u_x^2)/A = (0.9 * 0.1 + 0.04)/100, P_yy = 0.01/100, P_xy = 0.02/100,
     worked out by hand (equal to 1e-15: the same products in a different order)."""
-    from crush.engine import stress_tensor
+    from crush.observables import stress_tensor
 
     discs = Discs.make([0.0, 0.9, 50.0], [0.0, 0.0, 50.0], [1.0, 1.0, 1.0],
                        vx=[0.0, 0.0, 0.2], vy=[0.0, 0.0, 0.1])

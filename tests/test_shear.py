@@ -46,7 +46,8 @@ def test_shear_starts_from_the_setup_stress(system):
     the setup ended with, tangential springs included (to 1e-6 of P). Started without the
     springs it would not: the friction the setup built up would be dropped (measured on
     this system: P_xy = 1.53e-6 k_n with the springs, 1.18e-6 without, P = 2.19e-6)."""
-    from crush.engine import Simulation, stress_tensor
+    from crush.engine import Simulation
+    from crush.observables import stress_tensor
 
     discs, bonds, springs, side, _ = system
     box = make_box(LEES_EDWARDS, side, side, 0.0, 0.0)
@@ -95,9 +96,10 @@ def test_fragment_stats_by_hand():
     """Discs 0-1-2 bonded (masses 1, 1, 1.96), disc 3 alone (1.96): fragments of 3 and 1
     discs; <k> = 2, mass-weighted <k> = (3.96 * 3 + 1.96 * 1) / 5.92."""
     from crush.kernels.fragments import label_fragments
+    from crush.observables import fragment_stats
 
     labels, _ = label_fragments(4, np.array([0, 1]), np.array([1, 2]))
-    k_mean, k_mass, sizes = shear.fragment_stats(labels, np.array([1.0, 1.0, 1.96, 1.96]))
+    k_mean, k_mass, sizes = fragment_stats(labels, np.array([1.0, 1.0, 1.96, 1.96]))
     assert sizes.tolist() == [3, 1]
     assert k_mean == 2.0
     assert k_mass == pytest.approx((3.96 * 3 + 1.96) / 5.92, rel=1e-14)

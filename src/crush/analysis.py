@@ -23,6 +23,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .observables import block_mean
+
 PAPER_VC_SEEN = 1.0e-2  #: threshold seen in the paper's Fig. 3 [d sqrt(k_n/m)]
 PAPER_VC_ESTIMATE = 1.3e-2  #: the paper's energy estimate [d sqrt(k_n/m)]
 MIN_SPEEDS = 4  #: speeds with broken bonds that the threshold fit needs
@@ -160,16 +162,6 @@ SHEAR_UNITS = {"N": "1", "M": "1", "rate_log10": "1", "gamma_dot": "sqrt(k_n/m)"
                "k_mass_start": "1", "k_mass_end": "1", "strain_end": "1",
                "shear_stress": "k_n", "shear_stress_err": "k_n", "P": "k_n",
                "P_err": "k_n"}
-BLOCKS = 5  #: blocks of the second half of a run for the standard errors of its means
-
-
-def block_mean(x, blocks=BLOCKS):
-    """Mean of a time series and its standard error from ``blocks`` block means (the
-    samples are correlated; blocks much longer than the correlation time are not)."""
-    x = np.asarray(x, dtype=np.float64)
-    parts = np.array_split(x, blocks)
-    means = np.array([p.mean() for p in parts if p.size])
-    return float(x.mean()), float(means.std(ddof=1) / np.sqrt(means.size))
 
 
 def shear_row(ds: xr.Dataset):

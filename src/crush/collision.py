@@ -23,8 +23,9 @@ import numpy as np
 import xarray as xr
 
 from .datasets import variable as var
-from .engine import Discs, Simulation, elastic_state
+from .engine import Discs, Simulation
 from .kernels.fragments import label_fragments
+from .observables import elastic_state, restitution
 from .packing import Packing
 from .params import PRODUCTION_DT, ContactLaw, disc_mass
 
@@ -33,9 +34,6 @@ from .params import PRODUCTION_DT, ContactLaw, disc_mass
 #: by the impact by up to ~1.4 V sqrt(m/k_n) (measured at V = 0.08, N = 500, b = 0.3 D:
 #: 0.10-0.11 d); beyond 2.5 V the overlap is a blow-up, not an impact
 OVERLAP_PER_SPEED = 2.5
-
-#: why e and e~ are NaN for a run whose bodies still touch at its end
-STILL_IN_CONTACT = "bodies still in contact at the end of the run (t_max): no t_c"
 
 
 def _about_com(p: Packing):
@@ -168,28 +166,6 @@ def overlap_limit(V):
     blow-up: the engine's 0.1 d, or ``OVERLAP_PER_SPEED V`` d at speeds where the impact
     itself presses discs that deep (V > 0.04; unit m = k_n = 1)."""
     return max(0.1, OVERLAP_PER_SPEED * V)
-
-
-def restitution(time, contacts, com_x, com_v):
-    """``(e, e~, V_n, t_start, t_end, note)`` from the time series (see module docstring).
-
-    All NaN if the bodies never touched; e, e~ and t_end NaN if they still touch at the
-    last sample (the contact has no end t_c yet). ``note`` says why a value is NaN ("" if
-    none is)."""
-    touching = np.flatnonzero(contacts > 0)
-    if touching.size == 0:
-        return (np.nan,) * 5 + ("bodies never touched",)
-    k0 = touching[0]
-    rel_x = com_x[:, 0] - com_x[:, 1]
-    rel_v = com_v[:, 0] - com_v[:, 1]
-    n0 = rel_x[k0] / np.linalg.norm(rel_x[k0])
-    v0n = rel_v[0] @ n0  # free flight before contact: V(0) is the initial velocity
-    if touching[-1] == time.size - 1:
-        return np.nan, np.nan, float(-v0n), float(time[k0]), np.nan, STILL_IN_CONTACT
-    k1 = touching[-1] + 1
-    n1 = rel_x[k1] / np.linalg.norm(rel_x[k1])
-    return (float(-(rel_v[k1] @ n0) / v0n), float(-(rel_v[k1] @ n1) / v0n), float(-v0n),
-            float(time[k0]), float(time[k1]), "")
 
 
 def _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, reached_t_max, touched):

@@ -11,7 +11,7 @@ import numpy as np
 from .kernels import neighbours as nb
 from .kernels import step as st
 from .kernels.forces import INTACT, max_overlap
-from .kernels.geometry import LEES_EDWARDS, OPEN, make_box, min_image_array
+from .kernels.geometry import OPEN, make_box
 from .kernels.integrate import pack_kinematics
 from .params import ContactLaw, disc_inertia, disc_mass
 
@@ -421,49 +421,3 @@ class Simulation:
 def pair_indices(pairs):
     """Row index i of every listed pair (the j are ``pairs.pair_j``)."""
     return np.repeat(np.arange(pairs.row_ptr.size - 1), np.diff(pairs.row_ptr))
-
-
-def elastic_state(sim):
-    """Elastic energy and contact census of the current state.
-
-    Returns a dict: ``bond_energy`` and ``contact_energy`` [k_n d^2] (normal and
-    tangential springs: ``k_n (L0 - r)^2 / 2 + k_t xi^2 / 2`` per intact bond,
-    ``k_n delta^2 / 2 + k_t xi^2 / 2`` per touching unbonded pair), ``n_bond``, and
-    ``contacts_between_bodies`` (touching unbonded pairs whose discs belong to different
-    bodies).
-    """
-    p, s, law = sim.pairs, sim.discs, sim.law
-    i, j = pair_indices(p), p.pair_j
-    dx, dy = s.x[i] - s.x[j], s.y[i] - s.y[j]
-    if sim.box[0] == LEES_EDWARDS:
-        dx, dy = min_image_array(dx, dy, sim.box)
-    r = np.hypot(dx, dy)
-    bonded = p.bond == INTACT
-    delta = sim.rad[i] + sim.rad[j] - r
-    touching = ~bonded & (delta > 0)
-    xi2 = p.xi**2
-    bond_e = 0.5 * np.sum(law.k_n * (p.L0[bonded] - r[bonded]) ** 2 + law.k_t * xi2[bonded])
-    contact_e = 0.5 * np.sum(law.k_n * delta[touching] ** 2 + law.k_t * xi2[touching])
-    between = touching & (s.body[i] != s.body[j])
-    return {"bond_energy": float(bond_e), "contact_energy": float(contact_e),
-            "n_bond": int(bonded.sum()), "contacts_between_bodies": int(between.sum())}
-
-
-def stress_tensor(sim, area, shear_rate=0.0, y_mid=0.0):
-    """Pressure tensor of the system [k_n] (2D stress: force per length), shape (2, 2):
-
-    ``P_ab = (sum_i m_i u_ia u_ib + sum_pairs r_ij,a f_ij,b) / A``
-
-    with ``u`` the velocity relative to the streaming profile ``v_x = shear_rate (y -
-    y_mid)`` [d sqrt(k_n/m)], ``r_ij = r_i - r_j`` and ``f_ij`` the force on i from j
-    (the virial of the last force evaluation, ``sim.virial``), ``A`` the area [d^2].
-    Sign convention: compression is positive (``P = (P_xx + P_yy)/2 > 0`` for a confined
-    granular system); under shear ``v_x = shear_rate y`` with shear_rate > 0, ``P_xy`` is
-    negative and the shear stress is ``-P_xy``.
-    """
-    s = sim.discs
-    ux = s.vx - shear_rate * (s.y - y_mid)
-    uy = s.vy
-    kin = np.array([[np.sum(s.m * ux * ux), np.sum(s.m * ux * uy)],
-                    [np.sum(s.m * uy * ux), np.sum(s.m * uy * uy)]])
-    return (kin + sim.virial.reshape(2, 2)) / area

@@ -315,7 +315,7 @@ def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.
     P_xy < 0 for rate > 0, shear stress -P_xy): the virial part is ``compute pressure NULL
     virial`` (sum over pairs r_ij f_ij / A); the kinetic part is sum m u u / A with the
     peculiar velocity u = v - rate (y - L/2) e_x, computed in LAMMPS from per-atom
-    variables (the same definition as ``crush.engine.stress_tensor`` with y_mid = L/2;
+    variables (the same definition as ``crush.observables.stress_tensor`` with y_mid = L/2;
     LAMMPS keeps y in [0, L] under an xy tilt).
 
     Returns dict(step, t, p_xx, p_yy, p_xy, p = (p_xx + p_yy)/2, virial (K, 3) xx yy xy,

@@ -31,10 +31,11 @@ import numpy as np
 import xarray as xr
 
 from .datasets import variable as var
-from .engine import Discs, Simulation, stress_tensor
+from .engine import Discs, Simulation
 from .io import file_sha256, git_commit, read_checkpoint, write_checkpoint
-from .kernels.fragments import label_fragments, mean_fragment_sizes
+from .kernels.fragments import label_fragments
 from .kernels.geometry import LEES_EDWARDS, make_box
+from .observables import fragment_stats, profile_kinetic_energy, stress_tensor
 from .packing import PackingError, fire_relax
 from .params import PRODUCTION_DT, ContactLaw
 
@@ -44,14 +45,6 @@ SHIFT_PER_STEP = 2e-4
 
 class SetupError(RuntimeError):
     """The particles could not be placed or compressed as asked."""
-
-
-def fragment_stats(labels, m):
-    """``(<k>, <k>_m, sizes)`` of a fragment labelling: number mean and mass-weighted mean
-    fragment size [discs] (``kernels.fragments.mean_fragment_sizes``) and the sizes."""
-    sizes = np.bincount(labels)
-    k_mean, k_mass = mean_fragment_sizes(sizes, np.bincount(labels, weights=m))
-    return k_mean, k_mass, sizes
 
 
 def _min_image(d, side):
@@ -222,8 +215,7 @@ def observe(sim, side, rate):
     bi, bj, _ = sim.pairs.bonds()
     labels, _ = label_fragments(s.n, bi, bj)
     k_mean, k_mass, _ = fragment_stats(labels, s.m)
-    ux = s.vx - rate * (s.y - side / 2)
-    kinetic = 0.5 * float(np.sum(s.m * (ux**2 + s.vy**2)) + np.sum(s.inertia * s.w**2))
+    kinetic = profile_kinetic_energy(s, rate, side / 2)
     return {"strain": rate * sim.t, "P_xy": p[0, 1], "P": 0.5 * (p[0, 0] + p[1, 1]),
             "kinetic": kinetic, "n_bond": int(bi.size), "k_mean": k_mean, "k_mass": k_mass}
 

@@ -37,8 +37,9 @@ import numba
 import numpy as np
 
 from . import lammps_ref
-from .engine import Discs, Simulation, stress_tensor
+from .engine import Discs, Simulation
 from .kernels.geometry import LEES_EDWARDS, make_box
+from .observables import stress_tensor
 from .packing import OVERLAP_TOL, fire_relax, z_order
 from .params import D_SMALL, SIZE_RATIO, ContactLaw, disc_mass
 

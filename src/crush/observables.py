@@ -1,0 +1,109 @@
+"""The observables, one place each: the pressure tensor and the elastic energies of a
+simulation's state, the kinetic energy relative to a shear profile, fragment statistics,
+the macroscopic restitution coefficients of a collision, and the block average with its
+error. Units are reduced (d = m = k_n = 1); each function states its own.
+"""
+
+import numpy as np
+
+from .engine import pair_indices
+from .kernels.forces import INTACT
+from .kernels.fragments import mean_fragment_sizes
+from .kernels.geometry import LEES_EDWARDS, min_image_array
+
+BLOCKS = 5  #: blocks of the second half of a run for the standard errors of its means
+#: why e and e~ are NaN for a run whose bodies still touch at its end
+STILL_IN_CONTACT = "bodies still in contact at the end of the run (t_max): no t_c"
+
+
+def elastic_state(sim):
+    """Elastic energy and contact census of the current state.
+
+    Returns a dict: ``bond_energy`` and ``contact_energy`` [k_n d^2] (normal and
+    tangential springs: ``k_n (L0 - r)^2 / 2 + k_t xi^2 / 2`` per intact bond,
+    ``k_n delta^2 / 2 + k_t xi^2 / 2`` per touching unbonded pair), ``n_bond``, and
+    ``contacts_between_bodies`` (touching unbonded pairs whose discs belong to different
+    bodies).
+    """
+    p, s, law = sim.pairs, sim.discs, sim.law
+    i, j = pair_indices(p), p.pair_j
+    dx, dy = s.x[i] - s.x[j], s.y[i] - s.y[j]
+    if sim.box[0] == LEES_EDWARDS:
+        dx, dy = min_image_array(dx, dy, sim.box)
+    r = np.hypot(dx, dy)
+    bonded = p.bond == INTACT
+    delta = sim.rad[i] + sim.rad[j] - r
+    touching = ~bonded & (delta > 0)
+    xi2 = p.xi**2
+    bond_e = 0.5 * np.sum(law.k_n * (p.L0[bonded] - r[bonded]) ** 2 + law.k_t * xi2[bonded])
+    contact_e = 0.5 * np.sum(law.k_n * delta[touching] ** 2 + law.k_t * xi2[touching])
+    between = touching & (s.body[i] != s.body[j])
+    return {"bond_energy": float(bond_e), "contact_energy": float(contact_e),
+            "n_bond": int(bonded.sum()), "contacts_between_bodies": int(between.sum())}
+
+
+def stress_tensor(sim, area, shear_rate=0.0, y_mid=0.0):
+    """Pressure tensor of the system [k_n] (2D stress: force per length), shape (2, 2):
+
+    ``P_ab = (sum_i m_i u_ia u_ib + sum_pairs r_ij,a f_ij,b) / A``
+
+    with ``u`` the velocity relative to the streaming profile ``v_x = shear_rate (y -
+    y_mid)`` [d sqrt(k_n/m)], ``r_ij = r_i - r_j`` and ``f_ij`` the force on i from j
+    (the virial of the last force evaluation, ``sim.virial``), ``A`` the area [d^2].
+    Sign convention: compression is positive (``P = (P_xx + P_yy)/2 > 0`` for a confined
+    granular system); under shear ``v_x = shear_rate y`` with shear_rate > 0, ``P_xy`` is
+    negative and the shear stress is ``-P_xy``.
+    """
+    s = sim.discs
+    ux = s.vx - shear_rate * (s.y - y_mid)
+    uy = s.vy
+    kin = np.array([[np.sum(s.m * ux * ux), np.sum(s.m * ux * uy)],
+                    [np.sum(s.m * uy * ux), np.sum(s.m * uy * uy)]])
+    return (kin + sim.virial.reshape(2, 2)) / area
+
+
+def profile_kinetic_energy(discs, rate, y_mid):
+    """Kinetic energy [k_n d^2] relative to the streaming profile ``v_x = rate (y -
+    y_mid)``: translation relative to the profile plus all of the spin."""
+    ux = discs.vx - rate * (discs.y - y_mid)
+    return 0.5 * float(np.sum(discs.m * (ux**2 + discs.vy**2))
+                       + np.sum(discs.inertia * discs.w**2))
+
+
+def fragment_stats(labels, m):
+    """``(<k>, <k>_m, sizes)`` of a fragment labelling: number mean and mass-weighted mean
+    fragment size [discs] (``kernels.fragments.mean_fragment_sizes``) and the sizes."""
+    sizes = np.bincount(labels)
+    k_mean, k_mass = mean_fragment_sizes(sizes, np.bincount(labels, weights=m))
+    return k_mean, k_mass, sizes
+
+
+def restitution(time, contacts, com_x, com_v):
+    """``(e, e~, V_n, t_start, t_end, note)`` from the time series (see module docstring).
+
+    All NaN if the bodies never touched; e, e~ and t_end NaN if they still touch at the
+    last sample (the contact has no end t_c yet). ``note`` says why a value is NaN ("" if
+    none is)."""
+    touching = np.flatnonzero(contacts > 0)
+    if touching.size == 0:
+        return (np.nan,) * 5 + ("bodies never touched",)
+    k0 = touching[0]
+    rel_x = com_x[:, 0] - com_x[:, 1]
+    rel_v = com_v[:, 0] - com_v[:, 1]
+    n0 = rel_x[k0] / np.linalg.norm(rel_x[k0])
+    v0n = rel_v[0] @ n0  # free flight before contact: V(0) is the initial velocity
+    if touching[-1] == time.size - 1:
+        return np.nan, np.nan, float(-v0n), float(time[k0]), np.nan, STILL_IN_CONTACT
+    k1 = touching[-1] + 1
+    n1 = rel_x[k1] / np.linalg.norm(rel_x[k1])
+    return (float(-(rel_v[k1] @ n0) / v0n), float(-(rel_v[k1] @ n1) / v0n), float(-v0n),
+            float(time[k0]), float(time[k1]), "")
+
+
+def block_mean(x, blocks=BLOCKS):
+    """Mean of a time series and its standard error from ``blocks`` block means (the
+    samples are correlated; blocks much longer than the correlation time are not)."""
+    x = np.asarray(x, dtype=np.float64)
+    parts = np.array_split(x, blocks)
+    means = np.array([p.mean() for p in parts if p.size])
+    return float(x.mean()), float(means.std(ddof=1) / np.sqrt(means.size))
