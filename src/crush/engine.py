@@ -12,7 +12,7 @@ from .kernels import neighbours as nb
 from .kernels import step as st
 from .kernels.forces import INTACT, max_overlap
 from .kernels.geometry import OPEN, make_box
-from .kernels.integrate import pack_kinematics
+from .kernels.integrate import gather_kick_drift, pack_kinematics
 from .params import ContactLaw, disc_inertia, disc_mass
 
 
@@ -87,8 +87,8 @@ class PairList:
     Buffers are grown (x1.5) when a build needs more pairs than they hold; a build never
     drops a pair. Per-pair state (tangential spring ``xi``, ``bond`` flag, rest length
     ``L0``) is carried over from the previous build. Each row lists the pairs of the bond
-    graph (every pair ever bonded, ``set_bonds``) first, up to ``bond_end[i]``, then the
-    others (``kernels.neighbours``).
+    graph (every pair ever bonded, ``set_bonds``) first, then the others
+    (``kernels.neighbours``).
     """
 
     def __init__(self, skin, box, cells_per_disc=4):
@@ -143,9 +143,8 @@ class PairList:
             self._alloc(int(1.5 * n_new) + 64)
         self.n_pairs = n_new
         self.row_ptr = row_ptr
-        self.bond_end = np.empty(n, np.int64)
         nb.fill_pairs(x, y, rad, self.skin, self.box, cell_start, cell_items, grid,
-                      row_ptr, self.pair_j, self.graph_ptr, self.graph_j, self.bond_end)
+                      row_ptr, self.pair_j, self.graph_ptr, self.graph_j)
         if old is None:
             self.xi[:] = 0.0
             self.bond[:] = 0
@@ -192,8 +191,7 @@ class PairList:
         self.graph_ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
         self.graph_j = (key % n).astype(np.int64)
         order = np.empty(self.n_pairs, np.int64)
-        nb.partition_rows(self.row_ptr, self.pair_j, self.graph_ptr, self.graph_j,
-                          self.bond_end, order)
+        nb.partition_rows(self.row_ptr, self.pair_j, self.graph_ptr, self.graph_j, order)
         for name in ("xi", "bond", "L0"):
             view = getattr(self, name)
             view[:] = view[order]
@@ -305,7 +303,7 @@ class Simulation:
     # -- kernels' argument lists ------------------------------------------------------
     def _pair_args(self):
         p = self.pairs
-        return (p.blocks, p.row_ptr, p.bond_end, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr,
+        return (p.blocks, p.row_ptr, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr,
                 p.t_pair, p.pfx, p.pfy, p.ptq_j, p.crit_n, p.crit_t)
 
     def _tail_args(self):
@@ -318,7 +316,7 @@ class Simulation:
         ``hist_dt``; 0 for a force evaluation only)."""
         p, b = self.pairs, self.breaks
         return (self.t, self._kin, self.fx, self.fy, self.tq, self.rad, self.box,
-                p.blocks, p.row_ptr, p.bond_end, p.pair_j, p.xi, p.bond, p.L0,
+                p.blocks, p.row_ptr, p.pair_j, p.xi, p.bond, p.L0,
                 p.pfx, p.pfy, p.ptq_j, p.crit_n, p.crit_t, self._law,
                 int(self.law.spring_only), self.dt, hist_dt, self.overlap_limit,
                 b.t, b.ij, b.crit, b.count, self.virial)
@@ -334,13 +332,10 @@ class Simulation:
     def _finish(self, apply_kick=True):
         """Forces at the current (drifted) positions and, unless this is the force
         evaluation at the start, the half kick that completes the step."""
-        s = self.discs
-        law, spring_only, dt, limit, *log_and_virial = self._tail_args()
-        status = st.finish_step(self.t, s.x, s.y, s.vx, s.vy, s.w, self._kin,
-                                self.fx, self.fy, self.tq, self.inv_m, self.inv_inertia, self.rad,
-                                self.box, *self._pair_args(), law, spring_only, dt,
-                                dt if apply_kick else 0.0, limit, *log_and_virial)
-        self._check(status)
+        kick_dt = self.dt if apply_kick else 0.0
+        n_deep = st._forces(*self._force_args(kick_dt))
+        gather_kick_drift(*self._integration_args(kick_dt, False))
+        self._check(st.DEEP_OVERLAP if n_deep > 0 else st.OK)
 
     def _check(self, status):
         if status == st.DEEP_OVERLAP:

@@ -46,8 +46,8 @@ class ContactLaw:
         return asdict(self)
 
     def as_array(self):
-        """The law as the kernels take it: float64 values at the indices ``LAW_INDEX``
-        names (``spring_only`` travels as its own flag)."""
+        """The law as the kernels take it: float64 values in the order of ``LAW_FIELDS``
+        (indices ``K_N`` ... ``F0_T``; ``spring_only`` travels as its own flag)."""
         return np.array([getattr(self, name) for name in LAW_FIELDS], dtype=np.float64)
 
     def restitution(self, m_i, m_j):

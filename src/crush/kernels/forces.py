@@ -157,7 +157,7 @@ def _one_pair(i, j, p, ki, kj, rad, sheared, lx, ly, offset, jump, xi, bond, L0,
 
 
 @njit(parallel=True, cache=True, fastmath=_FAST)
-def pair_forces(kin, rad, blocks, row_ptr, bond_end, pair_j, xi, bond, L0,
+def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
                 k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
                 fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial):
     """Forces of every listed pair (``pair_force``), summed onto the discs.
@@ -169,8 +169,8 @@ def pair_forces(kin, rad, blocks, row_ptr, bond_end, pair_j, xi, bond, L0,
     dashpot); column 7 the spin w [sqrt(k_n/m)] at t - dt/2; radii ``rad`` [d]; CSR
     pair list; per-pair
     state ``xi`` (tangential spring displacement along t [d], updated in place); each row
-    lists the bond graph's pairs first, up to ``bond_end[i]``, and is run as two loops
-    (bonds, then the rest), so that neither loop branches on the kind of pair; ``bond``
+    lists the bond graph's pairs first (``kernels.neighbours``), so that the bonded/contact
+    branch changes once per row; ``bond``
     (1 intact, 0 none; set to -1 when it breaks here) and ``L0`` (rest length [d]).
     Parameters in reduced units; ``spring_only`` 1 to test eq. 1 on the spring forces
     alone; ``dt`` the step [sqrt(m/k_n)] (window of the contact average), ``hist_dt`` the

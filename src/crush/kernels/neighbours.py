@@ -4,13 +4,12 @@ Pairs are stored once, ``i < j``, row ``i`` of a CSR structure:
 ``pair_j[row_ptr[i]:row_ptr[i+1]]``. A pair is listed while
 ``|r_ij| < (d_i + d_j)/2 + skin``. Each row holds first the pairs of the bond graph (the
 pairs ever bonded, given as a CSR ``graph_ptr, graph_j`` with sorted rows; intact or
-broken), then the others, each part sorted by j; ``bond_end[i]`` is where the row's graph
-part ends. The force kernel runs the two parts as two loops, so that neither loop branches
-on the pair's kind, and the order of every sum depends on the bond graph and the positions
-only, never on when the list was built. The caller owns the buffers: ``count_pairs``
-reports how many pairs there are, the caller grows ``pair_j`` if needed and then
-``fill_pairs`` writes them; nothing is ever dropped. Per-pair state (tangential spring,
-bond) survives a rebuild through ``carry_pair_state``.
+broken), then the others, each part sorted by j. The force kernel's bonded/contact
+branch thus changes once per row instead of at random, and the order of every sum depends
+on the bond graph and the positions only, never on when the list was built. The caller
+owns the buffers: ``count_pairs`` reports how many pairs there are, the caller grows
+``pair_j`` if needed and then ``fill_pairs`` writes them; nothing is ever dropped.
+Per-pair state (tangential spring, bond) survives a rebuild through ``carry_pair_state``.
 """
 
 import numpy as np
@@ -127,7 +126,7 @@ def count_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, counts):
 
 @njit(parallel=True, cache=True)
 def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair_j,
-               graph_ptr, graph_j, bond_end):
+               graph_ptr, graph_j):
     """Write the partners of each disc into its row of ``pair_j``: the bond graph's pairs
     first, then the others, each part sorted by j (``partition_rows``)."""
     n = x.size
@@ -142,7 +141,7 @@ def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair
                 if j > i and _listed(i, j, x, y, rad, skin, box):
                     pair_j[p] = j
                     p += 1
-        bond_end[i] = _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, no_order)
+        _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, no_order)
 
 
 @njit(inline="always", cache=True)
@@ -157,8 +156,7 @@ def _in_graph(i, j, graph_ptr, graph_j):
 def _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, order):
     """Sort row i of ``pair_j`` with the bond graph's pairs first, each part by j
     (insertion sort on the key (not in graph, j) of the short row), moving the entries of
-    ``order`` along with their pairs unless it is empty; return where the graph part
-    ends."""
+    ``order`` along with their pairs unless it is empty."""
     lo, hi = row_ptr[i], row_ptr[i + 1]
     n = graph_ptr.size - 1
     carry = order.size > 0
@@ -178,21 +176,17 @@ def _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, order):
         pair_j[b + 1] = v
         if carry:
             order[b + 1] = ov
-    end = lo
-    while end < hi and _in_graph(i, pair_j[end], graph_ptr, graph_j):
-        end += 1
-    return end
 
 
 @njit(cache=True)
-def partition_rows(row_ptr, pair_j, graph_ptr, graph_j, bond_end, order):
+def partition_rows(row_ptr, pair_j, graph_ptr, graph_j, order):
     """Reorder every row as ``fill_pairs`` does (graph pairs first) after the graph has
     changed; ``order`` (length n_pairs) receives the old index of each pair's new slot,
     so that the caller can permute its per-pair state the same way."""
     for p in range(order.size):
         order[p] = p
     for i in range(row_ptr.size - 1):
-        bond_end[i] = _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, order)
+        _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, order)
 
 
 @njit(parallel=True, cache=True)

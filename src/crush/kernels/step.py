@@ -1,8 +1,9 @@
 """The time-step loop, compiled so that a run of steps costs no Python per step.
 
 ``advance`` runs up to ``n`` steps and returns early, with a status, when the caller has
-work to do: rebuild the neighbour list (positions already drifted; the caller rebuilds and
-calls ``finish_step``) or stop on a blow-up. Broken bonds are recorded here, in order of
+work to do: rebuild the neighbour list (positions already drifted; the caller rebuilds,
+evaluates the forces with ``_forces`` and closes the step with
+``integrate.gather_kick_drift``) or stop on a blow-up. Broken bonds are recorded here, in order of
 pair index, into a log whose capacity is the number of bonds (a bond breaks once).
 """
 
@@ -22,7 +23,7 @@ DEEP_OVERLAP = 3  # an overlap beyond the limit
 
 @njit(cache=True)
 def _forces(t, kin, fx, fy, tq, rad, box,
-            blocks, row_ptr, bond_end, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
+            blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
             law, spring_only, dt, hist_dt, overlap_limit, log_t, log_ij, log_c, log_n,
             virial):
     """Pair forces at the drifted positions (time ``t``) and bond-break bookkeeping.
@@ -33,7 +34,7 @@ def _forces(t, kin, fx, fy, tq, rad, box,
     ``log_n[0]`` the number recorded so far. Returns the number of too-deep overlaps.
     """
     n_broken, n_deep = pair_forces(
-        kin, rad, blocks, row_ptr, bond_end, pair_j, xi, bond, L0,
+        kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
         law[K_N], law[ETA_N], law[K_T], law[ETA_T], law[MU], law[F0_N], law[F0_T],
         spring_only, dt, hist_dt,
         box,
@@ -55,25 +56,9 @@ def _forces(t, kin, fx, fy, tq, rad, box,
 
 
 @njit(cache=True)
-def finish_step(t, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, box,
-                blocks, row_ptr, bond_end, pair_j, xi, bond, L0, t_ptr, t_pair,
-                pfx, pfy, ptq_j, crit_n, crit_t,
-                law, spring_only, dt, kick_dt, overlap_limit, log_t, log_ij, log_c, log_n,
-                virial):
-    """Forces at the drifted positions and the closing half kick (of ``kick_dt``; 0 for
-    the force evaluation at the start of a run). Returns a status code."""
-    n_deep = _forces(t, kin, fx, fy, tq, rad, box, blocks, row_ptr, bond_end, pair_j, xi,
-                     bond, L0, pfx, pfy, ptq_j, crit_n, crit_t, law, spring_only, dt, kick_dt,
-                     overlap_limit, log_t, log_ij, log_c, log_n, virial)
-    gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, kick_dt, box,
-                      t_ptr, t_pair, pfx, pfy, ptq_j, False, x, y, 0.0, 0.0, kin)
-    return DEEP_OVERLAP if n_deep > 0 else OK
-
-
-@njit(cache=True)
 def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, box,
             x_ref, y_ref, half_skin, speed_limit,
-            blocks, row_ptr, bond_end, pair_j, xi, bond, L0, t_ptr, t_pair,
+            blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
             pfx, pfy, ptq_j, crit_n, crit_t,
             law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n, virial):
     """Run up to ``n`` steps from time ``t0``. Returns ``(steps_completed, status)``.
@@ -81,7 +66,8 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
     A Lees-Edwards image offset (box kind 2) advances with each step, before the drift.
 
     On ``REBUILD`` the positions of step ``steps_completed + 1`` are drifted but its forces
-    are not computed: rebuild the list, then call ``finish_step``. On ``BAD_STATE`` the
+    are not computed: rebuild the list, then finish the step (``_forces``, then
+    ``gather_kick_drift`` without the next drift). On ``BAD_STATE`` the
     state is left as drifted; on ``DEEP_OVERLAP`` the step is complete.
     """
     if n <= 0:
@@ -95,7 +81,7 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
         if n_moved > 0:
             return s, REBUILD
         n_deep = _forces(t0 + (s + 1) * dt, kin, fx, fy, tq, rad, box,
-                         blocks, row_ptr, bond_end, pair_j, xi, bond, L0, pfx, pfy, ptq_j,
+                         blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j,
                          crit_n, crit_t,
                          law, spring_only, dt, dt, overlap_limit, log_t, log_ij, log_c,
                          log_n, virial)
