@@ -10,7 +10,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from .params import ContactLaw, stable_dt_limit
+from .params import ContactLaw, check_time_step
 
 #: the schema: every key's type, range, default and meaning
 SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
@@ -119,14 +119,9 @@ def check(config, schema_path=SCHEMA):
         )
     fill_defaults(config, schema)
 
-    errors = []
     coll = config["collision"]
-    limit = stable_dt_limit(ContactLaw(**config["physics"]))
-    if coll["dt"] >= limit:
-        errors.append(
-            f"config key 'collision.dt' = {coll['dt']:g}: at or beyond the engine's stable "
-            f"limit {limit:.4g} sqrt(m/k_n) for this physics (crush.params.stable_dt_limit)"
-        )
+    law = ContactLaw(**config["physics"])
+    errors = time_step_errors("collision.dt", coll["dt"], law)
     for key in ("V", "b"):
         labels = [label(x) for x in coll[key]]
         if len(set(labels)) != len(labels):
@@ -161,7 +156,7 @@ def check(config, schema_path=SCHEMA):
         errors.append(
             f"config key 'fig2.b' = {fig2['b']:g} is not one of collision.b = {coll['b']}"
         )
-    errors += shear_config_errors(config, limit)
+    errors += shear_config_errors(config, law)
     if errors:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))
     return config
@@ -172,15 +167,20 @@ def rate_label(lg):
     return f"1e{lg:g}"
 
 
-def shear_config_errors(config, dt_limit):
+def time_step_errors(key, dt, law):
+    """``[message]`` naming the config ``key`` if ``dt`` is not a stable time step for
+    ``law`` (``params.check_time_step``), else ``[]``."""
+    try:
+        check_time_step(dt, law)
+    except ValueError as err:
+        return [f"config key {key!r} = {dt:g}: {err}"]
+    return []
+
+
+def shear_config_errors(config, law):
     """The checks of the shear, fig5 and fig6 sections that the schema cannot express."""
-    errors = []
     sh, fig5, fig6 = config["shear"], config["fig5"], config["fig6"]
-    if sh["dt"] >= dt_limit:
-        errors.append(
-            f"config key 'shear.dt' = {sh['dt']:g}: at or beyond the engine's stable "
-            f"limit {dt_limit:.4g} sqrt(m/k_n) for this physics"
-        )
+    errors = time_step_errors("shear.dt", sh["dt"], law)
     rates = sh["rates_log10"] + [fig5["rate_log10"]]
     if len({rate_label(x) for x in rates}) != len(set(rates)):
         errors.append(
