@@ -136,8 +136,10 @@ def bench_shear_setup(m, n, cache, seed=0):
 
 
 def shear_sample_every(rate):
-    """Steps between two observations of a shear run at ``rate`` (as ``run_shear``)."""
-    return max(1, int(round(SHEAR_SAMPLE_STRAIN / rate / PRODUCTION_DT)))
+    """Steps between two observations of the shear workload at ``rate``."""
+    from .shear import sample_every
+
+    return sample_every(SHEAR_SAMPLE_STRAIN, rate, PRODUCTION_DT)
 
 
 def time_shear(start, rate, steps, threads):

@@ -226,6 +226,12 @@ def _snapshot(sim, rate):
     return (rate * sim.t, sim.discs.x.copy(), sim.discs.y.copy(), labels)
 
 
+def sample_every(sample_strain, rate, dt):
+    """Steps between two observations of a run at ``rate`` [sqrt(k_n/m)] observed every
+    ``sample_strain`` of strain with time step ``dt`` [sqrt(m/k_n)] (at least 1)."""
+    return max(1, int(round(sample_strain / rate / dt)))
+
+
 def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCTION_DT,
               sample_strain=0.01, snapshot_strains=(), springs=None, restart=None,
               checkpoint=None, checkpoint_every_s=600.0, progress=None):
@@ -246,7 +252,7 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     if any(not 0 <= g <= strain_end for g in snapshot_strains):
         raise ValueError(f"snapshot strains {list(snapshot_strains)} must lie in "
                          f"[0, strain_end = {strain_end:g}]")
-    every = max(1, int(round(sample_strain / rate / dt)))
+    every = sample_every(sample_strain, rate, dt)
     total = int(np.ceil(strain_end / rate / dt))
     snap_steps = sorted({min(total, int(round(g / rate / dt))) for g in snapshot_strains})
     if restart is None:
