@@ -35,8 +35,8 @@ def test_running_mean_is_centred_and_shrinks_at_the_ends():
 
 
 def _run(strain, pxy, k):
-    return xr.Dataset({"strain": ("time", strain), "P_xy": ("time", pxy),
-                       "k_mean": ("time", k), "k_mass": ("time", 2 * k)})
+    return xr.Dataset({"strain": ("t", strain), "P_xy": ("t", pxy),
+                       "k_mean": ("t", k), "k_mass": ("t", 2 * k)})
 
 
 def test_shear_means_average_samples_then_smooth():

@@ -42,13 +42,17 @@ def test_round_trip(tmp_path):
 
     for name in ds.variables:
         np.testing.assert_array_equal(back[name].values, ds[name].values)
-        assert back[name].dtype == ds[name].dtype, name
+        # integers come back as int32 (CF 1.8 has no int64), floats as they were
+        want = np.int32 if ds[name].dtype.kind in "iu" else ds[name].dtype
+        assert back[name].dtype == want, name
         assert back[name].attrs["units"] == ds[name].attrs["units"]
         assert back[name].attrs["long_name"] == ds[name].attrs["long_name"]
     assert back["x"].dtype == np.float64
     for name in ("x", "bonds", "diameter"):
         assert back[name].encoding["zlib"] is True, name
         assert back[name].encoding["complevel"] == 4, name
+    for name in back.dims:
+        assert "_FillValue" not in back[name].encoding, name
 
     attrs = back.attrs
     assert attrs["Conventions"] == "CF-1.8"
@@ -136,3 +140,9 @@ def test_git_commit():
     commit = io.git_commit()
     assert isinstance(commit, str) and commit
     assert commit == "unknown" or len(commit.removesuffix("+dirty")) == 40
+
+
+def test_integers_beyond_int32_are_refused(tmp_path):
+    ds = xr.Dataset({"n": ((), np.int64(2**40), {"units": "1", "long_name": "a large count"})})
+    with pytest.raises(ValueError, match="outside int32"):
+        io.write_dataset(ds, tmp_path / "big.nc", CONFIG, seed=1, step="test")

@@ -145,5 +145,5 @@ def test_higher_rate_breaks_more(system):
     assert fast.k_mean[-1] < slow.k_mean[-1] < slow.k_mean[0]
     assert fast.n_bond[-1] < slow.n_bond[-1]
     for ds in (fast, slow):
-        assert ds.P_xy.attrs["units"] == "k_n" and np.all(np.isfinite(ds.P_xy))
+        assert ds.P_xy.attrs["reduced_units"] == "k_n" and np.all(np.isfinite(ds.P_xy))
         assert float(ds.P_xy[1:].mean()) < 0  # compression-positive convention: P_xy < 0

@@ -7,6 +7,7 @@ a temporary directory, so that results/ of the checkout never enters a test.
 """
 
 import copy
+import json
 import shutil
 import subprocess
 import sys
@@ -19,6 +20,8 @@ import pandas as pd
 import pytest
 import xarray as xr
 import yaml
+
+from crush.datasets import REDUCED_UNITS
 
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW_FILES = ("Snakefile", "workflow", "config")
@@ -318,6 +321,32 @@ def test_e2e_netcdf_units_and_provenance(e2e):
         assert float(ds.V) == v and float(ds.b) == b
 
 
+def cf_errors(path, out):
+    """The CF 1.8 errors (high priority) the IOOS compliance checker finds in ``path``."""
+    checker = Path(sys.executable).with_name("compliance-checker")
+    subprocess.run([str(checker), "--test=cf:1.8", "--format=json_new", "-o", str(out),
+                    str(path)], capture_output=True, text=True, timeout=300)
+    report = json.loads(out.read_text())[str(path)]["cf:1.8"]
+    return [m for item in report["high_priorities"] for m in item["msgs"]]
+
+
+def test_e2e_outputs_pass_the_cf_checker(e2e, tmp_path):
+    """One output of every stage that writes NetCDF passes CF 1.8 with no errors: int32
+    integers, no fill value on coordinates, UDUNITS-valid units (the reduced unit in
+    ``reduced_units``)."""
+    work, _, _, _ = e2e
+    res = work / "results"
+    stages = ["place", "relax", "bond", "collision", "shear/grains", "shear/setup",
+              "shear/runs"]
+    for k, stage in enumerate(stages):
+        path = sorted((res / stage).rglob("*.nc"))[0]
+        assert cf_errors(path, tmp_path / f"{k}.json") == [], path
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            for name, var in ds.variables.items():
+                assert var.attrs["units"] == "1", (path.name, name)
+                assert var.attrs["reduced_units"] in REDUCED_UNITS, (path.name, name)
+
+
 def shear_grid(cfg):
     sh, fig5 = cfg["shear"], cfg["fig5"]
     runs = {(n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(sh["samples"])}
@@ -344,7 +373,7 @@ def test_e2e_shear_run_provenance_and_series(e2e):
         assert "shear_setup:" in history[-2] and "shear_run:" in history[-1]
         assert float(ds.gamma_dot) == pytest.approx(10 ** fig5["rate_log10"], rel=1e-12)
         assert float(ds.strain[0]) == 0.0 and float(ds.strain[-1]) >= sh["strain_end"]
-        assert ds.P_xy.attrs["units"] == "k_n"
+        assert ds.P_xy.attrs["reduced_units"] == "k_n"
         assert "shear stress is -P_xy" in ds.P_xy.attrs["long_name"]
         assert ds["snapshot_strain"].values == pytest.approx(sh["snapshot_strains"], abs=1e-3)
         assert int(ds.n_particles) == sh["M"] and ds.sizes["disc"] == sh["M"] * fig5["N"]

@@ -208,7 +208,7 @@ def shear_means(runs, smooth_strain=0.0):
     (running mean over ``smooth_strain`` of strain, after the sample mean), <k> and
     mass-weighted <k>, with ``n_samples``. The runs share their sampling grid; a longer
     run is cut to the shortest."""
-    n = min(ds.sizes["time"] for ds in runs)
+    n = min(ds.sizes["t"] for ds in runs)
     strain = runs[0].strain.values[:n]
     for ds in runs[1:]:
         if not np.allclose(ds.strain.values[:n], strain, rtol=1e-12, atol=1e-15):

@@ -164,7 +164,7 @@ def time_shear(start, rate, steps, threads):
         t0 = time.perf_counter()
         ds = run(steps)
         best = min(best, time.perf_counter() - t0)
-    done = int(round(float(ds["time"][-1]) / PRODUCTION_DT))
+    done = int(round(float(ds["t"][-1]) / PRODUCTION_DT))
     return discs.n * done / best, done
 
 

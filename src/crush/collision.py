@@ -20,12 +20,11 @@ the output reports (``reached_t_max = 1``).
 """
 
 import numpy as np
-import xarray as xr
 
-from .datasets import variable as var
+from .datasets import collision_dataset
 from .engine import Discs, Simulation
 from .kernels.fragments import label_fragments
-from .observables import elastic_state, restitution
+from .observables import elastic_state
 from .packing import Packing
 from .params import PRODUCTION_DT, ContactLaw, disc_mass
 
@@ -158,7 +157,8 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         snapshot()
     if progress is not None:
         progress.done(sim.t, st["n_bond"])
-    return _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, reached_t_max, touched)
+    return collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, reached_t_max,
+                             touched)
 
 
 def overlap_limit(V):
@@ -166,88 +166,3 @@ def overlap_limit(V):
     blow-up: the engine's 0.1 d, or ``OVERLAP_PER_SPEED V`` d at speeds where the impact
     itself presses discs that deep (V > 0.04; unit m = k_n = 1)."""
     return max(0.1, OVERLAP_PER_SPEED * V)
-
-
-def _dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, reached_t_max, touched):
-    discs = sim.discs
-    time = np.array(series["time"])
-    com_x = np.array(series["com_x"])  # (time, body, xy)
-    com_v = np.array(series["com_v"])
-    contacts = np.array(series["contacts"])
-    kinetic = np.array(series["kinetic"])
-    stored = np.array(series["bond_e"]) + np.array(series["contact_e"])
-    e, e_tilde, v_n, t0, t1, note = restitution(time, contacts, com_x, com_v)
-    undefined = {"comment": note} if note else {}
-    n_bond = np.array(series["n_bond"])
-    bt, bij, bcrit = sim.breaks.records()
-
-    data = {
-        "time": var("time", time, "sqrt(m/k_n)", "time"),
-        "n_bond": var("time", n_bond, "1", "number of intact bonds N_bond"),
-        "contacts_between_bodies": var("time", contacts, "1",
-                                       "touching disc pairs with one disc from each body"),
-        "com_x": var(("time", "body"), com_x[:, :, 0], "d", "centre of mass x of the body"),
-        "com_y": var(("time", "body"), com_x[:, :, 1], "d", "centre of mass y of the body"),
-        "com_vx": var(("time", "body"), com_v[:, :, 0], "d sqrt(k_n/m)",
-                      "centre-of-mass velocity x of the body"),
-        "com_vy": var(("time", "body"), com_v[:, :, 1], "d sqrt(k_n/m)",
-                      "centre-of-mass velocity y of the body"),
-        "kinetic_energy": var("time", kinetic, "k_n d^2",
-                              "kinetic energy, translational and rotational"),
-        "bond_energy": var("time", np.array(series["bond_e"]), "k_n d^2",
-                           "elastic energy stored in intact bonds"),
-        "contact_energy": var("time", np.array(series["contact_e"]), "k_n d^2",
-                              "elastic energy stored in contacts"),
-        "dissipated_energy": var("time", e0 - kinetic - stored, "k_n d^2",
-                                 "energy dissipated (dashpots, friction, broken bonds' springs)"),
-        "diameter": var("disc", discs.d, "d", "disc diameter"),
-        "body": var("disc", discs.body, "1", "crushable particle of the disc (0 = A, 1 = B)"),
-        "bonds_initial": var("disc", bonds0, "1", "bonds of the disc at the start"),
-        "snapshot_time": var("snapshot", np.array([s[0] for s in snaps]), "sqrt(m/k_n)",
-                             "time of the snapshot"),
-        "snap_x": var(("snapshot", "disc"), np.array([s[1] for s in snaps]).reshape(-1, discs.n),
-                      "d", "disc centre x"),
-        "snap_y": var(("snapshot", "disc"), np.array([s[2] for s in snaps]).reshape(-1, discs.n),
-                      "d", "disc centre y"),
-        "fragment": var(("snapshot", "disc"), np.array([s[3] for s in snaps]).reshape(-1, discs.n),
-                        "1", "fragment label (connected component of intact bonds)"),
-        "bonds_lost": var(("snapshot", "disc"),
-                          np.array([s[4] for s in snaps]).reshape(-1, discs.n),
-                          "1", "bonds of the disc broken since the start"),
-        "break_time": var("broken", bt.copy(), "sqrt(m/k_n)", "time the bond broke"),
-        "break_i": var("broken", bij[:, 0].copy(), "1", "first disc of the broken bond"),
-        "break_j": var("broken", bij[:, 1].copy(), "1", "second disc of the broken bond"),
-        "break_normal": var("broken", bcrit[:, 0].copy(), "1",
-                            "normal term -F_n/F0_n of eq. 1 at breaking"),
-        "break_tangential": var("broken", bcrit[:, 1].copy(), "1",
-                                "tangential term |F_t|/F0_t of eq. 1 at breaking"),
-        # scalars
-        "N": var((), n_per_body, "1", "constituent discs per crushable particle"),
-        "V": var((), V, "d sqrt(k_n/m)", "relative speed of the centres of mass at the start"),
-        "b": var((), b, "D", "impact parameter in units of the particle diameter D"),
-        "D": var((), big_d, "d", "particle diameter D"),
-        "dt": var((), sim.dt, "sqrt(m/k_n)", "time step"),
-        "n_bond_initial": var((), int(n_bond[0]), "1", "intact bonds at the start"),
-        "n_bond_final": var((), int(n_bond[-1]), "1", "intact bonds at the end"),
-        "broken_fraction": var((), (n_bond[0] - n_bond[-1]) / n_bond[0], "1",
-                               "broken fraction (N_bond_ini - N_bond_fin) / N_bond_ini"),
-        "bonds_per_disc_initial": var((), n_bond[0] / discs.n, "1", "N_bond/N at the start"),
-        "V_n": var((), v_n, "d sqrt(k_n/m)", "normal impact speed -V(0).n(0)"),
-        "e": var((), e, "1", "macroscopic restitution -V(t_c).n(0) / V(0).n(0)",
-                 **undefined),
-        "e_tilde": var((), e_tilde, "1", "modified restitution -V(t_c).n(t_c) / V(0).n(0)",
-                       **undefined),
-        "t_contact_start": var((), t0, "sqrt(m/k_n)", "first inter-body contact"),
-        "t_contact_end": var((), t1, "sqrt(m/k_n)", "end of the last inter-body contact",
-                             **undefined),
-        "in_contact_at_end": var((), int(contacts[-1] > 0), "1",
-                                 "1 if the bodies still touch at the end of the run "
-                                 "(then e, e~ and t_contact_end are undefined, NaN)"),
-        "energy_initial": var((), e0, "k_n d^2", "total mechanical energy at the start"),
-        "energy_final": var((), kinetic[-1] + stored[-1], "k_n d^2",
-                            "kinetic plus stored elastic energy at the end"),
-        "reached_t_max": var((), int(reached_t_max), "1",
-                             "1 if the run stopped at t_max before its end condition"),
-        "touched": var((), int(touched), "1", "1 if the bodies came into contact"),
-    }
-    return xr.Dataset(data, attrs={"title": "crush: two-body collision of crushable particles"})

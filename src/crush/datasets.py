@@ -1,4 +1,5 @@
-"""xarray views of the factory's products, with units and long names on every variable.
+"""The datasets of every stage, with units and long names on every variable: the
+factory's products, the shear setup, a collision run and a shear run.
 
 ``crush.io.write_dataset`` adds provenance and writes them; the readers turn a file back
 into the objects the engine uses.
@@ -7,13 +8,33 @@ into the objects the engine uses.
 import numpy as np
 import xarray as xr
 
+from .kernels.fragments import label_fragments
+from .observables import fragment_stats, restitution
 from .packing import Packing, bonds_per_disc_by_layer
+
+#: the reduced units a variable can be measured in (``docs/model.md``, Units)
+REDUCED_UNITS = ("1", "d", "D", "sqrt(m/k_n)", "sqrt(k_n/m)", "d sqrt(k_n/m)", "k_n",
+                 "k_n d", "k_n d^2")
 
 
 def variable(dims, data, units, long_name, **extra):
-    """An ``xr.Variable`` with its ``units`` and ``long_name`` (and any other attributes):
-    the one way the package builds the variables of its outputs."""
-    return xr.Variable(dims, data, {"units": units, "long_name": long_name, **extra})
+    """An ``xr.Variable`` with its ``long_name`` (and any other attributes), measured in
+    the reduced unit ``units`` (one of ``REDUCED_UNITS``): the one way the package builds
+    the variables of its outputs.
+
+    The stored number is a pure number of that unit, so the CF ``units`` attribute is
+    ``"1"`` (what UDUNITS can parse; ``d`` would read as days) and the reduced unit is in
+    the attribute ``reduced_units``."""
+    if units not in REDUCED_UNITS:
+        raise ValueError(f"{long_name}: unit {units!r} is not one of {REDUCED_UNITS}")
+    return xr.Variable(dims, data, {"units": "1", "reduced_units": units,
+                                    "long_name": long_name, **extra})
+
+
+def _frames(snaps, k, n):
+    """Field ``k`` of every snapshot tuple stacked as a (snapshot, disc) array of ``n``
+    discs."""
+    return np.array([snap[k] for snap in snaps]).reshape(len(snaps), n)
 
 
 def packing_dataset(p: Packing, stage, info=None):
@@ -128,3 +149,136 @@ def read_shear_setup(ds):
     springs = (ds["spring_i"].values.astype(np.int64), ds["spring_j"].values.astype(np.int64),
                ds["spring_xi"].values.astype(np.float64))
     return discs, read_bonds(ds), springs, float(ds["L"])
+
+
+def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, reached_t_max,
+                      touched):
+    """Dataset of a two-body collision (``crush.collision.run_collision``): its time
+    series, snapshots, broken-bond log and derived scalars."""
+    discs = sim.discs
+    time = np.array(series["time"])
+    com_x = np.array(series["com_x"])  # (time, body, xy)
+    com_v = np.array(series["com_v"])
+    contacts = np.array(series["contacts"])
+    kinetic = np.array(series["kinetic"])
+    stored = np.array(series["bond_e"]) + np.array(series["contact_e"])
+    e, e_tilde, v_n, t0, t1, note = restitution(time, contacts, com_x, com_v)
+    undefined = {"comment": note} if note else {}
+    n_bond = np.array(series["n_bond"])
+    bt, bij, bcrit = sim.breaks.records()
+
+    data = {
+        "t": variable("t", time, "sqrt(m/k_n)", "time of the sample"),
+        "n_bond": variable("t", n_bond, "1", "number of intact bonds N_bond"),
+        "contacts_between_bodies": variable("t", contacts, "1",
+                                       "touching disc pairs with one disc from each body"),
+        "com_x": variable(("t", "body"), com_x[:, :, 0], "d", "centre of mass x of the body"),
+        "com_y": variable(("t", "body"), com_x[:, :, 1], "d", "centre of mass y of the body"),
+        "com_vx": variable(("t", "body"), com_v[:, :, 0], "d sqrt(k_n/m)",
+                      "centre-of-mass velocity x of the body"),
+        "com_vy": variable(("t", "body"), com_v[:, :, 1], "d sqrt(k_n/m)",
+                      "centre-of-mass velocity y of the body"),
+        "kinetic_energy": variable("t", kinetic, "k_n d^2",
+                              "kinetic energy, translational and rotational"),
+        "bond_energy": variable("t", np.array(series["bond_e"]), "k_n d^2",
+                           "elastic energy stored in intact bonds"),
+        "contact_energy": variable("t", np.array(series["contact_e"]), "k_n d^2",
+                              "elastic energy stored in contacts"),
+        "dissipated_energy": variable("t", e0 - kinetic - stored, "k_n d^2",
+                                 "energy dissipated (dashpots, friction, broken bonds' springs)"),
+        "diameter": variable("disc", discs.d, "d", "disc diameter"),
+        "body": variable("disc", discs.body, "1", "crushable particle of the disc (0 = A, 1 = B)"),
+        "bonds_initial": variable("disc", bonds0, "1", "bonds of the disc at the start"),
+        "snapshot_time": variable("snapshot", np.array([s[0] for s in snaps]), "sqrt(m/k_n)",
+                             "time of the snapshot"),
+        "snap_x": variable(("snapshot", "disc"), _frames(snaps, 1, discs.n),
+                      "d", "disc centre x"),
+        "snap_y": variable(("snapshot", "disc"), _frames(snaps, 2, discs.n),
+                      "d", "disc centre y"),
+        "fragment": variable(("snapshot", "disc"), _frames(snaps, 3, discs.n),
+                        "1", "fragment label (connected component of intact bonds)"),
+        "bonds_lost": variable(("snapshot", "disc"), _frames(snaps, 4, discs.n),
+                          "1", "bonds of the disc broken since the start"),
+        "break_time": variable("broken", bt.copy(), "sqrt(m/k_n)", "time the bond broke"),
+        "break_i": variable("broken", bij[:, 0].copy(), "1", "first disc of the broken bond"),
+        "break_j": variable("broken", bij[:, 1].copy(), "1", "second disc of the broken bond"),
+        "break_normal": variable("broken", bcrit[:, 0].copy(), "1",
+                            "normal term -F_n/F0_n of eq. 1 at breaking"),
+        "break_tangential": variable("broken", bcrit[:, 1].copy(), "1",
+                                "tangential term |F_t|/F0_t of eq. 1 at breaking"),
+        # scalars
+        "N": variable((), n_per_body, "1", "constituent discs per crushable particle"),
+        "V": variable((), V, "d sqrt(k_n/m)", "relative speed of the centres of mass at the start"),
+        "b": variable((), b, "D", "impact parameter in units of the particle diameter D"),
+        "D": variable((), big_d, "d", "particle diameter D"),
+        "dt": variable((), sim.dt, "sqrt(m/k_n)", "time step"),
+        "n_bond_initial": variable((), int(n_bond[0]), "1", "intact bonds at the start"),
+        "n_bond_final": variable((), int(n_bond[-1]), "1", "intact bonds at the end"),
+        "broken_fraction": variable((), (n_bond[0] - n_bond[-1]) / n_bond[0], "1",
+                               "broken fraction (N_bond_ini - N_bond_fin) / N_bond_ini"),
+        "bonds_per_disc_initial": variable((), n_bond[0] / discs.n, "1", "N_bond/N at the start"),
+        "V_n": variable((), v_n, "d sqrt(k_n/m)", "normal impact speed -V(0).n(0)"),
+        "e": variable((), e, "1", "macroscopic restitution -V(t_c).n(0) / V(0).n(0)",
+                 **undefined),
+        "e_tilde": variable((), e_tilde, "1", "modified restitution -V(t_c).n(t_c) / V(0).n(0)",
+                       **undefined),
+        "t_contact_start": variable((), t0, "sqrt(m/k_n)", "first inter-body contact"),
+        "t_contact_end": variable((), t1, "sqrt(m/k_n)", "end of the last inter-body contact",
+                             **undefined),
+        "in_contact_at_end": variable((), int(contacts[-1] > 0), "1",
+                                 "1 if the bodies still touch at the end of the run "
+                                 "(then e, e~ and t_contact_end are undefined, NaN)"),
+        "energy_initial": variable((), e0, "k_n d^2", "total mechanical energy at the start"),
+        "energy_final": variable((), kinetic[-1] + stored[-1], "k_n d^2",
+                            "kinetic plus stored elastic energy at the end"),
+        "reached_t_max": variable((), int(reached_t_max), "1",
+                             "1 if the run stopped at t_max before its end condition"),
+        "touched": variable((), int(touched), "1", "1 if the bodies came into contact"),
+    }
+    return xr.Dataset(data, attrs={"title": "crush: two-body collision of crushable particles"})
+
+
+def shear_dataset(sim, series, snaps, side, rate):
+    """Dataset of a shear run (``crush.shear.run_shear``): the time series of ``observe``,
+    the snapshots and the fragment sizes at the end."""
+    s = sim.discs
+    bi, bj, _ = sim.pairs.bonds()
+    labels, _ = label_fragments(s.n, bi, bj)
+    _, _, sizes = fragment_stats(labels, s.m)
+    hist = np.bincount(sizes)
+
+    def col(k):
+        return np.array([row[k] for row in series])
+
+    data = {
+        "strain": variable("t", col("strain"), "1", "shear strain gamma_dot t"),
+        "t": variable("t", col("strain") / rate, "sqrt(m/k_n)", "time of the sample"),
+        "P_xy": variable("t", col("P_xy"), "k_n", "pressure tensor P_xy (compression "
+                    "positive; shear stress is -P_xy)"),
+        "P": variable("t", col("P"), "k_n", "pressure (P_xx + P_yy)/2"),
+        "kinetic_energy": variable("t", col("kinetic"), "k_n d^2",
+                              "kinetic energy relative to the linear profile"),
+        "n_bond": variable("t", col("n_bond"), "1", "intact bonds N_bond"),
+        "k_mean": variable("t", col("k_mean"), "1", "number mean fragment size <k> [discs]"),
+        "k_mass": variable("t", col("k_mass"), "1", "mass-weighted mean fragment size [discs]"),
+        "fragment_size": variable("size", np.arange(hist.size), "1", "fragment size k [discs]"),
+        "fragment_count": variable("size", hist, "1", "number of fragments of size k at the end"),
+        "diameter": variable("disc", s.d, "d", "disc diameter"),
+        "body": variable("disc", s.body, "1", "crushable particle the disc was built into"),
+        "snapshot_strain": variable("snapshot", np.array([x[0] for x in snaps]), "1",
+                               "strain of the snapshot"),
+        "snap_x": variable(("snapshot", "disc"), _frames(snaps, 1, s.n),
+                      "d", "disc centre x"),
+        "snap_y": variable(("snapshot", "disc"), _frames(snaps, 2, s.n),
+                      "d", "disc centre y"),
+        "fragment": variable(("snapshot", "disc"), _frames(snaps, 3, s.n),
+                        "1", "fragment label"),
+        "L": variable((), side, "d", "side of the periodic square box"),
+        "gamma_dot": variable((), rate, "sqrt(k_n/m)", "shear rate"),
+        "dt": variable((), sim.dt, "sqrt(m/k_n)", "time step"),
+        "n_particles": variable((), int(s.body.max()) + 1, "1", "crushable particles M"),
+        "N": variable((), s.n // (int(s.body.max()) + 1), "1", "constituents per particle"),
+        "phi": variable((), float(np.sum(s.d**2) * np.pi / 4 / side**2), "1",
+                   "area fraction of the discs"),
+    }
+    return xr.Dataset(data, attrs={"title": "crush: crushable particles under shear"})

@@ -91,10 +91,10 @@ def fig2(datasets):
         speeds = sorted(groups[b])
         for k, v in enumerate(speeds):
             runs = groups[b][v]
-            t_end = max(float(r.time[-1]) for r in runs)
+            t_end = max(float(r.t[-1]) for r in runs)
             grid = np.linspace(0.0, t_end, 400)
             # a run that stopped early keeps its final bond count
-            curves = [np.interp(grid, r.time.values, r.n_bond.values / (2 * int(r.N)))
+            curves = [np.interp(grid, r.t.values, r.n_bond.values / (2 * int(r.N)))
                       for r in runs]
             ax.plot(grid, np.mean(curves, axis=0), color=cmap(k / max(1, len(speeds) - 1)),
                     label=f"V* = {v:.3g}")

@@ -3,11 +3,13 @@
 Every file is CF-style and explains itself:
 
 - every variable (data variables and coordinates) carries ``units`` and ``long_name``.
-  Units are UDUNITS-style strings in the model's reduced units (small-particle diameter
-  ``d = 1``, mass ``m = 1``, normal stiffness ``k_n = 1``): lengths in ``d``, times in
-  ``sqrt(m/k_n)``, speeds in ``d sqrt(k_n/m)``, forces in ``k_n d``, 2D stresses in ``k_n``.
-  Write ``"1"`` for dimensionless quantities (counts, ratios, indices, quantities already
-  made dimensionless by the units above);
+  Values are in the model's reduced units (small-particle diameter ``d = 1``, mass
+  ``m = 1``, normal stiffness ``k_n = 1``): lengths in ``d``, times in ``sqrt(m/k_n)``,
+  speeds in ``d sqrt(k_n/m)``, forces in ``k_n d``, 2D stresses in ``k_n``. A stored
+  value is a pure number of its reduced unit: CF ``units = "1"`` (valid UDUNITS) and the
+  reduced unit in ``reduced_units`` (``crush.datasets.variable``, ``docs/model.md``);
+- integers are stored as 32-bit (CF 1.8 has no 64-bit integers) and coordinates carry
+  no ``_FillValue``;
 - global attributes: ``Conventions``, ``title``, ``source`` (package version and git commit),
   ``references`` (the paper), ``seed``, ``date_created`` (ISO 8601, UTC), ``history`` (one
   timestamped line per stage, the inputs' lines kept before it), and the whole run
@@ -45,6 +47,7 @@ REFERENCES = (
 )
 CONFIG_PREFIX = "config."
 COMPRESSION = {"zlib": True, "complevel": 4}
+INT32 = np.iinfo(np.int32)
 
 __all__ = [
     "git_commit",
@@ -202,14 +205,24 @@ def _check_cf(ds: xr.Dataset) -> None:
 
 
 def _encoding(ds: xr.Dataset) -> dict:
+    """Per-variable encoding: compression, float64 kept, integers as int32 (CF 1.8 has no
+    64-bit integers; a value outside int32 is an error, not a silent wrap), no
+    ``_FillValue`` on coordinates."""
     encoding = {}
     for name, var in ds.variables.items():
-        if var.dtype.kind not in "biuf" or var.ndim == 0:
-            continue
-        enc = dict(COMPRESSION)
-        if var.dtype.kind == "f":
+        enc = {}
+        if var.dtype.kind in "biu":
+            if var.size and (var.values.min() < INT32.min or var.values.max() > INT32.max):
+                raise ValueError(f"{name}: integer values outside int32, which CF 1.8 needs")
+            enc["dtype"] = "int32"
+        elif var.dtype.kind == "f":
             enc["dtype"] = var.dtype  # no inherited downcast or packing
-        encoding[name] = enc
+        if name in ds.dims:
+            enc["_FillValue"] = None
+        if var.dtype.kind in "biuf" and var.ndim > 0:
+            enc.update(COMPRESSION)
+        if enc:
+            encoding[name] = enc
     return encoding
 
 

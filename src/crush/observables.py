@@ -104,6 +104,9 @@ def block_mean(x, blocks=BLOCKS):
     """Mean of a time series and its standard error from ``blocks`` block means (the
     samples are correlated; blocks much longer than the correlation time are not)."""
     x = np.asarray(x, dtype=np.float64)
+    if x.size < blocks:
+        raise ValueError(f"block_mean: {blocks} blocks need at least {blocks} samples, "
+                         f"got {x.size}")
     parts = np.array_split(x, blocks)
     means = np.array([p.mean() for p in parts if p.size])
     return float(x.mean()), float(means.std(ddof=1) / np.sqrt(means.size))

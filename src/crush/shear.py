@@ -28,9 +28,8 @@ import os
 import time
 
 import numpy as np
-import xarray as xr
 
-from .datasets import variable as var
+from .datasets import shear_dataset
 from .engine import Discs, Simulation
 from .io import file_sha256, git_commit, read_checkpoint, write_checkpoint
 from .kernels.fragments import label_fragments
@@ -287,7 +286,7 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
                 last_ck = time.perf_counter()
     if progress is not None:
         progress.done(sim.t, series[-1]["n_bond"])
-    return _dataset(sim, series, snaps, side, rate)
+    return shear_dataset(sim, series, snaps, side, rate)
 
 
 def checkpoint_key(setup_path, physics, run):
@@ -318,48 +317,3 @@ def discard_checkpoint(path):
     """Remove the checkpoint at ``path``, if any (its run has written its output)."""
     if os.path.exists(path):
         os.remove(path)
-
-
-def _dataset(sim, series, snaps, side, rate):
-    s = sim.discs
-    bi, bj, _ = sim.pairs.bonds()
-    labels, _ = label_fragments(s.n, bi, bj)
-    _, _, sizes = fragment_stats(labels, s.m)
-    hist = np.bincount(sizes)
-
-    def col(k):
-        return np.array([row[k] for row in series])
-
-    n_snap = len(snaps)
-    data = {
-        "strain": var("time", col("strain"), "1", "shear strain gamma_dot t"),
-        "time": var("time", col("strain") / rate, "sqrt(m/k_n)", "time"),
-        "P_xy": var("time", col("P_xy"), "k_n", "pressure tensor P_xy (compression "
-                    "positive; shear stress is -P_xy)"),
-        "P": var("time", col("P"), "k_n", "pressure (P_xx + P_yy)/2"),
-        "kinetic_energy": var("time", col("kinetic"), "k_n d^2",
-                              "kinetic energy relative to the linear profile"),
-        "n_bond": var("time", col("n_bond"), "1", "intact bonds N_bond"),
-        "k_mean": var("time", col("k_mean"), "1", "number mean fragment size <k> [discs]"),
-        "k_mass": var("time", col("k_mass"), "1", "mass-weighted mean fragment size [discs]"),
-        "fragment_size": var("size", np.arange(hist.size), "1", "fragment size k [discs]"),
-        "fragment_count": var("size", hist, "1", "number of fragments of size k at the end"),
-        "diameter": var("disc", s.d, "d", "disc diameter"),
-        "body": var("disc", s.body, "1", "crushable particle the disc was built into"),
-        "snapshot_strain": var("snapshot", np.array([x[0] for x in snaps]), "1",
-                               "strain of the snapshot"),
-        "snap_x": var(("snapshot", "disc"), np.array([x[1] for x in snaps]).reshape(n_snap, s.n),
-                      "d", "disc centre x"),
-        "snap_y": var(("snapshot", "disc"), np.array([x[2] for x in snaps]).reshape(n_snap, s.n),
-                      "d", "disc centre y"),
-        "fragment": var(("snapshot", "disc"), np.array([x[3] for x in snaps]).reshape(n_snap, s.n),
-                        "1", "fragment label"),
-        "L": var((), side, "d", "side of the periodic square box"),
-        "gamma_dot": var((), rate, "sqrt(k_n/m)", "shear rate"),
-        "dt": var((), sim.dt, "sqrt(m/k_n)", "time step"),
-        "n_particles": var((), int(s.body.max()) + 1, "1", "crushable particles M"),
-        "N": var((), s.n // (int(s.body.max()) + 1), "1", "constituents per particle"),
-        "phi": var((), float(np.sum(s.d**2) * np.pi / 4 / side**2), "1",
-                   "area fraction of the discs"),
-    }
-    return xr.Dataset(data, attrs={"title": "crush: crushable particles under shear"})

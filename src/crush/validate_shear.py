@@ -19,12 +19,10 @@ Run as ``python -m crush.validate_shear [options]`` (``--help`` lists them). It
    correlation strain of the stress (at gamma_dot = 1e-3 blocks of a strain-1.2 window
    underestimate the error: the per-seed means scatter by twice their block errors).
 
-Measured (see the issue-4 report): N = 1000, phi = 0.83, dt = 0.02, strain 0.3..5,
-gamma_dot = 1e-2, seed 1: P_xy -6.74e-3 +- 1.1e-4 (crush) against -6.58e-3 +- 1.5e-4
-(LAMMPS), P 1.926e-2 +- 3.4e-4 against 1.885e-2 +- 3.7e-4. gamma_dot = 1e-3, strain
-0.3..1.5, seeds 1-8: P_xy -2.373e-3 +- 6.8e-5 against -2.437e-3 +- 3.4e-5 (LAMMPS at
-dt/2: -2.351e-3 +- 2.7e-5), P 8.24e-3 +- 2.1e-4 against 8.53e-3 +- 1.0e-4 (8.34e-3 +-
-0.7e-4).
+Measured (``python -m crush.validate_shear``): N = 1000, phi = 0.83, dt = 0.02, strain
+0.3..5, gamma_dot = 1e-2, seed 1: P_xy -6.63e-3 +- 0.6e-4 (crush) against -6.57e-3 +-
+1.5e-4 (LAMMPS), P 1.883e-2 +- 1.8e-4 against 1.885e-2 +- 3.7e-4 (0.33 and 0.04 combined
+standard errors apart).
 
 Runs the two engines one after the other, never at once.
 """
@@ -39,7 +37,7 @@ import numpy as np
 from . import lammps_ref
 from .engine import Discs, Simulation
 from .kernels.geometry import LEES_EDWARDS, make_box
-from .observables import stress_tensor
+from .observables import block_mean, stress_tensor
 from .packing import OVERLAP_TOL, fire_relax, z_order
 from .params import D_SMALL, SIZE_RATIO, ContactLaw, disc_mass
 
@@ -75,17 +73,6 @@ def make_packing(n, phi, seed, stages=(0.7, 0.8, 0.9, 0.95, 1.0), tol=OVERLAP_TO
         it, worst = periodic_fire(x, y, 0.5 * s * d, L, tol if last else 1e-3, max_steps)
         steps.append(it)
     return x, y, d, L, {"fire_steps": steps, "max_overlap": worst}
-
-
-def block_mean(a, n_blocks=10):
-    """Mean of a correlated series and its standard error from ``n_blocks`` equal blocks
-    (the tail that does not fill a block is dropped)."""
-    a = np.asarray(a, float)
-    size = a.size // n_blocks
-    if size < 1:
-        raise ValueError(f"need at least {n_blocks} samples, got {a.size}")
-    blocks = a[: size * n_blocks].reshape(n_blocks, size).mean(axis=1)
-    return float(blocks.mean()), float(blocks.std(ddof=1) / np.sqrt(n_blocks))
 
 
 def run_crush(x, y, d, L, rate, dt, n_steps, sample_every, law=ContactLaw(), skin=0.3,
