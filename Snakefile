@@ -37,6 +37,8 @@ localrules:
     fig5,
     fig6,
     threshold,
+    fig_fragments,
+    fig_energy,
 
 
 rule all:
@@ -52,3 +54,5 @@ rule all:
         rules.fig5.output,
         rules.fig6.output,
         rules.shear_table.output,
+        rules.fig_fragments.output,
+        rules.fig_energy.output,

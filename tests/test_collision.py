@@ -7,8 +7,9 @@ import pytest
 from crush import analysis as A
 from crush import packing as P
 from crush.collision import assemble, run_collision
+from crush.engine import LEDGER
 from crush.kernels.fragments import label_fragments, mean_fragment_sizes
-from crush.observables import restitution
+from crush.observables import fragment_moments, fragments_by_body, mass_bin_edges, restitution
 from crush.params import ContactLaw
 
 
@@ -77,28 +78,54 @@ def test_restitution_observables(runs):
     assert float(runs[0.003, 0.0].V_n) == pytest.approx(0.003, rel=1e-2)
 
 
-def test_energy_balance_and_momentum(runs):
+def test_momentum_and_dissipation(runs):
     """Momentum of the two bodies stays zero, and by the end energy has been dissipated."""
     for ds in runs.values():
-        assert ds.dissipated_energy.values[-1] > 0.0
+        dissipated = sum(ds[k].values[-1] for k in LEDGER)
+        assert dissipated > 0.0
         total_px = ds.com_vx.values @ np.ones(2)  # equal masses: sum of COM velocities ~ 0
         assert np.max(np.abs(total_px)) < 1e-3 * float(ds.V)
 
 
-@pytest.mark.parametrize("b", [0.0, 0.6])
-def test_dissipated_energy_never_negative_without_sliding(particles, b):
-    """Energy: dissipated = initial - kinetic - stored, which dashpots, broken bonds and
-    opening contacts can only increase: never negative beyond round-off. Tested with
-    no Coulomb cap (mu = 1e9): the slider's spring reset (docs/model.md) sets the spring to
-    the capped force plus the dashpot's, so a new contact whose dashpot alone exceeds
-    mu |F_n| stores spring energy that no deformation supplied (measured: dissipated
-    -2.6e-4 of E0 at V = 0.06, b = 0 for these particles with mu = 0.3)."""
+#: (law, bound on |E0 - sum of channels| / E0 over the run), measured at dt = 0.04 on
+#: these N = 100 particles at V = 0.02, b = 0.3 D: 1.0e-3 with the paper's law, 1.1e-3
+#: with unequal parameters, 5.5e-3 with the dashpots off (82 % of the bonds break, and a
+#: break is a jump of the force that the Verlet kicks take half a step early), 5e-4 with
+#: the dashpots off and unbreakable bonds (first order in dt: 2.6e-4 at dt = 0.02)
+BUDGETS = [
+    (ContactLaw(), 3e-3),
+    (ContactLaw(k_t=0.7, eta_t=0.4, F0_n=4e-3, F0_t=7e-3), 3e-3),
+    (ContactLaw(eta_n=0.0, eta_t=0.0), 1.5e-2),
+    (ContactLaw(eta_n=0.0, eta_t=0.0, F0_n=1e3, F0_t=1e3), 1.5e-3),
+]
+
+
+@pytest.mark.parametrize("law, bound", BUDGETS)
+def test_energy_budget_closes(particles, law, bound):
+    """The channels, each accumulated from the power of its force (kinetic energy of the
+    centres of mass and internal, elastic energy, the two dashpots, Coulomb sliding, the
+    energy released by breaking bonds), add up to the initial energy at every sample to
+    ``bound`` (docs/model.md, Energy budget). With the dashpots off they dissipate exactly
+    nothing."""
     (pa, ba), (pb, bb) = particles
-    V = 0.06
-    ds = run_collision(pa, ba, pb, bb, V, b, t_max=2.0 * pa.D / V, law=ContactLaw(mu=1e9))
-    diss = ds.dissipated_energy.values
-    assert diss.min() > -1e-9 * float(ds.energy_initial)
-    assert diss[-1] > 0.1 * float(ds.energy_initial)
+    V = 0.02
+    ds = run_collision(pa, ba, pb, bb, V, 0.3, law=law, t_max=2.0 * pa.D / V)
+    e0 = float(ds.energy_initial)
+    channels = (ds.kinetic_energy_com + ds.kinetic_energy_internal + ds.bond_energy
+                + ds.contact_energy + sum(ds[k] for k in LEDGER))
+    np.testing.assert_allclose(e0 - channels, ds.energy_error, rtol=0, atol=1e-12 * e0)
+    assert np.max(np.abs(ds.energy_error.values)) < bound * e0
+    assert float(ds.energy_closing_error) == pytest.approx(float(ds.energy_error[-1]) / e0)
+    shares = sum(float(ds[k]) for k in ds.data_vars if k.startswith("share_"))
+    assert shares + float(ds.energy_closing_error) == pytest.approx(1.0, abs=1e-12)
+    for k in LEDGER[:2]:  # dashpots: sums of eta v^2 dt, never decreasing
+        assert np.all(np.diff(ds[k].values) >= 0.0), k
+        if law.eta_n == 0.0:
+            assert np.all(ds[k].values == 0.0), k
+    if law.F0_n > 1.0:  # unbreakable
+        assert np.all(ds.released_by_breaks.values == 0.0)
+    else:
+        assert float(ds.released_by_breaks[-1]) > 0.0
 
 
 def test_run_records_units_and_break_log(runs):
@@ -248,3 +275,54 @@ def test_overlap_limit_grows_with_the_impact_speed():
 
     assert overlap_limit(0.004) == 0.1 and overlap_limit(0.04) == 0.1
     assert overlap_limit(0.08) == pytest.approx(0.2)
+
+
+def test_fragment_statistics_of_hand_made_fragments():
+    """Two bodies of 10 discs (masses 1, body B's heavier): A whole, B in pieces of 4, 3,
+    2 discs and a single disc."""
+    body = np.repeat([0, 1], 10)
+    m = np.where(body == 0, 1.0, 2.0)
+    labels = np.array([0] * 10 + [1] * 4 + [2] * 3 + [3] * 2 + [4])
+    mass, size, f_body, largest = fragments_by_body(labels, m, body)
+    np.testing.assert_array_equal(mass, [10.0, 8.0, 6.0, 4.0, 2.0])
+    np.testing.assert_array_equal(size, [10, 4, 3, 2, 1])
+    np.testing.assert_array_equal(f_body, [0, 1, 1, 1, 1])
+    np.testing.assert_array_equal(largest, [True, True, False, False, False])
+    out = fragment_moments(mass, size, f_body, largest, np.array([10.0, 20.0]))
+    assert out["largest_fraction"] == pytest.approx((1.0 + 0.4) / 2)
+    assert out["second_fraction"] == pytest.approx((0.0 + 0.3) / 2)
+    assert out["M2"] == pytest.approx((0.0 + 0.3**2 + 0.2**2 + 0.1**2) / 2)
+    assert out["shattering"] == pytest.approx((0.0 + 0.1) / 2)
+
+
+def test_fragment_moments_of_whole_and_dust():
+    """A whole body has M2 = 0 and no shattering; a body ground to single discs has M2 =
+    (n - 1)/n^2 and shattering 1."""
+    n = 8
+    body = np.zeros(n, np.int64)
+    m = np.ones(n)
+    whole = fragment_moments(*fragments_by_body(np.zeros(n, np.int64), m, body), [n])
+    assert whole == {"largest_fraction": 1.0, "second_fraction": 0.0, "M2": 0.0,
+                     "shattering": 0.0}
+    dust = fragment_moments(*fragments_by_body(np.arange(n), m, body), [n])
+    assert dust["largest_fraction"] == pytest.approx(1 / n)
+    assert dust["M2"] == pytest.approx((n - 1) / n**2)
+    assert dust["shattering"] == 1.0
+
+
+def test_mass_bins_cover_the_body_and_pool():
+    edges = mass_bin_edges(640.0)
+    assert edges[0] < 1.0 < edges[1] and edges[-1] >= 640.0
+    np.testing.assert_allclose(np.diff(np.log10(edges)), 0.2)
+    np.testing.assert_array_equal(mass_bin_edges(500.0), edges[: mass_bin_edges(500.0).size])
+
+
+def test_collision_records_fragments(runs):
+    """The run's fragment table accounts for every disc, and the binned distribution for
+    every fragment but the bodies' largest."""
+    for ds in runs.values():
+        assert int(ds.fragment_size.sum()) == ds.sizes["disc"]
+        assert int(ds.fragment_is_largest.sum()) == 2
+        assert int(ds.fragments_in_bin.sum()) == int(ds.n_fragments) - 2
+        assert 0.0 < float(ds.largest_fraction) <= 1.0
+    assert float(runs[0.003, 0.0].largest_fraction) > float(runs[0.06, 0.0].largest_fraction)

@@ -60,3 +60,19 @@ def test_bad_values_name_their_key(edit, key):
 def test_file_name_labels():
     assert C.label(0.032) == "0.032" and C.label(0.0) == "0"
     assert C.rate_label(-2.5) == "1e-2.5"
+
+
+def test_every_shear_key_says_who_uses_it():
+    """Each key of the shear section names the rules it is a param of, or ``grid`` /
+    ``control``; the setup and the run get exactly their keys (a key the schema tags for
+    a rule reaches that rule's params, and its change reruns it)."""
+    props = C.load_schema()["properties"]["shear"]["properties"]
+    allowed = {"shear_setup", "shear_run", "grid", "control"}
+    for key, sub in props.items():
+        assert sub.get("x-used-by") and set(sub["x-used-by"]) <= allowed, key
+    cfg = C.check(default())
+    assert set(C.keys_used_by(cfg, "shear", "shear_setup")) == {
+        "M", "phi_M", "dt", "compress_speed", "settle_time"}
+    assert set(C.keys_used_by(cfg, "shear", "shear_run")) == {
+        "dt", "strain_end", "sample_strain", "snapshot_strains"}
+    assert C.keys_used_by(cfg, "shear", "shear_run")["dt"] == cfg["shear"]["dt"]

@@ -59,7 +59,8 @@ def state(sim):
     t, ij, crit = sim.breaks.records()
     return {"x": s.x, "y": s.y, "vx": s.vx, "vy": s.vy, "w": s.w, "fx": sim.fx,
             "tq": sim.tq, "break_t": t, "break_ij": ij, "break_crit": crit,
-            "bonds_i": sim.pairs.bonds()[0], "bonds_j": sim.pairs.bonds()[1]}
+            "bonds_i": sim.pairs.bonds()[0], "bonds_j": sim.pairs.bonds()[1],
+            "ledger": sim.ledger.copy(), "virial": sim.virial.copy()}
 
 
 # -- (a) momentum and angular momentum ----------------------------------------------------
@@ -269,7 +270,7 @@ def _collision_run(triangular_patch, bonds_within, seed, threads, steps=2500):
 
 def test_bitwise_identical_across_thread_counts(triangular_patch, bonds_within):
     """Every reduction has a fixed order (blocked pair loop, fixed gather order), so one
-    and two threads give the same bits, broken-bond log included."""
+    and two threads give the same bits, broken-bond log and energy ledger included."""
     if numba.config.NUMBA_NUM_THREADS < 2:
         pytest.skip("needs at least 2 numba threads")
     one = _collision_run(triangular_patch, bonds_within, 0, 1)

@@ -3,7 +3,12 @@
 * ``collision_table``: one row per collision run, from the runs' NetCDF files;
 * ``seed_means``: mean and standard error over samples per (N, b, V);
 * ``threshold``: the breakage threshold V_c per impact parameter, with an uncertainty,
-  beside the energy estimate ``V_c ~ u sqrt(4 N_bond/N)`` and the paper's values;
+  beside the energy estimate ``V_c ~ u sqrt(4 N_bond/N)`` and the paper's values, and the
+  fragmentation speed V_f, where the second moment M2 of the fragment masses (largest
+  left out) peaks (``fragment_peak``);
+* ``mass_distribution``, ``fit_mass_exponent``, ``mass_exponents``: the fragment-mass
+  distribution above V_f and the exponent tau of ``n(m) ~ m^-tau``;
+* ``energy_estimate``: the paper's bond energy ``U_bonds = k_n u^2 d^2 N_bond``;
 * ``shear_table``: one row per shear run; ``shear_means``: time series averaged over
   samples per rate (Fig. 6).
 
@@ -29,10 +34,15 @@ PAPER_VC_SEEN = 1.0e-2  #: threshold seen in the paper's Fig. 3 [d sqrt(k_n/m)]
 PAPER_VC_ESTIMATE = 1.3e-2  #: the paper's energy estimate [d sqrt(k_n/m)]
 MIN_SPEEDS = 4  #: speeds with broken bonds that the threshold fit needs
 
+#: the channels of a collision's energy budget, as shares of the initial energy at the end
+SHARES = ["share_kinetic_com", "share_kinetic_internal", "share_elastic",
+          "share_dissipated_normal", "share_dissipated_tangential",
+          "share_dissipated_sliding", "share_released_by_breaks"]
+FRAGMENTS = ["n_fragments", "largest_fraction", "second_fraction", "M2", "shattering"]
 SCALARS = ["N", "V", "b", "n_bond_initial", "n_bond_final", "broken_fraction",
            "bonds_per_disc_initial", "V_n", "e", "e_tilde", "t_contact_start",
            "t_contact_end", "energy_initial", "energy_final", "reached_t_max", "touched",
-           "in_contact_at_end"]
+           "in_contact_at_end", *FRAGMENTS, *SHARES, "energy_closing_error"]
 
 #: units of the table columns (also written next to the CSV by the workflow)
 UNITS = {"N": "1", "V": "d sqrt(k_n/m)", "b": "D", "sample": "1", "seed_a": "1",
@@ -40,7 +50,8 @@ UNITS = {"N": "1", "V": "d sqrt(k_n/m)", "b": "D", "sample": "1", "seed_a": "1",
          "bonds_per_disc_initial": "1", "V_n": "d sqrt(k_n/m)", "e": "1", "e_tilde": "1",
          "t_contact_start": "sqrt(m/k_n)", "t_contact_end": "sqrt(m/k_n)",
          "energy_initial": "k_n d^2", "energy_final": "k_n d^2", "reached_t_max": "1",
-         "touched": "1", "in_contact_at_end": "1"}
+         "touched": "1", "in_contact_at_end": "1",
+         **{k: "1" for k in FRAGMENTS + SHARES}, "energy_closing_error": "1"}
 
 
 def collision_row(ds: xr.Dataset):
@@ -65,6 +76,12 @@ def collision_table(paths):
     first = [c for c in ("N", "b", "V", "sample", "seed_a", "seed_b") if c in table]
     table = table[first + [c for c in table.columns if c not in first]]
     return table.sort_values(first[:4]).reset_index(drop=True)
+
+
+def energy_estimate(n_bond, u, k_n=1.0):
+    """The paper's estimate of the energy the bonds hold, ``U_bonds = k_n u^2 d^2
+    N_bond`` [k_n d^2] (d = 1): a bond breaks at a stretch of about u d."""
+    return k_n * u * u * np.asarray(n_bond, dtype=np.float64)
 
 
 def seed_means(table, columns=("broken_fraction", "e", "e_tilde", "V_n")):
@@ -107,51 +124,141 @@ def fit_threshold(v, f, n_grid=400):
     return float(np.exp(best[1])), float(best[2]), float(best[3]), float(best[4])
 
 
+def fragment_peak(v, m2):
+    """The fragmentation speed V_f: where the sample mean of ``M2`` (the second moment of
+    the fragment masses without the largest) peaks against ``v``; refined by the parabola
+    in ln V through the highest mean and its two neighbours when it is not at the end of
+    the grid (then the grid point itself). NaN if M2 is zero everywhere."""
+    means = pd.Series(np.asarray(m2, float)).groupby(np.asarray(v, float)).mean()
+    if not (means > 0).any():
+        return float("nan")
+    lnv, y = np.log(means.index.values), means.values
+    k = int(np.argmax(y))
+    if 0 < k < y.size - 1:
+        a, b, _ = np.polyfit(lnv[k - 1:k + 2], y[k - 1:k + 2], 2)
+        if a < 0:
+            return float(np.exp(np.clip(-b / (2 * a), lnv[k - 1], lnv[k + 1])))
+    return float(np.exp(lnv[k]))
+
+
 def threshold(table, u, n_boot=200, seed=0):
     """V_c per impact parameter b (rows), with bootstrap uncertainty over samples, the
-    energy estimate from the measured N_bond/N, and the paper's values."""
+    fragmentation speed V_f (``fragment_peak``) with its bootstrap uncertainty, the energy
+    estimate from the measured N_bond/N, and the paper's values."""
     rng = np.random.default_rng(seed)
     rows = []
     for (n, b), grp in table.groupby(["N", "b"]):
         samples = grp["sample"].unique() if "sample" in grp else np.arange(len(grp))
         nb = float(grp["bonds_per_disc_initial"].mean())
         n_speeds = grp.loc[grp["broken_fraction"] > 0, "V"].nunique()
-        if n_speeds < MIN_SPEEDS:
+        fit = n_speeds >= MIN_SPEEDS
+        boots = [pd.concat([grp[grp["sample"] == s]
+                            for s in rng.choice(samples, size=len(samples), replace=True)])
+                 for _ in range(n_boot if len(samples) > 1 else 0)]
+
+        def spread(values):
+            return float(np.std(values)) if values else float("nan")
+
+        v_f = fragment_peak(grp["V"], grp["M2"]) if "M2" in grp else float("nan")
+        row = {"N": int(n), "b": float(b), "n_samples": len(samples)}
+        if fit:
+            v_c, a_low, a_high, c = fit_threshold(grp["V"], grp["broken_fraction"])
+            row.update(V_c=v_c,
+                       V_c_err=spread([fit_threshold(x["V"], x["broken_fraction"])[0]
+                                       for x in boots]),
+                       slope_below=a_low, slope_above=a_high,
+                       broken_fraction_at_V_c=float(np.exp(c)))
+        else:
             # too few speeds for the fit: say so in the table rather than guess
-            rows.append({"N": int(n), "b": float(b), "n_samples": len(samples),
-                         "V_c": np.nan, "V_c_err": np.nan, "slope_below": np.nan,
-                         "slope_above": np.nan, "broken_fraction_at_V_c": np.nan,
-                         "bonds_per_disc": nb,
-                         "V_c_energy_estimate": float(u * np.sqrt(4.0 * nb)),
-                         "V_c_paper_seen": PAPER_VC_SEEN,
-                         "V_c_paper_estimate": PAPER_VC_ESTIMATE,
-                         "method": f"not fitted: {n_speeds} speeds with f > 0, the broken "
-                                   f"power law needs {MIN_SPEEDS}"})
-            continue
-        v_c, a_low, a_high, c = fit_threshold(grp["V"], grp["broken_fraction"])
-        boot = []
-        for _ in range(n_boot if len(samples) > 1 else 0):
-            pick = rng.choice(samples, size=len(samples), replace=True)
-            sub = pd.concat([grp[grp["sample"] == s] for s in pick])
-            boot.append(fit_threshold(sub["V"], sub["broken_fraction"])[0])
-        rows.append({
-            "N": int(n), "b": float(b), "n_samples": len(samples),
-            "V_c": v_c, "V_c_err": float(np.std(boot)) if boot else float("nan"),
-            "slope_below": a_low, "slope_above": a_high,
-            "broken_fraction_at_V_c": float(np.exp(c)),
-            "bonds_per_disc": nb, "V_c_energy_estimate": float(u * np.sqrt(4.0 * nb)),
-            "V_c_paper_seen": PAPER_VC_SEEN, "V_c_paper_estimate": PAPER_VC_ESTIMATE,
-            "method": "crossover of a broken power law fitted to ln f vs ln V; "
-                      "err: bootstrap over samples",
-        })
+            row.update(V_c=np.nan, V_c_err=np.nan, slope_below=np.nan, slope_above=np.nan,
+                       broken_fraction_at_V_c=np.nan)
+        vf_boot = [fragment_peak(x["V"], x["M2"]) for x in boots] if "M2" in grp else []
+        row.update(V_f=v_f, V_f_err=spread([x for x in vf_boot if np.isfinite(x)]),
+                   bonds_per_disc=nb, V_c_energy_estimate=float(u * np.sqrt(4.0 * nb)),
+                   V_c_paper_seen=PAPER_VC_SEEN, V_c_paper_estimate=PAPER_VC_ESTIMATE)
+        row["method"] = ("crossover of a broken power law fitted to ln f vs ln V; V_f: peak "
+                         "of the mean M2; err: bootstrap over samples" if fit else
+                         f"V_c not fitted: {n_speeds} speeds with f > 0, the broken power "
+                         f"law needs {MIN_SPEEDS}; V_f: peak of the mean M2")
+        rows.append(row)
     return pd.DataFrame(rows)
 
 
+def mass_distribution(runs):
+    """Pooled fragment-mass distribution of collision runs (datasets of one N): the
+    fragments in each mass bin, each body's largest left out, summed over the runs, as a
+    DataFrame of ``m_lower, m_upper, m`` (geometric bin centre) [m], ``count`` and the
+    density ``n = count / (runs * 2 bodies * bin width)`` [1/m]."""
+    if not runs:
+        raise ValueError("mass_distribution: no runs")
+    n_bins = min(ds.sizes["mass_bin"] for ds in runs)
+    lower = runs[0].mass_bin_lower.values[:n_bins]
+    upper = runs[0].mass_bin_upper.values[:n_bins]
+    count = np.sum([ds.fragments_in_bin.values[:n_bins] for ds in runs], axis=0)
+    return pd.DataFrame({"m_lower": lower, "m_upper": upper, "m": np.sqrt(lower * upper),
+                         "count": count,
+                         "n": count / (2 * len(runs) * (upper - lower))})
+
+
+#: smallest fragment mass [m] of the power-law fit: two small discs (below it the
+#: bidisperse single discs, masses 1 and 1.96, make the distribution lumpy)
+EXPONENT_M_MIN = 2.0
+
+
+def fit_mass_exponent(dist, m_min=EXPONENT_M_MIN):
+    """Exponent tau of ``n(m) ~ m^-tau`` and its standard error: weighted least squares of
+    ln n on ln m over the bins from ``m_min`` [m] with at least one fragment (weights
+    count, Poisson errors of ln n), the error from the fit's covariance scaled by the
+    reduced chi^2 when it exceeds 1. Returns ``(tau, tau_err, bins used)``; NaN with
+    fewer than 3 bins."""
+    use = dist[(dist["m_lower"] >= m_min * 0.999) & (dist["count"] > 0)]
+    if len(use) < 3:
+        return float("nan"), float("nan"), len(use)
+    x, y, w = np.log(use["m"].values), np.log(use["n"].values), use["count"].values
+    design = np.column_stack([np.ones_like(x), x])
+    cov = np.linalg.inv(design.T @ (design * w[:, None]))
+    coef = cov @ design.T @ (w * y)
+    chi2 = float(np.sum(w * (y - design @ coef) ** 2)) / max(1, len(use) - 2)
+    return float(-coef[1]), float(np.sqrt(cov[1, 1] * max(1.0, chi2))), len(use)
+
+
+def mass_exponents(runs, thresholds):
+    """Per impact parameter: the pooled fragment-mass distribution of the runs faster than
+    V_f (``mass_distribution``) and its exponent (``fit_mass_exponent``). ``runs``:
+    collision datasets; returns a dict ``b -> (dist, tau, tau_err, V_f, n_runs)``, with
+    ``dist`` None where no run is faster than V_f."""
+    out = {}
+    for _, row in thresholds.iterrows():
+        b, v_f = float(row["b"]), float(row["V_f"])
+        above = [ds for ds in runs if np.isclose(float(ds.b), b) and int(ds.N) == row["N"]
+                 and np.isfinite(v_f) and float(ds.V) > v_f]
+        if not above:
+            out[b] = (None, float("nan"), float("nan"), v_f, 0)
+            continue
+        dist = mass_distribution(above)
+        tau, tau_err, _ = fit_mass_exponent(dist)
+        out[b] = (dist, tau, tau_err, v_f, len(above))
+    return out
+
+
+def add_mass_exponents(thresholds, runs):
+    """``thresholds`` with the columns ``tau``, ``tau_err`` (fragment-mass exponent above
+    V_f, ``mass_exponents``) and ``tau_runs`` (runs pooled)."""
+    found = mass_exponents(runs, thresholds)
+    out = thresholds.copy()
+    out["tau"] = [found[float(b)][1] for b in out["b"]]
+    out["tau_err"] = [found[float(b)][2] for b in out["b"]]
+    out["tau_runs"] = [found[float(b)][4] for b in out["b"]]
+    return out
+
+
 THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "V_c": "d sqrt(k_n/m)",
-                   "V_c_err": "d sqrt(k_n/m)", "slope_below": "1", "slope_above": "1",
+                   "V_c_err": "d sqrt(k_n/m)", "V_f": "d sqrt(k_n/m)",
+                   "V_f_err": "d sqrt(k_n/m)", "slope_below": "1", "slope_above": "1",
                    "broken_fraction_at_V_c": "1", "bonds_per_disc": "1",
                    "V_c_energy_estimate": "d sqrt(k_n/m)", "V_c_paper_seen": "d sqrt(k_n/m)",
-                   "V_c_paper_estimate": "d sqrt(k_n/m)", "method": "-"}
+                   "V_c_paper_estimate": "d sqrt(k_n/m)", "method": "-", "tau": "1",
+                   "tau_err": "1", "tau_runs": "1"}
 
 
 #: units of the shear table's columns

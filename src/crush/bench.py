@@ -31,8 +31,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from .kernels.integrate import gather_kick_drift
-from .kernels.step import _forces
+from .kernels.step import _close_and_open, _forces
 from .params import PRODUCTION_DT
 
 V_THERMAL = 1e-3  #: standard deviation of the initial velocity components [d sqrt(k_n/m)]
@@ -194,7 +193,7 @@ def _repeat_forces(k, args):
 def _repeat_integration(k, args):
     """``k`` integration passes from compiled code (no Python dispatch per call)."""
     for _ in range(k):
-        gather_kick_drift(*args)
+        _close_and_open(*args)
 
 
 def _seconds_per_call(call, seconds=KERNEL_SECONDS, batches=3):
@@ -224,8 +223,9 @@ def kernel_breakdown(sim, builds_per_step, observe=None, observe_every=1):
       the break bookkeeping), with the tangential springs' increment off (``hist_dt`` 0)
       so that repeated calls leave springs and bonds as they are; the arithmetic is that
       of a step;
-    * ``integration``: one ``gather_kick_drift`` pass with the next drift, on zeroed
-      forces so that repeated passes only move the copy at constant velocity;
+    * ``integration``: one ``gather_kick_drift`` pass (``step._close_and_open``) with
+      the next drift, on zeroed forces so that repeated passes only move the copy at
+      constant velocity;
     * ``neighbour list``: one ``PairList.build`` at the current positions times
       ``builds_per_step`` (count it over a timed run with ``sim.pairs.n_builds``);
     * ``observation``: one ``observe(sim)`` divided by ``observe_every`` steps (absent

@@ -107,7 +107,7 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
     max_steps = int(np.ceil(t_max / dt))
 
     series = {k: [] for k in ("time", "n_bond", "contacts", "com_x", "com_v", "kinetic",
-                              "bond_e", "contact_e")}
+                              "bond_e", "contact_e", "ledger")}
     snaps = []
 
     def sample():
@@ -121,6 +121,7 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         series["kinetic"].append(discs.kinetic_energy())
         series["bond_e"].append(st["bond_energy"])
         series["contact_e"].append(st["contact_energy"])
+        series["ledger"].append(sim.ledger.copy())
         return st
 
     def snapshot():

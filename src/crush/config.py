@@ -101,6 +101,17 @@ def schema_errors(config, schema):
     return lines
 
 
+def keys_used_by(config, section, rule, schema=None):
+    """The entries of ``config[section]`` that ``rule`` receives as params (so that
+    changing one reruns the rule): the keys whose schema entry lists the rule under
+    ``x-used-by``. The schema tags every key of such a section with the rules that read
+    it, ``grid`` (the run grid: wildcards) or ``control`` (run control that does not change
+    results), so a new key cannot miss its rule unnoticed (tests/test_config.py)."""
+    props = (schema or load_schema())["properties"][section]["properties"]
+    return {k: config[section][k] for k, sub in props.items()
+            if rule in sub.get("x-used-by", ())}
+
+
 def label(x):
     """The file-name label of a speed or impact parameter: 0.032 -> '0.032', 0.0 -> '0'."""
     return f"{x:g}"

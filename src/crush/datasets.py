@@ -8,8 +8,15 @@ into the objects the engine uses.
 import numpy as np
 import xarray as xr
 
+from .engine import LEDGER
 from .kernels.fragments import label_fragments
-from .observables import fragment_stats, restitution
+from .observables import (
+    fragment_moments,
+    fragment_stats,
+    fragments_by_body,
+    mass_bin_edges,
+    restitution,
+)
 from .packing import Packing, bonds_per_disc_by_layer
 
 #: the reduced units a variable can be measured in (``docs/model.md``, Units)
@@ -29,6 +36,21 @@ def variable(dims, data, units, long_name, **extra):
         raise ValueError(f"{long_name}: unit {units!r} is not one of {REDUCED_UNITS}")
     return xr.Variable(dims, data, {"units": "1", "reduced_units": units,
                                     "long_name": long_name, **extra})
+
+
+#: long names of the ledger's channels (``engine.LEDGER``), energy since t = 0
+LEDGER_NAMES = {
+    "dissipated_normal": "energy dissipated by the normal dashpots",
+    "dissipated_tangential": "energy dissipated by the tangential dashpots",
+    "dissipated_sliding": "elastic energy taken out of tangential springs by Coulomb "
+                          "sliding (the cap)",
+    "released_by_breaks": "elastic energy of the bonds at breaking, less what the pair "
+                          "kept as a contact",
+}
+#: what each share of a collision's energy budget is
+SHARE_NAMES = {"kinetic_com": "kinetic energy of the centres of mass",
+               "kinetic_internal": "internal kinetic energy", "elastic": "elastic energy",
+               **LEDGER_NAMES}
 
 
 def _frames(snaps, k, n):
@@ -166,6 +188,18 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
     undefined = {"comment": note} if note else {}
     n_bond = np.array(series["n_bond"])
     bt, bij, bcrit = sim.breaks.records()
+    ledger = np.array(series["ledger"]).reshape(time.size, len(LEDGER))
+    body_mass = np.bincount(discs.body, weights=discs.m)
+    kinetic_com = 0.5 * np.sum(body_mass * np.sum(com_v**2, axis=2), axis=1)
+    error = e0 - kinetic - stored - ledger.sum(axis=1)
+    bi, bj, _ = sim.pairs.bonds()
+    labels, _ = label_fragments(discs.n, bi, bj)
+    f_mass, f_size, f_body, f_largest = fragments_by_body(labels, discs.m, discs.body)
+    moments = fragment_moments(f_mass, f_size, f_body, f_largest, body_mass)
+    edges = mass_bin_edges(body_mass.max())
+    binned = np.histogram(f_mass[~f_largest], bins=edges)[0]
+    final = {"kinetic_com": kinetic_com[-1], "kinetic_internal": kinetic[-1] - kinetic_com[-1],
+             "elastic": stored[-1], **dict(zip(LEDGER, ledger[-1]))}
 
     data = {
         "t": variable("t", time, "sqrt(m/k_n)", "time of the sample"),
@@ -184,8 +218,16 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
                            "elastic energy stored in intact bonds"),
         "contact_energy": variable("t", np.array(series["contact_e"]), "k_n d^2",
                               "elastic energy stored in contacts"),
-        "dissipated_energy": variable("t", e0 - kinetic - stored, "k_n d^2",
-                                 "energy dissipated (dashpots, friction, broken bonds' springs)"),
+        "kinetic_energy_com": variable("t", kinetic_com, "k_n d^2",
+                                       "kinetic energy of the bodies' centres of mass"),
+        "kinetic_energy_internal": variable("t", kinetic - kinetic_com, "k_n d^2",
+                                            "kinetic energy relative to the bodies' centres "
+                                            "of mass, spins included"),
+        **{name: variable("t", ledger[:, k], "k_n d^2", LEDGER_NAMES[name])
+           for k, name in enumerate(LEDGER)},
+        "energy_error": variable("t", error, "k_n d^2",
+                                 "initial energy less the sum of the channels (kinetic, "
+                                 "elastic, dissipated, released): the time discretisation"),
         "diameter": variable("disc", discs.d, "d", "disc diameter"),
         "body": variable("disc", discs.body, "1", "crushable particle of the disc (0 = A, 1 = B)"),
         "bonds_initial": variable("disc", bonds0, "1", "bonds of the disc at the start"),
@@ -231,6 +273,37 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
         "energy_initial": variable((), e0, "k_n d^2", "total mechanical energy at the start"),
         "energy_final": variable((), kinetic[-1] + stored[-1], "k_n d^2",
                             "kinetic plus stored elastic energy at the end"),
+        **{f"share_{k}": variable((), v / e0, "1", f"share of the initial energy at the "
+                                  f"end: {SHARE_NAMES[k]}") for k, v in final.items()},
+        "energy_closing_error": variable((), error[-1] / e0, "1",
+                                         "initial energy less the sum of the channels at "
+                                         "the end, over the initial energy"),
+        "fragment_mass": variable("fragment", f_mass, "1", "fragment mass at the end [m]"),
+        "fragment_size": variable("fragment", f_size, "1", "discs in the fragment"),
+        "fragment_body": variable("fragment", f_body.astype(np.int32), "1",
+                                  "body the fragment comes from (0 = A, 1 = B)"),
+        "fragment_is_largest": variable("fragment", f_largest.astype(np.int32), "1",
+                                        "1 for the largest fragment of its body"),
+        "mass_bin_lower": variable("mass_bin", edges[:-1], "1",
+                                   "lower edge of the fragment-mass bin [m]"),
+        "mass_bin_upper": variable("mass_bin", edges[1:], "1",
+                                   "upper edge of the fragment-mass bin [m]"),
+        "fragments_in_bin": variable("mass_bin", binned, "1",
+                                     "fragments in the mass bin, each body's largest left "
+                                     "out"),
+        "n_fragments": variable((), int(f_mass.size), "1", "fragments at the end"),
+        "largest_fraction": variable((), moments["largest_fraction"], "1",
+                                     "largest fragment's mass over its body's mass "
+                                     "(mean of the two bodies)"),
+        "second_fraction": variable((), moments["second_fraction"], "1",
+                                    "second-largest fragment's mass over the body's mass "
+                                    "(mean of the two bodies)"),
+        "M2": variable((), moments["M2"], "1",
+                       "second moment of the fragment masses without the largest, "
+                       "sum (m_f/M)^2 (mean of the two bodies)"),
+        "shattering": variable((), moments["shattering"], "1",
+                               "shattering degree: mass fraction in single discs "
+                               "(mean of the two bodies)"),
         "reached_t_max": variable((), int(reached_t_max), "1",
                              "1 if the run stopped at t_max before its end condition"),
         "touched": variable((), int(touched), "1", "1 if the bodies came into contact"),

@@ -12,8 +12,13 @@ from .kernels import neighbours as nb
 from .kernels import step as st
 from .kernels.forces import INTACT, max_overlap
 from .kernels.geometry import OPEN, make_box
-from .kernels.integrate import gather_kick_drift, pack_kinematics
+from .kernels.integrate import pack_kinematics
 from .params import ContactLaw, disc_inertia, disc_mass
+
+#: the channels of ``Simulation.ledger``, in its order: energy [k_n d^2] taken out by the
+#: normal dashpots, the tangential dashpots, Coulomb sliding, and released by broken bonds
+LEDGER = ("dissipated_normal", "dissipated_tangential", "dissipated_sliding",
+          "released_by_breaks")
 
 
 class BlowUpError(RuntimeError):
@@ -284,6 +289,10 @@ class Simulation:
         self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
         #: pair virial sum r_ij,a f_ij,b [k_n d^2] of the last force evaluation (xx, xy, yx, yy)
         self.virial = np.zeros(4)
+        #: energy [k_n d^2] taken out since t = 0, accumulated step by step from the pair
+        #: forces (``LEDGER``): normal dashpots, tangential dashpots, Coulomb sliding, and
+        #: released by broken bonds
+        self.ledger = np.zeros(len(LEDGER))
         self.pairs = PairList(skin, self.box)
         self.pairs.build(discs.x, discs.y, self.rad)
         if bonds is not None:
@@ -300,41 +309,42 @@ class Simulation:
         else:
             self._restore(restart)
 
-    # -- kernels' argument lists ------------------------------------------------------
-    def _pair_args(self):
-        p = self.pairs
-        return (p.blocks, p.row_ptr, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr,
-                p.t_pair, p.pfx, p.pfy, p.ptq_j, p.crit_n, p.crit_t)
+    # -- kernels' argument groups (``kernels.step.advance``) ---------------------------
+    def _discs_args(self):
+        s = self.discs
+        return (s.x, s.y, s.vx, s.vy, s.w, self._kin, self.fx, self.fy, self.tq, self.inv_m,
+                self.inv_inertia, self.rad)
 
-    def _tail_args(self):
+    def _pairs_args(self):
+        p = self.pairs
+        return (p.blocks, p.row_ptr, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr, p.t_pair, p.pfx,
+                p.pfy, p.ptq_j, p.crit_n, p.crit_t, p.x_ref, p.y_ref)
+
+    def _log_args(self):
         b = self.breaks
-        return (self._law, int(self.law.spring_only), self.dt, self.overlap_limit,
-                b.t, b.ij, b.crit, b.count, self.virial)
+        return (b.t, b.ij, b.crit, b.count)
+
+    def _limits(self):
+        return (self.half_skin, self.speed_limit, self.overlap_limit)
 
     def _force_args(self, hist_dt):
         """Arguments of ``kernels.step._forces`` for this state (the springs grow over
         ``hist_dt``; 0 for a force evaluation only)."""
-        p, b = self.pairs, self.breaks
-        return (self.t, self._kin, self.fx, self.fy, self.tq, self.rad, self.box,
-                p.blocks, p.row_ptr, p.pair_j, p.xi, p.bond, p.L0,
-                p.pfx, p.pfy, p.ptq_j, p.crit_n, p.crit_t, self._law,
-                int(self.law.spring_only), self.dt, hist_dt, self.overlap_limit,
-                b.t, b.ij, b.crit, b.count, self.virial)
+        return (self.t, self._discs_args(), self._pairs_args(), self._log_args(), self.box,
+                self._law, int(self.law.spring_only), self.dt, hist_dt, self.overlap_limit,
+                self.virial, self.ledger)
 
     def _integration_args(self, kick_dt, drift):
-        """Arguments of ``kernels.integrate.gather_kick_drift`` for this state."""
-        s, p = self.discs, self.pairs
-        return (s.x, s.y, s.vx, s.vy, s.w, self.fx, self.fy, self.tq, self.inv_m,
-                self.inv_inertia, self.rad, kick_dt, self.box, p.t_ptr, p.t_pair, p.pfx,
-                p.pfy, p.ptq_j, drift, p.x_ref, p.y_ref, self.half_skin, self.speed_limit,
-                self._kin)
+        """Arguments of ``kernels.step._close_and_open`` (``gather_kick_drift``)."""
+        return (self._discs_args(), self._pairs_args(), self.box, kick_dt, drift,
+                self._limits())
 
     def _finish(self, apply_kick=True):
         """Forces at the current (drifted) positions and, unless this is the force
         evaluation at the start, the half kick that completes the step."""
         kick_dt = self.dt if apply_kick else 0.0
         n_deep = st._forces(*self._force_args(kick_dt))
-        gather_kick_drift(*self._integration_args(kick_dt, False))
+        st._close_and_open(*self._integration_args(kick_dt, False))
         self._check(st.DEEP_OVERLAP if n_deep > 0 else st.OK)
 
     def _check(self, status):
@@ -373,6 +383,7 @@ class Simulation:
                 "graph_i": graph_i, "graph_j": graph_j,
                 "t": self.t, "steps": self.steps,
                 "box": self.box.copy(), "virial": self.virial.copy(),
+                "ledger": self.ledger.copy(),
                 "n_bonds_initial": self.n_bonds_initial,
                 "break_t": t.copy(), "break_ij": ij.copy(), "break_crit": crit.copy()}
 
@@ -380,6 +391,7 @@ class Simulation:
         self.fx[:], self.fy[:], self.tq[:] = c["fx"], c["fy"], c["tq"]
         self.box[:] = c["box"]
         self.virial[:] = c["virial"]
+        self.ledger[:] = c["ledger"]
         self.t, self.steps = float(c["t"]), int(c["steps"])
         self.n_bonds_initial = int(c["n_bonds_initial"])
         self.pairs.set_graph(c["graph_i"], c["graph_j"])  # broken bonds keep their place
@@ -396,10 +408,9 @@ class Simulation:
         done = 0
         while done < n_steps:
             k, status = st.advance(
-                n_steps - done, self.t, s.x, s.y, s.vx, s.vy, s.w, self._kin,
-                self.fx, self.fy, self.tq, self.inv_m, self.inv_inertia, self.rad, self.box,
-                self.pairs.x_ref, self.pairs.y_ref, self.half_skin, self.speed_limit,
-                *self._pair_args(), *self._tail_args())
+                n_steps - done, self.t, self._discs_args(), self._pairs_args(),
+                self._log_args(), self.box, self._law, int(self.law.spring_only), self.dt,
+                self._limits(), self.virial, self.ledger)
             done += k
             self.steps += k
             self.t = self.steps * self.dt

@@ -190,6 +190,131 @@ def threshold_figure(table, thresholds):
     return fig
 
 
+def fig_fragments(table, thresholds, exponents):
+    """The fragmentation transition: against V* for each b (means and standard errors over
+    samples), (a) the largest and second-largest fragment's mass fraction, (b) the second
+    moment M2 of the fragment masses without the largest, with V_f at its peak (solid),
+    V_c from the broken fraction (dotted) and the energy estimate (dashed), (c) the
+    shattering degree; (d) the pooled fragment-mass distributions of the runs above V_f
+    with the fitted power law (``exponents`` from ``analysis.mass_exponents``)."""
+    cols = ["largest_fraction", "second_fraction", "M2", "shattering"]
+    means = seed_means(table, cols)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, axes = plt.subplots(2, 2, figsize=(10.0, 7.6))
+    (ax_a, ax_b), (ax_c, ax_d) = axes
+    est = float(thresholds["V_c_energy_estimate"].mean())
+    for k, (b, grp) in enumerate(means.groupby("b")):
+        c = colours[k % len(colours)]
+        kw = dict(marker="o", capsize=3, color=c, ms=4)
+        ax_a.errorbar(grp["V"], grp["largest_fraction"], yerr=grp["largest_fraction_se"],
+                      label=f"largest, b = {b:.2g} D", **kw)
+        ax_a.errorbar(grp["V"], grp["second_fraction"], yerr=grp["second_fraction_se"],
+                      ls="--", mfc="white", label=f"second, b = {b:.2g} D", **kw)
+        row = thresholds[np.isclose(thresholds["b"], b)].iloc[0]
+        ax_b.errorbar(grp["V"], grp["M2"], yerr=grp["M2_se"],
+                      label=f"b = {b:.2g} D: V_f = {row['V_f']:.3g} +- "
+                            f"{np.nan_to_num(row['V_f_err']):.2g}, V_c = {row['V_c']:.3g}",
+                      **kw)
+        ax_b.axvline(row["V_f"], color=c, lw=1.0)
+        if np.isfinite(row["V_c"]):
+            ax_b.axvline(row["V_c"], color=c, lw=1.0, ls=":")
+        ax_c.errorbar(grp["V"], grp["shattering"], yerr=grp["shattering_se"],
+                      label=f"b = {b:.2g} D", **kw)
+        dist, tau, tau_err, v_f, n_runs = exponents.get(float(b), (None,) * 5)
+        if dist is not None:
+            seen = dist[dist["count"] > 0]
+            ax_d.plot(seen["m"], seen["n"], "o", color=c, ms=4)
+            m_fit = seen.loc[seen["m_lower"] >= 1.999, "m"]
+            if np.isfinite(tau) and len(m_fit):
+                ref = seen.loc[m_fit.index[0], "n"] * (m_fit / m_fit.iloc[0]) ** -tau
+                ax_d.plot(m_fit, ref, color=c,
+                          label=f"b = {b:.2g} D, V* > {v_f:.2g} ({n_runs} runs): "
+                                f"tau = {tau:.2f} +- {tau_err:.2f}")
+    ax_b.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
+    for ax, name in ((ax_a, "(a) mass fraction of the largest fragments"),
+                     (ax_b, "(b) M2 = sum (m_f/M)^2, largest left out"),
+                     (ax_c, "(c) shattering degree (mass in single discs)")):
+        plain_log_axis(ax)
+        ax.set_xlabel("V*")
+        ax.set_title(name, fontsize=9)
+        ax.legend(fontsize=6.5)
+    ax_a.set_ylabel("m / M")
+    ax_b.set_ylabel("M2")
+    ax_c.set_ylabel("mass fraction")
+    ax_d.set_xscale("log")
+    ax_d.set_yscale("log")
+    ax_d.set_xlabel("fragment mass m [m]")
+    ax_d.set_ylabel("n(m) [fragments per body per m]")
+    ax_d.set_title("(d) fragment masses above V_f, largest left out", fontsize=9)
+    ax_d.legend(fontsize=6.5)
+    fig.tight_layout()
+    return fig
+
+
+#: channels of the energy budget in the order they are stacked, with their labels
+ENERGY_CHANNELS = (("share_kinetic_com", "kinetic, centres of mass"),
+                   ("share_kinetic_internal", "kinetic, internal"),
+                   ("share_elastic", "elastic (bonds, contacts)"),
+                   ("share_dissipated_normal", "normal dashpots"),
+                   ("share_dissipated_tangential", "tangential dashpots"),
+                   ("share_dissipated_sliding", "Coulomb sliding"),
+                   ("share_released_by_breaks", "released by broken bonds"))
+
+
+def fig_energy(table, u, k_n=1.0):
+    """Where the energy of a collision goes: (top) the share of the initial energy in each
+    channel at the end of the run against V*, one panel per b (means over samples), with
+    the closing error; (bottom) the initial kinetic energy and the energy released by
+    broken bonds [k_n d^2] against V*, beside the paper's estimate U_bonds = k_n u^2 d^2
+    N_bond of the energy the bonds hold."""
+    from .analysis import energy_estimate
+
+    names = [c for c, _ in ENERGY_CHANNELS]
+    means = seed_means(table, names + ["energy_closing_error", "energy_initial",
+                                       "n_bond_initial"])
+    released = table.assign(released=table["share_released_by_breaks"]
+                            * table["energy_initial"])
+    released = seed_means(released, ["released"])
+    bs = sorted(means["b"].unique())
+    fig = plt.figure(figsize=(4.0 * len(bs), 8.0))
+    grid = fig.add_gridspec(2, len(bs), height_ratios=[1.0, 0.9])
+    colours = plt.get_cmap("tab10")(np.arange(len(names)))
+    for k, b in enumerate(bs):
+        ax = fig.add_subplot(grid[0, k])
+        grp = means[means["b"] == b].sort_values("V")
+        ax.stackplot(grp["V"], *[grp[c].clip(lower=0.0) for c in names], colors=colours,
+                     labels=[lab for _, lab in ENERGY_CHANNELS], alpha=0.9)
+        worst = float(np.max(np.abs(grp["energy_closing_error"])))
+        ax.set_title(f"b = {b:.2g} D (closing error <= {worst:.1e})", fontsize=9)
+        ax.set_ylim(0.0, 1.0)
+        ax.set_xlim(grp["V"].min(), grp["V"].max())
+        plain_log_axis(ax)
+        ax.set_xlabel("V*")
+        if k == 0:
+            ax.set_ylabel("share of the initial energy at the end")
+    fig.axes[0].legend(fontsize=6.5, loc="lower left")
+    ax = fig.add_subplot(grid[1, :])
+    for k, b in enumerate(bs):
+        grp = means[means["b"] == b].sort_values("V")
+        rel = released[released["b"] == b].sort_values("V")
+        c = plt.rcParams["axes.prop_cycle"].by_key()["color"][k]
+        ax.errorbar(rel["V"], rel["released"], yerr=rel["released_se"], marker="o",
+                    color=c, capsize=3, ms=4, label=f"released by broken bonds, b = {b:.2g} D")
+        if k == 0:
+            ax.plot(grp["V"], grp["energy_initial"], "k-", lw=1.0,
+                    label="initial kinetic energy E0")
+    u_bonds = float(np.mean(energy_estimate(means["n_bond_initial"], u, k_n)))
+    ax.axhline(u_bonds, ls="--", color="k",
+               label=f"U_bonds = k_n u^2 d^2 N_bond = {u_bonds:.3g} (u = {u:g})")
+    plain_log_axis(ax)
+    ax.set_yscale("log")
+    ax.set_xlabel("V*")
+    ax.set_ylabel("energy [k_n d^2]")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
 def _snapshot_index(ds, strain):
     strains = ds["snapshot_strain"].values
     k = int(np.argmin(np.abs(strains - strain)))

@@ -1,6 +1,7 @@
 """The observables, one place each: the pressure tensor and the elastic energies of a
-simulation's state, the kinetic energy relative to a shear profile, fragment statistics,
-the macroscopic restitution coefficients of a collision, and the block average with its
+simulation's state, the kinetic energy relative to a shear profile, fragment statistics
+(sizes; masses, moments and the shattering degree of a collision's fragments), the
+macroscopic restitution coefficients of a collision, and the block average with its
 error. Units are reduced (d = m = k_n = 1); each function states its own.
 """
 
@@ -76,6 +77,58 @@ def fragment_stats(labels, m):
     sizes = np.bincount(labels)
     k_mean, k_mass = mean_fragment_sizes(sizes, np.bincount(labels, weights=m))
     return k_mean, k_mass, sizes
+
+
+#: fragment-mass bins [m]: edges 10^(k/5 - 1/10), five per decade from just below one
+#: small disc (m = 1) upwards, the same for every run so that runs pool bin by bin
+MASS_BINS_PER_DECADE = 5
+
+
+def mass_bin_edges(m_max):
+    """Edges [m] of the fragment-mass bins up to at least ``m_max`` [m]."""
+    k = int(np.ceil((np.log10(m_max) + 0.1) * MASS_BINS_PER_DECADE)) + 1
+    return 10.0 ** (np.arange(k + 1) / MASS_BINS_PER_DECADE - 0.1)
+
+
+def fragments_by_body(labels, m, body):
+    """The fragments of each body of a collision: for every fragment (a connected
+    component of intact bonds; bonds never join two bodies, so each fragment is in one),
+    its mass [m], number of discs, body and whether it is its body's largest. Returns
+    ``(mass, size, body, largest)`` arrays over fragments, in label order."""
+    mass = np.bincount(labels, weights=m)
+    size = np.bincount(labels)
+    first = np.zeros(mass.size, np.int64)
+    first[labels[::-1]] = np.arange(labels.size)[::-1]  # a disc of each fragment
+    frag_body = np.asarray(body)[first]
+    largest = np.zeros(mass.size, bool)
+    for k in np.unique(frag_body):
+        mine = np.flatnonzero(frag_body == k)
+        largest[mine[np.argmax(mass[mine])]] = True
+    return mass, size, frag_body, largest
+
+
+def fragment_moments(mass, size, frag_body, largest, body_mass):
+    """Fragment statistics of a collision, each the mean over the bodies of the body's
+    value (``body_mass[k]`` its mass [m]; masses as fractions of it):
+
+    * ``largest_fraction`` and ``second_fraction``: the largest and second-largest
+      fragment's mass fraction (0 if there is only one);
+    * ``M2``: the second moment of the fragment masses without the largest,
+      ``sum_{f != largest} (m_f / M)^2`` [1]: zero for a whole body and for dust, largest
+      where big pieces break off, which marks the fragmentation transition (Kun &
+      Herrmann, Phys. Rev. E 59, 2623, 1999);
+    * ``shattering``: the mass fraction of single discs (fragments of one constituent).
+    """
+    out = {"largest_fraction": [], "second_fraction": [], "M2": [], "shattering": []}
+    for k, total in enumerate(body_mass):
+        mine = frag_body == k
+        frac = np.sort(mass[mine] / total)[::-1]
+        out["largest_fraction"].append(frac[0])
+        out["second_fraction"].append(frac[1] if frac.size > 1 else 0.0)
+        rest = mass[mine & ~largest] / total
+        out["M2"].append(float(np.sum(rest**2)))
+        out["shattering"].append(float(np.sum(mass[mine & (size == 1)]) / total))
+    return {k: float(np.mean(v)) for k, v in out.items()}
 
 
 def restitution(time, contacts, com_x, com_v):

@@ -22,7 +22,10 @@ Run as ``python -m crush.validate_shear [options]`` (``--help`` lists them). It
 Measured (``python -m crush.validate_shear``): N = 1000, phi = 0.83, dt = 0.02, strain
 0.3..5, gamma_dot = 1e-2, seed 1: P_xy -6.63e-3 +- 0.6e-4 (crush) against -6.57e-3 +-
 1.5e-4 (LAMMPS), P 1.883e-2 +- 1.8e-4 against 1.885e-2 +- 3.7e-4 (0.33 and 0.04 combined
-standard errors apart).
+standard errors apart). gamma_dot = 1e-3, strain 0.3..1.5, seeds 1-8 (``--rate 1e-3
+--strain 1.5 --seeds 1 2 3 4 5 6 7 8 --lammps-half-dt``): P_xy -2.363e-3 +- 3.3e-5
+against -2.437e-3 +- 3.4e-5 (LAMMPS at dt/2: -2.351e-3 +- 2.7e-5), P 8.34e-3 +- 1.3e-4
+against 8.53e-3 +- 1.0e-4 (8.34e-3 +- 0.7e-4).
 
 Runs the two engines one after the other, never at once.
 """

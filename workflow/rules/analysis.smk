@@ -25,6 +25,7 @@ rule collision_table:
 rule threshold_table:
     input:
         table=rules.collision_table.output.table,
+        runs=collision_runs(COLLISION["V"], COLLISION["b"]),
     output:
         table=report(
             "results/tables/threshold.csv",

@@ -7,7 +7,7 @@ import re
 
 from snakemake.exceptions import WorkflowError
 
-from crush.config import ConfigError, check, label, rate_label
+from crush.config import ConfigError, check, keys_used_by, label, rate_label
 from crush.packing import particle_diameter
 
 try:
@@ -35,6 +35,7 @@ SAMPLES = list(range(config["samples"]))
 SEEDS = list(range(2 * config["samples"]))  # sample s: seeds 2s (body A), 2s + 1 (B)
 RATE_OF = {rate_label(x): x for x in SHEAR["rates_log10"] + [FIG5["rate_log10"]]}
 SHEAR_SAMPLES = list(range(SHEAR["samples"]))
+SHEAR_RUN_KEYS = keys_used_by(config, "shear", "shear_run")
 
 
 wildcard_constraints:
@@ -119,14 +120,13 @@ def shear_setup_inputs(wildcards):
 def shear_run_params(wildcards):
     """What identifies one shear run: gamma_dot* [sqrt(k_n/m)] and its log10, the sample,
     and the run control of the shear section."""
-    keys = ("dt", "strain_end", "sample_strain", "snapshot_strains")
     lg = RATE_OF[wildcards.rate]
     return {
         "gamma_dot": 10.0**lg,
         "rate_log10": lg,
         "sample": int(wildcards.sample),
         "N": int(wildcards.N),
-        **{k: SHEAR[k] for k in keys},
+        **SHEAR_RUN_KEYS,
     }
 
 

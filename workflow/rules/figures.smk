@@ -141,3 +141,46 @@ rule fig6:
         smooth_strain=FIG6["smooth_strain"],
     script:
         "../scripts/figure.py"
+
+
+rule fig_fragments:
+    input:
+        table=rules.collision_table.output.table,
+        thresholds=rules.threshold_table.output.table,
+        runs=collision_runs(COLLISION["V"], COLLISION["b"]),
+    output:
+        png=report(
+            "results/figures/fig_fragments.png",
+            caption="../report/fig_fragments.rst",
+            category="Figures",
+            labels={"figure": "fragments"},
+        ),
+        pdf="results/figures/fig_fragments.pdf",
+    log:
+        "results/logs/fig_fragments.log",
+    conda:
+        "../envs/crush.yaml"
+    script:
+        "../scripts/figure.py"
+
+
+rule fig_energy:
+    input:
+        table=rules.collision_table.output.table,
+    output:
+        png=report(
+            "results/figures/fig_energy.png",
+            caption="../report/fig_energy.rst",
+            category="Figures",
+            labels={"figure": "energy"},
+        ),
+        pdf="results/figures/fig_energy.pdf",
+    log:
+        "results/logs/fig_energy.log",
+    conda:
+        "../envs/crush.yaml"
+    params:
+        u=PACKING["u"],
+        k_n=PHYSICS["k_n"],
+    script:
+        "../scripts/figure.py"

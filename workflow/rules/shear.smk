@@ -47,9 +47,7 @@ rule shear_setup:
         * (STARTUP_MIN + math.ceil(SHEAR["M"] * int(w.N) / 500)),
     params:
         physics=PHYSICS,
-        shear=lambda w: {
-            k: SHEAR[k] for k in ("M", "phi_M", "dt", "compress_speed", "settle_time")
-        },
+        shear=keys_used_by(config, "shear", "shear_setup"),
         seeds=lambda w: grain_seeds(w.sample),
     script:
         "../scripts/shear_setup.py"

@@ -214,6 +214,7 @@ properties:
     default: {}
     properties:
       N:
+        x-used-by: [grid]
         type: array
         minItems: 1
         uniqueItems: true
@@ -226,11 +227,13 @@ properties:
           constituent discs per crushable particle (the paper: 500 and 1000); below ~150
           the factory's relaxation at phi = 0.80 jams for some seeds (PackingError)
       M:
+        x-used-by: [shear_setup]
         type: integer
         minimum: 2
         default: 20
         description: crushable particles in the box (the paper's 20)
       samples:
+        x-used-by: [grid]
         type: integer
         minimum: 1
         default: 2
@@ -238,11 +241,13 @@ properties:
           independent samples per (N, rate); sample s is built from the particles of
           seeds seed_base + s M ... seed_base + s M + M - 1 and placed with seed s
       seed_base:
+        x-used-by: [grid]
         type: integer
         minimum: 0
         default: 1000
         description: first particle seed of the shear runs (their particles are made apart from the collisions')
       phi_M:
+        x-used-by: [shear_setup]
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
@@ -253,6 +258,7 @@ properties:
           press on each other (pressure 1e-5 to 6e-5 k_n after settling) and at most 4 of
           6974 bonds break in the setup; at 0.83, 0.4-2 % break, at 0.85, 3-6 %
       rates_log10:
+        x-used-by: [grid]
         type: array
         minItems: 1
         uniqueItems: true
@@ -263,16 +269,19 @@ properties:
         default: [-2.5, -3.5, -4.5]
         description: shear rates as log10(gamma_dot*) (the paper's 10^-2.5, 10^-3.5, 10^-4.5)
       strain_end:
+        x-used-by: [shear_run]
         type: number
         exclusiveMinimum: 0
         default: 1.0
         description: strain gamma_dot t at which a run ends [1] (the paper goes to 10)
       sample_strain:
+        x-used-by: [shear_run]
         type: number
         exclusiveMinimum: 0
         default: 0.005
         description: strain between two samples of the time series [1]
       snapshot_strains:
+        x-used-by: [shear_run]
         type: array
         minItems: 1
         uniqueItems: true
@@ -282,11 +291,13 @@ properties:
         default: [0.0, 1.0]
         description: strains at which every run records positions and fragment labels [1]
       dt:
+        x-used-by: [shear_setup, shear_run]
         type: number
         exclusiveMinimum: 0
         default: 0.04
         description: time step [sqrt(m/k_n)], below crush.params.stable_dt_limit
       compress_speed:
+        x-used-by: [shear_setup]
         type: number
         exclusiveMinimum: 0
         default: 1.0e-3
@@ -294,11 +305,13 @@ properties:
           speed at which neighbouring centres approach in the setup's compression
           [d sqrt(k_n/m)], well below the breakage threshold V_c ~ 1e-2
       settle_time:
+        x-used-by: [shear_setup]
         type: number
         minimum: 0
         default: 200.0
         description: run with the box fixed after the compression [sqrt(m/k_n)]
       checkpoint_minutes:
+        x-used-by: [control]
         type: number
         exclusiveMinimum: 0
         default: 5.0

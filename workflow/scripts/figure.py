@@ -1,5 +1,5 @@
-"""Rules fig1 ... fig6 and threshold: draw the figure of the rule (crush.figures) and save
-it as png (dpi 150, for the report) and pdf."""
+"""Rules fig1 ... fig6, threshold, fig_fragments and fig_energy: draw the figure of the rule
+(crush.figures) and save it as png (dpi 150, for the report) and pdf."""
 
 from crush.script import start
 
@@ -8,6 +8,7 @@ start(snakemake)
 import pandas as pd  # noqa: E402
 
 from crush import figures  # noqa: E402
+from crush.analysis import mass_exponents  # noqa: E402
 from crush.io import read_dataset  # noqa: E402
 from crush.params import ContactLaw  # noqa: E402
 
@@ -34,6 +35,10 @@ DRAW = {
                                                   pd.read_csv(inp.thresholds)),
     "fig5": lambda: figures.fig5(read_dataset(inp.run), params.strains),
     "fig6": lambda: figures.fig6(runs_by_rate(inp.runs), params.smooth_strain),
+    "fig_fragments": lambda: figures.fig_fragments(
+        pd.read_csv(inp.table), pd.read_csv(inp.thresholds),
+        mass_exponents([read_dataset(path) for path in inp.runs], pd.read_csv(inp.thresholds))),
+    "fig_energy": lambda: figures.fig_energy(pd.read_csv(inp.table), params.u, params.k_n),
 }
 
 fig = DRAW[snakemake.rule]()

@@ -1,5 +1,7 @@
-"""Rule threshold_table: the breakage threshold V_c per impact parameter beside the energy
-estimate (crush.analysis.threshold), and the columns' units beside it."""
+"""Rule threshold_table: the breakage threshold V_c and the fragmentation speed V_f per
+impact parameter beside the energy estimate (crush.analysis.threshold), the exponent of
+the fragment masses above V_f (crush.analysis.add_mass_exponents), and the columns' units
+beside it."""
 
 from crush.script import start
 
@@ -7,9 +9,11 @@ start(snakemake)
 
 import pandas as pd  # noqa: E402
 
-from crush.analysis import THRESHOLD_UNITS, threshold  # noqa: E402
+from crush.analysis import THRESHOLD_UNITS, add_mass_exponents, threshold  # noqa: E402
+from crush.io import read_dataset  # noqa: E402
 
 thresholds = threshold(pd.read_csv(snakemake.input.table), snakemake.params.u)
+thresholds = add_mass_exponents(thresholds, [read_dataset(p) for p in snakemake.input.runs])
 thresholds.to_csv(snakemake.output.table, index=False)
 pd.DataFrame({"column": thresholds.columns,
               "units": [THRESHOLD_UNITS.get(c, "") for c in thresholds.columns]}).to_csv(

@@ -70,9 +70,18 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
     ``w_pair = w_i + w_j`` [sqrt(k_n/m)], spins at mid-step, from which the spins' share
     of ``v_t`` is ``a_i w_i + a_j w_j = rim_sum - (delta/2) w_pair`` (dashpot and spring
     alike); ``p`` the pair's index into the state arrays.
-    Returns ``(f_x, f_y, f_t, delta, broke)``: force on i [k_n d] (j gets the opposite),
-    its tangential component (torques are ``-(r - delta/2) f_t`` on each disc), the overlap
-    [d] and whether the bond broke in this call. An untouched pair returns zeros.
+    Returns ``(f_x, f_y, f_t, delta, broke, dash_n, dash_t, slide, released)``: force on
+    i [k_n d] (j gets the opposite), its tangential component (torques are
+    ``-(r - delta/2) f_t`` on each disc), the overlap [d], whether the bond broke in this
+    call, and the pair's energy ledger: the power of the normal and tangential dashpots
+    ``eta_n v_n^2 w``, ``eta_t v_t^2 w`` [k_n d^2 sqrt(k_n/m)] (``w`` the fraction of the
+    step in contact; the tangential one only while the contact sticks); the energy lost
+    to Coulomb sliding [k_n d^2], on a step where the cap acts the work of the capped
+    force ``-f_t v_t hist_dt`` less the change of the spring's energy ``k_t (s^2 -
+    s_old^2)/2``, and the spring energy ``k_t s^2/2`` of a contact that opens; for a bond
+    broken here, the elastic energy of its springs less what the pair keeps as a contact,
+    ``k_n (L0 - r)^2/2 + k_t s^2/2 - k_n max(delta, 0)^2/2`` [k_n d^2]. An untouched pair
+    returns zeros.
     """
     bonded = bond[p] == INTACT
     d_ij = rad_i + rad_j
@@ -82,8 +91,9 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
         # no contact anywhere in the window (the contact path would give zeros too)
         reach = d_ij + 0.5 * dt * (abs(rvx) + abs(rvy))
         if r2 > reach * reach:
+            lost = 0.5 * k_t * xi[p] * xi[p]  # a spring left by a contact that opened
             xi[p] = 0.0
-            return 0.0, 0.0, 0.0, -1.0, False
+            return 0.0, 0.0, 0.0, -1.0, False, 0.0, 0.0, lost, 0.0
     r = np.sqrt(r2)
     inv_r = 1.0 / r
     nx = dx * inv_r
@@ -96,6 +106,7 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
     # sliding velocity at mid-step: the increment of the tangential spring
     v_th = -rvhx * ny + rvhy * nx - w_arm
     broke = False
+    released = 0.0
     if bonded:
         s = xi[p] + v_th * hist_dt
         fn_spring = k_n * (L0[p] - r)
@@ -105,8 +116,13 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
         cn, ct = breakage_terms(fn, ft, fn_spring, ft_spring, inv_F0_n, inv_F0_t, spring_only)
         if cn + ct < 1.0:
             xi[p] = s
-            return fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, False
+            return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, False,
+                    eta_n * v_n * v_n, eta_t * v_t * v_t, 0.0, 0.0)
         bond[p] = BROKEN_NOW
+        stretch = L0[p] - r
+        released = 0.5 * (k_n * stretch * stretch + k_t * s * s)
+        if delta > 0.0:
+            released -= 0.5 * k_n * delta * delta
         crit_n[p] = cn
         crit_t[p] = ct
         broke = True
@@ -115,8 +131,9 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
     a = delta + v_n * 0.5 * dt
     b = delta - v_n * 0.5 * dt
     if a <= 0.0 and b <= 0.0:
+        lost = 0.5 * k_t * xi[p] * xi[p]
         xi[p] = 0.0
-        return 0.0, 0.0, 0.0, delta, broke
+        return 0.0, 0.0, 0.0, delta, broke, 0.0, 0.0, lost, released
     if a > 0.0 and b > 0.0:
         frac = 1.0
         fn_spring = k_n * delta
@@ -133,14 +150,22 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
         frac_h = 0.0
     else:
         frac_h = max(delta, before) / abs(delta - before)
-    s = xi[p] + v_th * hist_dt * frac_h
+    s_old = xi[p]
+    s = s_old + v_th * hist_dt * frac_h
     ft = -k_t * s - eta_t * v_t * frac
     cap = mu * abs(fn)
+    dash_t = eta_t * v_t * v_t * frac
+    slide = 0.0
     if abs(ft) > cap:
         ft = cap if ft > 0.0 else -cap
         s = -(ft + eta_t * v_t * frac) / k_t if k_t > 0.0 else 0.0
+        # sliding: the work the capped force takes from the motion less what the spring
+        # keeps; the dashpot's share is in it
+        slide = -ft * v_t * hist_dt - 0.5 * k_t * (s * s - s_old * s_old)
+        dash_t = 0.0
     xi[p] = s
-    return fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, broke
+    return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, broke,
+            eta_n * v_n * v_n * frac, dash_t, slide, released)
 
 
 @njit(inline="always", cache=True, fastmath=_FAST)
@@ -148,18 +173,18 @@ def _one_pair(i, j, p, ki, kj, rad, sheared, lx, ly, offset, jump, xi, bond, L0,
               k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t):
     """``pair_force`` of the listed pair p = (i, j) from the discs' ``kin`` rows."""
     dx, dy, dvx = min_image_le(ki[0] - kj[0], ki[1] - kj[1], sheared, lx, ly, offset, jump)
-    f_x, f_y, f_t, delta, broke = pair_force(
+    f_x, f_y, f_t, delta, broke, dash_n, dash_t, slide, released = pair_force(
         dx, dy, ki[2] - kj[2] + dvx, ki[3] - kj[3], ki[4] - kj[4] + dvx,
         ki[5] - kj[5], ki[6] + kj[6], ki[7] + kj[7],  # spins at mid-step
         rad[i], rad[j], p, xi, bond, L0, k_n, eta_n, k_t, eta_t, mu,
         inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t)
-    return dx, dy, f_x, f_y, f_t, delta, broke
+    return dx, dy, f_x, f_y, f_t, delta, broke, dash_n, dash_t, slide, released
 
 
 @njit(parallel=True, cache=True, fastmath=_FAST)
 def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
                 k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
-                fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial):
+                fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger):
     """Forces of every listed pair (``pair_force``), summed onto the discs.
 
     Inputs: ``kin`` (N, 8), one row per disc (one cache line): position x, y [d] at time
@@ -185,13 +210,17 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
     Outputs: ``fx, fy`` [k_n d], ``tq`` [k_n d^2] (all but the cross-block terms); for a
     bond broken here the two terms of eq. 1 in ``crit_n, crit_t``; ``virial`` (4,) the
     pair virial ``sum r_ij,a f_ij,b`` [k_n d^2] in the order xx, xy, yx, yy (r_ij = r_i -
-    r_j under the boundary, f_ij the force on i; positive trace for repulsion).
+    r_j under the boundary, f_ij the force on i; positive trace for repulsion);
+    ``ledger`` (4,) adds, in this order, the energy [k_n d^2] taken out over ``hist_dt``
+    by the normal dashpots and the tangential dashpots (their power times ``hist_dt``),
+    by Coulomb sliding, and released by the bonds broken here (``pair_force``).
     Returns ``(n_broken, n_deep)``: bonds broken in this call and pairs overlapping by more
     than ``overlap_limit`` [d] (a blow-up).
     """
     n_blocks = blocks.size - 1
     counts = np.zeros((n_blocks, 2), dtype=np.int64)
     block_virial = np.zeros((n_blocks, 4))
+    block_ledger = np.zeros((n_blocks, 4))
     inv_F0_n = 1.0 / F0_n
     inv_F0_t = 1.0 / F0_t
     sheared = box[0] == LEES_EDWARDS
@@ -209,6 +238,10 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
         wxy = 0.0
         wyx = 0.0
         wyy = 0.0
+        e_n = 0.0
+        e_t = 0.0
+        e_slide = 0.0
+        e_break = 0.0
         for i in range(lo, end):
             sx = fx[i]
             sy = fy[i]
@@ -216,12 +249,16 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
             ki = kin[i]
             for p in range(row_ptr[i], row_ptr[i + 1]):  # bond graph first, then contacts
                 j = pair_j[p]
-                dx, dy, f_x, f_y, f_t, delta, broke = _one_pair(
+                dx, dy, f_x, f_y, f_t, delta, broke, dash_n, dash_t, slide, released = _one_pair(
                     i, j, p, ki, kin[j], rad, sheared, lx, ly, offset, jump, xi, bond, L0,
                     k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt,
                     hist_dt, crit_n, crit_t)
                 n_broken += broke
                 n_deep += delta > overlap_limit
+                e_n += dash_n
+                e_t += dash_t
+                e_slide += slide
+                e_break += released
                 tq_j = -(rad[j] - 0.5 * delta) * f_t
                 if j < end:
                     fx[j] -= f_x
@@ -245,6 +282,10 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
         block_virial[blk, 1] = wxy
         block_virial[blk, 2] = wyx
         block_virial[blk, 3] = wyy
+        block_ledger[blk, 0] = e_n * hist_dt
+        block_ledger[blk, 1] = e_t * hist_dt
+        block_ledger[blk, 2] = e_slide
+        block_ledger[blk, 3] = e_break
         counts[blk, 0] = n_broken
         counts[blk, 1] = n_deep
     total_broken = 0
@@ -252,6 +293,7 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
     virial[:] = 0.0
     for blk in range(n_blocks):
         virial += block_virial[blk]
+        ledger += block_ledger[blk]
         total_broken += counts[blk, 0]
         total_deep += counts[blk, 1]
     return total_broken, total_deep

@@ -22,23 +22,24 @@ DEEP_OVERLAP = 3  # an overlap beyond the limit
 
 
 @njit(cache=True)
-def _forces(t, kin, fx, fy, tq, rad, box,
-            blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j, crit_n, crit_t,
-            law, spring_only, dt, hist_dt, overlap_limit, log_t, log_ij, log_c, log_n,
-            virial):
+def _forces(t, discs, pairs, log, box, law, spring_only, dt, hist_dt, overlap_limit, virial,
+            ledger):
     """Pair forces at the drifted positions (time ``t``) and bond-break bookkeeping.
 
-    ``law``: ``ContactLaw.as_array()``, read by the names of ``params.LAW_FIELDS``. Break
-    log: ``log_t``
-    [sqrt(m/k_n)], ``log_ij`` (pairs), ``log_c`` (the normal and tangential terms of eq. 1),
-    ``log_n[0]`` the number recorded so far. Returns the number of too-deep overlaps.
+    ``discs``, ``pairs``, ``log``: the tuples of ``advance``; ``law``:
+    ``ContactLaw.as_array()``, read by the names of ``params.LAW_FIELDS``; the springs
+    grow over ``hist_dt`` (0 for a force evaluation only). Returns the number of too-deep
+    overlaps.
     """
+    kin, fx, fy, tq, rad = discs[5], discs[6], discs[7], discs[8], discs[11]
+    (blocks, row_ptr, pair_j, xi, bond, L0, _, _, pfx, pfy, ptq_j, crit_n, crit_t, _,
+     _) = pairs
+    log_t, log_ij, log_c, log_n = log
     n_broken, n_deep = pair_forces(
         kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
         law[K_N], law[ETA_N], law[K_T], law[ETA_T], law[MU], law[F0_N], law[F0_T],
-        spring_only, dt, hist_dt,
-        box,
-        fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial)
+        spring_only, dt, hist_dt, box,
+        fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger)
     if n_broken > 0:
         k = log_n[0]
         for i in range(row_ptr.size - 1):
@@ -56,12 +57,32 @@ def _forces(t, kin, fx, fy, tq, rad, box,
 
 
 @njit(cache=True)
-def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, box,
-            x_ref, y_ref, half_skin, speed_limit,
-            blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair,
-            pfx, pfy, ptq_j, crit_n, crit_t,
-            law, spring_only, dt, overlap_limit, log_t, log_ij, log_c, log_n, virial):
+def _close_and_open(discs, pairs, box, dt, drift, limits):
+    """``integrate.gather_kick_drift`` on the tuples of ``advance``."""
+    x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad = discs
+    (_, _, _, _, _, _, t_ptr, t_pair, pfx, pfy, ptq_j, _, _, x_ref, y_ref) = pairs
+    half_skin, speed_limit, _ = limits
+    return gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
+                             t_ptr, t_pair, pfx, pfy, ptq_j, drift, x_ref, y_ref, half_skin,
+                             speed_limit, kin)
+
+
+@njit(cache=True)
+def advance(n, t0, discs, pairs, log, box, law, spring_only, dt, limits, virial, ledger):
     """Run up to ``n`` steps from time ``t0``. Returns ``(steps_completed, status)``.
+
+    Arguments grouped by what they describe (``engine.Simulation`` builds them):
+
+    * ``discs``: ``(x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad)``, the
+      per-disc state, its ``kin`` rows, forces and torques, inverse masses and inertias,
+      radii;
+    * ``pairs``: ``(blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair, pfx, pfy, ptq_j,
+      crit_n, crit_t, x_ref, y_ref)``, the neighbour list with its per-pair state and
+      buffers and the positions it was built at;
+    * ``log``: ``(t, ij, crit, count)``, the break log (``engine.BreakLog``);
+    * ``limits``: ``(half_skin, speed_limit, overlap_limit)`` [d, d sqrt(k_n/m), d];
+    * ``virial`` (4,) of the last force evaluation, ``ledger`` (4,) accumulated
+      (``forces.pair_forces``).
 
     A Lees-Edwards image offset (box kind 2) advances with each step, before the drift.
 
@@ -72,6 +93,9 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
     """
     if n <= 0:
         return 0, OK
+    x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad = discs
+    x_ref, y_ref = pairs[13], pairs[14]
+    half_skin, speed_limit, overlap_limit = limits
     advance_offset(box, dt)
     n_moved, n_bad = kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                                 x_ref, y_ref, half_skin, speed_limit, kin)
@@ -80,17 +104,12 @@ def advance(n, t0, x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad, bo
             return s, BAD_STATE
         if n_moved > 0:
             return s, REBUILD
-        n_deep = _forces(t0 + (s + 1) * dt, kin, fx, fy, tq, rad, box,
-                         blocks, row_ptr, pair_j, xi, bond, L0, pfx, pfy, ptq_j,
-                         crit_n, crit_t,
-                         law, spring_only, dt, dt, overlap_limit, log_t, log_ij, log_c,
-                         log_n, virial)
+        n_deep = _forces(t0 + (s + 1) * dt, discs, pairs, log, box, law, spring_only, dt, dt,
+                         overlap_limit, virial, ledger)
         more = s + 1 < n and n_deep == 0
         if more:
             advance_offset(box, dt)
-        n_moved, n_bad = gather_kick_drift(
-            x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, t_ptr, t_pair,
-            pfx, pfy, ptq_j, more, x_ref, y_ref, half_skin, speed_limit, kin)
+        n_moved, n_bad = _close_and_open(discs, pairs, box, dt, more, limits)
         if n_deep > 0:
             return s + 1, DEEP_OVERLAP
     return n, OK
