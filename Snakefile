@@ -2,7 +2,8 @@
 # sections 3.1 and 3.2).
 #   snakemake --cores 2                 everything (config/config.yaml)
 #   snakemake --cores 2 fig3            only what Fig. 3 needs (targets: fig1 ... fig6,
-#                                       threshold, all)
+#                                       threshold, fig_fragments, fig_energy, ablation,
+#                                       movie_collision, movie_shear, all)
 #   snakemake --report results/report.html
 # Rules by stage in workflow/rules/, helpers and config validation in common.smk.
 
@@ -23,6 +24,9 @@ include: "workflow/rules/collision.smk"
 include: "workflow/rules/shear.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/ablation.smk"
+include: "workflow/rules/movies.smk"
+include: "workflow/rules/threshold_n.smk"
 
 
 localrules:
@@ -39,6 +43,13 @@ localrules:
     threshold,
     fig_fragments,
     fig_energy,
+    criterion_table,
+    fig3_criterion,
+    ablation,
+    movie_collision,
+    movie_shear,
+    threshold_n_table,
+    fig_vc_n,
 
 
 rule all:
@@ -56,3 +67,7 @@ rule all:
         rules.shear_table.output,
         rules.fig_fragments.output,
         rules.fig_energy.output,
+        rules.movie_collision.output if MOVIES["in_all"] else [],
+        rules.movie_shear.output if MOVIES["in_all"] else [],
+        rules.ablation.input if config["criterion_ablation"] else [],
+        rules.fig_vc_n.output if THRESHOLD_N["N"] else [],

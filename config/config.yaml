@@ -20,6 +20,8 @@ packing:
 
 samples: 3          # sample s collides the packings of seeds 2s (A) and 2s+1 (B)
 
+criterion_ablation: false   # true: `all` also runs the grid with the other reading of eq. 1
+
 collision:
   V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.015, 0.02, 0.032, 0.05, 0.08]   # brackets V_c ~ 1e-2 and the plateau
   b: [0.0, 0.3, 0.6]
@@ -35,6 +37,11 @@ fig1:               # snapshots of the run (V, b, sample) at t = 0 and t = 150 d
   b: 0.6
   sample: 0
   t_snapshot_d_over_V: 150.0
+
+movies:             # movie_collision (the Fig. 1 run), movie_shear (the Fig. 5 run)
+  frames: 40
+  fps: 8
+  dpi: 80
 
 fig2:
   V: [0.004, 0.008, 0.012, 0.02, 0.032]

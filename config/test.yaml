@@ -20,6 +20,8 @@ packing:
 
 samples: 2
 
+criterion_ablation: true   # the other reading of eq. 1 in `all` too (8 more collisions)
+
 collision:
   V: [0.01, 0.03]
   b: [0.0, 0.6]
@@ -35,6 +37,11 @@ fig1:
   b: 0.6
   sample: 0
   t_snapshot_d_over_V: 30.0
+
+movies:
+  frames: 4
+  fps: 4
+  dpi: 40
 
 fig2:
   V: [0.01, 0.03]

@@ -45,7 +45,6 @@ def test_numbers_given_as_strings_are_numbers():
     (lambda c: c["packing"].update(phi=0.95), "packing.phi"),
     (lambda c: c["collision"].update(dt=0.09), "collision.dt"),
     (lambda c: c["shear"].update(dt=0.5), "shear.dt"),
-    (lambda c: c["fig1"].update(V=0.011), "fig1.V"),
     (lambda c: c["fig5"].update(strains=[0.5]), "fig5.strains"),
     (lambda c: c["collision"].update(V=[0.01, 0.0100000001]), "collision.V"),
 ])
@@ -76,3 +75,59 @@ def test_every_shear_key_says_who_uses_it():
     assert set(C.keys_used_by(cfg, "shear", "shear_run")) == {
         "dt", "strain_end", "sample_strain", "snapshot_strains"}
     assert C.keys_used_by(cfg, "shear", "shear_run")["dt"] == cfg["shear"]["dt"]
+
+
+#: (override merged into config/config.yaml, the key the error must name)
+BAD_CONFIGS = [
+    ({"movies": {"frames": 1}}, "movies.frames"),
+    ({"criterion_ablation": "yes"}, "criterion_ablation"),
+    ({"bogus": 1}, "'bogus'"),
+    ({"packing": {"bogus": 1}}, "packing.bogus"),
+    ({"collision": {"V_max": 1.0}}, "collision.V_max"),
+    ({"packing": {"N": 0}}, "packing.N"),
+    ({"packing": {"N": 501}}, "packing.N"),
+    ({"packing": {"N": "many"}}, "packing.N"),
+    ({"packing": {"phi": 0.0}}, "packing.phi"),
+    ({"packing": {"phi": 0.9}}, "packing.phi"),
+    ({"packing": {"u": -1.0e-3}}, "packing.u"),
+    ({"collision": {"V": [0.01, -0.02]}}, "collision.V[1]"),
+    ({"collision": {"V": [0.0, 0.032]}}, "collision.V[0]"),
+    ({"collision": {"b": [0.0, 1.0]}}, "collision.b[1]"),
+    ({"collision": {"b": [-0.1, 0.6]}}, "collision.b[0]"),
+    ({"collision": {"dt": 0.09}}, "collision.dt"),
+    ({"physics": {"eta_t": 3.0}}, "collision.dt"),  # the limit falls to 1/36
+    ({"physics": {"mu": "high"}}, "physics.mu"),
+    ({"samples": 0}, "samples"),
+    ({"fig1": {"sample": 3}}, "fig1.sample"),
+    ({"fig2": {"V": [0.004, 0.07]}}, "fig2.V"),
+    ({"fig2": {"b": 0.5}}, "fig2.b"),
+    ({"shear": {"N": [99]}}, "shear.N[0]"),
+    ({"shear": {"M": 1}}, "shear.M"),
+    ({"shear": {"phi_M": 1.0}}, "shear.phi_M"),
+    ({"shear": {"rates_log10": [-2.5, 0.0]}}, "shear.rates_log10[1]"),
+    ({"shear": {"dt": 0.1}}, "shear.dt"),
+    ({"shear": {"snapshot_strains": [0.0, 1.5]}}, "shear.snapshot_strains"),
+    ({"shear": {"bogus": 1}}, "shear.bogus"),
+    ({"fig5": {"N": 500}}, "fig5.N"),
+    ({"fig5": {"sample": 2}}, "fig5.sample"),
+    ({"fig5": {"strains": [0.0, 0.25]}}, "fig5.strains"),
+    ({"fig6": {"rates_log10": [-2.5, -4.0]}}, "fig6.rates_log10"),
+]
+
+
+def merged(base, override):
+    """``base`` with ``override`` merged in, section by section."""
+    out = copy.deepcopy(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merged(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+@pytest.mark.parametrize("override, key", BAD_CONFIGS, ids=[key for _, key in BAD_CONFIGS])
+def test_bad_config_names_its_key(override, key):
+    with pytest.raises(C.ConfigError, match="invalid configuration") as err:
+        C.check(merged(default(), override))
+    assert key in str(err.value)

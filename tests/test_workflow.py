@@ -101,6 +101,12 @@ def expected_jobs(cfg, target):
     """Jobs per rule that ``target`` needs from scratch, computed from the config."""
     if target in ("fig5", "fig6", "shear_table"):
         return shear_jobs(cfg, target)
+    if target == "movie_shear":
+        return {"grain": cfg["shear"]["M"], "shear_setup": 1, "movie_shear_run": 1,
+                "movie_shear": 1}
+    if target == "movie_collision":
+        return {"place": 2, "relax": 2, "bond": 2, "movie_collision_run": 1,
+                "movie_collision": 1}
     s = cfg["samples"]
     grid = len(cfg["collision"]["V"]) * len(cfg["collision"]["b"]) * s
     packings = {"place": 2 * s, "relax": 2 * s, "bond": 2 * s}
@@ -115,9 +121,28 @@ def expected_jobs(cfg, target):
         return {**packings, "collide": grid, "collision_table": 1, "fig4": 1}
     if target == "threshold":
         return {**packings, "collide": grid, **tables, "threshold": 1}
+    if target == "fig_fragments":
+        return {**packings, "collide": grid, **tables, "fig_fragments": 1}
+    if target == "fig_energy":
+        return {**packings, "collide": grid, "collision_table": 1, "fig_energy": 1}
+    ablation = {"collide_other_reading": grid, "criterion_table": 1, "fig3_criterion": 1}
+    if target == "ablation":
+        return {**packings, "collide": grid, **ablation, "ablation": 1}
     assert target == "all"
-    return {**packings, "collide": grid, **tables, "fig1": 1, "fig2": 1, "fig3": 1,
-            "fig4": 1, "threshold": 1, **shear_jobs(cfg, "all"), "all": 1}
+    on_grid = (label(cfg["fig1"]["V"]) in map(label, cfg["collision"]["V"])
+               and label(cfg["fig1"]["b"]) in map(label, cfg["collision"]["b"]))
+    movies = {"movie_collision_run": 1, "movie_collision": 1, "movie_shear_run": 1,
+              "movie_shear": 1} if cfg.get("movies", {}).get("in_all", True) else {}
+    tn = cfg.get("threshold_n", {})
+    if tn.get("N"):
+        s_n = tn["samples"]
+        movies.update(grain_n=2 * s_n * len(tn["N"]), fig_vc_n=1, threshold_n_table=1,
+                      collide_n=len(tn["N"]) * len(cfg["collision"]["V"]) * s_n)
+    return {**packings, "collide": grid + (0 if on_grid else 1), **tables, "fig1": 1,
+            "fig2": 1, "fig3": 1,
+            "fig4": 1, "threshold": 1, "fig_fragments": 1, "fig_energy": 1, **movies,
+            **(ablation if cfg.get("criterion_ablation") else {}),
+            **shear_jobs(cfg, "all"), "all": 1}
 
 
 @pytest.fixture(scope="module")
@@ -128,7 +153,8 @@ def clean(tmp_path_factory):
 
 # --- dry runs -------------------------------------------------------------------------
 
-TARGETS = ["all", "fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "shear_table"]
+TARGETS = ["all", "fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "shear_table",
+           "fig_fragments", "fig_energy", "ablation", "movie_collision", "movie_shear"]
 
 
 @pytest.mark.parametrize("target", TARGETS)
@@ -160,6 +186,20 @@ def test_paper_config_dry_run(clean):
     assert time.perf_counter() - t0 < 60
 
 
+def test_reference_config_dry_run(clean):
+    """The reference campaign plans the runs docs/reference/ reports: b = 0 collisions of
+    N = 10^4 on 8 speeds and the Fig. 1 case off that grid, the same speeds at N = 500 and
+    2000, shear of 20 particles of N = 500 to strain 10 at the three rates and Fig. 5's."""
+    cfg = load_config("reference.yaml")
+    out = snakemake(clean, "-n", "--configfile", "config/reference.yaml")
+    assert out.returncode == 0, out.stdout
+    jobs = job_counts(out.stdout)
+    assert jobs == expected_jobs(cfg, "all")
+    assert jobs["collide"] == 9 and jobs["collide_n"] == 48 and jobs["shear_run"] == 4
+    assert "movie_collision" not in jobs and "collide_other_reading" not in jobs
+    assert cfg["packing"]["N"] == 10_000 and cfg["shear"]["strain_end"] == 10.0
+
+
 def test_lint_reports_nothing(clean):
     out = snakemake(clean, "--lint")
     assert out.returncode == 0, out.stdout
@@ -169,52 +209,15 @@ def test_lint_reports_nothing(clean):
 
 # --- config validation ----------------------------------------------------------------
 
-BAD_CONFIGS = [
-    ({"bogus": 1}, "'bogus'"),
-    ({"packing": {"bogus": 1}}, "packing.bogus"),
-    ({"collision": {"V_max": 1.0}}, "collision.V_max"),
-    ({"packing": {"N": 0}}, "packing.N"),
-    ({"packing": {"N": 501}}, "packing.N"),
-    ({"packing": {"N": "many"}}, "packing.N"),
-    ({"packing": {"phi": 0.0}}, "packing.phi"),
-    ({"packing": {"phi": 0.9}}, "packing.phi"),
-    ({"packing": {"u": -1.0e-3}}, "packing.u"),
-    ({"collision": {"V": [0.01, -0.02]}}, "collision.V[1]"),
-    ({"collision": {"V": [0.0, 0.032]}}, "collision.V[0]"),
-    ({"collision": {"b": [0.0, 1.0]}}, "collision.b[1]"),
-    ({"collision": {"b": [-0.1, 0.6]}}, "collision.b[0]"),
-    ({"collision": {"dt": 0.09}}, "collision.dt"),
-    ({"physics": {"eta_t": 3.0}}, "collision.dt"),  # the limit falls to 1/36
-    ({"physics": {"mu": "high"}}, "physics.mu"),
-    ({"samples": 0}, "samples"),
-    ({"fig1": {"V": 0.07}}, "fig1.V"),
-    ({"fig1": {"b": 0.5}}, "fig1.b"),
-    ({"fig1": {"sample": 3}}, "fig1.sample"),
-    ({"fig2": {"V": [0.004, 0.07]}}, "fig2.V"),
-    ({"fig2": {"b": 0.5}}, "fig2.b"),
-    ({"shear": {"N": [99]}}, "shear.N[0]"),
-    ({"shear": {"M": 1}}, "shear.M"),
-    ({"shear": {"phi_M": 1.0}}, "shear.phi_M"),
-    ({"shear": {"rates_log10": [-2.5, 0.0]}}, "shear.rates_log10[1]"),
-    ({"shear": {"dt": 0.1}}, "shear.dt"),
-    ({"shear": {"snapshot_strains": [0.0, 1.5]}}, "shear.snapshot_strains"),
-    ({"shear": {"bogus": 1}}, "shear.bogus"),
-    ({"fig5": {"N": 500}}, "fig5.N"),
-    ({"fig5": {"sample": 2}}, "fig5.sample"),
-    ({"fig5": {"strains": [0.0, 0.25]}}, "fig5.strains"),
-    ({"fig6": {"rates_log10": [-2.5, -4.0]}}, "fig6.rates_log10"),
-]
-
-
-@pytest.mark.parametrize("override, key", BAD_CONFIGS,
-                         ids=[key for _, key in BAD_CONFIGS])
-def test_bad_config_stops_before_any_job(clean, tmp_path, override, key):
+def test_bad_config_stops_before_any_job(clean, tmp_path):
+    """A bad config stops the workflow before any job, naming the key (every check is
+    unit-tested on crush.config in tests/test_config.py)."""
     path = tmp_path / "override.yaml"
-    path.write_text(yaml.safe_dump(override))
+    path.write_text(yaml.safe_dump({"fig2": {"V": [0.07]}, "shear": {"dt": 0.1}}))
     out = snakemake(clean, "-n", "--configfile", "config/config.yaml", path)
     assert out.returncode != 0, out.stdout
     assert "invalid configuration" in out.stdout, out.stdout
-    assert key in out.stdout, out.stdout
+    assert "fig2.V" in out.stdout and "shear.dt" in out.stdout, out.stdout
     assert "Job stats" not in out.stdout
     assert not (clean / "results").exists()
 
@@ -259,11 +262,15 @@ def grid(cfg):
 def test_e2e_targets_exist(e2e):
     work, cfg, _, _ = e2e
     res = work / "results"
-    for name in ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6"):
+    for name in ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6",
+                 "fig_fragments", "fig_energy", "fig3_criterion"):
         for ext in ("png", "pdf"):
             path = res / "figures" / f"{name}.{ext}"
             assert path.stat().st_size > 1000, path
-    for name in ("collisions", "threshold", "shear"):
+    for name in ("collision", "shear"):
+        gif = (res / "movies" / f"{name}.gif").read_bytes()
+        assert gif[:6] == b"GIF89a" and gif.count(b"\x21\xf9\x04") >= cfg["movies"]["frames"]
+    for name in ("collisions", "threshold", "shear", "criterion"):
         assert (res / "tables" / f"{name}.csv").exists()
         assert (res / "tables" / f"{name}.units.csv").exists()
     for seed in range(2 * cfg["samples"]):
@@ -285,7 +292,9 @@ def test_e2e_netcdf_units_and_provenance(e2e):
     files = sorted((work / "results").rglob("*.nc"))
     sh = cfg["shear"]
     shear_files = len(sh["N"]) * sh["samples"] * (sh["M"] + 1) + len(shear_grid(cfg))
-    assert len(files) == 3 * 2 * cfg["samples"] + len(grid(cfg)) + shear_files
+    movies = 2  # the runs that record the movies' frames
+    assert len(files) == (3 * 2 * cfg["samples"] + 2 * len(grid(cfg)) + shear_files
+                          + movies)  # the collision grid twice: both readings of eq. 1
     for path in files:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             for name, var in ds.variables.items():
@@ -295,7 +304,7 @@ def test_e2e_netcdf_units_and_provenance(e2e):
             for key in ("Conventions", "source", "history", "seed", "date_created"):
                 assert key in ds.attrs, f"{path.name}: no {key}"
             assert "git" in ds.attrs["source"]
-            if "shear" in path.parts:
+            if "shear" in path.parts or path.name.startswith("shear_"):  # movies/shear_*
                 assert ds.attrs["config.packing.N"] in cfg["shear"]["N"]
             else:
                 assert ds.attrs["config.packing.N"] == cfg["packing"]["N"]
@@ -337,7 +346,7 @@ def test_e2e_outputs_pass_the_cf_checker(e2e, tmp_path):
     work, _, _, _ = e2e
     res = work / "results"
     stages = ["place", "relax", "bond", "collision", "shear/grains", "shear/setup",
-              "shear/runs"]
+              "shear/runs", "ablation/collision", "movies"]
     for k, stage in enumerate(stages):
         path = sorted((res / stage).rglob("*.nc"))[0]
         assert cf_errors(path, tmp_path / f"{k}.json") == [], path
@@ -448,7 +457,14 @@ def test_e2e_tables(e2e):
     assert sorted(zip(shear["N"], shear["rate_log10"], shear["sample"])) == sorted(
         (n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(sh["samples"]))
     assert (shear["phi_M"] == sh["phi_M"]).all() and (shear["M"] == sh["M"]).all()
-    for name, frame in (("collisions", table), ("threshold", thresholds), ("shear", shear)):
+    for col in ("V_f", "tau", "M2", "energy_closing_error"):
+        assert col in (thresholds if col in ("V_f", "tau") else table), col
+    assert (table["energy_closing_error"].abs() < 1e-2).all()
+    criterion = pd.read_csv(work / "results" / "tables" / "criterion.csv")
+    assert sorted(zip(criterion["reading"], criterion["b"])) == sorted(
+        (r, b) for r in ("spring forces", "total forces") for b in cfg["collision"]["b"])
+    for name, frame in (("collisions", table), ("threshold", thresholds), ("shear", shear),
+                        ("criterion", criterion)):
         units = pd.read_csv(work / "results" / "tables" / f"{name}.units.csv",
                             keep_default_na=False)
         assert list(units["column"]) == list(frame.columns)
@@ -482,9 +498,11 @@ def test_e2e_adding_a_speed_runs_only_the_new_runs(e2e, tmp_path):
     path.write_text(yaml.safe_dump({"collision": {**cfg["collision"], "V": speeds}}))
     out = snakemake(work, "-n", "--configfile", "config/test.yaml", path)
     assert out.returncode == 0, out.stdout
+    new_runs = len(cfg["collision"]["b"]) * cfg["samples"]
     assert job_counts(out.stdout) == {
-        "collide": len(cfg["collision"]["b"]) * cfg["samples"], "collision_table": 1,
-        "threshold_table": 1, "fig3": 1, "fig4": 1, "threshold": 1, "all": 1}
+        "collide": new_runs, "collide_other_reading": new_runs, "collision_table": 1,
+        "threshold_table": 1, "fig3": 1, "fig4": 1, "threshold": 1, "fig_fragments": 1,
+        "fig_energy": 1, "criterion_table": 1, "fig3_criterion": 1, "all": 1}
 
 
 def test_e2e_changing_fig1_time_reruns_only_its_run(e2e, tmp_path):
@@ -495,9 +513,11 @@ def test_e2e_changing_fig1_time_reruns_only_its_run(e2e, tmp_path):
     path.write_text(yaml.safe_dump({"fig1": fig1}))
     out = snakemake(work, "-n", "--configfile", "config/test.yaml", path)
     assert out.returncode == 0, out.stdout
+    # fig2 (b = 0) does not plot the b = 0.6 run; the other reading's run has no snapshots
     assert job_counts(out.stdout) == {
         "collide": 1, "collision_table": 1, "threshold_table": 1, "fig1": 1, "fig3": 1,
-        "fig4": 1, "threshold": 1, "all": 1}  # fig2 (b = 0) does not plot the b = 0.6 run
+        "fig4": 1, "threshold": 1, "fig_fragments": 1, "fig_energy": 1, "criterion_table": 1,
+        "fig3_criterion": 1, "movie_collision_run": 1, "movie_collision": 1, "all": 1}
 
 
 def test_e2e_report(e2e):

@@ -8,6 +8,8 @@
   left out) peaks (``fragment_peak``);
 * ``mass_distribution``, ``fit_mass_exponent``, ``mass_exponents``: the fragment-mass
   distribution above V_f and the exponent tau of ``n(m) ~ m^-tau``;
+* ``threshold_n``, ``rise_width``: V_c and V_f against N, and how wide the rise of the
+  broken fraction is (the speeds at 10 % and 90 % of its change);
 * ``energy_estimate``: the paper's bond energy ``U_bonds = k_n u^2 d^2 N_bond``;
 * ``shear_table``: one row per shear run; ``shear_means``: time series averaged over
   samples per rate (Fig. 6).
@@ -82,6 +84,16 @@ def energy_estimate(n_bond, u, k_n=1.0):
     """The paper's estimate of the energy the bonds hold, ``U_bonds = k_n u^2 d^2
     N_bond`` [k_n d^2] (d = 1): a bond breaks at a stretch of about u d."""
     return k_n * u * u * np.asarray(n_bond, dtype=np.float64)
+
+
+#: the two readings of eq. 1 by ``ContactLaw.spring_only``
+READINGS = {False: "total forces", True: "spring forces"}
+
+
+def reading_name(spring_only):
+    """Name of the reading of eq. 1 (``READINGS``): on the total forces (the paper's) or on
+    the spring forces alone."""
+    return READINGS[bool(spring_only)]
 
 
 def seed_means(table, columns=("broken_fraction", "e", "e_tilde", "V_n")):
@@ -211,7 +223,7 @@ def fit_mass_exponent(dist, m_min=EXPONENT_M_MIN):
     count, Poisson errors of ln n), the error from the fit's covariance scaled by the
     reduced chi^2 when it exceeds 1. Returns ``(tau, tau_err, bins used)``; NaN with
     fewer than 3 bins."""
-    use = dist[(dist["m_lower"] >= m_min * 0.999) & (dist["count"] > 0)]
+    use = dist[(dist["m_lower"] >= m_min * 0.99) & (dist["count"] > 0)]  # edge 10^0.3
     if len(use) < 3:
         return float("nan"), float("nan"), len(use)
     x, y, w = np.log(use["m"].values), np.log(use["n"].values), use["count"].values
@@ -220,6 +232,39 @@ def fit_mass_exponent(dist, m_min=EXPONENT_M_MIN):
     coef = cov @ design.T @ (w * y)
     chi2 = float(np.sum(w * (y - design @ coef) ** 2)) / max(1, len(use) - 2)
     return float(-coef[1]), float(np.sqrt(cov[1, 1] * max(1.0, chi2))), len(use)
+
+
+def rise_width(v, f, lo=0.1, hi=0.9):
+    """Where the mean broken fraction ``f`` against ``v`` rises: the speeds at which it
+    first reaches ``lo`` and ``hi`` of its change from the slowest to the fastest speed
+    (linear in ln V between grid points), as ``(V_lo, V_hi)``; NaN where it does not."""
+    means = pd.Series(np.asarray(f, float)).groupby(np.asarray(v, float)).mean()
+    lnv, y = np.log(means.index.values), means.values
+    out = []
+    for level in (lo, hi):
+        target = y[0] + level * (y[-1] - y[0])
+        above = np.flatnonzero(y >= target) if y[-1] > y[0] else np.array([], int)
+        k = int(above[0]) if above.size else -1
+        if k < 0:
+            out.append(float("nan"))
+        elif k == 0:
+            out.append(float(np.exp(lnv[0])))
+        else:
+            w = (target - y[k - 1]) / (y[k] - y[k - 1])
+            out.append(float(np.exp(lnv[k - 1] + w * (lnv[k] - lnv[k - 1]))))
+    return tuple(out)
+
+
+def threshold_n(table, u, b=0.0):
+    """The threshold against N at impact parameter ``b``: ``threshold`` per N plus the
+    rise of the broken fraction, ``V_10`` and ``V_90`` (``rise_width``) and their ratio."""
+    sub = table[np.isclose(table["b"], b)]
+    out = threshold(sub, u)
+    widths = {int(n): rise_width(g["V"], g["broken_fraction"]) for n, g in sub.groupby("N")}
+    out["V_10"] = [widths[int(n)][0] for n in out["N"]]
+    out["V_90"] = [widths[int(n)][1] for n in out["N"]]
+    out["rise_ratio"] = out["V_90"] / out["V_10"]
+    return out
 
 
 def mass_exponents(runs, thresholds):
@@ -258,7 +303,8 @@ THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "V_c": "d sqrt(k_n/m)",
                    "broken_fraction_at_V_c": "1", "bonds_per_disc": "1",
                    "V_c_energy_estimate": "d sqrt(k_n/m)", "V_c_paper_seen": "d sqrt(k_n/m)",
                    "V_c_paper_estimate": "d sqrt(k_n/m)", "method": "-", "tau": "1",
-                   "tau_err": "1", "tau_runs": "1"}
+                   "tau_err": "1", "tau_runs": "1", "V_10": "d sqrt(k_n/m)",
+                   "V_90": "d sqrt(k_n/m)", "rise_ratio": "1"}
 
 
 #: units of the shear table's columns

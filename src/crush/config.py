@@ -143,15 +143,6 @@ def check(config, schema_path=SCHEMA):
     grid_v = {label(v) for v in coll["V"]}
     grid_b = {label(b) for b in coll["b"]}
     fig1, fig2 = config["fig1"], config["fig2"]
-    if label(fig1["V"]) not in grid_v:
-        errors.append(
-            f"config key 'fig1.V' = {fig1['V']:g} is not one of collision.V = {coll['V']}: "
-            "the Fig. 1 run is a run of the collision grid (add the speed to collision.V)"
-        )
-    if label(fig1["b"]) not in grid_b:
-        errors.append(
-            f"config key 'fig1.b' = {fig1['b']:g} is not one of collision.b = {coll['b']}"
-        )
     if fig1["sample"] >= config["samples"]:
         errors.append(
             f"config key 'fig1.sample' = {fig1['sample']}: samples run from 0 to "
@@ -166,6 +157,17 @@ def check(config, schema_path=SCHEMA):
     if label(fig2["b"]) not in grid_b:
         errors.append(
             f"config key 'fig2.b' = {fig2['b']:g} is not one of collision.b = {coll['b']}"
+        )
+    tn = config["threshold_n"]
+    if tn["N"] and label(tn["b"]) not in grid_b:
+        errors.append(
+            f"config key 'threshold_n.b' = {tn['b']:g} is not one of collision.b = "
+            f"{coll['b']} (the runs at packing.N come from the grid)"
+        )
+    if config["packing"]["N"] in tn["N"]:
+        errors.append(
+            f"config key 'threshold_n.N' = {tn['N']}: packing.N = {config['packing']['N']} "
+            "comes from the collision grid; list only the other sizes"
         )
     errors += shear_config_errors(config, law)
     if errors:

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
-from .analysis import seed_means, shear_means  # noqa: E402
+from .analysis import EXPONENT_M_MIN, seed_means, shear_means  # noqa: E402
 
 BODY_COLOURS = ("#6baed6", "#fdae6b")  # A, B: intact discs
 BROKEN_COLOURS = ("#08306b", "#a63603")  # A, B: discs that lost a bond
@@ -129,6 +129,85 @@ def fig3(table, thresholds):
     return fig
 
 
+def fig3_criterion(table, thresholds):
+    """Fig. 3 under both readings of eq. 1: the broken fraction against V* for each b
+    (means and standard errors over samples), the total-force reading solid, the
+    spring-only reading dashed, each reading's V_c marked on the axis, and the energy
+    estimate (dashed black). ``table`` and ``thresholds`` carry a ``reading`` column."""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    styles = {"total forces": ("-", "o"), "spring forces": ("--", "s")}
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for reading, runs in table.groupby("reading"):
+        ls, marker = styles.get(reading, (":", "^"))
+        for k, (b, grp) in enumerate(seed_means(runs).groupby("b")):
+            row = thresholds[(thresholds["reading"] == reading)
+                             & np.isclose(thresholds["b"], b)].iloc[0]
+            ax.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_se"],
+                        ls=ls, marker=marker, ms=4, capsize=3, color=colours[k],
+                        mfc="white" if ls == "--" else colours[k],
+                        label=f"{reading}, b = {b:.2g} D: V_c = {row['V_c']:.3g} +- "
+                              f"{np.nan_to_num(row['V_c_err']):.2g}")
+            if np.isfinite(row["V_c"]):
+                ax.plot([row["V_c"]], [0.0], marker="v" if ls == "-" else "1", ms=9,
+                        color=colours[k], clip_on=False)
+    est = float(thresholds["V_c_energy_estimate"].mean())
+    ax.axvline(est, ls="--", color="k", lw=0.8, label=f"energy estimate {est:.3g}")
+    plain_log_axis(ax)
+    ax.set_ylim(bottom=0.0)
+    ax.set_xlabel("V*")
+    ax.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
+    ax.set_title("eq. 1 on the total forces (solid) or the spring forces (dashed)",
+                 fontsize=9)
+    ax.legend(fontsize=6.5)
+    fig.tight_layout()
+    return fig
+
+
+def fig_vc_n(table, thresholds):
+    """The threshold against N: (a) the broken fraction against V* for each N (means and
+    standard errors over samples) with V_c(N) marked; (b) V_c and V_f against N with
+    their errors, beside the energy estimate (which does not depend on N) and the paper's
+    values."""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(10.5, 4.4))
+    thresholds = thresholds.sort_values("N")
+    for k, (n, grp) in enumerate(seed_means(table).groupby("N")):
+        c = colours[k % len(colours)]
+        row = thresholds[thresholds["N"] == n].iloc[0]
+        ax_a.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_se"],
+                      marker="o", ms=4, capsize=3, color=c,
+                      label=f"N = {n}: V_c = {row['V_c']:.3g} +- "
+                            f"{np.nan_to_num(row['V_c_err']):.2g}, "
+                            f"V_90/V_10 = {row['rise_ratio']:.2g}")
+        if np.isfinite(row["V_c"]):
+            ax_a.axvline(row["V_c"], color=c, lw=0.8, ls=":")
+    est = thresholds["V_c_energy_estimate"]
+    ax_a.axvline(float(est.mean()), ls="--", color="k", label=f"energy estimate "
+                 f"{float(est.mean()):.3g}")
+    plain_log_axis(ax_a)
+    ax_a.set_xlabel("V*")
+    ax_a.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
+    ax_a.set_title(f"(a) broken fraction, b = {float(table['b'].iloc[0]):.2g} D", fontsize=9)
+    ax_a.legend(fontsize=6.5)
+    ax_b.errorbar(thresholds["N"], thresholds["V_c"], yerr=thresholds["V_c_err"].fillna(0),
+                  marker="o", capsize=3, label="V_c (broken fraction)")
+    ax_b.errorbar(thresholds["N"], thresholds["V_f"], yerr=thresholds["V_f_err"].fillna(0),
+                  marker="s", capsize=3, label="V_f (peak of M2)")
+    ax_b.plot(thresholds["N"], est, "k--", label="energy estimate u sqrt(4 N_bond/N)")
+    ax_b.axhline(float(thresholds["V_c_paper_seen"].iloc[0]), color="0.5", ls="-.",
+                 label="paper, seen")
+    ax_b.set_xscale("log")
+    ax_b.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    ax_b.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax_b.set_xticks(sorted(thresholds["N"].unique()))
+    ax_b.set_xlabel("N (constituent discs per particle)")
+    ax_b.set_ylabel("speed [d sqrt(k_n/m)]")
+    ax_b.set_title("(b) thresholds against N", fontsize=9)
+    ax_b.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
 def fig4(table, e_n):
     """(a) e and (b) e~ against V_n* for each b (means over the samples where they are
     defined), dashed at e_n. Runs still in contact at their end have no e, e~; the
@@ -224,7 +303,7 @@ def fig_fragments(table, thresholds, exponents):
         if dist is not None:
             seen = dist[dist["count"] > 0]
             ax_d.plot(seen["m"], seen["n"], "o", color=c, ms=4)
-            m_fit = seen.loc[seen["m_lower"] >= 1.999, "m"]
+            m_fit = seen.loc[seen["m_lower"] >= EXPONENT_M_MIN * 0.99, "m"]
             if np.isfinite(tau) and len(m_fit):
                 ref = seen.loc[m_fit.index[0], "n"] * (m_fit / m_fit.iloc[0]) ** -tau
                 ax_d.plot(m_fit, ref, color=c,
@@ -276,7 +355,7 @@ def fig_energy(table, u, k_n=1.0):
                             * table["energy_initial"])
     released = seed_means(released, ["released"])
     bs = sorted(means["b"].unique())
-    fig = plt.figure(figsize=(4.0 * len(bs), 8.0))
+    fig = plt.figure(figsize=(4.0 * len(bs) + 2.2, 8.0))
     grid = fig.add_gridspec(2, len(bs), height_ratios=[1.0, 0.9])
     colours = plt.get_cmap("tab10")(np.arange(len(names)))
     for k, b in enumerate(bs):
@@ -292,7 +371,9 @@ def fig_energy(table, u, k_n=1.0):
         ax.set_xlabel("V*")
         if k == 0:
             ax.set_ylabel("share of the initial energy at the end")
-    fig.axes[0].legend(fontsize=6.5, loc="lower left")
+    handles, labels = fig.axes[0].get_legend_handles_labels()
+    fig.axes[-1].legend(handles[::-1], labels[::-1], fontsize=7, loc="upper left",
+                        bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     ax = fig.add_subplot(grid[1, :])
     for k, b in enumerate(bs):
         grp = means[means["b"] == b].sort_values("V")

@@ -28,14 +28,19 @@ FIG2 = config["fig2"]
 SHEAR = config["shear"]
 FIG5 = config["fig5"]
 FIG6 = config["fig6"]
+MOVIES = config["movies"]
+THRESHOLD_N = config["threshold_n"]
 
-V_OF = {label(v): v for v in COLLISION["V"]}
-B_OF = {label(b): b for b in COLLISION["b"]}
+# the grid's speeds and impact parameters, and Fig. 1's (its run may lie off the grid)
+V_OF = {label(v): v for v in COLLISION["V"] + [FIG1["V"]]}
+B_OF = {label(b): b for b in COLLISION["b"] + [FIG1["b"]]}
 SAMPLES = list(range(config["samples"]))
 SEEDS = list(range(2 * config["samples"]))  # sample s: seeds 2s (body A), 2s + 1 (B)
 RATE_OF = {rate_label(x): x for x in SHEAR["rates_log10"] + [FIG5["rate_log10"]]}
 SHEAR_SAMPLES = list(range(SHEAR["samples"]))
 SHEAR_RUN_KEYS = keys_used_by(config, "shear", "shear_run")
+# the other reading of eq. 1 for the criterion ablation (rules/ablation.smk)
+OTHER_READING = {**PHYSICS, "spring_only": not PHYSICS["spring_only"]}
 
 
 wildcard_constraints:
@@ -86,23 +91,66 @@ def run_params(wildcards):
     }
 
 
-def collision_runs(speeds, impacts):
-    """Collision files for every (V, b, sample) with V in ``speeds``, b in ``impacts``."""
+def collision_runs(speeds, impacts, pattern=None):
+    """Collision files for every (V, b, sample) with V in ``speeds``, b in ``impacts``
+    (of rule collide, or of the output ``pattern``)."""
     return expand(
-        rules.collide.output.run,
+        pattern or rules.collide.output.run,
         V=[label(v) for v in speeds],
         b=[label(b) for b in impacts],
         sample=SAMPLES,
     )
 
 
-def fig1_run():
+def fig1_run(pattern=None):
+    """The Fig. 1 run's file (of rule collide, or of the output ``pattern``)."""
     return expand(
-        rules.collide.output.run,
+        pattern or rules.collide.output.run,
         V=label(FIG1["V"]),
         b=label(FIG1["b"]),
         sample=FIG1["sample"],
     )[0]
+
+
+def evenly_spaced(end, n):
+    """``n`` values from 0 to ``end``, the last exactly ``end``."""
+    return [end * k / (n - 1) for k in range(n - 1)] + [end]
+
+
+def movie_collision_params(wildcards):
+    """``run_params`` with movies.frames snapshots from t = 0 to the Fig. 1 time."""
+    times = evenly_spaced(FIG1["t_snapshot_d_over_V"], MOVIES["frames"])
+    return {**run_params(wildcards), "snapshots_d_over_V": times}
+
+
+def collide_n_inputs(wildcards):
+    """The particles of a threshold_n sample: seeds 2s (A) and 2s + 1 (B) of size N."""
+    s = int(wildcards.sample)
+    return {
+        k: expand(rules.grain_n.output.particle, N=wildcards.N, seed=2 * s + i)[0]
+        for i, k in enumerate("ab")
+    }
+
+
+def run_params_no_snapshots(wildcards):
+    """``run_params`` without snapshots (the threshold_n and ablation runs)."""
+    return {**run_params(wildcards), "snapshots_d_over_V": []}
+
+
+def collide_n_runtime(wildcards, threads, attempt):
+    """Wall-time request of a threshold_n collision [minutes]."""
+    return collide_runtime(wildcards, threads, attempt, int(wildcards.N))
+
+
+def threshold_n_runs():
+    """The threshold_n collision files: every N of threshold_n.N, speed, sample."""
+    return expand(
+        rules.collide_n.output.run,
+        N=THRESHOLD_N["N"],
+        V=[label(v) for v in COLLISION["V"]],
+        b=label(THRESHOLD_N["b"]),
+        sample=range(THRESHOLD_N["samples"]),
+    )
 
 
 def grain_seeds(sample):
@@ -130,6 +178,12 @@ def shear_run_params(wildcards):
     }
 
 
+def movie_shear_params(wildcards):
+    """``shear_run_params`` with movies.frames snapshots from strain 0 to the end."""
+    frames = evenly_spaced(SHEAR["strain_end"], MOVIES["frames"])
+    return {**shear_run_params(wildcards), "snapshot_strains": frames}
+
+
 def shear_runs(sizes, rates):
     """Shear run files for every (N, rate, sample) with N in ``sizes``, rates as log10."""
     return expand(
@@ -140,9 +194,10 @@ def shear_runs(sizes, rates):
     )
 
 
-def fig5_run():
+def fig5_run(pattern=None):
+    """The Fig. 5 run's file (of rule shear_run, or of the output ``pattern``)."""
     return expand(
-        rules.shear_run.output.run,
+        pattern or rules.shear_run.output.run,
         N=FIG5["N"],
         rate=rate_label(FIG5["rate_log10"]),
         sample=FIG5["sample"],
@@ -159,14 +214,16 @@ RUNTIME_SAFETY = 3.0
 STARTUP_MIN = 10  # imports, Numba compilation or cache load, I/O
 
 
-def collide_runtime(wildcards, threads, attempt):
-    """Wall-time request of a collision run [minutes]."""
+def collide_runtime(wildcards, threads, attempt, n=None):
+    """Wall-time request of a collision run of two particles of ``n`` discs (default
+    packing.N) [minutes]."""
+    n = PACKING["N"] if n is None else n
     V = V_OF[wildcards.V]
-    D = particle_diameter(PACKING["N"], PACKING["phi"])
+    D = particle_diameter(n, PACKING["phi"])
     t_max = COLLISION["t_max_D_over_V"] * D / V
-    if is_fig1_run(wildcards):
+    if is_fig1_run(wildcards) and n == PACKING["N"]:
         t_max = max(t_max, FIG1["t_snapshot_d_over_V"] / V)
-    particle_steps = 2 * PACKING["N"] * t_max / COLLISION["dt"]
+    particle_steps = 2 * n * t_max / COLLISION["dt"]
     seconds = particle_steps / (ENGINE_RATE * min(max(threads, 1), 2))
     return attempt * (STARTUP_MIN + math.ceil(RUNTIME_SAFETY * seconds / 60))
 

@@ -90,6 +90,44 @@ properties:
     description: >
       independent samples per (V, b); sample s collides the packings of seeds 2s (body A)
       and 2s + 1 (body B), so 2 * samples packings are made (the paper uses 10)
+  threshold_n:
+    description: >
+      The threshold against the particle size: collisions at impact parameter b on the
+      collision grid's speeds for each N listed here besides packing.N (whose runs come
+      from the grid), each particle made by the factory in one job; table
+      results/tables/threshold_n.csv and figure fig_vc_n (in `all` when N is not empty).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      N:
+        type: array
+        uniqueItems: true
+        items:
+          type: integer
+          minimum: 100
+          multipleOf: 2
+        default: []
+        description: constituent discs per particle besides packing.N (empty for none)
+      samples:
+        type: integer
+        minimum: 1
+        default: 3
+        description: samples per (N, V); sample s collides the particles of seeds 2s, 2s + 1
+      b:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+        description: impact parameter [D], one of collision.b
+  criterion_ablation:
+    type: boolean
+    default: false
+    description: >
+      also run the collision grid with the other reading of eq. 1 (physics.spring_only
+      negated; runs under results/ablation/) and put the comparison of the two readings
+      (results/tables/criterion.csv, results/figures/fig3_criterion.png) in `all`; the
+      target `ablation` makes it either way
   collision:
     description: The two-body collision grid and run control (paper section 3.1).
     type: object
@@ -156,8 +194,8 @@ properties:
   fig1:
     description: >
       Fig. 1, snapshots of one collision run at t = 0 and t = t_snapshot_d_over_V d/V; that
-      run (which must be on the collision grid) also records these snapshots, and its t_max
-      is extended to cover them.
+      run records these snapshots, and its t_max is extended to cover them. On the
+      collision grid it is the grid's run; off the grid, a run of its own.
     type: object
     additionalProperties: false
     default: {}
@@ -166,13 +204,13 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 3.2e-2
-        description: relative speed V* of the run [d sqrt(k_n/m)], one of collision.V
+        description: relative speed V* of the run [d sqrt(k_n/m)]
       b:
         type: number
         minimum: 0
         exclusiveMaximum: 1
         default: 0.6
-        description: impact parameter of the run [D], one of collision.b
+        description: impact parameter of the run [D]
       sample:
         type: integer
         minimum: 0
@@ -183,6 +221,39 @@ properties:
         exclusiveMinimum: 0
         default: 150.0
         description: time of the second snapshot in units of d/V (the paper's 150 d/V)
+  movies:
+    description: >
+      Animations of the Fig. 1 collision (movie_collision, from t = 0 to the Fig. 1 time)
+      and of the Fig. 5 shear run (movie_shear, over the whole run), discs to scale and
+      coloured by fragment; each from a run of its own that records the frames.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      in_all:
+        type: boolean
+        default: true
+        description: >
+          the movies are part of `all` (false for a costly configuration: each movie
+          repeats a run of its figure with more snapshots; the targets still make them)
+      frames:
+        type: integer
+        minimum: 2
+        maximum: 400
+        default: 40
+        description: frames of each movie, evenly spaced in time
+      fps:
+        type: integer
+        minimum: 1
+        maximum: 60
+        default: 8
+        description: frames per second of the GIF
+      dpi:
+        type: integer
+        minimum: 30
+        maximum: 300
+        default: 80
+        description: resolution of the frames [dots per inch of a 5.5-inch-wide figure]
   fig2:
     description: Fig. 2, N_bond(t)/N against t* for several V* at one b (mean over samples).
     type: object

@@ -1,4 +1,4 @@
-"""Rules fig1 ... fig6, threshold, fig_fragments and fig_energy: draw the figure of the rule
+"""Rules fig1 ... fig6, threshold, fig_fragments, fig_energy, fig3_criterion, fig_vc_n: draw the
 (crush.figures) and save it as png (dpi 150, for the report) and pdf."""
 
 from crush.script import start
@@ -38,6 +38,9 @@ DRAW = {
     "fig_fragments": lambda: figures.fig_fragments(
         pd.read_csv(inp.table), pd.read_csv(inp.thresholds),
         mass_exponents([read_dataset(path) for path in inp.runs], pd.read_csv(inp.thresholds))),
+    "fig3_criterion": lambda: figures.fig3_criterion(pd.read_csv(inp.table),
+                                                     pd.read_csv(inp.thresholds)),
+    "fig_vc_n": lambda: figures.fig_vc_n(pd.read_csv(inp.table), pd.read_csv(inp.thresholds)),
     "fig_energy": lambda: figures.fig_energy(pd.read_csv(inp.table), params.u, params.k_n),
 }
 

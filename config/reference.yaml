@@ -1,0 +1,85 @@
+# The reference campaign: the largest subset of the paper's study that one 2-core machine
+# runs in about two hours (docs/reference/ holds its products). Sized from the cost of one
+# job of each kind on the engine at ~1.9e7 particle-steps/s per thread: a b = 0 collision of
+# two N = 10^4 particles ends ~5000 sqrt(m/k_n) after the start at low speed (2-4 min), the
+# Fig. 1 case runs to its t_max (6 min); a shear run of 20 particles of N = 500 to strain 10
+# costs 2 min at 10^-2.5, 9 min at 10^-3.5, 30 min at 10^-4 and 90 min at 10^-4.5 on one
+# thread (the critical path). Run it in pieces by target, e.g.
+#   snakemake --cores 2 --configfile config/reference.yaml fig6
+# and all of it with the targets listed in docs/reference/README.md.
+
+physics:
+  k_n: 1.0
+  k_t: 1.0
+  eta_n: 1.0
+  eta_t: 1.0
+  mu: 0.3
+  F0_n: 5.0e-3
+  F0_t: 5.0e-3
+  spring_only: false
+
+packing:
+  N: 10000          # the paper's size
+  phi: 0.80
+  u: 5.0e-3
+
+samples: 1          # one pair of N = 10^4 particles (the paper: 10)
+
+criterion_ablation: false
+
+collision:          # b = 0, densely around the paper's V_c ~ 1e-2
+  V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
+  b: [0.0]
+  dt: 0.04
+  t_max_D_over_V: 3.0
+  sample_dt: 1.0
+  quiet_D_over_V: 0.1
+  quiet_min: 60.0
+  gap: 2.0
+
+fig1:               # the paper's Fig. 1 (off the b = 0 grid: a run of its own)
+  V: 3.2e-2
+  b: 0.6
+  sample: 0
+  t_snapshot_d_over_V: 150.0
+
+movies:             # not in `all` here: each would repeat an N = 10^4 or a strain-10 run
+  in_all: false
+  frames: 40
+  fps: 8
+  dpi: 80
+
+fig2:
+  V: [0.004, 0.008, 0.012, 0.024, 0.032]
+  b: 0.0
+
+threshold_n:        # the threshold against N on the same speeds (N = 10^4 from the grid)
+  N: [500, 2000]
+  samples: 3
+  b: 0.0
+
+shear:              # Figs. 5 and 6: 20 particles of N = 500 to strain 10, one sample
+  N: [500]
+  M: 20
+  samples: 1
+  seed_base: 1000
+  phi_M: 0.82
+  rates_log10: [-2.5, -3.5, -4.5]
+  strain_end: 10.0
+  sample_strain: 0.01
+  snapshot_strains: [0.0, 1.0, 10.0]
+  dt: 0.04
+  compress_speed: 1.0e-3
+  settle_time: 200.0
+  checkpoint_minutes: 10.0
+
+fig5:               # the paper's Fig. 5 rate
+  N: 500
+  rate_log10: -4.0
+  sample: 0
+  strains: [0.0, 10.0]
+
+fig6:
+  N: 500
+  rates_log10: [-2.5, -3.5, -4.5]
+  smooth_strain: 0.1

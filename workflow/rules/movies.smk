@@ -1,0 +1,68 @@
+# Animations: the Fig. 1 collision from t = 0 to the Fig. 1 time and the Fig. 5 shear run
+# over its whole strain, each from a run of its own that records movies.frames snapshots
+# (the figures' runs keep their two snapshots), written as animated GIF.
+
+
+use rule collide as movie_collision_run with:
+    output:
+        run="results/movies/collision_V{V}_b{b}_s{sample}.nc",
+    log:
+        "results/logs/movies/collide/V{V}_b{b}_s{sample}.log",
+    benchmark:
+        "results/benchmarks/movies/collide/V{V}_b{b}_s{sample}.tsv"
+    params:
+        physics=PHYSICS,
+        packing=PACKING,
+        collision={k: v for k, v in COLLISION.items() if k not in ("V", "b")},
+        run=movie_collision_params,
+
+
+use rule shear_run as movie_shear_run with:
+    output:
+        run="results/movies/shear_N{N}_rate{rate}_s{sample}.nc",
+    log:
+        "results/logs/movies/shear/N{N}_rate{rate}_s{sample}.log",
+    benchmark:
+        "results/benchmarks/movies/shear/N{N}_rate{rate}_s{sample}.tsv"
+    params:
+        physics=PHYSICS,
+        run=movie_shear_params,
+        checkpoint="results/shear/checkpoints/movie_N{N}_rate{rate}_s{sample}.pkl",
+
+
+rule movie_collision:
+    input:
+        run=fig1_run(rules.movie_collision_run.output.run),
+    output:
+        gif=report(
+            "results/movies/collision.gif",
+            caption="../report/movie_collision.rst",
+            category="Movies",
+        ),
+    log:
+        "results/logs/movie_collision.log",
+    conda:
+        "../envs/crush.yaml"
+    params:
+        movies=MOVIES,
+    script:
+        "../scripts/movie.py"
+
+
+rule movie_shear:
+    input:
+        run=fig5_run(rules.movie_shear_run.output.run),
+    output:
+        gif=report(
+            "results/movies/shear.gif",
+            caption="../report/movie_shear.rst",
+            category="Movies",
+        ),
+    log:
+        "results/logs/movie_shear.log",
+    conda:
+        "../envs/crush.yaml"
+    params:
+        movies=MOVIES,
+    script:
+        "../scripts/movie.py"

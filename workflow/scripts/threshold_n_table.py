@@ -1,0 +1,23 @@
+"""Rule threshold_n_table: the threshold against N (crush.analysis.threshold_n) from the
+grid's runs at b (N = packing.N) and the threshold_n runs, its units, and the runs."""
+
+from crush.script import start
+
+start(snakemake)
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from crush.analysis import THRESHOLD_UNITS, collision_table, threshold_n  # noqa: E402
+
+inp, params = snakemake.input, snakemake.params
+grid = pd.read_csv(inp.table)
+runs = pd.concat([grid[np.isclose(grid["b"], params.b)], collision_table(inp.runs)],
+                 ignore_index=True)
+out = threshold_n(runs, params.u, params.b)
+out.to_csv(snakemake.output.table, index=False)
+pd.DataFrame({"column": out.columns,
+              "units": [THRESHOLD_UNITS.get(c, "-") for c in out.columns]}).to_csv(
+    snakemake.output.units, index=False)
+runs.to_csv(snakemake.output.runs, index=False)
+print(out[["N", "V_c", "V_c_err", "V_f", "V_10", "V_90", "V_c_energy_estimate"]].to_string())
