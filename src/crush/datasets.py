@@ -59,6 +59,16 @@ def _frames(snaps, k, n):
     return np.array([snap[k] for snap in snaps]).reshape(len(snaps), n)
 
 
+def _snapshot_variables(snaps, n):
+    """Positions and fragment labels of the snapshots ``(clock, x, y, labels, ...)`` of a
+    run of ``n`` discs."""
+    dims = ("snapshot", "disc")
+    return {"snap_x": variable(dims, _frames(snaps, 1, n), "d", "disc centre x"),
+            "snap_y": variable(dims, _frames(snaps, 2, n), "d", "disc centre y"),
+            "fragment": variable(dims, _frames(snaps, 3, n), "1",
+                                 "fragment label (connected component of intact bonds)")}
+
+
 def packing_dataset(p: Packing, stage, info=None):
     """Dataset of a placement (``stage='placement'``) or relaxed packing."""
     data = {
@@ -70,11 +80,11 @@ def packing_dataset(p: Packing, stage, info=None):
     }
     if info is not None:
         data["max_overlap"] = variable((), info["max_overlap"], "d",
-                                   "largest overlap of any pair or with the wall")
+                                       "largest overlap of any pair or with the wall")
         data["inflation_stage"] = variable("stage", info["stages"], "1",
-                                       "disc diameter as a fraction of full size")
+                                           "disc diameter as a fraction of full size")
         data["fire_steps"] = variable("stage", info["fire_steps"], "1",
-                                  "FIRE iterations to relax the stage")
+                                      "FIRE iterations to relax the stage")
     ds = xr.Dataset(data)
     ds.attrs["title"] = f"crush: crushable particle, {stage}"
     ds.attrs["stage"] = stage
@@ -89,14 +99,14 @@ def bonded_dataset(p: Packing, bi, bj, rest, u, max_overlap):
     ds["bond_j"] = variable("bond", np.asarray(bj, np.int64), "1",
                             "second disc of the bond (index)")
     ds["bond_L0"] = variable("bond", np.asarray(rest, np.float64), "d",
-                         "bond rest length (distance at creation)")
+                             "bond rest length (distance at creation)")
     ds["u"] = variable((), float(u), "1", "bond factor: bonds join pairs with |r_ij| <= (1+u) d_ij")
     ds["max_overlap"] = variable((), float(max_overlap), "d",
                                  "largest overlap of any pair or with the wall")
     ds["bonds_per_disc"] = variable((), n_per, "1", "N_bond/N")
     ds["bonds_per_disc_outer"] = variable((), n_outer, "1",
-                                      "N_bond/N of discs centred within 1.4 d of the rim",
-                                      comment="each bond counts half for each of its discs")
+                                          "N_bond/N of discs centred within 1.4 d of the rim",
+                                          comment="each bond counts half for each of its discs")
     ds["bonds_per_disc_inner"] = variable((), n_inner, "1", "N_bond/N of the other discs")
     return ds
 
@@ -124,38 +134,38 @@ def shear_setup_dataset(discs, bonds, springs, side, info, phi_M):
         "y": variable("disc", discs.y, "d", "disc centre y, in [0, L)"),
         "diameter": variable("disc", discs.d, "d", "disc diameter"),
         "body": variable("disc", discs.body.astype(np.int32), "1",
-                     "crushable particle the disc was built into (index)"),
+                         "crushable particle the disc was built into (index)"),
         "bond_i": variable("bond", np.asarray(bi, np.int64), "1", "first disc of the bond (index)"),
         "bond_j": variable("bond", np.asarray(bj, np.int64), "1",
                            "second disc of the bond (index)"),
         "bond_L0": variable("bond", np.asarray(rest, np.float64), "d", "bond rest length"),
         "spring_i": variable("spring", np.asarray(si, np.int64), "1",
-                         "first disc of a pair with a tangential spring (index, i < j)"),
+                             "first disc of a pair with a tangential spring (index, i < j)"),
         "spring_j": variable("spring", np.asarray(sj, np.int64), "1",
-                         "second disc of a pair with a tangential spring (index)"),
+                             "second disc of a pair with a tangential spring (index)"),
         "spring_xi": variable("spring", np.asarray(xi, np.float64), "d",
-                          "tangential spring displacement along t = z x n, n from j to i"),
+                              "tangential spring displacement along t = z x n, n from j to i"),
         "L": variable((), float(side), "d", "side of the periodic square box"),
         "phi_M": variable((), float(phi_M), "1",
-                      "macroscopic area fraction of the particles' circles M pi D^2/4 / L^2"),
+                          "macroscopic area fraction of the particles' circles M pi D^2/4 / L^2"),
         "phi": variable((), float(np.pi / 4 * np.sum(discs.d**2) / side**2), "1",
-                    "area fraction of the discs"),
+                        "area fraction of the discs"),
         "phi_M_quenched": variable((), info["phi_M_quenched"], "1",
-                               "phi_M of the random placement quenched as soft discs, "
-                               "before the compression with the dynamics"),
+                                   "phi_M of the random placement quenched as soft discs, "
+                                   "before the compression with the dynamics"),
         "bonds_initial": variable((), info["bonds_initial"], "1", "bonds of the particles as made"),
         "bonds_after_setup": variable((), info["bonds_after_setup"], "1",
-                                  "bonds intact after the compression and settling"),
+                                      "bonds intact after the compression and settling"),
         "compression_time": variable((), info["compression_time"], "sqrt(m/k_n)",
-                                 "duration of the compression with the dynamics"),
+                                     "duration of the compression with the dynamics"),
         "settle_time": variable((), info["settle_time"], "sqrt(m/k_n)",
-                            "duration of the run with the box fixed"),
+                                "duration of the run with the box fixed"),
         "P_settled": variable((), float(info["P_settled"]), "k_n",
-                          "pressure (P_xx + P_yy)/2 after settling (compression positive)"),
+                              "pressure (P_xx + P_yy)/2 after settling (compression positive)"),
         "kinetic_settled": variable((), float(info["kinetic_settled"]), "k_n d^2",
-                                "kinetic energy after settling (then set to zero)"),
+                                    "kinetic energy after settling (then set to zero)"),
         "max_overlap": variable((), float(info["max_overlap"]), "d",
-                            "largest overlap of any pair after settling"),
+                                "largest overlap of any pair after settling"),
     }
     ds = xr.Dataset(data)
     ds.attrs["title"] = "crush: crushable particles packed for shear"
@@ -205,19 +215,19 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
         "t": variable("t", time, "sqrt(m/k_n)", "time of the sample"),
         "n_bond": variable("t", n_bond, "1", "number of intact bonds N_bond"),
         "contacts_between_bodies": variable("t", contacts, "1",
-                                       "touching disc pairs with one disc from each body"),
+                                            "touching disc pairs with one disc from each body"),
         "com_x": variable(("t", "body"), com_x[:, :, 0], "d", "centre of mass x of the body"),
         "com_y": variable(("t", "body"), com_x[:, :, 1], "d", "centre of mass y of the body"),
         "com_vx": variable(("t", "body"), com_v[:, :, 0], "d sqrt(k_n/m)",
-                      "centre-of-mass velocity x of the body"),
+                           "centre-of-mass velocity x of the body"),
         "com_vy": variable(("t", "body"), com_v[:, :, 1], "d sqrt(k_n/m)",
-                      "centre-of-mass velocity y of the body"),
+                           "centre-of-mass velocity y of the body"),
         "kinetic_energy": variable("t", kinetic, "k_n d^2",
-                              "kinetic energy, translational and rotational"),
+                                   "kinetic energy, translational and rotational"),
         "bond_energy": variable("t", np.array(series["bond_e"]), "k_n d^2",
-                           "elastic energy stored in intact bonds"),
+                                "elastic energy stored in intact bonds"),
         "contact_energy": variable("t", np.array(series["contact_e"]), "k_n d^2",
-                              "elastic energy stored in contacts"),
+                                   "elastic energy stored in contacts"),
         "kinetic_energy_com": variable("t", kinetic_com, "k_n d^2",
                                        "kinetic energy of the bodies' centres of mass"),
         "kinetic_energy_internal": variable("t", kinetic - kinetic_com, "k_n d^2",
@@ -232,22 +242,17 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
         "body": variable("disc", discs.body, "1", "crushable particle of the disc (0 = A, 1 = B)"),
         "bonds_initial": variable("disc", bonds0, "1", "bonds of the disc at the start"),
         "snapshot_time": variable("snapshot", np.array([s[0] for s in snaps]), "sqrt(m/k_n)",
-                             "time of the snapshot"),
-        "snap_x": variable(("snapshot", "disc"), _frames(snaps, 1, discs.n),
-                      "d", "disc centre x"),
-        "snap_y": variable(("snapshot", "disc"), _frames(snaps, 2, discs.n),
-                      "d", "disc centre y"),
-        "fragment": variable(("snapshot", "disc"), _frames(snaps, 3, discs.n),
-                        "1", "fragment label (connected component of intact bonds)"),
-        "bonds_lost": variable(("snapshot", "disc"), _frames(snaps, 4, discs.n),
-                          "1", "bonds of the disc broken since the start"),
+                                  "time of the snapshot"),
+        **_snapshot_variables(snaps, discs.n),
+        "bonds_lost": variable(("snapshot", "disc"), _frames(snaps, 4, discs.n), "1",
+                               "bonds of the disc broken since the start"),
         "break_time": variable("broken", bt.copy(), "sqrt(m/k_n)", "time the bond broke"),
         "break_i": variable("broken", bij[:, 0].copy(), "1", "first disc of the broken bond"),
         "break_j": variable("broken", bij[:, 1].copy(), "1", "second disc of the broken bond"),
         "break_normal": variable("broken", bcrit[:, 0].copy(), "1",
-                            "normal term -F_n/F0_n of eq. 1 at breaking"),
+                                 "normal term -F_n/F0_n of eq. 1 at breaking"),
         "break_tangential": variable("broken", bcrit[:, 1].copy(), "1",
-                                "tangential term |F_t|/F0_t of eq. 1 at breaking"),
+                                     "tangential term |F_t|/F0_t of eq. 1 at breaking"),
         # scalars
         "N": variable((), n_per_body, "1", "constituent discs per crushable particle"),
         "V": variable((), V, "d sqrt(k_n/m)", "relative speed of the centres of mass at the start"),
@@ -257,22 +262,22 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
         "n_bond_initial": variable((), int(n_bond[0]), "1", "intact bonds at the start"),
         "n_bond_final": variable((), int(n_bond[-1]), "1", "intact bonds at the end"),
         "broken_fraction": variable((), (n_bond[0] - n_bond[-1]) / n_bond[0], "1",
-                               "broken fraction (N_bond_ini - N_bond_fin) / N_bond_ini"),
+                                    "broken fraction (N_bond_ini - N_bond_fin) / N_bond_ini"),
         "bonds_per_disc_initial": variable((), n_bond[0] / discs.n, "1", "N_bond/N at the start"),
         "V_n": variable((), v_n, "d sqrt(k_n/m)", "normal impact speed -V(0).n(0)"),
         "e": variable((), e, "1", "macroscopic restitution -V(t_c).n(0) / V(0).n(0)",
-                 **undefined),
+                      **undefined),
         "e_tilde": variable((), e_tilde, "1", "modified restitution -V(t_c).n(t_c) / V(0).n(0)",
-                       **undefined),
+                            **undefined),
         "t_contact_start": variable((), t0, "sqrt(m/k_n)", "first inter-body contact"),
         "t_contact_end": variable((), t1, "sqrt(m/k_n)", "end of the last inter-body contact",
-                             **undefined),
+                                  **undefined),
         "in_contact_at_end": variable((), int(contacts[-1] > 0), "1",
-                                 "1 if the bodies still touch at the end of the run "
-                                 "(then e, e~ and t_contact_end are undefined, NaN)"),
+                                      "1 if the bodies still touch at the end of the run "
+                                      "(then e, e~ and t_contact_end are undefined, NaN)"),
         "energy_initial": variable((), e0, "k_n d^2", "total mechanical energy at the start"),
         "energy_final": variable((), kinetic[-1] + stored[-1], "k_n d^2",
-                            "kinetic plus stored elastic energy at the end"),
+                                 "kinetic plus stored elastic energy at the end"),
         **{f"share_{k}": variable((), v / e0, "1", f"share of the initial energy at the "
                                   f"end: {SHARE_NAMES[k]}") for k, v in final.items()},
         "energy_closing_error": variable((), error[-1] / e0, "1",
@@ -305,7 +310,7 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
                                "shattering degree: mass fraction in single discs "
                                "(mean of the two bodies)"),
         "reached_t_max": variable((), int(reached_t_max), "1",
-                             "1 if the run stopped at t_max before its end condition"),
+                                  "1 if the run stopped at t_max before its end condition"),
         "touched": variable((), int(touched), "1", "1 if the bodies came into contact"),
     }
     return xr.Dataset(data, attrs={"title": "crush: two-body collision of crushable particles"})
@@ -327,10 +332,10 @@ def shear_dataset(sim, series, snaps, side, rate):
         "strain": variable("t", col("strain"), "1", "shear strain gamma_dot t"),
         "t": variable("t", col("strain") / rate, "sqrt(m/k_n)", "time of the sample"),
         "P_xy": variable("t", col("P_xy"), "k_n", "pressure tensor P_xy (compression "
-                    "positive; shear stress is -P_xy)"),
+                         "positive; shear stress is -P_xy)"),
         "P": variable("t", col("P"), "k_n", "pressure (P_xx + P_yy)/2"),
         "kinetic_energy": variable("t", col("kinetic"), "k_n d^2",
-                              "kinetic energy relative to the linear profile"),
+                                   "kinetic energy relative to the linear profile"),
         "n_bond": variable("t", col("n_bond"), "1", "intact bonds N_bond"),
         "k_mean": variable("t", col("k_mean"), "1", "number mean fragment size <k> [discs]"),
         "k_mass": variable("t", col("k_mass"), "1", "mass-weighted mean fragment size [discs]"),
@@ -339,19 +344,14 @@ def shear_dataset(sim, series, snaps, side, rate):
         "diameter": variable("disc", s.d, "d", "disc diameter"),
         "body": variable("disc", s.body, "1", "crushable particle the disc was built into"),
         "snapshot_strain": variable("snapshot", np.array([x[0] for x in snaps]), "1",
-                               "strain of the snapshot"),
-        "snap_x": variable(("snapshot", "disc"), _frames(snaps, 1, s.n),
-                      "d", "disc centre x"),
-        "snap_y": variable(("snapshot", "disc"), _frames(snaps, 2, s.n),
-                      "d", "disc centre y"),
-        "fragment": variable(("snapshot", "disc"), _frames(snaps, 3, s.n),
-                        "1", "fragment label"),
+                                    "strain of the snapshot"),
+        **_snapshot_variables(snaps, s.n),
         "L": variable((), side, "d", "side of the periodic square box"),
         "gamma_dot": variable((), rate, "sqrt(k_n/m)", "shear rate"),
         "dt": variable((), sim.dt, "sqrt(m/k_n)", "time step"),
         "n_particles": variable((), int(s.body.max()) + 1, "1", "crushable particles M"),
         "N": variable((), s.n // (int(s.body.max()) + 1), "1", "constituents per particle"),
         "phi": variable((), float(np.sum(s.d**2) * np.pi / 4 / side**2), "1",
-                   "area fraction of the discs"),
+                        "area fraction of the discs"),
     }
     return xr.Dataset(data, attrs={"title": "crush: crushable particles under shear"})
