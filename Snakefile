@@ -2,7 +2,7 @@
 # sections 3.1 and 3.2).
 #   snakemake --cores 2                 everything (config/config.yaml)
 #   snakemake --cores 2 fig3            only what Fig. 3 needs (targets: fig1 ... fig6,
-#                                       threshold, fig_fragments, fig_energy, ablation,
+#                                       threshold, fig_fragments, fig_energy, fig_vc_n, ablation,
 #                                       movie_collision, movie_shear, all)
 #   snakemake --report results/report.html
 # Rules by stage in workflow/rules/, helpers and config validation in common.smk.
