@@ -138,6 +138,19 @@ def test_run_records_units_and_break_log(runs):
     assert np.all(crit >= 1.0)
 
 
+def test_sampling_goes_on_after_a_snapshot_between_samples(particles):
+    """A snapshot at a step that is not a sample step leaves the sampling grid as it is:
+    the series has a sample every sample_dt up to the end, and the quiet-time end still
+    works (the run stops well before t_max)."""
+    (pa, ba), (pb, bb) = particles
+    V = 0.02
+    t_max = 4.0 * pa.D / V
+    ds = run_collision(pa, ba, pb, bb, V, 0.0, t_max=t_max, snapshot_times=[0.0, 37.3])
+    steps = np.diff(ds.t.values[:-1])
+    np.testing.assert_allclose(steps, 1.0, atol=1e-9)
+    assert int(ds.reached_t_max) == 0 and float(ds.t[-1]) < 0.5 * t_max
+
+
 def test_snapshots_and_t_max(particles):
     (pa, _), _ = particles
     V = 0.02

@@ -137,7 +137,10 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         while snap_steps and snap_steps[0] <= sim.steps:
             snap_steps.pop(0)
             snapshot()
-        target = min(sim.steps + every, max_steps, *(snap_steps[:1] or [max_steps]))
+        # the next sample on the grid of multiples of ``every`` (a snapshot between two
+        # samples must not shift the grid, or no step would be a sample step again)
+        target = min((sim.steps // every + 1) * every, max_steps,
+                     *(snap_steps[:1] or [max_steps]))
         sim.run(target - sim.steps)
         if sim.steps % every and sim.steps != max_steps:
             continue  # stopped for a snapshot only
