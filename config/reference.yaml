@@ -1,12 +1,14 @@
 # The reference campaign: the largest subset of the paper's study that one 2-core machine
 # runs in about two hours (docs/reference/ holds its products). Sized from the cost of one
-# job of each kind on the engine at ~1.9e7 particle-steps/s per thread: a b = 0 collision of
-# two N = 10^4 particles ends ~5000 sqrt(m/k_n) after the start at low speed (2-4 min), the
-# Fig. 1 case runs to its t_max (6 min); a shear run of 20 particles of N = 500 to strain 10
-# costs 2 min at 10^-2.5, 9 min at 10^-3.5, 30 min at 10^-4 and 90 min at 10^-4.5 on one
-# thread (the critical path). Run it in pieces by target, e.g.
+# job of each kind on the engine at ~1.4e7 particle-steps/s per thread with the observation:
+# a b = 0 collision of two N = 10^4 particles lasts to t_max (the bodies stay in contact),
+# 1 D/V, 6-20 min at V = 0.032 ... 0.004; the Fig. 1 case, to 150 d/V, 3 min; a shear run of
+# 20 particles of N = 500 to strain 10 costs 2 min at 10^-2.5, 10 min at 10^-3.5, 30 min at
+# 10^-4 and 100 min at 10^-4.5 on one thread (the critical path). Run it in pieces by
+# target, e.g.
 #   snakemake --cores 2 --configfile config/reference.yaml fig6
-# and all of it with the targets listed in docs/reference/README.md.
+# or all of it (everything but the movies):
+#   snakemake --cores 2 --configfile config/reference.yaml
 
 physics:
   k_n: 1.0
@@ -31,7 +33,9 @@ collision:          # b = 0, densely around the paper's V_c ~ 1e-2
   V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
   b: [0.0]
   dt: 0.04
-  t_max_D_over_V: 3.0
+  t_max_D_over_V: 1.0   # at N = 10^4 the bodies stay in contact, so runs last to t_max;
+                        # their bonds have stopped breaking by ~0.6 D/V (99.6 % of the
+                        # breaks of the Fig. 1 case happen before 1 D/V)
   sample_dt: 1.0
   quiet_D_over_V: 0.1
   quiet_min: 60.0
