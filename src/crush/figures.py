@@ -119,8 +119,12 @@ def fig3(table, thresholds):
     vc = thresholds.loc[thresholds["b"].idxmin()]
     if np.isfinite(vc["V_c"]):
         err = np.nan_to_num(vc["V_c_err"])
+        quoted = (f"+- {err:.2g}" if np.isfinite(vc["V_c_err"])
+                  else "(one sample: no error)")
         ax.axvspan(vc["V_c"] - err, vc["V_c"] + err, color="0.85", zorder=0,
-                   label=f"measured V_c (b = {vc['b']:.2g} D): {vc['V_c']:.3g} +- {err:.2g}")
+                   label=f"measured V_c (b = {vc['b']:.2g} D): {vc['V_c']:.3g} {quoted}")
+        if err == 0.0:
+            ax.axvline(vc["V_c"], color="0.6", lw=1.5, zorder=0)
     plain_log_axis(ax)
     ax.set_xlabel("V*")
     ax.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
