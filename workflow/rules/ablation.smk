@@ -32,6 +32,7 @@ rule criterion_table:
         ),
         units="results/tables/criterion.units.csv",
         runs="results/tables/criterion_runs.csv",
+        runs_units="results/tables/criterion_runs.units.csv",
     log:
         "results/logs/criterion_table.log",
     conda:

@@ -43,6 +43,7 @@ rule threshold_n_table:
         ),
         units="results/tables/threshold_n.units.csv",
         runs="results/tables/threshold_n_runs.csv",
+        runs_units="results/tables/threshold_n_runs.units.csv",
     log:
         "results/logs/threshold_n_table.log",
     conda:

@@ -8,7 +8,7 @@ start(snakemake)
 
 import pandas as pd  # noqa: E402
 
-from crush.analysis import THRESHOLD_UNITS, collision_table, reading_name, threshold  # noqa: E402
+from crush.analysis import THRESHOLD_UNITS, UNITS, collision_table, reading_name, threshold  # noqa: E402
 
 inp, params = snakemake.input, snakemake.params
 tables, thresholds = [], []
@@ -22,5 +22,8 @@ out.to_csv(snakemake.output.table, index=False)
 pd.DataFrame({"column": out.columns,
               "units": [THRESHOLD_UNITS.get(c, "-") for c in out.columns]}).to_csv(
     snakemake.output.units, index=False)
-pd.concat(tables, ignore_index=True).to_csv(snakemake.output.runs, index=False)
+runs = pd.concat(tables, ignore_index=True)
+runs.to_csv(snakemake.output.runs, index=False)
+pd.DataFrame({"column": runs.columns, "units": [UNITS.get(c, "-") for c in runs.columns]}).to_csv(
+    snakemake.output.runs_units, index=False)
 print(out[["reading", "b", "V_c", "V_c_err", "V_f", "V_c_energy_estimate"]].to_string())

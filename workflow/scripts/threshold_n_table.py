@@ -8,7 +8,7 @@ start(snakemake)
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from crush.analysis import THRESHOLD_UNITS, collision_table, threshold_n  # noqa: E402
+from crush.analysis import THRESHOLD_UNITS, UNITS, collision_table, threshold_n  # noqa: E402
 
 inp, params = snakemake.input, snakemake.params
 grid = pd.read_csv(inp.table)
@@ -20,4 +20,6 @@ pd.DataFrame({"column": out.columns,
               "units": [THRESHOLD_UNITS.get(c, "-") for c in out.columns]}).to_csv(
     snakemake.output.units, index=False)
 runs.to_csv(snakemake.output.runs, index=False)
+pd.DataFrame({"column": runs.columns, "units": [UNITS.get(c, "-") for c in runs.columns]}).to_csv(
+    snakemake.output.runs_units, index=False)
 print(out[["N", "V_c", "V_c_err", "V_f", "V_10", "V_90", "V_c_energy_estimate"]].to_string())
