@@ -56,6 +56,12 @@ def _animate(path, d, frames, limits, stamp, fps, dpi, title):
     return path
 
 
+def _snapshots(ds):
+    """The ``(x, y, labels)`` of every snapshot a run's dataset holds."""
+    xs, ys, labels = ds["snap_x"].values, ds["snap_y"].values, ds["fragment"].values
+    return [(xs[k], ys[k], labels[k]) for k in range(xs.shape[0])]
+
+
 def collision_movie(ds, path, fps=8, dpi=60):
     """GIF of a collision run's snapshots (``crush.collision.run_collision``), framed on
     the region every snapshot covers."""
@@ -63,7 +69,7 @@ def collision_movie(ds, path, fps=8, dpi=60):
     xs, ys = ds["snap_x"].values, ds["snap_y"].values
     pad = d.max()
     limits = (xs.min() - pad, xs.max() + pad, ys.min() - pad, ys.max() + pad)
-    frames = [(xs[k], ys[k], ds["fragment"].values[k]) for k in range(xs.shape[0])]
+    frames = _snapshots(ds)
     times = ds["snapshot_time"].values
     v = float(ds.V)
 
@@ -79,8 +85,7 @@ def shear_movie(ds, path, fps=8, dpi=60):
     """GIF of a shear run's snapshots (``crush.shear.run_shear``) in its periodic box."""
     d = ds["diameter"].values
     side = float(ds.L)
-    frames = [(ds["snap_x"].values[k], ds["snap_y"].values[k], ds["fragment"].values[k])
-              for k in range(ds.sizes["snapshot"])]
+    frames = _snapshots(ds)
     strains = ds["snapshot_strain"].values
     rate = float(ds.gamma_dot)
 
