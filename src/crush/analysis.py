@@ -217,13 +217,19 @@ def mass_distribution(runs):
 EXPONENT_M_MIN = 2.0
 
 
+def exponent_bins(dist, m_min=EXPONENT_M_MIN):
+    """The bins of ``dist`` (``mass_distribution``) that the power-law fit uses: from
+    ``m_min`` [m] up (the bin edge 10^0.3 counts as 2), with at least one fragment."""
+    return dist[(dist["m_lower"] >= m_min * 0.99) & (dist["count"] > 0)]
+
+
 def fit_mass_exponent(dist, m_min=EXPONENT_M_MIN):
     """Exponent tau of ``n(m) ~ m^-tau`` and its standard error: weighted least squares of
     ln n on ln m over the bins from ``m_min`` [m] with at least one fragment (weights
     count, Poisson errors of ln n), the error from the fit's covariance scaled by the
     reduced chi^2 when it exceeds 1. Returns ``(tau, tau_err, bins used)``; NaN with
     fewer than 3 bins."""
-    use = dist[(dist["m_lower"] >= m_min * 0.99) & (dist["count"] > 0)]  # edge 10^0.3
+    use = exponent_bins(dist, m_min)
     if len(use) < 3:
         return float("nan"), float("nan"), len(use)
     x, y, w = np.log(use["m"].values), np.log(use["n"].values), use["count"].values

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
-from .analysis import EXPONENT_M_MIN, seed_means, shear_means  # noqa: E402
+from .analysis import exponent_bins, seed_means, shear_means  # noqa: E402
 
 BODY_COLOURS = ("#6baed6", "#fdae6b")  # A, B: intact discs
 BROKEN_COLOURS = ("#08306b", "#a63603")  # A, B: discs that lost a bond
@@ -307,7 +307,7 @@ def fig_fragments(table, thresholds, exponents):
         if dist is not None:
             seen = dist[dist["count"] > 0]
             ax_d.plot(seen["m"], seen["n"], "o", color=c, ms=4)
-            m_fit = seen.loc[seen["m_lower"] >= EXPONENT_M_MIN * 0.99, "m"]
+            m_fit = exponent_bins(dist)["m"]
             if np.isfinite(tau) and len(m_fit):
                 ref = seen.loc[m_fit.index[0], "n"] * (m_fit / m_fit.iloc[0]) ** -tau
                 ax_d.plot(m_fit, ref, color=c,
