@@ -1,9 +1,15 @@
-"""crush.observables on hand-made data: fragment masses, moments and mass bins."""
+"""crush.observables on hand-made data: fragment masses, moments, mass bins and the largest
+piece of each body."""
 
 import numpy as np
 import pytest
 
-from crush.observables import fragment_moments, fragments_by_body, mass_bin_edges
+from crush.observables import (
+    fragment_moments,
+    fragments_by_body,
+    largest_piece_by_body,
+    mass_bin_edges,
+)
 
 
 def test_fragment_statistics_of_hand_made_fragments():
@@ -44,3 +50,15 @@ def test_mass_bins_cover_the_body_and_pool():
     assert edges[0] < 1.0 < edges[1] and edges[-1] >= 640.0
     np.testing.assert_allclose(np.diff(np.log10(edges)), 0.2)
     np.testing.assert_array_equal(mass_bin_edges(500.0), edges[: mass_bin_edges(500.0).size])
+
+
+def test_largest_piece_of_each_body():
+    """Three bodies, labels shuffled across them: A whole, B (heavier discs) split 4 + 3 +
+    2 + 1 discs, C ground to single discs; the fractions are by mass, in body order."""
+    body = np.repeat([0, 1, 2], [5, 10, 4])
+    m = np.where(body == 1, 2.0, 1.0)
+    m[5] = 5.0  # one heavy disc in B's largest piece
+    labels = np.array([7] * 5 + [3] * 4 + [0] * 3 + [5] * 2 + [1] + [2, 4, 6, 8])
+    largest = largest_piece_by_body(labels, m, body)
+    b_mass = 5.0 + 9 * 2.0
+    np.testing.assert_allclose(largest, [1.0, (5.0 + 3 * 2.0) / b_mass, 0.25])

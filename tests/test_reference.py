@@ -40,7 +40,7 @@ def test_collisions_cover_the_grid():
     c = table("collisions")
     grid = sorted(CONFIG["collision"]["V"])
     assert (c["N"] == CONFIG["packing"]["N"]).all()
-    assert sorted(c.loc[c["b"] == 0.0, "V"]) == grid * CONFIG["samples"]
+    assert sorted(c.loc[c["b"] == 0.0, "V"]) == sorted(grid * CONFIG["samples"])
 
 
 def test_page_quotes_the_tables():

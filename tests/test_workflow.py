@@ -89,11 +89,11 @@ def shear_jobs(cfg, target):
         return {"grain": m * s, "shear_setup": s, "shear_run": len(fig6["rates_log10"]) * s,
                 "fig6": 1}
     runs = {(n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(s)}
+    runs.add((fig5["N"], fig5["rate_log10"], fig5["sample"]))  # the table has Fig. 5's run
     jobs = {"grain": m * s * len(sh["N"]), "shear_setup": s * len(sh["N"]),
             "shear_run": len(runs), "shear_table": 1}
     if target == "all":
-        runs.add((fig5["N"], fig5["rate_log10"], fig5["sample"]))
-        jobs.update(shear_run=len(runs), fig5=1, fig6=1)
+        jobs.update(fig5=1, fig6=1)
     return jobs
 
 
@@ -188,14 +188,14 @@ def test_paper_config_dry_run(clean):
 
 def test_reference_config_dry_run(clean):
     """The reference campaign plans the runs docs/reference/ reports: b = 0 collisions of
-    N = 10^4 on 8 speeds and the Fig. 1 case off that grid, the same speeds at N = 500 and
+    N = 10^4 on 8 speeds, two samples, and the Fig. 1 case off that grid, the same speeds at N = 500 and
     2000, shear of 20 particles of N = 500 to strain 10 at the three rates and Fig. 5's."""
     cfg = load_config("reference.yaml")
     out = snakemake(clean, "-n", "--configfile", "config/reference.yaml")
     assert out.returncode == 0, out.stdout
     jobs = job_counts(out.stdout)
     assert jobs == expected_jobs(cfg, "all")
-    assert jobs["collide"] == 9 and jobs["collide_n"] == 48 and jobs["shear_run"] == 4
+    assert jobs["collide"] == 17 and jobs["collide_n"] == 48 and jobs["shear_run"] == 4
     assert "movie_collision" not in jobs and "collide_other_reading" not in jobs
     assert cfg["packing"]["N"] == 10_000 and cfg["shear"]["strain_end"] == 10.0
 
@@ -454,9 +454,16 @@ def test_e2e_tables(e2e):
     assert sorted(thresholds["b"]) == sorted(cfg["collision"]["b"])
     shear = pd.read_csv(work / "results" / "tables" / "shear.csv")
     sh = cfg["shear"]
+    fig5 = (cfg["fig5"]["N"], cfg["fig5"]["rate_log10"], cfg["fig5"]["sample"])
     assert sorted(zip(shear["N"], shear["rate_log10"], shear["sample"])) == sorted(
-        (n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(sh["samples"]))
+        {(n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(sh["samples"])}
+        | {fig5})
     assert (shear["phi_M"] == sh["phi_M"]).all() and (shear["M"] == sh["M"]).all()
+    assert shear["pieces_strain"].to_numpy() == pytest.approx(sh["snapshot_strains"][-1], abs=1e-3)
+    assert ((shear["largest_piece_min"] <= shear["largest_piece_median"])
+            & (shear["largest_piece_median"] <= shear["largest_piece_max"])
+            & (shear["largest_piece_max"] <= 1.0)).all()
+    assert (shear["whole_particles"] <= sh["M"]).all()
     for col in ("V_f", "tau", "M2", "energy_closing_error"):
         assert col in (thresholds if col in ("V_f", "tau") else table), col
     assert (table["energy_closing_error"].abs() < 1e-2).all()

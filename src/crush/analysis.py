@@ -30,7 +30,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .observables import block_mean
+from .observables import block_mean, largest_piece_by_body
+from .params import disc_mass
 
 PAPER_VC_SEEN = 1.0e-2  #: threshold seen in the paper's Fig. 3 [d sqrt(k_n/m)]
 PAPER_VC_ESTIMATE = 1.3e-2  #: the paper's energy estimate [d sqrt(k_n/m)]
@@ -320,14 +321,24 @@ SHEAR_UNITS = {"N": "1", "M": "1", "rate_log10": "1", "gamma_dot": "sqrt(k_n/m)"
                "broken_fraction": "1", "k_mean_start": "1", "k_mean_end": "1",
                "k_mass_start": "1", "k_mass_end": "1", "strain_end": "1",
                "shear_stress": "k_n", "shear_stress_err": "k_n", "P": "k_n",
-               "P_err": "k_n"}
+               "P_err": "k_n", "pieces_strain": "1", "whole_particles": "1",
+               "largest_piece_min": "1", "largest_piece_median": "1",
+               "largest_piece_max": "1"}
+
+#: a sheared particle counts as whole while its largest piece keeps this share of its mass
+WHOLE_FRACTION = 0.9
 
 
 def shear_row(ds: xr.Dataset):
     """The scalars of one shear run (``crush.shear.run_shear``) as a dict. Stress means
     are over the second half of the run in strain; shear stress = -P_xy (P compression
-    positive)."""
+    positive). How each particle broke is read from the last snapshot (at strain
+    ``pieces_strain``): the mass fraction of its largest piece (``largest_piece_*``: the
+    least, the median and the most over the particles) and the number of particles whose
+    largest piece keeps at least ``WHOLE_FRACTION`` of their mass (``whole_particles``)."""
     late = ds.strain.values >= 0.5 * float(ds.strain[-1])
+    largest = largest_piece_by_body(ds.fragment.values[-1].astype(np.int64),
+                                    disc_mass(ds.diameter.values), ds.body.values)
     tau, tau_err = block_mean(-ds.P_xy.values[late])
     p, p_err = block_mean(ds.P.values[late])
     n0, n1 = int(ds.n_bond[0]), int(ds.n_bond[-1])
@@ -338,7 +349,12 @@ def shear_row(ds: xr.Dataset):
             "broken_fraction": (n0 - n1) / n0, "k_mean_start": float(ds.k_mean[0]),
             "k_mean_end": float(ds.k_mean[-1]), "k_mass_start": float(ds.k_mass[0]),
             "k_mass_end": float(ds.k_mass[-1]), "strain_end": float(ds.strain[-1]),
-            "shear_stress": tau, "shear_stress_err": tau_err, "P": p, "P_err": p_err}
+            "shear_stress": tau, "shear_stress_err": tau_err, "P": p, "P_err": p_err,
+            "pieces_strain": float(ds.snapshot_strain[-1]),
+            "whole_particles": int(np.count_nonzero(largest >= WHOLE_FRACTION)),
+            "largest_piece_min": float(largest.min()),
+            "largest_piece_median": float(np.median(largest)),
+            "largest_piece_max": float(largest.max())}
 
 
 def shear_table(paths):

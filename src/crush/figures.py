@@ -12,6 +12,8 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
 from .analysis import exponent_bins, seed_means, shear_means  # noqa: E402
+from .observables import largest_piece_by_body  # noqa: E402
+from .params import disc_mass  # noqa: E402
 
 BODY_COLOURS = ("#6baed6", "#fdae6b")  # A, B: intact discs
 BROKEN_COLOURS = ("#08306b", "#a63603")  # A, B: discs that lost a bond
@@ -428,8 +430,11 @@ def fig5(ds, strains):
                         arrowprops={"arrowstyle": "->", "lw": 1.5}, annotation_clip=False)
         ax.set_xlim(-0.02 * side, 1.02 * side)
         ax.set_ylim(-0.09 * side, 1.09 * side)
+        largest = largest_piece_by_body(labels, disc_mass(d), ds["body"].values)
         ax.set_title(f"({'abcdefgh'[n]}) strain {float(ds.snapshot_strain[k]):.3g}: "
-                     f"{sizes.size} fragments, <k> = {labels.size / sizes.size:.3g}")
+                     f"{sizes.size} fragments, <k> = {labels.size / sizes.size:.3g}\n"
+                     f"largest piece of a particle: {largest.min():.2f}-{largest.max():.2f} "
+                     f"of its mass", fontsize=10)
         ax.set_xlabel("x [d]")
         ax.set_ylabel("y [d]")
     fig.suptitle(f"M = {int(ds.n_particles)} particles of N = {int(ds.N)}, "

@@ -1,8 +1,9 @@
 """The observables, one place each: the pressure tensor and the elastic energies of a
 simulation's state, the kinetic energy relative to a shear profile, fragment statistics
-(sizes; masses, moments and the shattering degree of a collision's fragments), the
-macroscopic restitution coefficients of a collision, and the block average with its
-error. Units are reduced (d = m = k_n = 1); each function states its own.
+(sizes; masses, moments and the shattering degree of a collision's fragments; the
+largest piece left of each body), the macroscopic restitution coefficients of a
+collision, and the block average with its error. Units are reduced (d = m = k_n = 1);
+each function states its own.
 """
 
 import numpy as np
@@ -105,6 +106,17 @@ def fragments_by_body(labels, m, body):
         mine = np.flatnonzero(frag_body == k)
         largest[mine[np.argmax(mass[mine])]] = True
     return mass, size, frag_body, largest
+
+
+def largest_piece_by_body(labels, m, body):
+    """Mass fraction [1] of each body's largest fragment (1 for a body still whole, 1/N_k
+    for one ground to single discs), one value per body in body order; ``labels`` the
+    fragment of each disc, ``m`` its mass [m], ``body`` the body it was built into."""
+    mass, _, frag_body, largest = fragments_by_body(labels, m, body)
+    body_mass = np.bincount(body, weights=m)
+    out = np.zeros(body_mass.size)
+    out[frag_body[largest]] = mass[largest] / body_mass[frag_body[largest]]
+    return out
 
 
 def fragment_moments(mass, size, frag_body, largest, body_mass):

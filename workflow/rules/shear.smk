@@ -77,9 +77,10 @@ rule shear_run:
         "../scripts/shear_run.py"
 
 
+# the shear runs of Fig. 6 and the Fig. 5 run, one row each
 rule shear_table:
     input:
-        runs=shear_runs(SHEAR["N"], SHEAR["rates_log10"]),
+        runs=sorted(set(shear_runs(SHEAR["N"], SHEAR["rates_log10"])) | {fig5_run()}),
     output:
         table=report(
             "results/tables/shear.csv",
