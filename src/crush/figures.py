@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
-from .analysis import exponent_bins, seed_means, shear_means  # noqa: E402
+from .analysis import WHOLE_FRACTION, exponent_bins, seed_means, shear_means  # noqa: E402
 from .observables import largest_piece_by_body  # noqa: E402
 from .params import disc_mass  # noqa: E402
 
@@ -413,7 +413,8 @@ def _snapshot_index(ds, strain):
 def fig5(ds, strains):
     """Snapshots of a shear run at ``strains``: discs to scale in the periodic box,
     coloured by fragment (lone discs grey), the shear direction marked by the arrows at
-    the top and bottom boundaries (the image above moves to +x)."""
+    the top and bottom boundaries (the image above moves to +x); each panel gives the
+    range of the particles' largest pieces and how many are whole (``WHOLE_FRACTION``)."""
     side = float(ds.L)
     d = ds["diameter"].values
     fig, axes = plt.subplots(1, len(strains), figsize=(5.2 * len(strains), 5.4), squeeze=False)
@@ -433,8 +434,9 @@ def fig5(ds, strains):
         largest = largest_piece_by_body(labels, disc_mass(d), ds["body"].values)
         ax.set_title(f"({'abcdefgh'[n]}) strain {float(ds.snapshot_strain[k]):.3g}: "
                      f"{sizes.size} fragments, <k> = {labels.size / sizes.size:.3g}\n"
-                     f"largest piece of a particle: {largest.min():.2f}-{largest.max():.2f} "
-                     f"of its mass", fontsize=10)
+                     f"largest piece {largest.min():.2f}-{largest.max():.2f} of a particle's "
+                     f"mass, {np.count_nonzero(largest >= WHOLE_FRACTION)} of {largest.size} "
+                     "whole", fontsize=10)
         ax.set_xlabel("x [d]")
         ax.set_ylabel("y [d]")
     fig.suptitle(f"M = {int(ds.n_particles)} particles of N = {int(ds.N)}, "
