@@ -65,3 +65,15 @@ def test_job_times():
     assert {"rule", "job", "wall_s", "cpu_s"} <= set(times.columns)
     assert (times["wall_s"] >= 0).all()
     assert "collide" in set(times["rule"])
+
+
+def test_shear_runs_reach_strain_10_at_every_rate():
+    """shear.csv holds Fig. 6's rates and Fig. 5's, each run to the configured strain, with
+    the columns the page reads (stress and its block error, the particles' largest pieces)."""
+    sh = table("shear")
+    rates = sorted(set(CONFIG["shear"]["rates_log10"]) | {CONFIG["fig5"]["rate_log10"]})
+    assert sorted(sh["rate_log10"]) == rates
+    assert sh["strain_end"].to_numpy() == pytest.approx(CONFIG["shear"]["strain_end"], abs=1e-3)
+    for col in ("shear_stress", "shear_stress_err", "P", "whole_particles",
+                "largest_piece_min", "largest_piece_max"):
+        assert sh[col].notna().all(), col

@@ -188,8 +188,9 @@ def test_paper_config_dry_run(clean):
 
 def test_reference_config_dry_run(clean):
     """The reference campaign plans the runs docs/reference/ reports: b = 0 collisions of
-    N = 10^4 on 8 speeds, two samples, and the Fig. 1 case off that grid, the same speeds at N = 500 and
-    2000, shear of 20 particles of N = 500 to strain 10 at the three rates and Fig. 5's."""
+    N = 10^4 on 8 speeds, two samples, and the Fig. 1 case off that grid, the same speeds
+    at N = 500 and 2000, shear of 20 particles of N = 500 to strain 10 at the three rates
+    and Fig. 5's."""
     cfg = load_config("reference.yaml")
     out = snakemake(clean, "-n", "--configfile", "config/reference.yaml")
     assert out.returncode == 0, out.stdout
