@@ -272,6 +272,20 @@ def test_threshold_fit_recovers_known_threshold():
     assert thr.loc[0, "V_c_energy_estimate"] == pytest.approx(5e-3 * np.sqrt(4 * 1.74))
 
 
+def test_threshold_error_of_a_group_ignores_the_other_groups():
+    """A group's bootstrap error depends on its own runs: N = 10^4 alone and beside an
+    N = 500 group (processed first) get the same V_c_err."""
+    rng = np.random.default_rng(1)
+    rows = [{"N": n, "b": 0.0, "V": v, "sample": s, "bonds_per_disc_initial": 1.74,
+             "broken_fraction": float(v**2 * 300 * (1 + rng.normal(0, 0.2)))}
+            for n in (500, 10_000) for s in range(3) for v in np.geomspace(3e-3, 3e-2, 6)]
+    table = pd.DataFrame(rows)
+    both = A.threshold(table, u=5e-3, n_boot=30).set_index("N")
+    alone = A.threshold(table[table["N"] == 10_000], u=5e-3, n_boot=30).set_index("N")
+    assert both.loc[10_000, "V_c_err"] > 0
+    assert both.loc[10_000, "V_c_err"] == alone.loc[10_000, "V_c_err"]
+
+
 def test_threshold_with_too_few_speeds_says_so():
     """With fewer than 4 speeds that break bonds the table reports V_c = NaN and why."""
     rows = [{"N": 100, "b": 0.0, "V": v, "sample": s, "broken_fraction": 0.1 * v / 0.01,

@@ -157,10 +157,12 @@ def fragment_peak(v, m2):
 def threshold(table, u, n_boot=200, seed=0):
     """V_c per impact parameter b (rows), with bootstrap uncertainty over samples, the
     fragmentation speed V_f (``fragment_peak``) with its bootstrap uncertainty, the energy
-    estimate from the measured N_bond/N, and the paper's values."""
-    rng = np.random.default_rng(seed)
+    estimate from the measured N_bond/N, and the paper's values. Each (N, b) draws its
+    resamples from its own generator seeded with ``seed``, so that its errors depend on its
+    runs alone, not on which other groups share the table."""
     rows = []
     for (n, b), grp in table.groupby(["N", "b"]):
+        rng = np.random.default_rng(seed)
         samples = grp["sample"].unique() if "sample" in grp else np.arange(len(grp))
         nb = float(grp["bonds_per_disc_initial"].mean())
         n_speeds = grp.loc[grp["broken_fraction"] > 0, "V"].nunique()
