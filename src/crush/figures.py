@@ -456,7 +456,8 @@ def fig6(runs_by_rate, smooth_strain):
         m = shear_means(runs, smooth_strain)
         colour = f"C{n}"
         ax.plot(m.k_mean, m.shear_stress, color=colour, lw=1.2,
-                label=f"gamma_dot* = 10^{lg:g} ({int(m.n_samples[0])} samples, to strain "
+                label=f"gamma_dot* = 10^{lg:g} ({int(m.n_samples[0])} "
+                      f"sample{'s' if int(m.n_samples[0]) != 1 else ''}, to strain "
                       f"{m.strain.iloc[-1]:.3g})")
         ax.plot(m.k_mean.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
         for f in (0.2, 0.45, 0.7, 0.95):
