@@ -1,5 +1,6 @@
 # The reference campaign: the largest subset of the paper's study that one 2-core machine
-# runs in about two hours of both cores (docs/reference/ holds its products). Sized from the cost of one
+# runs in about two hours of both cores (measured: 2.2 h of CPU per core, 16 139 s in all;
+# docs/reference/ holds its products and job times). Sized from the cost of one
 # job of each kind on the engine at ~1.4e7 particle-steps/s per thread with the observation:
 # a b = 0 collision of two N = 10^4 particles lasts to t_max (the bodies stay in contact),
 # 1 D/V, 6-20 min at V = 0.032 ... 0.004; the Fig. 1 case, to 150 d/V, 3 min; a shear run of
