@@ -1,4 +1,5 @@
-"""NetCDF output with provenance: the one place where pipeline stages write files.
+"""NetCDF output with provenance: the one place where pipeline stages write files (and
+the tables' CSV with their units beside them, ``write_table``).
 
 Every file is CF-style and explains itself:
 
@@ -34,6 +35,7 @@ from numbers import Integral, Real
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 
 from . import __version__
@@ -283,6 +285,16 @@ def read_dataset(path: str | os.PathLike) -> xr.Dataset:
     """Read a NetCDF file fully into memory and close it (so it can be replaced)."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+def write_table(frame: pd.DataFrame, path, units_path, units: Mapping, missing: str = "") -> None:
+    """Write the table ``frame`` to the CSV ``path`` and its columns' units to the CSV
+    ``units_path`` (columns ``column``, ``units``, one row per column of ``frame``, in its
+    order): ``units[c]``, or ``missing`` for a column that ``units`` does not name."""
+    frame.to_csv(path, index=False)
+    pd.DataFrame({"column": frame.columns,
+                  "units": [units.get(c, missing) for c in frame.columns]}).to_csv(
+        units_path, index=False)
 
 
 def file_sha256(path: str | os.PathLike) -> str:

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from .io import write_table
+
 TABLES = ("collisions", "threshold", "threshold_n", "threshold_n_runs", "shear")
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "fig_fragments",
            "fig_energy", "fig_vc_n")
@@ -55,10 +57,8 @@ def collect(results, out):
             copied.append(src.name)
         else:
             missing.append(f"figures/{name}.png")
-    times = job_times(results)
-    times.to_csv(out / "job_times.csv", index=False)
-    pd.DataFrame({"column": list(JOB_UNITS), "units": list(JOB_UNITS.values())}).to_csv(
-        out / "job_times.units.csv", index=False)
+    write_table(job_times(results), out / "job_times.csv", out / "job_times.units.csv",
+                JOB_UNITS)
     copied.append("job_times.csv")
     return copied, missing
 

@@ -9,6 +9,7 @@ start(snakemake)
 import pandas as pd  # noqa: E402
 
 from crush.analysis import THRESHOLD_UNITS, UNITS, collision_table, reading_name, threshold  # noqa: E402
+from crush.io import write_table  # noqa: E402
 
 inp, params = snakemake.input, snakemake.params
 tables, thresholds = [], []
@@ -18,12 +19,7 @@ for paths, spring_only in ((inp.runs, params.spring_only), (inp.other, not param
     thresholds.append(threshold(runs, params.u).assign(reading=reading_name(spring_only)))
 out = pd.concat(thresholds, ignore_index=True)
 out = out[["reading"] + [c for c in out.columns if c != "reading"]]
-out.to_csv(snakemake.output.table, index=False)
-pd.DataFrame({"column": out.columns,
-              "units": [THRESHOLD_UNITS.get(c, "-") for c in out.columns]}).to_csv(
-    snakemake.output.units, index=False)
-runs = pd.concat(tables, ignore_index=True)
-runs.to_csv(snakemake.output.runs, index=False)
-pd.DataFrame({"column": runs.columns, "units": [UNITS.get(c, "-") for c in runs.columns]}).to_csv(
-    snakemake.output.runs_units, index=False)
+write_table(out, snakemake.output.table, snakemake.output.units, THRESHOLD_UNITS, "-")
+write_table(pd.concat(tables, ignore_index=True), snakemake.output.runs,
+            snakemake.output.runs_units, UNITS, "-")
 print(out[["reading", "b", "V_c", "V_c_err", "V_f", "V_c_energy_estimate"]].to_string())

@@ -5,16 +5,13 @@ from crush.script import start
 
 start(snakemake)
 
-import pandas as pd  # noqa: E402
 
 from crush import analysis  # noqa: E402
+from crush.io import write_table  # noqa: E402
 
 make, units = {"collision_table": (analysis.collision_table, analysis.UNITS),
                "shear_table": (analysis.shear_table, analysis.SHEAR_UNITS)}[snakemake.rule]
 table = make(list(snakemake.input.runs))
-table.to_csv(snakemake.output.table, index=False)
-pd.DataFrame({"column": table.columns,
-              "units": [units.get(c, "") for c in table.columns]}).to_csv(
-    snakemake.output.units, index=False)
+write_table(table, snakemake.output.table, snakemake.output.units, units)
 print(f"{len(table)} runs, columns without units: "
       f"{[c for c in table.columns if c not in units] or 'none'}")

@@ -9,17 +9,13 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from crush.analysis import THRESHOLD_UNITS, UNITS, collision_table, threshold_n  # noqa: E402
+from crush.io import write_table  # noqa: E402
 
 inp, params = snakemake.input, snakemake.params
 grid = pd.read_csv(inp.table)
 runs = pd.concat([grid[np.isclose(grid["b"], params.b)], collision_table(inp.runs)],
                  ignore_index=True)
 out = threshold_n(runs, params.u, params.b)
-out.to_csv(snakemake.output.table, index=False)
-pd.DataFrame({"column": out.columns,
-              "units": [THRESHOLD_UNITS.get(c, "-") for c in out.columns]}).to_csv(
-    snakemake.output.units, index=False)
-runs.to_csv(snakemake.output.runs, index=False)
-pd.DataFrame({"column": runs.columns, "units": [UNITS.get(c, "-") for c in runs.columns]}).to_csv(
-    snakemake.output.runs_units, index=False)
+write_table(out, snakemake.output.table, snakemake.output.units, THRESHOLD_UNITS, "-")
+write_table(runs, snakemake.output.runs, snakemake.output.runs_units, UNITS, "-")
 print(out[["N", "V_c", "V_c_err", "V_f", "V_10", "V_90", "V_c_energy_estimate"]].to_string())

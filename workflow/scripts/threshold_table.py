@@ -10,12 +10,9 @@ start(snakemake)
 import pandas as pd  # noqa: E402
 
 from crush.analysis import THRESHOLD_UNITS, add_mass_exponents, threshold  # noqa: E402
-from crush.io import read_dataset  # noqa: E402
+from crush.io import read_dataset, write_table  # noqa: E402
 
 thresholds = threshold(pd.read_csv(snakemake.input.table), snakemake.params.u)
 thresholds = add_mass_exponents(thresholds, [read_dataset(p) for p in snakemake.input.runs])
-thresholds.to_csv(snakemake.output.table, index=False)
-pd.DataFrame({"column": thresholds.columns,
-              "units": [THRESHOLD_UNITS.get(c, "") for c in thresholds.columns]}).to_csv(
-    snakemake.output.units, index=False)
+write_table(thresholds, snakemake.output.table, snakemake.output.units, THRESHOLD_UNITS)
 print(thresholds.to_string())
