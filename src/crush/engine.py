@@ -10,7 +10,7 @@ import numpy as np
 
 from .kernels import neighbours as nb
 from .kernels import step as st
-from .kernels.forces import INTACT, max_overlap
+from .kernels.forces import INTACT, N_BOND_OUT, max_overlap
 from .kernels.geometry import OPEN, make_box
 from .kernels.integrate import pack_kinematics
 from .params import ContactLaw, disc_inertia, disc_mass
@@ -164,6 +164,7 @@ class PairList:
                     f"cutoff d_ij + {self.skin} d; the state is unphysical")
         self.blocks = nb.make_blocks(n)
         self.t_ptr, self.t_pair = nb.transpose_pairs(n, row_ptr, self.pair_j, self.blocks)
+        self.index_pairs()
         self.x_ref = x.copy()
         self.y_ref = y.copy()
         self.n_builds += 1
@@ -177,6 +178,7 @@ class PairList:
         self.set_graph(np.concatenate([gi, lo]), np.concatenate([gj, hi]))
         missing = st.mark_bonds(self.row_ptr, self.pair_j, lo, hi,
                                 np.asarray(rest, np.float64), self.bond, self.L0)
+        self.index_pairs()
         if missing:
             raise ValueError(f"{missing} bond(s) join discs farther apart than the "
                              f"neighbour cutoff d_ij + {self.skin} d")
@@ -201,6 +203,15 @@ class PairList:
             view = getattr(self, name)
             view[:] = view[order]
         self.t_ptr, self.t_pair = nb.transpose_pairs(n, self.row_ptr, self.pair_j, self.blocks)
+        self.index_pairs()
+
+    def index_pairs(self):
+        """Index the listed pairs for the force kernel (``neighbours.index_pairs``;
+        ``bond_index`` is the kernel's argument, with the buffer of its vectorised bond
+        pass). Called by every method that changes the bond graph or moves pairs."""
+        index = nb.index_pairs(self.row_ptr, self.pair_j, self.graph_ptr, self.graph_j,
+                               self.blocks)
+        self.bond_index = (*index, np.empty((N_BOND_OUT, index[0].size)))
 
     def bonds(self):
         """Intact bonds as ``(i, j, L0)`` arrays."""
@@ -318,7 +329,7 @@ class Simulation:
     def _pairs_args(self):
         p = self.pairs
         return (p.blocks, p.row_ptr, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr, p.t_pair, p.pfx,
-                p.pfy, p.ptq_j, p.crit_n, p.crit_t, p.x_ref, p.y_ref)
+                p.pfy, p.ptq_j, p.crit_n, p.crit_t, p.x_ref, p.y_ref, p.bond_index)
 
     def _log_args(self):
         b = self.breaks

@@ -60,41 +60,12 @@ def breakage_terms(fn, ft, fn_spring, ft_spring, inv_F0_n, inv_F0_t, spring_only
 
 
 @njit(inline="always", cache=True, fastmath=_FAST)
-def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, xi, bond, L0,
-               k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt,
-               crit_n, crit_t):
-    """Force of one pair on disc i, updating the pair's state (``xi``, ``bond``).
-
-    ``dx, dy`` = r_i - r_j [d]; ``rvx, rvy`` = v_i - v_j predicted at t and ``rvhx, rvhy``
-    at t - dt/2 [d sqrt(k_n/m)]; ``rim_sum = r_i w_i + r_j w_j`` [d sqrt(k_n/m)] and
-    ``w_pair = w_i + w_j`` [sqrt(k_n/m)], spins at mid-step, from which the spins' share
-    of ``v_t`` is ``a_i w_i + a_j w_j = rim_sum - (delta/2) w_pair`` (dashpot and spring
-    alike); ``p`` the pair's index into the state arrays.
-    Returns ``(f_x, f_y, f_t, delta, broke, dash_n, dash_t, slide, released)``: force on
-    i [k_n d] (j gets the opposite), its tangential component (torques are
-    ``-(r - delta/2) f_t`` on each disc), the overlap [d], whether the bond broke in this
-    call, and the pair's energy ledger: the power of the normal and tangential dashpots
-    ``eta_n v_n^2 w``, ``eta_t v_t^2 w`` [k_n d^2 sqrt(k_n/m)] (``w`` the fraction of the
-    step in contact; the tangential one only while the contact sticks); the energy lost
-    to Coulomb sliding [k_n d^2], on a step where the cap acts the work of the capped
-    force ``-f_t v_t hist_dt`` less the change of the spring's energy ``k_t (s^2 -
-    s_old^2)/2``, and the spring energy ``k_t s^2/2`` of a contact that opens; for a bond
-    broken here, the elastic energy of its springs less what the pair keeps as a contact,
-    ``k_n (L0 - r)^2/2 + k_t s^2/2 - k_n max(delta, 0)^2/2`` [k_n d^2]. An untouched pair
-    returns zeros.
-    """
-    bonded = bond[p] == INTACT
-    d_ij = rad_i + rad_j
-    r2 = dx * dx + dy * dy
-    if not bonded:
-        # apart by more than the step window can close, |v_n| dt/2 <= (|v_x| + |v_y|) dt/2:
-        # no contact anywhere in the window (the contact path would give zeros too)
-        reach = d_ij + 0.5 * dt * (abs(rvx) + abs(rvy))
-        if r2 > reach * reach:
-            lost = 0.5 * k_t * xi[p] * xi[p]  # a spring left by a contact that opened
-            xi[p] = 0.0
-            return 0.0, 0.0, 0.0, -1.0, False, 0.0, 0.0, lost, 0.0
-    r = np.sqrt(r2)
+def pair_frame(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, d_ij, r):
+    """A pair's frame and relative motion (arguments as ``pair_force``'s, ``r = |r_ij|``
+    [d]): the normal ``n = r_ij/r`` (from j to i), the overlap ``delta = d_ij - r`` [d],
+    the normal velocity ``v_n`` and the sliding velocities ``v_t`` (predicted at t) and
+    ``v_th`` (at mid-step) [d sqrt(k_n/m)] along ``t = z x n``, the spins acting on the
+    arms ``a_i = r_i - delta/2``. Returns ``(nx, ny, delta, v_n, v_t, v_th)``."""
     inv_r = 1.0 / r
     nx = dx * inv_r
     ny = dy * inv_r
@@ -105,35 +76,93 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
     v_t = -rvx * ny + rvy * nx - w_arm
     # sliding velocity at mid-step: the increment of the tangential spring
     v_th = -rvhx * ny + rvhy * nx - w_arm
+    return nx, ny, delta, v_n, v_t, v_th
+
+
+@njit(inline="always", cache=True, fastmath=_FAST)
+def bond_law(r, v_n, v_t, v_th, xi_p, L0_p, k_n, eta_n, k_t, eta_t, inv_F0_n, inv_F0_t,
+             spring_only, hist_dt):
+    """An intact bond of rest length ``L0_p`` [d] and tangential spring ``xi_p`` [d] at
+    distance ``r`` [d] with the velocities of ``pair_frame``: the spring grown over
+    ``hist_dt``, ``s`` [d], the normal and tangential forces ``fn, ft`` [k_n d] (springs
+    plus dashpots, uncapped) and the two terms ``cn, ct`` of eq. 1 (``breakage_terms``).
+    Returns ``(fn, ft, s, cn, ct)``; the bond holds while ``cn + ct < 1``."""
+    s = xi_p + v_th * hist_dt
+    fn_spring = k_n * (L0_p - r)
+    fn = fn_spring - eta_n * v_n
+    ft_spring = -k_t * s
+    ft = ft_spring - eta_t * v_t
+    cn, ct = breakage_terms(fn, ft, fn_spring, ft_spring, inv_F0_n, inv_F0_t, spring_only)
+    return fn, ft, s, cn, ct
+
+
+@njit(inline="always", cache=True, fastmath=_FAST)
+def out_of_reach(r2, d_ij, rvx, rvy, dt):
+    """Whether a pair at squared distance ``r2`` [d^2] with relative velocity ``rvx, rvy``
+    [d sqrt(k_n/m)] is apart by more than the step window [t - dt/2, t + dt/2] can close,
+    ``|v_n| dt/2 <= (|v_x| + |v_y|) dt/2``: no contact anywhere in the window."""
+    reach = d_ij + 0.5 * dt * (abs(rvx) + abs(rvy))
+    return r2 > reach * reach
+
+
+@njit(inline="always", cache=True, fastmath=_FAST)
+def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bonded, xi_p, L0_p,
+               k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt):
+    """Force of one pair on disc i, and the pair's new state.
+
+    ``dx, dy`` = r_i - r_j [d]; ``rvx, rvy`` = v_i - v_j predicted at t and ``rvhx, rvhy``
+    at t - dt/2 [d sqrt(k_n/m)]; ``rim_sum = r_i w_i + r_j w_j`` [d sqrt(k_n/m)] and
+    ``w_pair = w_i + w_j`` [sqrt(k_n/m)], spins at mid-step, from which the spins' share
+    of ``v_t`` is ``a_i w_i + a_j w_j = rim_sum - (delta/2) w_pair`` (dashpot and spring
+    alike); ``bonded``: the pair is an intact bond of rest length ``L0_p`` [d]; ``xi_p``
+    its tangential spring [d]. Scalars only: an array handed to an inlined function costs
+    numba a reference count per call, which in the pair loop costs more than the force.
+    Returns ``(f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide,
+    released)``: force on i [k_n d] (j gets the opposite), its tangential component
+    (torques are ``-(r - delta/2) f_t`` on each disc), the overlap [d], the new spring
+    [d], whether the bond broke in this call and then the two terms of eq. 1 at the break,
+    and the pair's energy ledger: the power of the normal and tangential dashpots
+    ``eta_n v_n^2 w``, ``eta_t v_t^2 w`` [k_n d^2 sqrt(k_n/m)] (``w`` the fraction of the
+    step in contact; the tangential one only while the contact sticks); the energy lost
+    to Coulomb sliding [k_n d^2], on a step where the cap acts the work of the capped
+    force ``-f_t v_t hist_dt`` less the change of the spring's energy ``k_t (s^2 -
+    s_old^2)/2``, and the spring energy ``k_t s^2/2`` of a contact that opens; for a bond
+    broken here, the elastic energy of its springs less what the pair keeps as a contact,
+    ``k_n (L0 - r)^2/2 + k_t s^2/2 - k_n max(delta, 0)^2/2`` [k_n d^2]. An untouched pair
+    returns zeros.
+    """
+    d_ij = rad_i + rad_j
+    r2 = dx * dx + dy * dy
+    if not bonded and out_of_reach(r2, d_ij, rvx, rvy, dt):
+        # (the contact path would give zeros too)
+        lost = 0.5 * k_t * xi_p * xi_p  # a spring left by a contact that opened
+        return 0.0, 0.0, 0.0, -1.0, 0.0, False, 0.0, 0.0, 0.0, 0.0, lost, 0.0
+    r = np.sqrt(r2)
+    nx, ny, delta, v_n, v_t, v_th = pair_frame(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair,
+                                               d_ij, r)
     broke = False
     released = 0.0
+    cn = 0.0
+    ct = 0.0
+    s_old = xi_p
     if bonded:
-        s = xi[p] + v_th * hist_dt
-        fn_spring = k_n * (L0[p] - r)
-        fn = fn_spring - eta_n * v_n
-        ft_spring = -k_t * s
-        ft = ft_spring - eta_t * v_t
-        cn, ct = breakage_terms(fn, ft, fn_spring, ft_spring, inv_F0_n, inv_F0_t, spring_only)
+        fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi_p, L0_p, k_n, eta_n, k_t, eta_t,
+                                     inv_F0_n, inv_F0_t, spring_only, hist_dt)
         if cn + ct < 1.0:
-            xi[p] = s
-            return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, False,
+            return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, s, False, 0.0, 0.0,
                     eta_n * v_n * v_n, eta_t * v_t * v_t, 0.0, 0.0)
-        bond[p] = BROKEN_NOW
-        stretch = L0[p] - r
+        stretch = L0_p - r
         released = 0.5 * (k_n * stretch * stretch + k_t * s * s)
         if delta > 0.0:
             released -= 0.5 * k_n * delta * delta
-        crit_n[p] = cn
-        crit_t[p] = ct
         broke = True
-        xi[p] = 0.0
+        s_old = 0.0
     # contact: overlap at the two ends of the force window, delta linear in time
     a = delta + v_n * 0.5 * dt
     b = delta - v_n * 0.5 * dt
     if a <= 0.0 and b <= 0.0:
-        lost = 0.5 * k_t * xi[p] * xi[p]
-        xi[p] = 0.0
-        return 0.0, 0.0, 0.0, delta, broke, 0.0, 0.0, lost, released
+        lost = 0.5 * k_t * s_old * s_old
+        return 0.0, 0.0, 0.0, delta, 0.0, broke, cn, ct, 0.0, 0.0, lost, released
     if a > 0.0 and b > 0.0:
         frac = 1.0
         fn_spring = k_n * delta
@@ -150,7 +179,6 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
         frac_h = 0.0
     else:
         frac_h = max(delta, before) / abs(delta - before)
-    s_old = xi[p]
     s = s_old + v_th * hist_dt * frac_h
     ft = -k_t * s - eta_t * v_t * frac
     cap = mu * abs(fn)
@@ -163,26 +191,89 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, p, x
         # keeps; the dashpot's share is in it
         slide = -ft * v_t * hist_dt - 0.5 * k_t * (s * s - s_old * s_old)
         dash_t = 0.0
-    xi[p] = s
-    return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, broke,
+    return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, s, broke, cn, ct,
             eta_n * v_n * v_n * frac, dash_t, slide, released)
 
 
 @njit(inline="always", cache=True, fastmath=_FAST)
-def _one_pair(i, j, p, ki, kj, rad, sheared, lx, ly, offset, jump, xi, bond, L0, k_n, eta_n,
-              k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t):
-    """``pair_force`` of the listed pair p = (i, j) from the discs' ``kin`` rows."""
-    dx, dy, dvx = min_image_le(ki[0] - kj[0], ki[1] - kj[1], sheared, lx, ly, offset, jump)
-    f_x, f_y, f_t, delta, broke, dash_n, dash_t, slide, released = pair_force(
-        dx, dy, ki[2] - kj[2] + dvx, ki[3] - kj[3], ki[4] - kj[4] + dvx,
-        ki[5] - kj[5], ki[6] + kj[6], ki[7] + kj[7],  # spins at mid-step
-        rad[i], rad[j], p, xi, bond, L0, k_n, eta_n, k_t, eta_t, mu,
-        inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, crit_n, crit_t)
-    return dx, dy, f_x, f_y, f_t, delta, broke, dash_n, dash_t, slide, released
+def _one_pair(ki0, ki1, ki2, ki3, ki4, ki5, ki6, ki7, kj0, kj1, kj2, kj3, kj4, kj5, kj6, kj7,
+              rad_i, rad_j, bonded, xi_p, L0_p, image, law):
+    """``pair_force`` of a pair from the discs' ``kin`` rows ``ki*``, ``kj*`` (the columns
+    of ``pair_forces``' ``kin``) under the boundary ``image = (sheared, lx, ly, offset,
+    jump)`` (``min_image_le``), with ``law = (k_n, eta_n, k_t, eta_t, mu, inv_F0_n,
+    inv_F0_t, spring_only, dt, hist_dt)``; returns ``(dx, dy)`` [d] and then
+    ``pair_force``'s tuple. (Tuples keep the call under the 30 arguments beyond which
+    Python passes them as ``*args``, which numba cannot inline.)"""
+    sheared, lx, ly, offset, jump = image
+    k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt = law
+    dx, dy, dvx = min_image_le(ki0 - kj0, ki1 - kj1, sheared, lx, ly, offset, jump)
+    f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide, released = pair_force(
+        dx, dy, ki2 - kj2 + dvx, ki3 - kj3, ki4 - kj4 + dvx, ki5 - kj5,
+        ki6 + kj6, ki7 + kj7,  # spins at mid-step
+        rad_i, rad_j, bonded, xi_p, L0_p, k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t,
+        spring_only, dt, hist_dt)
+    return (dx, dy, f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide,
+            released)
+
+
+#: rows of ``bond_pass``'s output, one column per indexed bond
+BOND_FX, BOND_FY, BOND_FT, BOND_DELTA, BOND_DASH_N, BOND_DASH_T, BOND_S, BOND_CRIT, BOND_DX, \
+    BOND_DY = range(10)
+N_BOND_OUT = 10
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def _bond_one(q, kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, inv_F0_n,
+              inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump):
+    """Column q of ``bond_pass``'s output, as a tuple."""
+    i = bond_i[q]
+    j = bond_j[q]
+    p = bond_p[q]
+    dx, dy, dvx = min_image_le(kin[i, 0] - kin[j, 0], kin[i, 1] - kin[j, 1], sheared, lx, ly,
+                               offset, jump)
+    r = np.sqrt(dx * dx + dy * dy)
+    nx, ny, delta, v_n, v_t, v_th = pair_frame(
+        dx, dy, kin[i, 2] - kin[j, 2] + dvx, kin[i, 3] - kin[j, 3],
+        kin[i, 4] - kin[j, 4] + dvx, kin[i, 5] - kin[j, 5],
+        kin[i, 6] + kin[j, 6], kin[i, 7] + kin[j, 7], rad[i] + rad[j], r)
+    fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi[p], L0[p], k_n, eta_n, k_t, eta_t,
+                                 inv_F0_n, inv_F0_t, spring_only, hist_dt)
+    return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, eta_n * v_n * v_n,
+            eta_t * v_t * v_t, s, cn + ct, dx, dy)
+
+
+# A parallel loop of its own: numba declares the arrays of a parallel loop's body
+# non-aliasing (which lets LLVM vectorise it, with gathers for the discs' rows) unless the
+# body holds numba-inlined tuples, hence the plain call of ``_bond_one``, which LLVM
+# inlines. The numpy error model removes the branch that would raise on r = 0: the force is
+# NaN instead, and the row loop then sends the pair to ``pair_force``, where r = 0 raises.
+@njit(parallel=True, cache=True, fastmath=_FAST, error_model="numpy")
+def bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, inv_F0_n,
+              inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump, out):
+    """``bond_law`` for every indexed bond ``q`` (pair ``bond_p[q]`` = (``bond_i[q]``,
+    ``bond_j[q]``)) as if intact, in one branch-free loop; arguments as
+    ``pair_forces``'. Writes column q of ``out`` (N_BOND_OUT, n_bonds): the force on i
+    ``f_x, f_y`` [k_n d], its tangential component [k_n d], the overlap [d], the dashpot
+    powers ``eta_n v_n^2, eta_t v_t^2`` [k_n d^2 sqrt(k_n/m)], the grown spring ``s``
+    [d], ``cn + ct`` of eq. 1 and the separation ``dx, dy`` [d]: what ``pair_force``
+    returns for an intact bond that holds. The state (``xi``) is not touched."""
+    for q in prange(bond_i.size):
+        c = _bond_one(q, kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t,
+                      inv_F0_n, inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump)
+        out[BOND_FX, q] = c[0]
+        out[BOND_FY, q] = c[1]
+        out[BOND_FT, q] = c[2]
+        out[BOND_DELTA, q] = c[3]
+        out[BOND_DASH_N, q] = c[4]
+        out[BOND_DASH_T, q] = c[5]
+        out[BOND_S, q] = c[6]
+        out[BOND_CRIT, q] = c[7]
+        out[BOND_DX, q] = c[8]
+        out[BOND_DY, q] = c[9]
 
 
 @njit(parallel=True, cache=True, fastmath=_FAST)
-def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
+def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
                 k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
                 fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger):
     """Forces of every listed pair (``pair_force``), summed onto the discs.
@@ -225,6 +316,11 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
     inv_F0_t = 1.0 / F0_t
     sheared = box[0] == LEES_EDWARDS
     lx, ly, offset, jump = box[1], box[2], box[3], box[4]
+    bond_i, bond_j, bond_p, bond_blk, other_i, other_p, other_blk, bond_out = bonds
+    bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, inv_F0_n,
+              inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump, bond_out)
+    image = (sheared, lx, ly, offset, jump)
+    law = (k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt)
     for blk in prange(n_blocks):
         lo = blocks[blk]
         end = blocks[blk + 1]
@@ -242,42 +338,98 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
         e_t = 0.0
         e_slide = 0.0
         e_break = 0.0
-        for i in range(lo, end):
-            sx = fx[i]
-            sy = fy[i]
-            st = tq[i]
-            ki = kin[i]
-            for p in range(row_ptr[i], row_ptr[i + 1]):  # bond graph first, then contacts
-                j = pair_j[p]
-                dx, dy, f_x, f_y, f_t, delta, broke, dash_n, dash_t, slide, released = _one_pair(
-                    i, j, p, ki, kin[j], rad, sheared, lx, ly, offset, jump, xi, bond, L0,
-                    k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt,
-                    hist_dt, crit_n, crit_t)
-                n_broken += broke
-                n_deep += delta > overlap_limit
-                e_n += dash_n
-                e_t += dash_t
-                e_slide += slide
-                e_break += released
-                tq_j = -(rad[j] - 0.5 * delta) * f_t
-                if j < end:
-                    fx[j] -= f_x
-                    fy[j] -= f_y
-                    tq[j] += tq_j
-                else:
-                    pfx[p] = f_x
-                    pfy[p] = f_y
-                    ptq_j[p] = tq_j
-                wxx += dx * f_x
-                wxy += dx * f_y
-                wyx += dy * f_x
-                wyy += dy * f_y
-                sx += f_x
-                sy += f_y
-                st -= (rad[i] - 0.5 * delta) * f_t
-            fx[i] = sx
-            fy[i] = sy
-            tq[i] = st
+        # the block's intact bonds that hold: bond_pass did pair_force's work
+        k0 = bond_blk[blk]
+        k1 = bond_blk[blk + 1]
+        for k in range(k0, k1):
+            p = bond_p[k]
+            if bond[p] != INTACT or not bond_out[BOND_CRIT, k] < 1.0:
+                continue  # left to the next loop
+            i = bond_i[k]
+            j = bond_j[k]
+            dx = bond_out[BOND_DX, k]
+            dy = bond_out[BOND_DY, k]
+            f_x = bond_out[BOND_FX, k]
+            f_y = bond_out[BOND_FY, k]
+            f_t = bond_out[BOND_FT, k]
+            delta = bond_out[BOND_DELTA, k]
+            xi[p] = bond_out[BOND_S, k]
+            e_n += bond_out[BOND_DASH_N, k]
+            e_t += bond_out[BOND_DASH_T, k]
+            n_deep += delta > overlap_limit
+            if j < end:
+                fx[j] -= f_x
+                fy[j] -= f_y
+                tq[j] -= (rad[j] - 0.5 * delta) * f_t
+            else:
+                pfx[p] = f_x
+                pfy[p] = f_y
+                ptq_j[p] = -(rad[j] - 0.5 * delta) * f_t
+            wxx += dx * f_x
+            wxy += dx * f_y
+            wyx += dy * f_x
+            wyy += dy * f_y
+            fx[i] += f_x
+            fy[i] += f_y
+            tq[i] -= (rad[i] - 0.5 * delta) * f_t
+        # then the bonds that break now or broke since the indexing, and the other pairs
+        o0 = other_blk[blk]
+        for k in range(k0, k1 + other_blk[blk + 1] - o0):
+            if k < k1:
+                p = np.int64(bond_p[k])
+                if bond[p] == INTACT and bond_out[BOND_CRIT, k] < 1.0:
+                    continue
+                i = np.int64(bond_i[k])
+            else:
+                i = np.int64(other_i[o0 + k - k1])
+                p = np.int64(other_p[o0 + k - k1])
+            j = pair_j[p]
+            bonded = bond[p] == INTACT
+            if not bonded and not sheared:
+                # most listed pairs: out of reach, no force (open boundaries, no image)
+                dx = kin[i, 0] - kin[j, 0]
+                dy = kin[i, 1] - kin[j, 1]
+                if out_of_reach(dx * dx + dy * dy, rad[i] + rad[j], kin[i, 2] - kin[j, 2],
+                                kin[i, 3] - kin[j, 3], dt):
+                    e_slide += 0.5 * k_t * xi[p] * xi[p]  # a spring left by a contact
+                    xi[p] = 0.0
+                    if j >= end:  # gather_forces reads the pair's slot
+                        pfx[p] = 0.0
+                        pfy[p] = 0.0
+                        ptq_j[p] = 0.0
+                    continue
+            (dx, dy, f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide,
+             released) = _one_pair(
+                kin[i, 0], kin[i, 1], kin[i, 2], kin[i, 3], kin[i, 4], kin[i, 5],
+                kin[i, 6], kin[i, 7], kin[j, 0], kin[j, 1], kin[j, 2], kin[j, 3],
+                kin[j, 4], kin[j, 5], kin[j, 6], kin[j, 7], rad[i], rad[j],
+                bonded, xi[p], L0[p], image, law)
+            xi[p] = xi_new
+            if broke:
+                bond[p] = BROKEN_NOW
+                crit_n[p] = cn
+                crit_t[p] = ct
+                n_broken += 1
+            e_n += dash_n
+            e_t += dash_t
+            e_slide += slide
+            e_break += released
+            n_deep += delta > overlap_limit
+            if j < end:
+                fx[j] -= f_x
+                fy[j] -= f_y
+                tq[j] -= (rad[j] - 0.5 * delta) * f_t
+            else:
+                pfx[p] = f_x
+                pfy[p] = f_y
+                ptq_j[p] = -(rad[j] - 0.5 * delta) * f_t
+            wxx += dx * f_x
+            wxy += dx * f_y
+            wyx += dy * f_x
+            wyy += dy * f_y
+            fx[i] += f_x
+            fy[i] += f_y
+            tq[i] -= (rad[i] - 0.5 * delta) * f_t
         block_virial[blk, 0] = wxx
         block_virial[blk, 1] = wxy
         block_virial[blk, 2] = wyx

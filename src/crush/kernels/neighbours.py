@@ -218,6 +218,52 @@ def carry_pair_state(old_ptr, old_j, old_xi, old_bond, old_L0,
     return kept
 
 
+@njit(cache=True)
+def index_pairs(row_ptr, pair_j, graph_ptr, graph_j, blocks):
+    """The listed pairs in the force kernel's order (``forces.pair_forces``): the pairs of
+    the bond graph (``graph_ptr, graph_j``: every pair ever bonded, intact or broken) and
+    the other pairs, each in pair order, and for each part the boundaries of the blocks of
+    discs ``blocks``. Returns ``(bond_i, bond_j, bond_p, bond_blk, other_i, other_p,
+    other_blk)``: graph pair q is pair ``bond_p[q]`` = (``bond_i[q]``, ``bond_j[q]``), those
+    of the rows in block b are ``bond_blk[b]:bond_blk[b+1]``; likewise the others, whose j
+    is ``pair_j[other_p[k]]``. Indices are uint32, which the vectorised bond pass gathers
+    fastest. The parts depend on the graph and the listed pairs only, not on which bonds
+    have broken, so the order of every sum does not depend on when the list was built;
+    the kernel checks each bond's flag."""
+    n_pairs = row_ptr[-1]
+    if n_pairs >= 2**32:
+        raise ValueError("more than 2^32 listed pairs")
+    in_graph = np.zeros(n_pairs, dtype=np.bool_)
+    for i in range(row_ptr.size - 1):
+        for p in range(row_ptr[i], row_ptr[i + 1]):
+            in_graph[p] = _in_graph(i, pair_j[p], graph_ptr, graph_j)
+    n_bonds = np.count_nonzero(in_graph)
+    bond_i = np.empty(n_bonds, dtype=np.uint32)
+    bond_j = np.empty(n_bonds, dtype=np.uint32)
+    bond_p = np.empty(n_bonds, dtype=np.uint32)
+    other_i = np.empty(n_pairs - n_bonds, dtype=np.uint32)
+    other_p = np.empty(n_pairs - n_bonds, dtype=np.uint32)
+    bond_blk = np.zeros(blocks.size, dtype=np.int64)
+    other_blk = np.zeros(blocks.size, dtype=np.int64)
+    q = 0
+    k = 0
+    for b in range(blocks.size - 1):
+        for i in range(blocks[b], blocks[b + 1]):
+            for p in range(row_ptr[i], row_ptr[i + 1]):
+                if in_graph[p]:
+                    bond_i[q] = i
+                    bond_j[q] = pair_j[p]
+                    bond_p[q] = p
+                    q += 1
+                else:
+                    other_i[k] = i
+                    other_p[k] = p
+                    k += 1
+        bond_blk[b + 1] = q
+        other_blk[b + 1] = k
+    return bond_i, bond_j, bond_p, bond_blk, other_i, other_p, other_blk
+
+
 def make_blocks(n, n_blocks=16):
     """Fixed block layout of discs ``0..n-1`` for the force kernel: ``n_blocks + 1``
     boundaries. It depends on N only, never on the thread count, so that sums are

@@ -33,10 +33,10 @@ def _forces(t, discs, pairs, log, box, law, spring_only, dt, hist_dt, overlap_li
     """
     kin, fx, fy, tq, rad = discs[5], discs[6], discs[7], discs[8], discs[11]
     (blocks, row_ptr, pair_j, xi, bond, L0, _, _, pfx, pfy, ptq_j, crit_n, crit_t, _,
-     _) = pairs
+     _, bonds) = pairs
     log_t, log_ij, log_c, log_n = log
     n_broken, n_deep = pair_forces(
-        kin, rad, blocks, row_ptr, pair_j, xi, bond, L0,
+        kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
         law[K_N], law[ETA_N], law[K_T], law[ETA_T], law[MU], law[F0_N], law[F0_T],
         spring_only, dt, hist_dt, box,
         fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger)
@@ -60,7 +60,7 @@ def _forces(t, discs, pairs, log, box, law, spring_only, dt, hist_dt, overlap_li
 def _close_and_open(discs, pairs, box, dt, drift, limits):
     """``integrate.gather_kick_drift`` on the tuples of ``advance``."""
     x, y, vx, vy, w, kin, fx, fy, tq, inv_m, inv_inertia, rad = discs
-    (_, _, _, _, _, _, t_ptr, t_pair, pfx, pfy, ptq_j, _, _, x_ref, y_ref) = pairs
+    (_, _, _, _, _, _, t_ptr, t_pair, pfx, pfy, ptq_j, _, _, x_ref, y_ref, _) = pairs
     half_skin, speed_limit, _ = limits
     return gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                              t_ptr, t_pair, pfx, pfy, ptq_j, drift, x_ref, y_ref, half_skin,
@@ -77,8 +77,9 @@ def advance(n, t0, discs, pairs, log, box, law, spring_only, dt, limits, virial,
       per-disc state, its ``kin`` rows, forces and torques, inverse masses and inertias,
       radii;
     * ``pairs``: ``(blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair, pfx, pfy, ptq_j,
-      crit_n, crit_t, x_ref, y_ref)``, the neighbour list with its per-pair state and
-      buffers and the positions it was built at;
+      crit_n, crit_t, x_ref, y_ref, bonds)``, the neighbour list with its per-pair state and
+      buffers, the positions it was built at and the index of its intact bonds
+      (``PairList.bond_index``, ``forces.pair_forces``);
     * ``log``: ``(t, ij, crit, count)``, the break log (``engine.BreakLog``);
     * ``limits``: ``(half_skin, speed_limit, overlap_limit)`` [d, d sqrt(k_n/m), d];
     * ``virial`` (4,) of the last force evaluation, ``ledger`` (4,) accumulated

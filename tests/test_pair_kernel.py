@@ -1,0 +1,137 @@
+"""The force kernel against the pair law applied pair by pair.
+
+``forces.pair_forces`` takes shortcuts: the intact bonds are computed in a vectorised pass of
+their own, pairs out of reach of the step window leave the loop early, and each sum is
+split into blocks of discs with the cross-block terms gathered afterwards. None of that may
+change the physics. The reference here loops over the listed pairs in Python, calls
+``forces.pair_force`` (the law, written once) for each and sums with NumPy. The
+configuration mixes every kind of pair: intact bonds, bonds that break in this evaluation,
+bonds flagged broken since the kernel's index was built, touching contacts, pairs out of
+reach, pairs across blocks, under open and Lees-Edwards boundaries, with ``k_t != k_n`` and
+``F0_n != F0_t`` so that a swapped term cannot pass.
+"""
+
+import numpy as np
+import pytest
+
+from crush.engine import Discs, Simulation, pair_indices
+from crush.kernels import step as st
+from crush.kernels.forces import INTACT, NO_BOND, pair_force
+from crush.kernels.geometry import LEES_EDWARDS, OPEN, make_box, min_image_array
+from crush.params import ContactLaw
+
+LAW = ContactLaw(k_t=0.6, eta_t=0.7, F0_n=4.0e-3, F0_t=7.0e-3, mu=0.3)
+DT = 0.04
+
+
+def _state(triangular_patch, bonds_within, box_kind):
+    """A jittered patch of discs (diameters 0.92-1.02 d) with random velocities and spins,
+    bonded within 1.02 d_ij, run for a few steps; then a few bonds flagged broken by hand
+    (since the kernel's index was built) and a few shortened past eq. 1 (they break in
+    the next evaluation)."""
+    rng = np.random.default_rng(11)
+    pos = triangular_patch(6.0, 1.0, 0.02, rng, centre=(10.0, 10.0))
+    n = len(pos)
+    d = rng.uniform(0.92, 1.02, n)
+    bi, bj, L0 = bonds_within(pos[:, 0], pos[:, 1], d, factor=1.02)
+    v = rng.normal(0.0, 2e-3, (n, 3))
+    discs = Discs.make(pos[:, 0], pos[:, 1], d, v[:, 0], v[:, 1], v[:, 2])
+    box = None
+    if box_kind == LEES_EDWARDS:  # a sheared periodic box that cuts through the patch
+        side, offset = 15.0, 3.0
+        box = make_box(LEES_EDWARDS, side, side, offset, 1e-3)
+        up = discs.y >= side  # the image above is shifted by the offset
+        discs.y[up] -= side
+        discs.x[up] -= offset
+        discs.x[:] %= side
+    sim = Simulation(discs, LAW, dt=DT, box=box, bonds=(bi, bj, L0))
+    sim.run(3)
+    intact = np.flatnonzero(sim.pairs.bond == INTACT)
+    sim.pairs.bond[intact[::17]] = NO_BOND  # broken since the index was built
+    sim.pairs.L0[intact[5::17]] -= 0.02  # tension k_n 0.02 d > F0_n: these break next
+    return sim
+
+
+def _reference(sim, hist_dt):
+    """Forces [k_n d], torques [k_n d^2], springs, bond flags, virial and ledger of one
+    evaluation, pair by pair with ``pair_force`` (numpy sums)."""
+    p, law, kin = sim.pairs, sim.law, sim._kin
+    i, j = pair_indices(p), p.pair_j
+    dx, dy = min_image_array(kin[i, 0] - kin[j, 0], kin[i, 1] - kin[j, 1], sim.box)
+    dvx = np.zeros(i.size)
+    if sim.box[0] == LEES_EDWARDS:
+        dvx = -np.floor((kin[i, 1] - kin[j, 1]) / sim.box[2] + 0.5) * sim.box[4]
+    n = sim.discs.n
+    fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
+    xi, bond = p.xi.copy(), p.bond.copy()
+    virial, ledger = np.zeros(4), np.zeros(4)
+    for k in range(i.size):
+        a, b = i[k], j[k]
+        f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide, released = (
+            pair_force(dx[k], dy[k], kin[a, 2] - kin[b, 2] + dvx[k], kin[a, 3] - kin[b, 3],
+                       kin[a, 4] - kin[b, 4] + dvx[k], kin[a, 5] - kin[b, 5],
+                       kin[a, 6] + kin[b, 6], kin[a, 7] + kin[b, 7], sim.rad[a], sim.rad[b],
+                       bond[k] == INTACT, xi[k], p.L0[k], law.k_n, law.eta_n, law.k_t,
+                       law.eta_t, law.mu, 1.0 / law.F0_n, 1.0 / law.F0_t,
+                       int(law.spring_only), sim.dt, hist_dt))
+        xi[k] = xi_new
+        if broke:
+            bond[k] = NO_BOND
+        fx[a] += f_x
+        fy[a] += f_y
+        fx[b] -= f_x
+        fy[b] -= f_y
+        tq[a] -= (sim.rad[a] - 0.5 * delta) * f_t
+        tq[b] -= (sim.rad[b] - 0.5 * delta) * f_t
+        virial += [dx[k] * f_x, dx[k] * f_y, dy[k] * f_x, dy[k] * f_y]
+        ledger += [dash_n * hist_dt, dash_t * hist_dt, slide, released]
+    return fx, fy, tq, xi, bond, virial, ledger
+
+
+@pytest.mark.parametrize("box_kind", [OPEN, LEES_EDWARDS], ids=["open", "lees-edwards"])
+def test_kernel_matches_the_law_pair_by_pair(triangular_patch, bonds_within, box_kind):
+    sim = _state(triangular_patch, bonds_within, box_kind)
+    p = sim.pairs
+    kinds = {"intact": np.count_nonzero(p.bond == INTACT),
+             "touching": 0, "cross-block": 0}
+    expect = _reference(sim, sim.dt)
+    ledger0 = sim.ledger.copy()
+    breaks0 = sim.breaks.n
+    st._forces(*sim._force_args(sim.dt))
+    st._close_and_open(*sim._integration_args(0.0, False))  # gather, no kick, no drift
+    fx, fy, tq, xi, bond, virial, ledger = expect
+    scale = np.abs(fx).max()
+    assert scale > 1e-3
+    np.testing.assert_allclose(sim.fx, fx, rtol=0, atol=1e-13 * scale)
+    np.testing.assert_allclose(sim.fy, fy, rtol=0, atol=1e-13 * scale)
+    np.testing.assert_allclose(sim.tq, tq, rtol=0, atol=1e-13 * scale)
+    np.testing.assert_allclose(p.xi, xi, rtol=0, atol=1e-15)
+    assert np.array_equal(p.bond, bond)
+    np.testing.assert_allclose(sim.virial, virial, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(sim.ledger - ledger0, ledger, rtol=1e-10, atol=1e-18)
+    # every kind of pair took part
+    i = pair_indices(p)
+    dx, dy = min_image_array(sim.discs.x[i] - sim.discs.x[p.pair_j],
+                             sim.discs.y[i] - sim.discs.y[p.pair_j], sim.box)
+    r = np.hypot(dx, dy)
+    touching = (bond == NO_BOND) & (r < sim.rad[i] + sim.rad[p.pair_j])
+    kinds["touching"] = np.count_nonzero(touching)
+    kinds["cross-block"] = np.count_nonzero(p.pair_j >= p.blocks[
+        np.searchsorted(p.blocks, i, side="right")])
+    kinds["broken here"] = sim.breaks.n - breaks0
+    kinds["out of reach"] = np.count_nonzero((bond == NO_BOND) & (r > sim.rad[i]
+                                                                   + sim.rad[p.pair_j] + 0.05))
+    assert all(v > 0 for v in kinds.values()), kinds
+
+
+def test_contact_that_opens_across_blocks_leaves_no_force():
+    """A pair's cross-block slot (read by the gather) is cleared when the pair moves out
+    of reach: the force of its last contact must not linger."""
+    discs = Discs.make([0.0, 0.95], [0.0, 0.0], [1.0, 1.0])
+    sim = Simulation(discs, LAW, dt=DT)
+    assert sim.pairs.pair_j[0] >= sim.pairs.blocks[1]  # disc 1 lies in a later block
+    assert sim.fx[0] < 0.0  # pushed apart (disc 0 lies at lower x)
+    sim.discs.x[1] = 1.2  # out of contact, still listed
+    sim.refresh()
+    assert sim.pairs.n_pairs == 1
+    assert np.all(sim.fx == 0.0) and np.all(sim.fy == 0.0) and np.all(sim.tq == 0.0)
