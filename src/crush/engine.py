@@ -207,11 +207,13 @@ class PairList:
 
     def index_pairs(self):
         """Index the listed pairs for the force kernel (``neighbours.index_pairs``;
-        ``bond_index`` is the kernel's argument, with the buffer of its vectorised bond
-        pass). Called by every method that changes the bond graph or moves pairs."""
+        ``bond_index`` is the kernel's argument, with the buffers of its vectorised bond
+        pass and of the bonds it leaves to the pair law). Called by every method that
+        changes the bond graph or moves pairs."""
         index = nb.index_pairs(self.row_ptr, self.pair_j, self.graph_ptr, self.graph_j,
                                self.blocks)
-        self.bond_index = (*index, np.empty((N_BOND_OUT, index[0].size)))
+        n_graph = index[0].size
+        self.bond_index = (*index, np.empty((N_BOND_OUT, n_graph)), np.empty(n_graph, np.int64))
 
     def bonds(self):
         """Intact bonds as ``(i, j, L0)`` arrays."""

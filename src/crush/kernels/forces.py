@@ -316,7 +316,7 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
     inv_F0_t = 1.0 / F0_t
     sheared = box[0] == LEES_EDWARDS
     lx, ly, offset, jump = box[1], box[2], box[3], box[4]
-    bond_i, bond_j, bond_p, bond_blk, other_i, other_p, other_blk, bond_out = bonds
+    bond_i, bond_j, bond_p, bond_blk, other_i, other_p, other_blk, bond_out, deferred = bonds
     bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, inv_F0_n,
               inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump, bond_out)
     image = (sheared, lx, ly, offset, jump)
@@ -341,10 +341,13 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
         # the block's intact bonds that hold: bond_pass did pair_force's work
         k0 = bond_blk[blk]
         k1 = bond_blk[blk + 1]
+        n_left = k0  # the bonds left to pair_force go to deferred[k0:n_left]
         for k in range(k0, k1):
             p = bond_p[k]
             if bond[p] != INTACT or not bond_out[BOND_CRIT, k] < 1.0:
-                continue  # left to the next loop
+                deferred[n_left] = k
+                n_left += 1
+                continue
             i = bond_i[k]
             j = bond_j[k]
             dx = bond_out[BOND_DX, k]
@@ -374,15 +377,13 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
             tq[i] -= (rad[i] - 0.5 * delta) * f_t
         # then the bonds that break now or broke since the indexing, and the other pairs
         o0 = other_blk[blk]
-        for k in range(k0, k1 + other_blk[blk + 1] - o0):
-            if k < k1:
-                p = np.int64(bond_p[k])
-                if bond[p] == INTACT and bond_out[BOND_CRIT, k] < 1.0:
-                    continue
-                i = np.int64(bond_i[k])
+        for k in range(k0, n_left + other_blk[blk + 1] - o0):
+            if k < n_left:
+                p = np.int64(bond_p[deferred[k]])
+                i = np.int64(bond_i[deferred[k]])
             else:
-                i = np.int64(other_i[o0 + k - k1])
-                p = np.int64(other_p[o0 + k - k1])
+                i = np.int64(other_i[o0 + k - n_left])
+                p = np.int64(other_p[o0 + k - n_left])
             j = pair_j[p]
             bonded = bond[p] == INTACT
             if not bonded and not sheared:
