@@ -278,7 +278,8 @@ def print_breakdown(title, sim, parts, limits, whole_ns=None):
 
     c = pair_census(sim)
     print(f"# breakdown, {title}, {BREAKDOWN_THREADS} thread, ns per disc per step "
-          f"({c['pairs']:.2f} listed pairs/disc: {c['bonded']:.2f} bonded, "
+          f"({c['pairs']:.2f} listed pairs/disc: {c['graph']:.2f} of the bond graph, "
+          f"{c['bonded']:.2f} bonded, "
           f"{c['touching']:.2f} touching, {c['near']:.2f} near, {c['far']:.2f} far; "
           f"{c['cross']:.2f} cross-block; working set {working_set_bytes(sim) / 2**20:.2f} "
           f"MiB, the memory bound is DRAM's)")

@@ -1,32 +1,37 @@
 """Roofline limits for the engine's two per-step kernels: one core's measured memory
 bandwidth and peak flop rate, and the bytes and flops each kernel needs per disc.
 
-Counting rule (the counts below were read off ``kernels/forces.py`` ``pair_force`` and
-``pair_forces`` and ``kernels/integrate.py`` ``gather_kick_drift`` and
+Counting rule (the counts below were read off ``kernels/forces.py`` ``bond_pass``,
+``pair_force`` and ``pair_forces`` and ``kernels/integrate.py`` ``gather_kick_drift`` and
 ``_kick_drift_one``; they must follow those kernels when they change):
 
 * bytes: the compulsory memory traffic of one pass, every array element the pass touches
-  counted once at its width, twice if it is both read and written; a disc's own data
-  (its ``kin`` row, (N, 8) float64 = 64 B, radius, forces) counted once per disc, the
-  neighbour j's data assumed to be in the cache (the discs are spatially ordered, so j's
-  row came in for a nearby i). Write-allocate reads are not counted, as in STREAM's own
-  count of the triad that measures the bandwidth. The time these bytes need at the DRAM
-  bandwidth is an upper bound for a working set that fits in the caches.
+  counted once at its width, twice if it is both read and written (a buffer written by
+  one loop and read by the next counts twice); a disc's own data (its ``kin`` row, (N, 8)
+  float64 = 64 B, radius, forces) counted once per disc, the neighbour j's data assumed
+  to be in the cache (the discs are spatially ordered, so j's row came in for a nearby
+  i). Write-allocate reads are not counted, as in STREAM's own count of the triad that
+  measures the bandwidth. The time these bytes need at the DRAM bandwidth is an upper
+  bound for a working set that fits in the caches.
 * flops: additions, subtractions, multiplications, divisions, square roots and floors,
   one each (a fused multiply-add is two; a division or square root costs several cycles,
   so the compute bound is optimistic where they are frequent); comparisons, abs,
   negations folded into a multiply-add and integer work are not counted; a loop-invariant
   subexpression (``0.5 * dt``) is counted once per pass, i.e. not at all per disc.
-  A pair's flops depend on the branch it takes in ``pair_force``: bonded, touching
-  contact (the elastic path, the Coulomb cap not taken), near (listed, not touching, but
-  within the reach of the step window, ``d_ij + (|v_x| + |v_y|) dt/2``) or far (beyond it:
-  rejected after the distance test).
+  A pair's flops depend on the path it takes: a pair of the bond graph goes through the
+  bond pass; an intact bond that holds is then deposited; the other pairs take
+  ``pair_force``'s branches: touching contact (the elastic path, the Coulomb cap not
+  taken), near (listed, not touching, but within the reach of the step window, ``d_ij +
+  (|v_x| + |v_y|) dt/2``) or far (beyond it: rejected after the distance test, in the
+  loop itself).
 
-Pair forces per disc: ``row_ptr`` 8 B, ``kin`` row 64 B, ``rad`` 8 B, ``fx, fy, tq`` 24 B
-written; per listed pair: ``pair_j`` int64 8 B, ``xi`` float64 read and written 16 B,
-``bond`` int8 1 B, ``L0`` float64 8 B (its cache lines are fetched whole, so it is counted
-for every pair, not only the bonded ones); a pair whose j lies in a later block also
-writes ``pfx, pfy, ptq_j`` (24 B).
+Pair forces per disc: ``kin`` row 64 B, ``rad`` 8 B, ``fx, fy, tq`` 24 B written. Per
+listed pair of the bond graph, the bond pass: ``bond_i, bond_j, bond_p`` (uint32) 12 B,
+``xi`` and ``L0`` 16 B read, its output column (10 float64) 80 B written; per intact bond
+deposited: ``bond_p`` 4 B, ``bond`` 1 B, the output column 80 B read, ``bond_i, bond_j``
+8 B, ``xi`` 8 B written. Per other pair: ``other_i, other_p`` 8 B, ``pair_j`` 8 B,
+``bond`` 1 B, ``xi`` read and written 16 B, ``L0`` 8 B (fetched with its cache line);
+a pair whose j lies in a later block also writes ``pfx, pfy, ptq_j`` (24 B).
 Integration (``gather_kick_drift`` with the next drift) per disc: ``t_ptr`` 8 B, ``fx, fy,
 tq`` read and written 48 B, ``inv_m, inv_inertia`` 16 B, ``vx, vy, w`` read and written
 48 B, ``x, y`` read and written 32 B, ``x_ref, y_ref`` 16 B, ``rad`` 8 B, the ``kin`` row
@@ -42,17 +47,21 @@ from numba import njit
 from .kernels.forces import INTACT
 from .kernels.geometry import LEES_EDWARDS, min_image_array
 
-#: flops inside ``pair_force`` by the branch a pair takes
-PAIR_FORCE_FLOPS = {"bonded": 41, "touching": 52, "near": 29, "far": 12}
-#: flops per pair in ``pair_forces``' loop: separation, relative velocities, spins, the
-#: two torques, the virial and the sums onto disc i
-PAIR_LOOP_FLOPS = 26
-#: flops per pair whose j is in the same block: its force summed onto disc j
-PAIR_J_SUM_FLOPS = 3
+#: flops per pair of the bond graph in the bond pass: separation and relative velocities,
+#: distance, ``pair_frame``, ``bond_law`` and the force components and dashpot powers
+BOND_PASS_FLOPS = 53
+#: flops per intact bond deposited: dashpot sums, virial, torques, sums onto i and j
+DEPOSIT_FLOPS = 22
+#: flops per other pair by the branch it takes (``pair_force`` plus the loop's
+#: separation, relative velocities, torques, virial and sums); far pairs stop at the
+#: distance test and the spring they release
+OTHER_PAIR_FLOPS = {"touching": 81, "near": 58, "far": 13}
 #: flops per pair of the Lees-Edwards minimum image (``geometry.min_image_le``)
 LE_IMAGE_FLOPS = 13
-PAIR_DISC_BYTES = 104  #: pair forces, per disc [B]
-PAIR_BYTES = 33  #: pair forces, per listed pair [B]
+PAIR_DISC_BYTES = 96  #: pair forces, per disc [B]
+BOND_PASS_BYTES = 108  #: pair forces, per listed pair of the bond graph (bond pass) [B]
+DEPOSIT_BYTES = 101  #: pair forces, per intact bond deposited [B]
+OTHER_PAIR_BYTES = 41  #: pair forces, per other pair [B]
 CROSS_PAIR_BYTES = 24  #: pair forces, per pair whose j is in a later block [B]
 
 #: flops per disc of the gather, closing half kick and next drift
@@ -67,8 +76,10 @@ FMA_CHAIN_FLOPS = 2 * 8 * 16 + 14  #: flops per element of ``_fma_chains``
 
 
 def pair_census(sim):
-    """Listed pairs of ``sim`` per disc, by the branch they take in ``pair_force`` now:
-    dict of ``pairs, bonded, touching, near, far`` and ``cross`` (j in a later block).
+    """Listed pairs of ``sim`` per disc, by the path they take in ``pair_forces`` now:
+    dict of ``pairs``, ``graph`` (pairs of the bond graph: the bond pass), ``bonded``
+    (intact bonds), ``touching``, ``near`` and ``far`` (the other pairs by the branch of
+    ``pair_force``; broken bonds among them) and ``cross`` (j in a later block).
     Touching is judged by the overlap at the current positions (``pair_force`` looks at
     both ends of the step)."""
     from .engine import pair_indices
@@ -83,9 +94,9 @@ def pair_census(sim):
     far = ~bonded & (r2 > reach * reach)
     touching = ~bonded & (r2 < d_ij * d_ij)
     block_end = p.blocks[np.searchsorted(p.blocks, i, side="right")]
-    counts = {"pairs": i.size, "bonded": bonded.sum(), "touching": touching.sum(),
-              "near": (~bonded & ~far & ~touching).sum(), "far": far.sum(),
-              "cross": np.count_nonzero(j >= block_end)}
+    counts = {"pairs": i.size, "graph": p.bond_index[0].size, "bonded": bonded.sum(),
+              "touching": touching.sum(), "near": (~bonded & ~far & ~touching).sum(),
+              "far": far.sum(), "cross": np.count_nonzero(j >= block_end)}
     return {k: float(v) / n for k, v in counts.items()}
 
 
@@ -94,10 +105,13 @@ def kernel_traffic(sim):
     at ``sim``'s current state (module docstring), as ``{name: (bytes, flops)}``."""
     c = pair_census(sim)
     sheared = sim.box[0] == LEES_EDWARDS
-    pair_flops = (sum(PAIR_FORCE_FLOPS[k] * c[k] for k in PAIR_FORCE_FLOPS)
-                  + (PAIR_LOOP_FLOPS + sheared * LE_IMAGE_FLOPS) * c["pairs"]
-                  + PAIR_J_SUM_FLOPS * (c["pairs"] - c["cross"]))
-    pair_bytes = PAIR_DISC_BYTES + PAIR_BYTES * c["pairs"] + CROSS_PAIR_BYTES * c["cross"]
+    others = c["pairs"] - c["bonded"]
+    pair_flops = ((BOND_PASS_FLOPS + sheared * LE_IMAGE_FLOPS) * c["graph"]
+                  + DEPOSIT_FLOPS * c["bonded"]
+                  + sum(OTHER_PAIR_FLOPS[k] * c[k] for k in OTHER_PAIR_FLOPS)
+                  + sheared * LE_IMAGE_FLOPS * (c["touching"] + c["near"]))
+    pair_bytes = (PAIR_DISC_BYTES + BOND_PASS_BYTES * c["graph"] + DEPOSIT_BYTES * c["bonded"]
+                  + OTHER_PAIR_BYTES * others + CROSS_PAIR_BYTES * c["cross"])
     integ_flops = (INTEGRATION_FLOPS + sheared * LE_INTEGRATION_FLOPS
                    + GATHER_FLOPS * c["cross"])
     integ_bytes = INTEGRATION_DISC_BYTES + GATHER_BYTES * c["cross"]
@@ -109,8 +123,8 @@ def working_set_bytes(sim):
     list and its per-pair state): compare with the caches to judge the memory bound."""
     s, p = sim.discs, sim.pairs
     arrays = (s.x, s.y, s.vx, s.vy, s.w, sim.fx, sim.fy, sim.tq, sim.inv_m, sim.inv_inertia,
-              sim.rad, sim._kin, p.x_ref, p.y_ref, p.row_ptr, p.t_ptr, p.t_pair, p.pair_j,
-              p.xi, p.bond, p.L0, p.pfx, p.pfy, p.ptq_j)
+              sim.rad, sim._kin, p.x_ref, p.y_ref, p.t_ptr, p.t_pair, p.pair_j, p.xi,
+              p.bond, p.L0, p.pfx, p.pfy, p.ptq_j, *p.bond_index)
     return sum(a.nbytes for a in arrays)
 
 

@@ -36,6 +36,7 @@ and end of a contact.
 import numpy as np
 from numba import njit, prange
 
+from . import prange_only
 from .geometry import LEES_EDWARDS, min_image, min_image_le
 
 BROKEN_NOW = -1  # bond flag of a bond that broke in the current step (caller records it)
@@ -247,7 +248,7 @@ def _bond_one(q, kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_
 # body holds numba-inlined tuples, hence the plain call of ``_bond_one``, which LLVM
 # inlines. The numpy error model removes the branch that would raise on r = 0: the force is
 # NaN instead, and the row loop then sends the pair to ``pair_force``, where r = 0 raises.
-@njit(parallel=True, cache=True, fastmath=_FAST, error_model="numpy")
+@njit(parallel=prange_only(), cache=True, fastmath=_FAST, error_model="numpy")
 def bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, inv_F0_n,
               inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump, out):
     """``bond_law`` for every indexed bond ``q`` (pair ``bond_p[q]`` = (``bond_i[q]``,
@@ -272,7 +273,7 @@ def bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, 
         out[BOND_DY, q] = c[9]
 
 
-@njit(parallel=True, cache=True, fastmath=_FAST)
+@njit(parallel=prange_only(), cache=True, fastmath=_FAST)
 def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
                 k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
                 fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger):
@@ -480,7 +481,7 @@ def wall_one(xi, yi, radius, box):
     return 0.0, 0.0
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def gather_forces(t_ptr, t_pair, pfx, pfy, ptq_j, fx, fy, tq):
     """Add the cross-block pair terms to ``fx, fy`` [k_n d] and ``tq`` [k_n d^2]."""
     for i in prange(fx.size):
@@ -490,7 +491,7 @@ def gather_forces(t_ptr, t_pair, pfx, pfy, ptq_j, fx, fy, tq):
         tq[i] += st
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def wall_forces(x, y, rad, box, fx, fy):
     """Add the circular wall's force (``wall_one``) to ``fx, fy`` [k_n d]."""
     for i in prange(x.size):
@@ -499,7 +500,7 @@ def wall_forces(x, y, rad, box, fx, fy):
         fy[i] += wy
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def max_overlap(x, y, rad, row_ptr, pair_j, box):
     """Largest overlap ``d_ij - |r_ij|`` [d] over the listed pairs (0 if none overlap)."""
     n = x.size

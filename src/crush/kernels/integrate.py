@@ -22,6 +22,7 @@ results do not depend on the thread count.
 import numpy as np
 from numba import njit, prange
 
+from . import prange_only
 from .forces import gather_one, wall_one
 from .geometry import CIRCULAR_WALL, LEES_EDWARDS
 
@@ -79,7 +80,7 @@ def _kick_drift_one(i, x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt,
     return moved, bad
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                x_ref, y_ref, half_skin, speed_limit, kin):
     """First half kick and drift; writes ``kin`` (see ``forces.pair_forces``): positions,
@@ -100,7 +101,7 @@ def kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
     return n_moved, n_bad
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def gather_kick_drift(x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                       t_ptr, t_pair, pfx, pfy, ptq_j, drift,
                       x_ref, y_ref, half_skin, speed_limit, kin):
@@ -145,7 +146,7 @@ def pack_kinematics(x, y, vx, vy, w, rad):
     return np.ascontiguousarray(np.column_stack([x, y, vx, vy, vx, vy, rad * w, w]))
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def fire_sums(vx, vy, fx, fy):
     """Return ``(P, |v|^2, |F|^2)`` with ``P = F.v`` over all discs, summed in fixed chunks."""
     n = vx.size
@@ -168,7 +169,7 @@ def fire_sums(vx, vy, fx, fy):
     return tot[0], tot[1], tot[2]
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def fire_move(x, y, vx, vy, fx, fy, m, dt, alpha, v_norm, f_norm):
     """Semi-implicit Euler step with the FIRE velocity mixing
     ``v <- (1 - alpha) v + alpha |v| F/|F|`` (norms over the whole system)."""
@@ -184,7 +185,7 @@ def fire_move(x, y, vx, vy, fx, fy, m, dt, alpha, v_norm, f_norm):
         y[i] += dt * vyi
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def max_displacement_count(x, y, x_ref, y_ref, half_skin):
     """Number of discs farther than ``half_skin`` [d] from where the list was built."""
     c = 0

@@ -15,6 +15,7 @@ Per-pair state (tangential spring, bond) survives a rebuild through ``carry_pair
 import numpy as np
 from numba import njit, prange
 
+from . import prange_only
 from .forces import INTACT
 from .geometry import LEES_EDWARDS, min_image
 
@@ -108,7 +109,7 @@ def _listed(i, j, x, y, rad, skin, box):
     return dx * dx + dy * dy < cut * cut
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def count_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, counts):
     """Number of listed partners j > i of each disc, into ``counts`` (length N)."""
     n = x.size
@@ -124,7 +125,7 @@ def count_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, counts):
         counts[i] = c
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def fill_pairs(x, y, rad, skin, box, cell_start, cell_items, grid, row_ptr, pair_j,
                graph_ptr, graph_j):
     """Write the partners of each disc into its row of ``pair_j``: the bond graph's pairs
@@ -189,7 +190,7 @@ def partition_rows(row_ptr, pair_j, graph_ptr, graph_j, order):
         _order_row(i, row_ptr, pair_j, graph_ptr, graph_j, order)
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=prange_only(), cache=True)
 def carry_pair_state(old_ptr, old_j, old_xi, old_bond, old_L0,
                      new_ptr, new_j, new_xi, new_bond, new_L0):
     """Copy per-pair state (tangential spring, bond flag, rest length) from the old list
