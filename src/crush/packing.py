@@ -130,8 +130,7 @@ def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, dt0=0.05, dt_max=0.25,
         # static forces: springs only (no dashpots, no friction, dt = 0 switches off the
         # contact averaging window)
         kin = pack_kinematics(x, y, zeros, zeros, zeros, rad)
-        pair_forces(kin, rad, pairs.blocks,
-                    pairs.row_ptr, pairs.pair_j, pairs.xi, pairs.bond, pairs.L0,
+        pair_forces(kin, rad, pairs.blocks, pairs.pair_j, pairs.xi, pairs.bond, pairs.L0,
                     pairs.bond_index, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0, 0.0, 0.0,
                     pair_box, fx, fy, tq, pairs.pfx, pairs.pfy, pairs.ptq_j,
                     pairs.crit_n, pairs.crit_t, np.inf, np.zeros(4), np.zeros(4))

@@ -247,7 +247,7 @@ def _bond_one(q, kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_
 # non-aliasing (which lets LLVM vectorise it, with gathers for the discs' rows) unless the
 # body holds numba-inlined tuples, hence the plain call of ``_bond_one``, which LLVM
 # inlines. The numpy error model removes the branch that would raise on r = 0: the force is
-# NaN instead, and the row loop then sends the pair to ``pair_force``, where r = 0 raises.
+# NaN instead, and the block loop then sends the pair to ``pair_force``, where r = 0 raises.
 @njit(parallel=prange_only(), cache=True, fastmath=_FAST, error_model="numpy")
 def bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, inv_F0_n,
               inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump, out):
@@ -274,7 +274,7 @@ def bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, 
 
 
 @njit(parallel=prange_only(), cache=True, fastmath=_FAST)
-def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
+def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
                 k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
                 fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger):
     """Forces of every listed pair (``pair_force``), summed onto the discs.
@@ -283,17 +283,20 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
     t; velocity vx, vy [d sqrt(k_n/m)] predicted at t (for the dashpots); velocity vx, vy
     and rim speed r w [d sqrt(k_n/m)] at t - dt/2 (for the increment of the tangential
     spring over [t - dt, t], second order, and the spins' share of the tangential
-    dashpot); column 7 the spin w [sqrt(k_n/m)] at t - dt/2; radii ``rad`` [d]; CSR
-    pair list; per-pair
-    state ``xi`` (tangential spring displacement along t [d], updated in place); each row
-    lists the bond graph's pairs first (``kernels.neighbours``), so that the bonded/contact
-    branch changes once per row; ``bond``
-    (1 intact, 0 none; set to -1 when it breaks here) and ``L0`` (rest length [d]).
+    dashpot); column 7 the spin w [sqrt(k_n/m)] at t - dt/2; radii ``rad`` [d]; the
+    partner ``pair_j`` of each listed pair and its state: ``xi`` (tangential spring
+    displacement along t [d], updated in place), ``bond`` (1 intact, 0 none; set to -1 when
+    it breaks here) and ``L0`` (rest length [d]); ``bonds``: the pairs in the kernel's
+    order with two buffers (``PairList.bond_index``, ``neighbours.index_pairs``).
     Parameters in reduced units; ``spring_only`` 1 to test eq. 1 on the spring forces
     alone; ``dt`` the step [sqrt(m/k_n)] (window of the contact average), ``hist_dt`` the
     time over which the tangential springs grow in this call (dt in a step, 0 for a force
     evaluation only).
 
+    The pairs of the bond graph first go through ``bond_pass`` (vectorised, as if
+    intact); then each block deposits its intact bonds that hold, and sends the rest
+    (bonds breaking now or broken, contacts) through ``pair_force``; a pair out of reach of
+    the step window leaves that loop after the distance test (``out_of_reach``).
     Discs are processed in the fixed blocks ``blocks[b]:blocks[b+1]``, one thread each:
     a pair inside a block adds its force to both discs at once; a pair that crosses into
     a later block stores the force on i ``pfx, pfy`` [k_n d] (j gets the opposite) and the
@@ -339,7 +342,9 @@ def pair_forces(kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
         e_t = 0.0
         e_slide = 0.0
         e_break = 0.0
-        # the block's intact bonds that hold: bond_pass did pair_force's work
+        # the block's intact bonds that hold: bond_pass did pair_force's work. (The
+        # deposit below is written out again in the next loop: one loop over both
+        # kinds of pair was 10 % slower, 36-40 against 32-33 ns per disc at N = 2e4.)
         k0 = bond_blk[blk]
         k1 = bond_blk[blk + 1]
         n_left = k0  # the bonds left to pair_force go to deferred[k0:n_left]

@@ -36,7 +36,7 @@ def _forces(t, discs, pairs, log, box, law, spring_only, dt, hist_dt, overlap_li
      _, bonds) = pairs
     log_t, log_ij, log_c, log_n = log
     n_broken, n_deep = pair_forces(
-        kin, rad, blocks, row_ptr, pair_j, xi, bond, L0, bonds,
+        kin, rad, blocks, pair_j, xi, bond, L0, bonds,
         law[K_N], law[ETA_N], law[K_T], law[ETA_T], law[MU], law[F0_N], law[F0_T],
         spring_only, dt, hist_dt, box,
         fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger)
