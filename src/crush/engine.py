@@ -178,7 +178,6 @@ class PairList:
         self.set_graph(np.concatenate([gi, lo]), np.concatenate([gj, hi]))
         missing = st.mark_bonds(self.row_ptr, self.pair_j, lo, hi,
                                 np.asarray(rest, np.float64), self.bond, self.L0)
-        self.index_pairs()
         if missing:
             raise ValueError(f"{missing} bond(s) join discs farther apart than the "
                              f"neighbour cutoff d_ij + {self.skin} d")
@@ -208,8 +207,9 @@ class PairList:
     def index_pairs(self):
         """Index the listed pairs for the force kernel (``neighbours.index_pairs``;
         ``bond_index`` is the kernel's argument, with the buffers of its vectorised bond
-        pass and of the bonds it leaves to the pair law). Called by every method that
-        changes the bond graph or moves pairs."""
+        pass and of the bonds it leaves to the pair law). It depends on the bond graph and
+        the listed pairs, not on the bond flags: called by every method that changes the
+        graph or the list."""
         index = nb.index_pairs(self.row_ptr, self.pair_j, self.graph_ptr, self.graph_j,
                                self.blocks)
         n_graph = index[0].size

@@ -392,12 +392,12 @@ def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
                 p = np.int64(other_p[o0 + k - n_left])
             j = pair_j[p]
             bonded = bond[p] == INTACT
-            if not bonded and not sheared:
-                # most listed pairs: out of reach, no force (open boundaries, no image)
-                dx = kin[i, 0] - kin[j, 0]
-                dy = kin[i, 1] - kin[j, 1]
-                if out_of_reach(dx * dx + dy * dy, rad[i] + rad[j], kin[i, 2] - kin[j, 2],
-                                kin[i, 3] - kin[j, 3], dt):
+            if not bonded:
+                # most listed pairs: out of reach, no force
+                dx, dy, dvx = min_image_le(kin[i, 0] - kin[j, 0], kin[i, 1] - kin[j, 1],
+                                           sheared, lx, ly, offset, jump)
+                if out_of_reach(dx * dx + dy * dy, rad[i] + rad[j],
+                                kin[i, 2] - kin[j, 2] + dvx, kin[i, 3] - kin[j, 3], dt):
                     e_slide += 0.5 * k_t * xi[p] * xi[p]  # a spring left by a contact
                     xi[p] = 0.0
                     if j >= end:  # gather_forces reads the pair's slot

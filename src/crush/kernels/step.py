@@ -78,7 +78,7 @@ def advance(n, t0, discs, pairs, log, box, law, spring_only, dt, limits, virial,
       radii;
     * ``pairs``: ``(blocks, row_ptr, pair_j, xi, bond, L0, t_ptr, t_pair, pfx, pfy, ptq_j,
       crit_n, crit_t, x_ref, y_ref, bonds)``, the neighbour list with its per-pair state and
-      buffers, the positions it was built at and the index of its intact bonds
+      buffers, the positions it was built at and the force kernel's index of its pairs
       (``PairList.bond_index``, ``forces.pair_forces``);
     * ``log``: ``(t, ij, crit, count)``, the break log (``engine.BreakLog``);
     * ``limits``: ``(half_skin, speed_limit, overlap_limit)`` [d, d sqrt(k_n/m), d];
