@@ -4,9 +4,10 @@ Pairs are stored once, ``i < j``, row ``i`` of a CSR structure:
 ``pair_j[row_ptr[i]:row_ptr[i+1]]``. A pair is listed while
 ``|r_ij| < (d_i + d_j)/2 + skin``. Each row holds first the pairs of the bond graph (the
 pairs ever bonded, given as a CSR ``graph_ptr, graph_j`` with sorted rows; intact or
-broken), then the others, each part sorted by j. The force kernel's bonded/contact
-branch thus changes once per row instead of at random, and the order of every sum depends
-on the bond graph and the positions only, never on when the list was built. The caller
+broken), then the others, each part sorted by j. ``index_pairs`` lists them again in the
+force kernel's order (the graph's pairs for its vectorised bond pass, then the others), so
+the order of every sum depends on the bond graph and the positions only, never on when the
+list was built. The caller
 owns the buffers: ``count_pairs`` reports how many pairs there are, the caller grows
 ``pair_j`` if needed and then ``fill_pairs`` writes them; nothing is ever dropped.
 Per-pair state (tangential spring, bond) survives a rebuild through ``carry_pair_state``.
