@@ -29,6 +29,7 @@ collision:
   sample_dt: 1.0
   quiet_D_over_V: 0.1
   quiet_min: 60.0
+  settle_tolerance: 0.02
   gap: 2.0
 
 fig1:               # the paper's Fig. 1: V* = 3.2e-2, b = 0.6 D, t = 0 and 150 d/V

@@ -40,6 +40,7 @@ collision:          # b = 0, densely around the paper's V_c ~ 1e-2
   sample_dt: 1.0
   quiet_D_over_V: 0.1
   quiet_min: 60.0
+  settle_tolerance: 0.02
   gap: 2.0
 
 fig1:               # the paper's Fig. 1 (off the b = 0 grid: a run of its own)

@@ -30,6 +30,7 @@ collision:
   sample_dt: 1.0
   quiet_D_over_V: 0.1
   quiet_min: 60.0
+  settle_tolerance: 0.02
   gap: 2.0
 
 fig1:

@@ -77,3 +77,34 @@ def test_stable_dt_limit_binding_mode():
     for bad in (0.0, -0.01, 1 / 12, 0.5, np.nan):
         with pytest.raises(ValueError, match="stable limit"):
             check_time_step(bad, ContactLaw())
+
+
+def test_convergence_pairs_samples_across_time_steps():
+    """Runs at dt = 0.04 and 0.02 on the same samples: the 0.04 runs carry a bias of +0.01
+    in the broken fraction on top of sample-to-sample scatter (0.05) shared by both time
+    steps and run-to-run noise (0.002). The paired difference finds the bias to its small
+    error although the scatter between samples is five times larger; e of runs that
+    reached t_max is left out; V_c comes per time step."""
+    from crush.analysis import convergence
+
+    rng = np.random.default_rng(0)
+    grid = [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
+    rows = []
+    for s in range(6):
+        scatter = rng.normal(0, 0.05)
+        for v in grid:
+            base = 0.05 * (v / 0.01) ** (2.0 if v < 0.01 else 0.7) * (1 + scatter)
+            for dt, bias in ((0.04, 0.01), (0.02, 0.0)):
+                rows.append({"N": 500, "b": 0.0, "V": v, "sample": s, "dt": dt,
+                             "broken_fraction": base + bias + rng.normal(0, 0.002),
+                             "e": 0.3, "e_tilde": 0.3, "bonds_per_disc_initial": 1.7,
+                             "end_reason": "t_max" if s == 0 else "separated"})
+    by_speed, thresholds = convergence(pd.DataFrame(rows), u=5e-3)
+    coarse = by_speed[by_speed["dt"] == 0.04]
+    assert np.allclose(coarse["broken_fraction_diff"], 0.01, atol=0.003)
+    assert np.all(coarse["broken_fraction_diff_se"] < 0.002)
+    assert np.all(by_speed.loc[by_speed["dt"] == 0.02, "broken_fraction_diff"] == 0.0)
+    assert np.all(by_speed["e_tilde"] == 0.3)
+    assert sorted(thresholds["dt"]) == [0.02, 0.04]
+    with pytest.raises(ValueError, match="single time step"):
+        convergence(pd.DataFrame(rows)[lambda t: t["dt"] == 0.02], u=5e-3)

@@ -1,4 +1,4 @@
-"""Two-body collisions of crushable particles, fragments, and the threshold analysis."""
+"""Two-body collisions of crushable particles and their fragments."""
 
 import numpy as np
 import pandas as pd
@@ -9,7 +9,7 @@ from crush import packing as P
 from crush.collision import assemble, run_collision
 from crush.engine import LEDGER
 from crush.kernels.fragments import label_fragments, mean_fragment_sizes
-from crush.observables import restitution
+from crush.observables import collision_end
 from crush.params import ContactLaw
 
 
@@ -62,20 +62,40 @@ def test_broken_fraction_falls_with_impact_parameter(runs):
 
 
 def test_restitution_observables(runs):
-    """Below the threshold e~ lies in [0, 1] (Saitoh et al.) and the particles bounce with
-    e above the constituents' e_n (paper Fig. 4a). Above it, at this small N (100 discs),
-    fragments keep the centres of mass approaching after the last inter-body contact, and
-    e (and e~ for head-on runs) come out negative: the paper's negative e at high speed;
-    there only finiteness is asserted."""
+    """Every run's largest fragments touched; those that ended say how, and have e and e~
+    from that end. Below the threshold the particles bounce apart with e~ in [0, 1]
+    (Saitoh et al.) and e above the constituents' e_n (paper Fig. 4a); a head-on run that
+    separated has e >= 0 (its centres move apart); e of a glancing run may be negative
+    (the line of centres turns). Above the threshold the N = 100 head-on run is ground
+    down and still rearranging at t_max = 2 D/V: no e."""
     for (V, b), ds in runs.items():
         assert int(ds.touched) == 1
-        assert np.isfinite(float(ds.e)) and np.isfinite(float(ds.e_tilde))
+        reason = ds.end_reason.item()
+        assert reason in ("separated", "settled", "t_max")
+        ended = reason != "t_max"
+        assert np.isfinite(float(ds.e)) == ended and np.isfinite(float(ds.e_tilde)) == ended
+        if ended:
+            assert float(ds.t_contact_end) == float(ds.t[-1])
+        if reason == "separated" and b == 0.0:
+            assert float(ds.e) >= 0.0 and float(ds.e_tilde) >= 0.0
         if V < 0.01:
-            assert 0.0 <= float(ds.e_tilde) <= 1.0
+            assert reason == "separated" and 0.0 <= float(ds.e_tilde) <= 1.0
     assert float(runs[0.003, 0.0].e) > 0.0432
+    assert runs[0.06, 0.0].end_reason.item() == "t_max"
     # the packings' centres of mass sit slightly off their circles' centres: n(0) is not
     # exactly along x
     assert float(runs[0.003, 0.0].V_n) == pytest.approx(0.003, rel=1e-2)
+
+
+def test_run_ends_where_its_own_series_says(runs):
+    """The run's online end (checked sample by sample on the last window) is the end that
+    ``collision_end`` finds scanning the whole recorded series: same sample, same reason."""
+    for ds in runs.values():
+        k, reason = collision_end(ds.t.values, ds.contacts_between_largest.values,
+                                  ds.v_n_largest.values, ds.n_bond.values,
+                                  float(ds.end_window), float(ds.settle_tolerance) * float(ds.V))
+        assert reason == ds.end_reason.item()
+        assert k == ds.sizes["t"] - 1
 
 
 def test_momentum_and_dissipation(runs):
@@ -140,8 +160,8 @@ def test_run_records_units_and_break_log(runs):
 
 def test_sampling_goes_on_after_a_snapshot_between_samples(particles):
     """A snapshot at a step that is not a sample step leaves the sampling grid as it is:
-    the series has a sample every sample_dt up to the end, and the quiet-time end still
-    works (the run stops well before t_max)."""
+    the series has a sample every sample_dt up to the end, and the end rule still works
+    (the run stops well before t_max)."""
     (pa, ba), (pb, bb) = particles
     V = 0.02
     t_max = 4.0 * pa.D / V
@@ -158,40 +178,22 @@ def test_snapshots_and_t_max(particles):
     assert ds.sizes["snapshot"] == 2
     assert np.allclose(ds.snapshot_time, [0.0, 0.5 * pa.D / V], atol=0.05)
     short = run_collision(*particles[0], *particles[1], V, 0.0, t_max=50.0)
-    assert int(short.reached_t_max) == 1
+    assert int(short.reached_t_max) == 1 and short.end_reason.item() == "t_max"
 
 
-def test_restitution_definitions():
-    """e and e~ on a hand-made time series: head-on approach at V = 1 that leaves at 0.5
-    along a normal rotated by 90 degrees -> e = 0 (no velocity along n(0)), e~ = 0.5."""
-    time = np.arange(4.0)
-    contacts = np.array([0, 1, 1, 0])
-    com_x = np.array([[[-1, 0], [1, 0]], [[-1, 0], [1, 0]], [[0, 1], [0, -1]],
-                      [[0, 1], [0, -1]]], float)
-    com_v = np.array([[[0.5, 0], [-0.5, 0]], [[0.5, 0], [-0.5, 0]], [[0, 0.25], [0, -0.25]],
-                      [[0, 0.25], [0, -0.25]]], float)
-    e, e_t, v_n, t0, t1, note = restitution(time, contacts, com_x, com_v)
-    assert v_n == pytest.approx(1.0)
-    assert e == pytest.approx(0.0, abs=1e-15)
-    assert e_t == pytest.approx(0.5)
-    assert (t0, t1, note) == (1.0, 3.0, "")
-    # still touching at the last sample: no end of contact, so no e and no e~
-    e, e_t, v_n, t0, t1, note = restitution(time, np.array([0, 1, 1, 1]), com_x, com_v)
-    assert np.isnan(e) and np.isnan(e_t) and np.isnan(t1)
-    assert v_n == pytest.approx(1.0) and t0 == 1.0 and "still in contact" in note
-
-
-def test_run_ending_in_contact_has_no_restitution(particles):
+def test_run_cut_at_t_max_has_no_restitution(particles):
     """A run cut at t_max while the bodies still press on each other writes NaN for e, e~
-    and t_c, with the reason, and flags itself; the table keeps its row, Fig. 4's means
-    leave it out."""
+    and t_c, with the reason, and says it reached t_max; the table keeps its row, the
+    means over samples leave its e out."""
     ds = run_collision(*particles[0], *particles[1], 0.02, 0.0, t_max=150.0)  # touch at 100
-    assert int(ds.in_contact_at_end) == 1 and int(ds.contacts_between_bodies[-1]) > 0
+    assert ds.end_reason.item() == "t_max" and int(ds.reached_t_max) == 1
+    assert int(ds.in_contact_at_end) == 1 and int(ds.contacts_between_largest[-1]) > 0
     for name in ("e", "e_tilde", "t_contact_end"):
-        assert np.isnan(float(ds[name])) and "still in contact" in ds[name].attrs["comment"]
+        assert np.isnan(float(ds[name])) and "t_max" in ds[name].attrs["comment"]
     assert np.isfinite(float(ds.V_n))
     row = A.collision_row(ds)
-    table = pd.DataFrame([row, {**row, "e": 0.5, "e_tilde": 0.4, "in_contact_at_end": 0,
+    assert row["end_reason"] == "t_max"
+    table = pd.DataFrame([row, {**row, "e": 0.5, "e_tilde": 0.4, "end_reason": "separated",
                                 "sample": 1}])
     means = A.seed_means(table)
     assert means["e"].iloc[0] == 0.5 and means["e_count"].iloc[0] == 1
@@ -250,49 +252,6 @@ def test_fragments_match_brute_force_graph_search(seed):
     k_mean, k_weighted = mean_fragment_sizes(sizes)
     assert k_mean == pytest.approx(n / len(brute))
     assert k_weighted == pytest.approx(sum(len(c) ** 2 for c in brute) / n)
-
-
-def test_threshold_fit_recovers_known_threshold():
-    """Synthetic broken fractions from a broken power law (f ~ V^2 below V_c = 1.2e-2,
-    ~ V^0.7 above) with 5 % multiplicative noise, 3 samples: the fit recovers V_c within
-    10 % and the slopes within 0.2, and reports a finite uncertainty."""
-    rng = np.random.default_rng(0)
-    rows = []
-    for s in range(3):
-        for v in np.geomspace(3e-3, 8e-2, 10):
-            lnf = A.broken_power_law(np.log(v), np.log(1.2e-2), np.log(0.1), 2.0, 0.7)
-            rows.append({"N": 500, "b": 0.0, "V": v, "sample": s,
-                         "broken_fraction": float(np.exp(lnf) * (1 + rng.normal(0, 0.05))),
-                         "bonds_per_disc_initial": 1.74})
-    thr = A.threshold(pd.DataFrame(rows), u=5e-3, n_boot=50)
-    assert thr.loc[0, "V_c"] == pytest.approx(1.2e-2, rel=0.1)
-    assert thr.loc[0, "slope_below"] == pytest.approx(2.0, abs=0.2)
-    assert thr.loc[0, "slope_above"] == pytest.approx(0.7, abs=0.2)
-    assert 0 < thr.loc[0, "V_c_err"] < 3e-3
-    assert thr.loc[0, "V_c_energy_estimate"] == pytest.approx(5e-3 * np.sqrt(4 * 1.74))
-
-
-def test_threshold_error_of_a_group_ignores_the_other_groups():
-    """A group's bootstrap error depends on its own runs: N = 10^4 alone and beside an
-    N = 500 group (processed first) get the same V_c_err."""
-    rng = np.random.default_rng(1)
-    rows = [{"N": n, "b": 0.0, "V": v, "sample": s, "bonds_per_disc_initial": 1.74,
-             "broken_fraction": float(v**2 * 300 * (1 + rng.normal(0, 0.2)))}
-            for n in (500, 10_000) for s in range(3) for v in np.geomspace(3e-3, 3e-2, 6)]
-    table = pd.DataFrame(rows)
-    both = A.threshold(table, u=5e-3, n_boot=30).set_index("N")
-    alone = A.threshold(table[table["N"] == 10_000], u=5e-3, n_boot=30).set_index("N")
-    assert both.loc[10_000, "V_c_err"] > 0
-    assert both.loc[10_000, "V_c_err"] == alone.loc[10_000, "V_c_err"]
-
-
-def test_threshold_with_too_few_speeds_says_so():
-    """With fewer than 4 speeds that break bonds the table reports V_c = NaN and why."""
-    rows = [{"N": 100, "b": 0.0, "V": v, "sample": s, "broken_fraction": 0.1 * v / 0.01,
-             "bonds_per_disc_initial": 1.7} for v in (0.01, 0.03) for s in range(2)]
-    thr = A.threshold(pd.DataFrame(rows), u=5e-3)
-    assert np.isnan(thr.loc[0, "V_c"])
-    assert "not fitted" in thr.loc[0, "method"]
 
 
 def test_overlap_limit_grows_with_the_impact_speed():

@@ -2,56 +2,76 @@
 
 * ``collision_table``: one row per collision run, from the runs' NetCDF files;
 * ``seed_means``: mean and standard error over samples per (N, b, V);
-* ``threshold``: the breakage threshold V_c per impact parameter, with an uncertainty,
-  beside the energy estimate ``V_c ~ u sqrt(4 N_bond/N)`` and the paper's values, and the
-  fragmentation speed V_f, where the second moment M2 of the fragment masses (largest
-  left out) peaks (``fragment_peak``);
+* ``threshold``: the breakage threshold V_c per (N, b) with its error, a test of whether
+  the broken fraction bends at all, the steepness of its rise, the energy estimate
+  ``V_c ~ u sqrt(4 N_bond/N)`` and the paper's values, and the fragmentation speed V_f,
+  where the second moment M2 of the fragment masses (largest left out) peaks
+  (``fragment_peak``), or the bound the grid puts on it;
 * ``mass_distribution``, ``fit_mass_exponent``, ``mass_exponents``: the fragment-mass
   distribution above V_f and the exponent tau of ``n(m) ~ m^-tau``;
-* ``threshold_n``, ``rise_width``: V_c and V_f against N, and how wide the rise of the
-  broken fraction is (the speeds at 10 % and 90 % of its change);
+* ``threshold_n``: V_c and V_f against N;
 * ``energy_estimate``: the paper's bond energy ``U_bonds = k_n u^2 d^2 N_bond``;
 * ``shear_table``: one row per shear run; ``shear_means``: time series averaged over
   samples per rate (Fig. 6).
 
 Threshold method: below the threshold the broken fraction grows like the kinetic energy,
 f ~ V^2 (each broken bond costs about the same energy), above it much more slowly as the
-particles run out of bonds to break. For each b we fit a broken power law to every run
+particles run out of bonds to break. For each (N, b) we fit a broken power law to every run
 with f > 0, continuous at V_c: ``ln f = c + a (ln V - ln V_c)`` below V_c and
 ``c + a' (ln V - ln V_c)`` above (least squares; V_c on a grid, c, a, a' solved exactly for
-each), so V_c is the crossover speed where the growth of f slows down. A logistic fit in
-ln V (the first method tried) puts V_c at the midpoint of a plateau that a N = 500 particle
-does not reach within V <= 0.08, so its V_c followed the top of the V grid; the crossover does
-not. The uncertainty is the standard deviation of V_c over bootstrap resamples of the
-samples (seeds).
+each), each branch holding at least three speeds, so V_c is the crossover speed where the
+growth of f slows down. A logistic fit in ln V (the first method tried) puts V_c at the
+midpoint of a plateau that a N = 500 particle does not reach within V <= 0.08, so its V_c
+followed the top of the V grid; the crossover does not. A crossover is reported only where
+the break is real: the broken law must beat a single power law, F-statistic against its
+residual-bootstrap null (``break_test``, p < 0.05). Its error adds in quadrature (in ln V)
+the jackknife over speeds (how much V_c hangs on the grid) and the bootstrap over samples.
+The steepness of the rise is the largest local slope ``d ln f / d ln V`` between
+neighbouring speeds (``max_local_slope``), which a step raises on any grid, and the ratio
+of the two branches' slopes, each with its error.
 """
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .observables import block_mean, largest_piece_by_body
-from .params import disc_mass
+from .observables import T_MAX, block_mean, largest_piece_by_body
+from .params import D_SMALL, SIZE_RATIO, disc_mass
+
+#: the mean constituent mass of the factory's particles [m]: half small discs (mass m),
+#: half large (1.4^2 m)
+MEAN_DISC_MASS = float(np.mean(disc_mass(np.array([D_SMALL, SIZE_RATIO * D_SMALL]))))
 
 PAPER_VC_SEEN = 1.0e-2  #: threshold seen in the paper's Fig. 3 [d sqrt(k_n/m)]
 PAPER_VC_ESTIMATE = 1.3e-2  #: the paper's energy estimate [d sqrt(k_n/m)]
-MIN_SPEEDS = 4  #: speeds with broken bonds that the threshold fit needs
+#: speeds on each branch of the broken power law: two points fix any line, so a branch
+#: of two says nothing about the bend; three at least test it
+BRANCH_SPEEDS = 3
+#: speeds with broken bonds that the threshold fit needs (the crossover may sit on one)
+MIN_SPEEDS = 2 * BRANCH_SPEEDS - 1
+#: a break is detected when a single power law is rejected at this p-value
+BREAK_P = 0.05
+#: draws of the single power law for the break test's p-value
+BREAK_NULL_DRAWS = 400
 
 #: the channels of a collision's energy budget, as shares of the initial energy at the end
 SHARES = ["share_kinetic_com", "share_kinetic_internal", "share_elastic",
           "share_dissipated_normal", "share_dissipated_tangential",
           "share_dissipated_sliding", "share_released_by_breaks"]
 FRAGMENTS = ["n_fragments", "largest_fraction", "second_fraction", "M2", "shattering"]
-SCALARS = ["N", "V", "b", "n_bond_initial", "n_bond_final", "broken_fraction",
+SCALARS = ["N", "V", "b", "dt", "n_bond_initial", "n_bond_final", "broken_fraction",
            "bonds_per_disc_initial", "V_n", "e", "e_tilde", "t_contact_start",
-           "t_contact_end", "energy_initial", "energy_final", "reached_t_max", "touched",
-           "in_contact_at_end", *FRAGMENTS, *SHARES, "energy_closing_error"]
+           "t_contact_end", "end_reason", "end_window", "energy_initial", "energy_final",
+           "reached_t_max", "touched", "in_contact_at_end", *FRAGMENTS, *SHARES,
+           "energy_closing_error"]
 
 #: units of the table columns (also written next to the CSV by the workflow)
-UNITS = {"N": "1", "V": "d sqrt(k_n/m)", "b": "D", "sample": "1", "seed_a": "1",
-         "seed_b": "1", "n_bond_initial": "1", "n_bond_final": "1", "broken_fraction": "1",
+UNITS = {"N": "1", "V": "d sqrt(k_n/m)", "b": "D", "dt": "sqrt(m/k_n)", "sample": "1",
+         "seed_a": "1", "seed_b": "1", "n_bond_initial": "1", "n_bond_final": "1",
+         "broken_fraction": "1",
          "bonds_per_disc_initial": "1", "V_n": "d sqrt(k_n/m)", "e": "1", "e_tilde": "1",
          "t_contact_start": "sqrt(m/k_n)", "t_contact_end": "sqrt(m/k_n)",
+         "end_reason": "-", "end_window": "sqrt(m/k_n)",
          "energy_initial": "k_n d^2", "energy_final": "k_n d^2", "reached_t_max": "1",
          "touched": "1", "in_contact_at_end": "1",
          **{k: "1" for k in FRAGMENTS + SHARES}, "energy_closing_error": "1"}
@@ -82,9 +102,19 @@ def collision_table(paths):
 
 
 def energy_estimate(n_bond, u, k_n=1.0):
-    """The paper's estimate of the energy the bonds hold, ``U_bonds = k_n u^2 d^2
-    N_bond`` [k_n d^2] (d = 1): a bond breaks at a stretch of about u d."""
+    """The paper's estimate of the energy the bonds of one particle hold, ``U_bonds = k_n
+    u^2 d^2 N_bond`` [k_n d^2] (d = 1; ``n_bond`` the particle's bonds): a bond breaks at a
+    stretch of about u d."""
     return k_n * u * u * np.asarray(n_bond, dtype=np.float64)
+
+
+def threshold_estimate(bonds_per_disc, u, disc_mass_m=1.0):
+    """The speed [d sqrt(k_n/m)] at which the initial kinetic energy of two equal particles,
+    ``M V^2 / 4`` (reduced mass M/2), equals one particle's bond energy ``k_n u^2 N_bond``
+    (``energy_estimate``): ``V_c = u sqrt(4 (N_bond/N) / m_disc)`` with ``M = N m_disc``.
+    The paper takes ``m_disc = m`` (M ~ N m); the factory's discs weigh
+    ``MEAN_DISC_MASS`` = 1.48 m on average, which lowers it by a factor 1.22."""
+    return u * np.sqrt(4.0 * np.asarray(bonds_per_disc, float) / disc_mass_m)
 
 
 #: the two readings of eq. 1 by ``ContactLaw.spring_only``
@@ -115,88 +145,279 @@ def broken_power_law(lnv, ln_vc, c, a_low, a_high):
     return c + np.where(x < 0, a_low * x, a_high * x)
 
 
-def fit_threshold(v, f, n_grid=400):
-    """Least-squares broken power law in (ln V, ln f) over the runs with f > 0; returns
-    ``(V_c, a_low, a_high, c)``. The crossover is searched between the second-lowest and
-    second-highest speeds so that each branch has data."""
+def _break_grid(speeds, n_grid):
+    """Crossovers ln V_c searched by the fit: from the third-lowest to the third-highest
+    speed, so that each branch holds at least ``BRANCH_SPEEDS`` speeds."""
+    return np.linspace(speeds[BRANCH_SPEEDS - 1], speeds[-BRANCH_SPEEDS], n_grid)
+
+
+def _fit_batch(lnv, lnf, grid):
+    """Least squares of the broken power law for every crossover of ``grid`` and every
+    row of ``lnf`` (shape (B, n)): ``(cost, coef)`` of the best crossover per row,
+    ``cost`` (B,) the residual sum of squares, ``coef`` (B, 4) = ln V_c, c, a_low, a_high."""
+    x = lnv[None, :] - grid[:, None]  # (G, n)
+    design = np.stack([np.ones_like(x), np.minimum(x, 0.0), np.maximum(x, 0.0)], axis=2)
+    gram = np.einsum("gni,gnj->gij", design, design)  # (G, 3, 3)
+    rhs = np.einsum("gni,bn->bgi", design, lnf)  # (B, G, 3)
+    coef = np.linalg.solve(gram[None], rhs[..., None])[..., 0]  # (B, G, 3)
+    cost = np.sum(lnf**2, axis=1)[:, None] - np.sum(coef * rhs, axis=2)  # (B, G)
+    best = np.argmin(cost, axis=1)
+    rows = np.arange(lnf.shape[0])
+    return cost[rows, best], np.column_stack([grid[best], coef[rows, best]])
+
+
+def _positive(v, f):
     v, f = np.asarray(v, float), np.asarray(f, float)
     keep = f > 0
-    lnv, lnf = np.log(v[keep]), np.log(f[keep])
+    return np.log(v[keep]), np.log(f[keep])
+
+
+def fit_threshold(v, f, n_grid=400):
+    """Least-squares broken power law in (ln V, ln f) over the runs with f > 0; returns
+    ``(V_c, a_low, a_high, c)``. The crossover is searched so that each branch holds at
+    least ``BRANCH_SPEEDS`` speeds (``MIN_SPEEDS`` speeds with f > 0 in all)."""
+    lnv, lnf = _positive(v, f)
     speeds = np.unique(lnv)
     if speeds.size < MIN_SPEEDS:
         raise ValueError(f"the threshold fit needs runs at {MIN_SPEEDS} or more speeds "
-                         "with f > 0")
-    best = (np.inf, np.nan, np.nan, np.nan, np.nan)
-    for ln_vc in np.linspace(speeds[1], speeds[-2], n_grid):
-        x = lnv - ln_vc
-        design = np.column_stack([np.ones_like(x), np.minimum(x, 0.0), np.maximum(x, 0.0)])
-        coef, *_ = np.linalg.lstsq(design, lnf, rcond=None)
-        cost = float(np.sum((design @ coef - lnf) ** 2))
-        if cost < best[0]:
-            best = (cost, ln_vc, coef[1], coef[2], coef[0])
-    return float(np.exp(best[1])), float(best[2]), float(best[3]), float(best[4])
+                         f"with f > 0 ({BRANCH_SPEEDS} on each branch), got {speeds.size}")
+    _, coef = _fit_batch(lnv, lnf[None], _break_grid(speeds, n_grid))
+    ln_vc, c, a_low, a_high = coef[0]
+    return float(np.exp(ln_vc)), float(a_low), float(a_high), float(c)
+
+
+def break_test(v, f, n_null=BREAK_NULL_DRAWS, n_grid=200, seed=0):
+    """Is there a break? The broken power law (4 parameters) against a single power law
+    ``ln f = c + a ln V`` (2) over the runs with f > 0: the statistic
+    ``F = ((RSS_1 - RSS_2) / 2) / (RSS_2 / (n - 4))`` and its p-value under the single
+    power law, from ``n_null`` residual-bootstrap draws of that law each refitted with the
+    same crossover search (the tabulated F distribution does not apply: the crossover is
+    searched, which inflates F). Returns ``(F, p, a_single)``, ``a_single`` the single
+    law's exponent."""
+    lnv, lnf = _positive(v, f)
+    speeds = np.unique(lnv)
+    if speeds.size < MIN_SPEEDS:
+        raise ValueError(f"the break test needs runs at {MIN_SPEEDS} or more speeds with "
+                         f"f > 0, got {speeds.size}")
+    n = lnv.size
+    line = np.column_stack([np.ones(n), lnv])
+    coef1, *_ = np.linalg.lstsq(line, lnf, rcond=None)
+    resid = lnf - line @ coef1
+    grid = _break_grid(speeds, n_grid)
+
+    def stat(y):
+        rss1 = np.sum((y - (y @ np.linalg.pinv(line).T) @ line.T) ** 2, axis=1)
+        rss2, _ = _fit_batch(lnv, y, grid)
+        rss2 = np.maximum(rss2, 1e-300)
+        return ((rss1 - rss2) / 2.0) / (rss2 / max(n - 4, 1))
+
+    f_obs = float(stat(lnf[None])[0])
+    rng = np.random.default_rng(seed)
+    null = (line @ coef1)[None, :] + rng.choice(resid, size=(n_null, n), replace=True)
+    f_null = stat(null)
+    p = (1 + np.count_nonzero(f_null >= f_obs)) / (n_null + 1)
+    return f_obs, float(p), float(coef1[1])
+
+
+def jackknife_speeds(v, f, estimate):
+    """The jackknife over speeds of ``estimate(v, f)`` (a number, e.g. ln V_c): the
+    standard error ``sqrt((n-1)/n sum (theta_(k) - mean)^2)`` over the fits with speed k
+    left out (all its runs), over the speeds whose omission leaves a valid fit. NaN if
+    fewer than two such fits. This is how much the number hangs on the grid."""
+    v, f = np.asarray(v, float), np.asarray(f, float)
+    thetas = []
+    for speed in np.unique(v):
+        keep = v != speed
+        try:
+            thetas.append(estimate(v[keep], f[keep]))
+        except ValueError:
+            continue
+    thetas = np.array(thetas)
+    if thetas.size < 2:
+        return float("nan")
+    k = thetas.size
+    return float(np.sqrt((k - 1) / k * np.sum((thetas - thetas.mean()) ** 2)))
+
+
+def max_local_slope(v, f, f_se):
+    """The steepest rise of the broken fraction on the grid: the largest slope
+    ``d ln f / d ln V`` between neighbouring speeds of the sample means ``f`` (> 0) with
+    standard errors ``f_se``, its error (propagated, ``se(ln f) = se / f``) and the
+    geometric middle of its interval. A pure power law V^a gives a on every interval; a
+    step gives a much larger slope on the interval that holds it, whatever the grid.
+    Returns ``(slope, slope_err, V_mid)``; NaN with fewer than two speeds."""
+    v, f, f_se = (np.asarray(x, float) for x in (v, f, f_se))
+    keep = f > 0
+    v, f, f_se = v[keep], f[keep], np.nan_to_num(f_se[keep])
+    if v.size < 2:
+        return float("nan"), float("nan"), float("nan")
+    order = np.argsort(v)
+    lnv, lnf, se = np.log(v[order]), np.log(f[order]), f_se[order] / f[order]
+    slopes = np.diff(lnf) / np.diff(lnv)
+    errs = np.hypot(se[1:], se[:-1]) / np.diff(lnv)
+    k = int(np.argmax(slopes))
+    return float(slopes[k]), float(errs[k]), float(np.exp(0.5 * (lnv[k] + lnv[k + 1])))
 
 
 def fragment_peak(v, m2):
     """The fragmentation speed V_f: where the sample mean of ``M2`` (the second moment of
     the fragment masses without the largest) peaks against ``v``; refined by the parabola
-    in ln V through the highest mean and its two neighbours when it is not at the end of
-    the grid (then the grid point itself). NaN if M2 is zero everywhere."""
-    means = pd.Series(np.asarray(m2, float)).groupby(np.asarray(v, float)).mean()
+    in ln V through the highest mean and its two neighbours. Returns ``(V_f, kind)``:
+    kind ``"value"`` for a peak inside the grid that stands above both neighbours by more
+    than the standard error of its mean (one sample's crack is not a transition);
+    ``"above"`` (V_f > the grid's top speed, returned) where the mean still grows at the
+    top; ``"below"`` (V_f < the lowest speed) where it peaks there; ``"unresolved"`` (NaN)
+    for an interior maximum within its error, or M2 zero everywhere."""
+    grp = pd.Series(np.asarray(m2, float)).groupby(np.asarray(v, float))
+    means, se = grp.mean(), grp.sem().fillna(np.inf)
     if not (means > 0).any():
-        return float("nan")
+        return float("nan"), "unresolved"
     lnv, y = np.log(means.index.values), means.values
     k = int(np.argmax(y))
-    if 0 < k < y.size - 1:
-        a, b, _ = np.polyfit(lnv[k - 1:k + 2], y[k - 1:k + 2], 2)
-        if a < 0:
-            return float(np.exp(np.clip(-b / (2 * a), lnv[k - 1], lnv[k + 1])))
-    return float(np.exp(lnv[k]))
+    if k == y.size - 1:
+        return float(np.exp(lnv[k])), "above"
+    if k == 0:
+        return float(np.exp(lnv[k])), "below"
+    if y[k] - max(y[k - 1], y[k + 1]) <= se.values[k]:
+        return float("nan"), "unresolved"
+    a, b, _ = np.polyfit(lnv[k - 1:k + 2], y[k - 1:k + 2], 2)
+    return float(np.exp(np.clip(-b / (2 * a), lnv[k - 1], lnv[k + 1]))), "value"
+
+
+def fragment_peak_text(v_f, kind, err=float("nan")):
+    """How the table and the figures state V_f: ``0.0123 +- 0.001``, ``> 0.032``,
+    ``< 0.004`` or ``not resolved``."""
+    if kind == "value":
+        return f"{v_f:.3g} +- {err:.2g}" if np.isfinite(err) else f"{v_f:.3g}"
+    return {"above": f"> {v_f:.3g}", "below": f"< {v_f:.3g}"}.get(kind, "not resolved")
 
 
 def threshold(table, u, n_boot=200, seed=0):
-    """V_c per impact parameter b (rows), with bootstrap uncertainty over samples, the
-    fragmentation speed V_f (``fragment_peak``) with its bootstrap uncertainty, the energy
-    estimate from the measured N_bond/N, and the paper's values. Each (N, b) draws its
-    resamples from its own generator seeded with ``seed``, so that its errors depend on its
-    runs alone, not on which other groups share the table."""
+    """V_c per (N, b) (rows) with its error, whether there is a break at all, V_f, the
+    steepness of the rise, the energy estimate from the measured N_bond/N, and the
+    paper's values (see the module docstring). Each (N, b) draws its resamples from its
+    own generator seeded with ``seed``, so that its errors depend on its runs alone."""
     rows = []
     for (n, b), grp in table.groupby(["N", "b"]):
         rng = np.random.default_rng(seed)
         samples = grp["sample"].unique() if "sample" in grp else np.arange(len(grp))
         nb = float(grp["bonds_per_disc_initial"].mean())
-        n_speeds = grp.loc[grp["broken_fraction"] > 0, "V"].nunique()
-        fit = n_speeds >= MIN_SPEEDS
+        v, f = grp["V"].values, grp["broken_fraction"].values
+        n_speeds = np.unique(v[f > 0]).size
         boots = [pd.concat([grp[grp["sample"] == s]
                             for s in rng.choice(samples, size=len(samples), replace=True)])
                  for _ in range(n_boot if len(samples) > 1 else 0)]
+        row = {"N": int(n), "b": float(b), "n_samples": len(samples), "n_speeds": n_speeds}
+        nan = float("nan")
+        row.update(V_c=nan, V_c_err=nan, V_c_err_grid=nan, V_c_err_samples=nan,
+                   slope_below=nan, slope_above=nan, slope_ratio=nan, slope_ratio_err=nan,
+                   broken_fraction_at_V_c=nan, break_F=nan, break_p=nan, break_detected=0,
+                   slope_single=nan)
+        if n_speeds >= MIN_SPEEDS:
+            f_stat, p, a_single = break_test(v, f, seed=seed)
+            row.update(break_F=f_stat, break_p=p, break_detected=int(p < BREAK_P),
+                       slope_single=a_single)
+        if row["break_detected"]:
+            v_c, a_low, a_high, c = fit_threshold(v, f)
 
-        def spread(values):
-            return float(np.std(values)) if values else float("nan")
+            def ln_vc(vv, ff):
+                return np.log(fit_threshold(vv, ff)[0])
 
-        v_f = fragment_peak(grp["V"], grp["M2"]) if "M2" in grp else float("nan")
-        row = {"N": int(n), "b": float(b), "n_samples": len(samples)}
-        if fit:
-            v_c, a_low, a_high, c = fit_threshold(grp["V"], grp["broken_fraction"])
-            row.update(V_c=v_c,
-                       V_c_err=spread([fit_threshold(x["V"], x["broken_fraction"])[0]
-                                       for x in boots]),
-                       slope_below=a_low, slope_above=a_high,
+            def ratio(vv, ff):
+                _, lo, hi, _ = fit_threshold(vv, ff)
+                return lo / hi
+
+            err_grid = jackknife_speeds(v, f, ln_vc)
+            err_samples = _spread([ln_vc(x["V"].values, x["broken_fraction"].values)
+                                   for x in boots])
+            r_grid = jackknife_speeds(v, f, ratio)
+            r_samples = _spread([ratio(x["V"].values, x["broken_fraction"].values)
+                                 for x in boots])
+            row.update(V_c=v_c, V_c_err_grid=v_c * err_grid, V_c_err_samples=v_c * err_samples,
+                       V_c_err=v_c * float(np.hypot(np.nan_to_num(err_grid),
+                                                    np.nan_to_num(err_samples))),
+                       slope_below=a_low, slope_above=a_high, slope_ratio=a_low / a_high,
+                       slope_ratio_err=float(np.hypot(np.nan_to_num(r_grid),
+                                                      np.nan_to_num(r_samples))),
                        broken_fraction_at_V_c=float(np.exp(c)))
-        else:
-            # too few speeds for the fit: say so in the table rather than guess
-            row.update(V_c=np.nan, V_c_err=np.nan, slope_below=np.nan, slope_above=np.nan,
-                       broken_fraction_at_V_c=np.nan)
-        vf_boot = [fragment_peak(x["V"], x["M2"]) for x in boots] if "M2" in grp else []
-        row.update(V_f=v_f, V_f_err=spread([x for x in vf_boot if np.isfinite(x)]),
-                   bonds_per_disc=nb, V_c_energy_estimate=float(u * np.sqrt(4.0 * nb)),
+        means = seed_means(grp, ("broken_fraction",))
+        slope, slope_err, slope_v = max_local_slope(means["V"], means["broken_fraction"],
+                                                    means["broken_fraction_se"])
+        row.update(max_local_slope=slope, max_local_slope_err=slope_err,
+                   max_local_slope_V=slope_v)
+        v_f, kind, v_f_err = nan, "unresolved", nan
+        if "M2" in grp:
+            v_f, kind = fragment_peak(v, grp["M2"].values)
+            if kind == "value":
+                vals = [fragment_peak(x["V"].values, x["M2"].values) for x in boots]
+                v_f_err = _spread([x for x, k in vals if k == "value"])
+            else:
+                v_f = v_f if kind in ("above", "below") else nan
+        row.update(V_f=v_f if kind == "value" else nan, V_f_err=v_f_err,
+                   V_f_bound=v_f if kind in ("above", "below") else nan, V_f_kind=kind,
+                   V_f_text=fragment_peak_text(v_f, kind, v_f_err),
+                   bonds_per_disc=nb, V_c_energy_estimate=float(threshold_estimate(nb, u)),
+                   V_c_energy_estimate_real_mass=float(threshold_estimate(nb, u,
+                                                                          MEAN_DISC_MASS)),
                    V_c_paper_seen=PAPER_VC_SEEN, V_c_paper_estimate=PAPER_VC_ESTIMATE)
-        row["method"] = ("crossover of a broken power law fitted to ln f vs ln V; V_f: peak "
-                         "of the mean M2; err: bootstrap over samples" if fit else
-                         f"V_c not fitted: {n_speeds} speeds with f > 0, the broken power "
-                         f"law needs {MIN_SPEEDS}; V_f: peak of the mean M2")
+        if row["break_detected"]:
+            row["method"] = (f"break detected (p = {row['break_p']:.3g} < {BREAK_P}); V_c "
+                             "crossover of the broken power law, err: jackknife over speeds "
+                             "and bootstrap over samples in quadrature")
+        elif n_speeds >= MIN_SPEEDS:
+            row["method"] = (f"no break: a single power law is not rejected (p = "
+                             f"{row['break_p']:.3g} >= {BREAK_P}), so no V_c")
+        else:
+            row["method"] = (f"V_c not fitted: {n_speeds} speeds with f > 0, the broken "
+                             f"power law needs {MIN_SPEEDS} ({BRANCH_SPEEDS} per branch)")
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _spread(values):
+    """Standard deviation of resampled values; NaN for none."""
+    return float(np.std(values)) if len(values) else float("nan")
+
+
+def convergence(table, u, columns=("broken_fraction", "e", "e_tilde")):
+    """The time-step convergence of collision results (``table``: runs of one (N, b) at
+    several ``dt``, the same samples at each). Returns ``(by_speed, thresholds)``:
+
+    * ``by_speed``, one row per (dt, V): each column's mean and standard error over the
+      samples (``<col>``, ``<col>_se``; e and e~ over the runs that ended), and its
+      difference from the smallest dt paired by sample, ``<col>_diff`` with the standard
+      error of the mean difference ``<col>_diff_se`` (a bias shows as a difference
+      larger than its error; chaos as a spread of the differences with a mean near 0);
+    * ``thresholds``: ``threshold`` per dt, with a column ``dt``."""
+    if table["dt"].nunique() < 2:
+        raise ValueError("convergence: the runs have a single time step")
+    dt_ref = float(table["dt"].min())
+    cols = list(columns)
+    data = table.copy()
+    data.loc[data["end_reason"] == T_MAX, ["e", "e_tilde"]] = np.nan
+    ref = data[data["dt"] == dt_ref].set_index(["V", "sample"])[cols]
+    rows = []
+    for (dt, v), grp in data.groupby(["dt", "V"]):
+        row = {"dt": float(dt), "V": float(v), "n_samples": len(grp)}
+        paired = grp.set_index(["V", "sample"])[cols] - ref.reindex(
+            grp.set_index(["V", "sample"]).index)
+        for c in cols:
+            row[c], row[f"{c}_se"] = float(grp[c].mean()), float(grp[c].sem())
+            row[f"{c}_diff"] = float(paired[c].mean())
+            row[f"{c}_diff_se"] = float(paired[c].sem())
+        rows.append(row)
+    thresholds = []
+    for dt, grp in data.groupby("dt"):
+        thr = threshold(grp, u)
+        thr.insert(0, "dt", float(dt))
+        thresholds.append(thr)
+    return pd.DataFrame(rows), pd.concat(thresholds, ignore_index=True)
+
+
+def convergence_units(by_speed):
+    """Units of ``convergence``'s per-speed table columns."""
+    return {c: ("sqrt(m/k_n)" if c == "dt" else "d sqrt(k_n/m)" if c == "V" else "1")
+            for c in by_speed.columns}
 
 
 def mass_distribution(runs):
@@ -243,37 +464,9 @@ def fit_mass_exponent(dist, m_min=EXPONENT_M_MIN):
     return float(-coef[1]), float(np.sqrt(cov[1, 1] * max(1.0, chi2))), len(use)
 
 
-def rise_width(v, f, lo=0.1, hi=0.9):
-    """Where the mean broken fraction ``f`` against ``v`` rises: the speeds at which it
-    first reaches ``lo`` and ``hi`` of its change from the slowest to the fastest speed
-    (linear in ln V between grid points), as ``(V_lo, V_hi)``; NaN where it does not."""
-    means = pd.Series(np.asarray(f, float)).groupby(np.asarray(v, float)).mean()
-    lnv, y = np.log(means.index.values), means.values
-    out = []
-    for level in (lo, hi):
-        target = y[0] + level * (y[-1] - y[0])
-        above = np.flatnonzero(y >= target) if y[-1] > y[0] else np.array([], int)
-        k = int(above[0]) if above.size else -1
-        if k < 0:
-            out.append(float("nan"))
-        elif k == 0:
-            out.append(float(np.exp(lnv[0])))
-        else:
-            w = (target - y[k - 1]) / (y[k] - y[k - 1])
-            out.append(float(np.exp(lnv[k - 1] + w * (lnv[k] - lnv[k - 1]))))
-    return tuple(out)
-
-
 def threshold_n(table, u, b=0.0):
-    """The threshold against N at impact parameter ``b``: ``threshold`` per N plus the
-    rise of the broken fraction, ``V_10`` and ``V_90`` (``rise_width``) and their ratio."""
-    sub = table[np.isclose(table["b"], b)]
-    out = threshold(sub, u)
-    widths = {int(n): rise_width(g["V"], g["broken_fraction"]) for n, g in sub.groupby("N")}
-    out["V_10"] = [widths[int(n)][0] for n in out["N"]]
-    out["V_90"] = [widths[int(n)][1] for n in out["N"]]
-    out["rise_ratio"] = out["V_90"] / out["V_10"]
-    return out
+    """The threshold against N at impact parameter ``b``: ``threshold`` per N."""
+    return threshold(table[np.isclose(table["b"], b)], u)
 
 
 def mass_exponents(runs, thresholds):
@@ -306,14 +499,21 @@ def add_mass_exponents(thresholds, runs):
     return out
 
 
-THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "V_c": "d sqrt(k_n/m)",
-                   "V_c_err": "d sqrt(k_n/m)", "V_f": "d sqrt(k_n/m)",
-                   "V_f_err": "d sqrt(k_n/m)", "slope_below": "1", "slope_above": "1",
-                   "broken_fraction_at_V_c": "1", "bonds_per_disc": "1",
-                   "V_c_energy_estimate": "d sqrt(k_n/m)", "V_c_paper_seen": "d sqrt(k_n/m)",
+THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "n_speeds": "1",
+                   "V_c": "d sqrt(k_n/m)", "V_c_err": "d sqrt(k_n/m)",
+                   "V_c_err_grid": "d sqrt(k_n/m)", "V_c_err_samples": "d sqrt(k_n/m)",
+                   "slope_below": "1", "slope_above": "1", "slope_ratio": "1",
+                   "slope_ratio_err": "1", "broken_fraction_at_V_c": "1", "break_F": "1",
+                   "break_p": "1", "break_detected": "1", "slope_single": "1",
+                   "max_local_slope": "1", "max_local_slope_err": "1",
+                   "max_local_slope_V": "d sqrt(k_n/m)", "V_f": "d sqrt(k_n/m)",
+                   "V_f_err": "d sqrt(k_n/m)", "V_f_bound": "d sqrt(k_n/m)", "V_f_kind": "-",
+                   "V_f_text": "d sqrt(k_n/m)", "bonds_per_disc": "1",
+                   "V_c_energy_estimate": "d sqrt(k_n/m)",
+                   "V_c_energy_estimate_real_mass": "d sqrt(k_n/m)",
+                   "V_c_paper_seen": "d sqrt(k_n/m)",
                    "V_c_paper_estimate": "d sqrt(k_n/m)", "method": "-", "tau": "1",
-                   "tau_err": "1", "tau_runs": "1", "V_10": "d sqrt(k_n/m)",
-                   "V_90": "d sqrt(k_n/m)", "rise_ratio": "1"}
+                   "tau_err": "1", "tau_runs": "1"}
 
 
 #: units of the shear table's columns

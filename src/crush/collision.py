@@ -4,19 +4,25 @@ Particles A and B (bonded packings from the factory) start a small ``gap`` apart
 their centres of mass offset in y by the impact parameter ``b`` (in units of D), with
 relative speed ``V`` along x in their centre-of-mass frame and no spin. The run records
 time series (bond count, centres of mass and velocities of A and B by their original
-constituents, inter-body contacts, energies), snapshots, the broken-bond log, and the
-derived scalars:
+constituents and of each body's largest fragment, contacts between the bodies and between
+their largest fragments, energies), snapshots, the broken-bond log, and the derived
+scalars:
 
 * broken fraction ``(N_bond_ini - N_bond_fin) / N_bond_ini``;
 * ``e = -V(t_c).n(0) / V(0).n(0)`` and ``e~ = -V(t_c).n(t_c) / V(0).n(0)`` (Saitoh et al.
-  2010), V the relative velocity of the centres of mass, n the unit vector from B's
-  centre to A's, t = 0 the first inter-body contact, t_c the last; both undefined (NaN,
-  with the reason in ``restitution_note``) if the bodies still touch when the run ends;
+  2010), V the relative velocity of the centres of mass of the bodies' largest fragments,
+  n the unit vector from B's to A's, t = 0 the first contact between the largest
+  fragments and t_c the end of the collision; both undefined (NaN, the reason in their
+  ``comment``) if the run reached t_max without ending;
 * ``V_n = -V(0).n(0)`` (positive on approach).
 
-The run ends when, after the bodies have touched, there has been no inter-body contact and
-no bond has broken for ``quiet`` time and every snapshot is taken; or at ``t_max``, which
-the output reports (``reached_t_max = 1``).
+Contact between the bodies means contact between their largest fragments: debris and the
+factory's never-bonded discs touching the other body do not hold a collision open. The
+collision ends (``end_reason``, ``observables.end_state``) once, over the end window
+``quiet``, no bond has broken and either the largest fragments have not touched and move
+apart (``separated``) or they touch with a relative normal velocity constant to
+``settle_tol`` V (``settled``), every snapshot being taken; otherwise at ``t_max``
+(``t_max``). The window and the tolerance are chosen in docs/model.md.
 """
 
 import numpy as np
@@ -24,7 +30,14 @@ import numpy as np
 from .datasets import collision_dataset
 from .engine import Discs, Simulation
 from .kernels.fragments import label_fragments
-from .observables import elastic_state
+from .observables import (
+    T_MAX,
+    elastic_state,
+    end_state,
+    group_com,
+    largest_fragment_groups,
+    normal_velocity,
+)
 from .packing import Packing
 from .params import PRODUCTION_DT, ContactLaw, disc_mass
 
@@ -33,6 +46,10 @@ from .params import PRODUCTION_DT, ContactLaw, disc_mass
 #: by the impact by up to ~1.4 V sqrt(m/k_n) (measured at V = 0.08, N = 500, b = 0.3 D:
 #: 0.10-0.11 d); beyond 2.5 V the overlap is a blow-up, not an impact
 OVERLAP_PER_SPEED = 2.5
+#: tolerance [V] on the relative normal velocity of the largest fragments over the end
+#: window for a contact to count as settled: e of a settled run is then known to +-0.02,
+#: a tenth of the spread of e between samples at one speed
+SETTLE_TOLERANCE = 0.02
 
 
 def _about_com(p: Packing):
@@ -71,29 +88,23 @@ def assemble(pa: Packing, bonds_a, pb: Packing, bonds_b, V, b, gap=2.0):
     return discs, (bi, bj, np.concatenate([bonds_a[2], bonds_b[2]]))
 
 
-def _body_com(discs):
-    """Centres of mass and their velocities of bodies 0 and 1: arrays (2, 2)."""
-    out_x, out_v = np.zeros((2, 2)), np.zeros((2, 2))
-    for k in (0, 1):
-        sel = discs.body == k
-        m = discs.m[sel]
-        out_x[k] = np.sum(m * discs.x[sel]) / m.sum(), np.sum(m * discs.y[sel]) / m.sum()
-        out_v[k] = np.sum(m * discs.vx[sel]) / m.sum(), np.sum(m * discs.vy[sel]) / m.sum()
-    return out_x, out_v
-
-
 def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTION_DT, t_max=None,
-                  sample_dt=1.0, snapshot_times=(), quiet=None, gap=2.0, progress=None):
+                  sample_dt=1.0, snapshot_times=(), quiet=None, settle_tol=SETTLE_TOLERANCE,
+                  gap=2.0, progress=None):
     """Collide A and B; return an ``xr.Dataset`` with the time series and scalars.
 
     ``t_max`` [sqrt(m/k_n)] (default 3 D/V), ``sample_dt`` [sqrt(m/k_n)] cadence of the time
-    series, ``snapshot_times`` [sqrt(m/k_n)], ``quiet`` [sqrt(m/k_n)] (default 0.1 D/V, at
-    least 20 contact durations), ``progress``: a ``crush.progress.Progress`` or None.
+    series, ``snapshot_times`` [sqrt(m/k_n)], ``quiet`` [sqrt(m/k_n)] the end window
+    (default 0.1 D/V, at least 60), ``settle_tol`` [V] the tolerance on the relative normal
+    velocity of a settled contact, ``progress``: a ``crush.progress.Progress`` or None.
     """
     discs, bonds = assemble(pa, bonds_a, pb, bonds_b, V, b, gap)
     big_d = 0.5 * (pa.D + pb.D)
     t_max = 3.0 * big_d / V if t_max is None else float(t_max)
     quiet = max(0.1 * big_d / V, 60.0) if quiet is None else float(quiet)
+    if not quiet > 0 or not settle_tol > 0:
+        raise ValueError(f"the end window ({quiet}) and the settling tolerance "
+                         f"({settle_tol}) must be > 0")
     snapshot_times = np.sort(np.asarray(snapshot_times, dtype=float))
     if np.any(snapshot_times > t_max) or np.any(snapshot_times < 0):
         raise ValueError(f"snapshot times must lie in [0, t_max = {t_max:.6g}]")
@@ -105,19 +116,36 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
     every = max(1, int(round(sample_dt / dt)))
     snap_steps = [int(round(t / dt)) for t in snapshot_times]
     max_steps = int(np.ceil(t_max / dt))
+    window = int(np.ceil(quiet / (every * dt))) + 2  # samples that cover the end window
 
-    series = {k: [] for k in ("time", "n_bond", "contacts", "com_x", "com_v", "kinetic",
-                              "bond_e", "contact_e", "ledger")}
+    series = {k: [] for k in ("time", "n_bond", "contacts", "touching", "com_x", "com_v",
+                              "largest_x", "largest_v", "v_n", "kinetic", "bond_e",
+                              "contact_e", "ledger")}
     snaps = []
+    groups = {"n_broken": -1, "group": None}
+
+    def largest_groups(n_broken):
+        if n_broken != groups["n_broken"]:  # bonds broke: label the fragments again
+            bi, bj, _ = sim.pairs.bonds()
+            labels, _ = label_fragments(n_disc, bi, bj)
+            groups.update(n_broken=n_broken, group=largest_fragment_groups(labels, discs.m,
+                                                                       discs.body))
+        return groups["group"]
 
     def sample():
-        st = elastic_state(sim)
-        cx, cv = _body_com(discs)
+        group = largest_groups(sim.breaks.n)
+        st = elastic_state(sim, group)
+        cx, cv = group_com(discs.x, discs.y, discs.vx, discs.vy, discs.m, discs.body)
+        lx, lv = group_com(discs.x, discs.y, discs.vx, discs.vy, discs.m, group)
         series["time"].append(sim.t)
         series["n_bond"].append(st["n_bond"])
         series["contacts"].append(st["contacts_between_bodies"])
+        series["touching"].append(st["contacts_between_groups"])
         series["com_x"].append(cx)
         series["com_v"].append(cv)
+        series["largest_x"].append(lx)
+        series["largest_v"].append(lv)
+        series["v_n"].append(float(normal_velocity(lx[:1] - lx[1:], lv[:1] - lv[1:])[0]))
         series["kinetic"].append(discs.kinetic_energy())
         series["bond_e"].append(st["bond_energy"])
         series["contact_e"].append(st["contact_energy"])
@@ -131,8 +159,7 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         snaps.append((sim.t, discs.x.copy(), discs.y.copy(), labels, bonds0 - now))
 
     st = sample()
-    touched, quiet_since, last_bonds = False, None, st["n_bond"]
-    reached_t_max = True
+    touched, end_reason = False, T_MAX
     while sim.steps < max_steps:
         while snap_steps and snap_steps[0] <= sim.steps:
             snap_steps.pop(0)
@@ -147,22 +174,24 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         st = sample()
         if progress is not None:
             progress(sim.t, st["n_bond"])
-        if st["contacts_between_bodies"] > 0:
-            touched, quiet_since = True, None
-        elif touched:
-            if quiet_since is None or st["n_bond"] != last_bonds:
-                quiet_since = sim.t
-            if sim.t - quiet_since >= quiet and not snap_steps:
-                reached_t_max = False
+        if not touched:
+            touched = st["contacts_between_groups"] > 0
+            since = len(series["time"]) - 1
+        elif not snap_steps:
+            k = max(since, len(series["time"]) - window)
+            reason = end_state(np.array(series["time"][k:]), np.array(series["touching"][k:]),
+                               np.array(series["v_n"][k:]), np.array(series["n_bond"][k:]),
+                               quiet, settle_tol * V)
+            if reason:
+                end_reason = reason
                 break
-        last_bonds = st["n_bond"]
     while snap_steps and snap_steps[0] <= sim.steps:
         snap_steps.pop(0)
         snapshot()
     if progress is not None:
         progress.done(sim.t, st["n_bond"])
-    return collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, reached_t_max,
-                             touched)
+    return collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, end_reason,
+                             touched, quiet, settle_tol)
 
 
 def overlap_limit(V):

@@ -183,8 +183,8 @@ def read_shear_setup(ds):
     return discs, read_bonds(ds), springs, float(ds["L"])
 
 
-def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, reached_t_max,
-                      touched):
+def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, end_reason,
+                      touched, window, settle_tol):
     """Dataset of a two-body collision (``crush.collision.run_collision``): its time
     series, snapshots, broken-bond log and derived scalars."""
     discs = sim.discs
@@ -192,9 +192,13 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
     com_x = np.array(series["com_x"])  # (time, body, xy)
     com_v = np.array(series["com_v"])
     contacts = np.array(series["contacts"])
+    touching = np.array(series["touching"])
+    largest_x = np.array(series["largest_x"])
+    largest_v = np.array(series["largest_v"])
     kinetic = np.array(series["kinetic"])
     stored = np.array(series["bond_e"]) + np.array(series["contact_e"])
-    e, e_tilde, v_n, t0, t1, note = restitution(time, contacts, com_x, com_v)
+    e, e_tilde, v_n, t0, t1, note = restitution(time, touching, largest_x, largest_v,
+                                               end_reason)
     undefined = {"comment": note} if note else {}
     n_bond = np.array(series["n_bond"])
     bt, bij, bcrit = sim.breaks.records()
@@ -216,6 +220,20 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
         "n_bond": variable("t", n_bond, "1", "number of intact bonds N_bond"),
         "contacts_between_bodies": variable("t", contacts, "1",
                                             "touching disc pairs with one disc from each body"),
+        "contacts_between_largest": variable("t", touching, "1",
+                                             "touching disc pairs with one disc from each "
+                                             "body's largest fragment"),
+        "largest_com_x": variable(("t", "body"), largest_x[:, :, 0], "d",
+                                  "centre of mass x of the body's largest fragment"),
+        "largest_com_y": variable(("t", "body"), largest_x[:, :, 1], "d",
+                                  "centre of mass y of the body's largest fragment"),
+        "largest_com_vx": variable(("t", "body"), largest_v[:, :, 0], "d sqrt(k_n/m)",
+                                   "centre-of-mass velocity x of the body's largest fragment"),
+        "largest_com_vy": variable(("t", "body"), largest_v[:, :, 1], "d sqrt(k_n/m)",
+                                   "centre-of-mass velocity y of the body's largest fragment"),
+        "v_n_largest": variable("t", np.array(series["v_n"]), "d sqrt(k_n/m)",
+                                "relative velocity of the largest fragments' centres of mass "
+                                "along the line from B's to A's, V.n (> 0 apart)"),
         "com_x": variable(("t", "body"), com_x[:, :, 0], "d", "centre of mass x of the body"),
         "com_y": variable(("t", "body"), com_x[:, :, 1], "d", "centre of mass y of the body"),
         "com_vx": variable(("t", "body"), com_v[:, :, 0], "d sqrt(k_n/m)",
@@ -269,12 +287,22 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
                       **undefined),
         "e_tilde": variable((), e_tilde, "1", "modified restitution -V(t_c).n(t_c) / V(0).n(0)",
                             **undefined),
-        "t_contact_start": variable((), t0, "sqrt(m/k_n)", "first inter-body contact"),
-        "t_contact_end": variable((), t1, "sqrt(m/k_n)", "end of the last inter-body contact",
-                                  **undefined),
-        "in_contact_at_end": variable((), int(contacts[-1] > 0), "1",
-                                      "1 if the bodies still touch at the end of the run "
-                                      "(then e, e~ and t_contact_end are undefined, NaN)"),
+        "t_contact_start": variable((), t0, "sqrt(m/k_n)",
+                                    "first contact between the largest fragments"),
+        "t_contact_end": variable((), t1, "sqrt(m/k_n)",
+                                  "end of the collision t_c (separated or settled)", **undefined),
+        "end_reason": variable((), str(end_reason), "1",
+                               "how the collision ended: separated (the largest fragments "
+                               "apart over the end window and moving apart), settled "
+                               "(touching with a steady relative normal velocity over it) "
+                               "or t_max (neither by t_max)"),
+        "end_window": variable((), window, "sqrt(m/k_n)",
+                               "window without breaks over which the end is judged"),
+        "settle_tolerance": variable((), settle_tol, "1",
+                                     "tolerance on the relative normal velocity of a settled "
+                                     "contact, in units of V"),
+        "in_contact_at_end": variable((), int(touching[-1] > 0), "1",
+                                      "1 if the largest fragments touch at the end of the run"),
         "energy_initial": variable((), e0, "k_n d^2", "total mechanical energy at the start"),
         "energy_final": variable((), kinetic[-1] + stored[-1], "k_n d^2",
                                  "kinetic plus stored elastic energy at the end"),
@@ -309,9 +337,10 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, r
         "shattering": variable((), moments["shattering"], "1",
                                "shattering degree: mass fraction in single discs "
                                "(mean of the two bodies)"),
-        "reached_t_max": variable((), int(reached_t_max), "1",
+        "reached_t_max": variable((), int(end_reason == "t_max"), "1",
                                   "1 if the run stopped at t_max before its end condition"),
-        "touched": variable((), int(touched), "1", "1 if the bodies came into contact"),
+        "touched": variable((), int(touched), "1",
+                            "1 if the bodies' largest fragments came into contact"),
     }
     return xr.Dataset(data, attrs={"title": "crush: two-body collision of crushable particles"})
 

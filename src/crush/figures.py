@@ -108,6 +108,16 @@ def fig2(datasets):
     return fig
 
 
+def vc_text(row):
+    """V_c of a threshold row as the figures state it: ``V_c = 0.0101 +- 0.0012``, or why
+    there is none (no break, or too few speeds)."""
+    if np.isfinite(row["V_c"]):
+        return f"V_c = {row['V_c']:.3g} +- {np.nan_to_num(row['V_c_err']):.2g}"
+    if np.isfinite(row.get("break_p", np.nan)):
+        return f"no break (p = {row['break_p']:.2g})"
+    return "V_c not fitted (too few speeds)"
+
+
 def fig3(table, thresholds):
     """Broken fraction against V* for each b (mean and standard error over samples), the
     energy estimate (dashed) and the measured V_c (shaded: +- its uncertainty)."""
@@ -121,12 +131,12 @@ def fig3(table, thresholds):
     vc = thresholds.loc[thresholds["b"].idxmin()]
     if np.isfinite(vc["V_c"]):
         err = np.nan_to_num(vc["V_c_err"])
-        quoted = (f"+- {err:.2g}" if np.isfinite(vc["V_c_err"])
-                  else "(one sample: no error)")
         ax.axvspan(vc["V_c"] - err, vc["V_c"] + err, color="0.85", zorder=0,
-                   label=f"measured V_c (b = {vc['b']:.2g} D): {vc['V_c']:.3g} {quoted}")
+                   label=f"measured (b = {vc['b']:.2g} D): {vc_text(vc)}")
         if err == 0.0:
             ax.axvline(vc["V_c"], color="0.6", lw=1.5, zorder=0)
+    else:
+        ax.plot([], [], " ", label=f"b = {vc['b']:.2g} D: {vc_text(vc)}")
     plain_log_axis(ax)
     ax.set_xlabel("V*")
     ax.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
@@ -151,8 +161,7 @@ def fig3_criterion(table, thresholds):
             ax.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_se"],
                         ls=ls, marker=marker, ms=4, capsize=3, color=colours[k],
                         mfc="white" if ls == "--" else colours[k],
-                        label=f"{reading}, b = {b:.2g} D: V_c = {row['V_c']:.3g} +- "
-                              f"{np.nan_to_num(row['V_c_err']):.2g}")
+                        label=f"{reading}, b = {b:.2g} D: {vc_text(row)}")
             if np.isfinite(row["V_c"]):
                 ax.plot([row["V_c"]], [0.0], marker="v" if ls == "-" else "1", ms=9,
                         color=colours[k], clip_on=False)
@@ -182,9 +191,9 @@ def fig_vc_n(table, thresholds):
         row = thresholds[thresholds["N"] == n].iloc[0]
         ax_a.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_se"],
                       marker="o", ms=4, capsize=3, color=c,
-                      label=f"N = {n}: V_c = {row['V_c']:.3g} +- "
-                            f"{np.nan_to_num(row['V_c_err']):.2g}, "
-                            f"V_90/V_10 = {row['rise_ratio']:.2g}")
+                      label=f"N = {n}: {vc_text(row)}, steepest slope "
+                            f"{row['max_local_slope']:.2g} +- "
+                            f"{np.nan_to_num(row['max_local_slope_err']):.2g}")
         if np.isfinite(row["V_c"]):
             ax_a.axvline(row["V_c"], color=c, lw=0.8, ls=":")
     est = thresholds["V_c_energy_estimate"]
@@ -199,7 +208,13 @@ def fig_vc_n(table, thresholds):
                   marker="o", capsize=3, label="V_c (broken fraction)")
     ax_b.errorbar(thresholds["N"], thresholds["V_f"], yerr=thresholds["V_f_err"].fillna(0),
                   marker="s", capsize=3, label="V_f (peak of M2)")
-    ax_b.plot(thresholds["N"], est, "k--", label="energy estimate u sqrt(4 N_bond/N)")
+    bound = thresholds[thresholds["V_f_kind"] == "above"]
+    if len(bound):
+        ax_b.plot(bound["N"], bound["V_f_bound"], ls="none", marker="^", color="C1",
+                  label="V_f > top speed (M2 still grows)")
+    ax_b.plot(thresholds["N"], est, "k--", label="energy estimate u sqrt(4 N_bond/N), M ~ N m")
+    ax_b.plot(thresholds["N"], thresholds["V_c_energy_estimate_real_mass"], "k:",
+              label="energy estimate, real mass")
     ax_b.axhline(float(thresholds["V_c_paper_seen"].iloc[0]), color="0.5", ls="-.",
                  label="paper, seen")
     ax_b.set_xscale("log")
@@ -214,19 +229,35 @@ def fig_vc_n(table, thresholds):
     return fig
 
 
+#: Fig. 4's marker for each way a collision ends (``observables.end_state``)
+END_MARKERS = {"separated": "o", "settled": "s"}
+
+
 def fig4(table, e_n):
-    """(a) e and (b) e~ against V_n* for each b (means over the samples where they are
-    defined), dashed at e_n. Runs still in contact at their end have no e, e~; the
-    figure says how many were left out."""
-    means = seed_means(table)
-    left_out = int(np.count_nonzero(~np.isfinite(table["e"])))
-    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.0))
-    fig.text(0.5, 0.005, f"{left_out} of {len(table)} runs left out: bodies still in "
-             "contact at t_max (e, e~ undefined)", ha="center", va="bottom", fontsize=8)
+    """(a) e and (b) e~ against V_n* for each b: every run that ended (separated: circles;
+    settled, the bodies resting on each other: squares) and the mean over them (line with
+    its standard error), dashed at e_n. Runs that reached t_max without ending have no e,
+    e~; the figure counts them."""
+    ended = table[table["end_reason"] != "t_max"]
+    means = seed_means(ended)
+    counts = table["end_reason"].value_counts()
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.2))
+    fig.text(0.5, 0.005, f"{len(table)} runs: {counts.get('separated', 0)} separated, "
+             f"{counts.get('settled', 0)} settled, {counts.get('t_max', 0)} reached t_max "
+             "without ending (no e, e~; left out)", ha="center", va="bottom", fontsize=8)
     for name, ax, label in ((("e"), axes[0], "(a) e"), ("e_tilde", axes[1], "(b) e~")):
-        for b, grp in means.groupby("b"):
-            ax.errorbar(grp["V_n"], grp[name], yerr=grp[name + "_se"], marker="o", capsize=3,
-                        label=f"b = {b:.2g} D")
+        for k, (b, grp) in enumerate(means.groupby("b")):
+            c = colours[k % len(colours)]
+            ax.errorbar(grp["V_n"], grp[name], yerr=grp[name + "_se"], color=c, capsize=3,
+                        label=f"b = {b:.2g} D, mean")
+            for reason, marker in END_MARKERS.items():
+                runs = ended[np.isclose(ended["b"], b) & (ended["end_reason"] == reason)]
+                ax.plot(runs["V_n"], runs[name], ls="none", marker=marker, ms=4, color=c,
+                        mfc="white" if reason == "settled" else c, alpha=0.8)
+        for reason, marker in END_MARKERS.items():
+            ax.plot([], [], ls="none", marker=marker, color="0.3",
+                    mfc="white" if reason == "settled" else "0.3", label=f"a run, {reason}")
         ax.axhline(e_n, ls="--", color="k", label=f"e_n = {e_n:.3g}")
         ax.axhline(0.0, color="0.6", lw=0.5)
         plain_log_axis(ax)
@@ -252,15 +283,16 @@ def threshold_figure(table, thresholds):
         runs = table[(table["b"] == row["b"]) & (table["N"] == row["N"])]
         ax.plot(runs["V"], runs["broken_fraction"], "o", color=c, alpha=0.5, ms=4,
                 label=None if np.isfinite(row["V_c"]) else f"b = {row['b']:.2g} D: "
-                f"{row['method']}")
+                f"{vc_text(row)}")
         if not np.isfinite(row["V_c"]):
             continue
         fit = broken_power_law(np.log(v_grid), np.log(row["V_c"]),
                                np.log(row["broken_fraction_at_V_c"]), row["slope_below"],
                                row["slope_above"])
         ax.plot(v_grid, np.exp(fit), color=c,
-                label=f"b = {row['b']:.2g} D: V_c = {row['V_c']:.3g} +- {row['V_c_err']:.2g}"
-                      f" (slopes {row['slope_below']:.2g}, {row['slope_above']:.2g})")
+                label=f"b = {row['b']:.2g} D: {vc_text(row)} (slopes "
+                      f"{row['slope_below']:.2g}, {row['slope_above']:.2g}; p = "
+                      f"{row['break_p']:.2g})")
         ax.axvline(row["V_c"], color=c, lw=0.8, ls=":")
     est = float(thresholds["V_c_energy_estimate"].mean())
     ax.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
@@ -297,10 +329,10 @@ def fig_fragments(table, thresholds, exponents):
                       ls="--", mfc="white", label=f"second, b = {b:.2g} D", **kw)
         row = thresholds[np.isclose(thresholds["b"], b)].iloc[0]
         ax_b.errorbar(grp["V"], grp["M2"], yerr=grp["M2_se"],
-                      label=f"b = {b:.2g} D: V_f = {row['V_f']:.3g} +- "
-                            f"{np.nan_to_num(row['V_f_err']):.2g}, V_c = {row['V_c']:.3g}",
+                      label=f"b = {b:.2g} D: V_f {row['V_f_text']}, {vc_text(row)}",
                       **kw)
-        ax_b.axvline(row["V_f"], color=c, lw=1.0)
+        if np.isfinite(row["V_f"]):
+            ax_b.axvline(row["V_f"], color=c, lw=1.0)
         if np.isfinite(row["V_c"]):
             ax_b.axvline(row["V_c"], color=c, lw=1.0, ls=":")
         ax_c.errorbar(grp["V"], grp["shattering"], yerr=grp["shattering_se"],
@@ -351,8 +383,9 @@ def fig_energy(table, u, k_n=1.0):
     channel at the end of the run against V*, one panel per b (means over samples), with
     the closing error; (bottom) the initial kinetic energy and the energy released by
     broken bonds [k_n d^2] against V*, beside the paper's estimate U_bonds = k_n u^2 d^2
-    N_bond of the energy the bonds hold."""
-    from .analysis import energy_estimate
+    N_bond of the energy one particle's bonds hold and the two speeds at which E0 reaches
+    it: with the paper's M ~ N m and with the discs' real mean mass."""
+    from .analysis import MEAN_DISC_MASS, energy_estimate, threshold_estimate
 
     names = [c for c, _ in ENERGY_CHANNELS]
     means = seed_means(table, names + ["energy_closing_error", "energy_initial",
@@ -390,9 +423,17 @@ def fig_energy(table, u, k_n=1.0):
         if k == 0:
             ax.plot(grp["V"], grp["energy_initial"], "k-", lw=1.0,
                     label="initial kinetic energy E0")
-    u_bonds = float(np.mean(energy_estimate(means["n_bond_initial"], u, k_n)))
+    # n_bond_initial counts the bonds of both particles; the estimate is one particle's
+    u_bonds = float(np.mean(energy_estimate(means["n_bond_initial"] / 2.0, u, k_n)))
     ax.axhline(u_bonds, ls="--", color="k",
-               label=f"U_bonds = k_n u^2 d^2 N_bond = {u_bonds:.3g} (u = {u:g})")
+               label=f"U_bonds = k_n u^2 d^2 N_bond of one particle = {u_bonds:.3g} "
+                     f"(u = {u:g})")
+    nb = float(np.mean(table["bonds_per_disc_initial"]))
+    for mass, ls, name in ((1.0, "-.", "paper's M ~ N m"),
+                           (MEAN_DISC_MASS, ":", f"real mass M = {MEAN_DISC_MASS:.2f} N m")):
+        v_est = float(threshold_estimate(nb, u, mass))
+        ax.axvline(v_est, ls=ls, color="0.3",
+                   label=f"E0 = U_bonds at V* = {v_est:.3g} ({name})")
     plain_log_axis(ax)
     ax.set_yscale("log")
     ax.set_xlabel("V*")

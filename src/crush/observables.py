@@ -14,18 +14,18 @@ from .kernels.fragments import mean_fragment_sizes
 from .kernels.geometry import LEES_EDWARDS, min_image_array
 
 BLOCKS = 5  #: blocks of the second half of a run for the standard errors of its means
-#: why e and e~ are NaN for a run whose bodies still touch at its end
-STILL_IN_CONTACT = "bodies still in contact at the end of the run (t_max): no t_c"
 
 
-def elastic_state(sim):
+def elastic_state(sim, group=None):
     """Elastic energy and contact census of the current state.
 
     Returns a dict: ``bond_energy`` and ``contact_energy`` [k_n d^2] (normal and
     tangential springs: ``k_n (L0 - r)^2 / 2 + k_t xi^2 / 2`` per intact bond,
-    ``k_n delta^2 / 2 + k_t xi^2 / 2`` per touching unbonded pair), ``n_bond``, and
+    ``k_n delta^2 / 2 + k_t xi^2 / 2`` per touching unbonded pair), ``n_bond``,
     ``contacts_between_bodies`` (touching unbonded pairs whose discs belong to different
-    bodies).
+    bodies) and, if ``group`` is given (an int per disc, -1 for none), ``contacts_between_groups``
+    (touching unbonded pairs whose discs lie in two different groups, e.g. the bodies'
+    largest fragments: see ``largest_fragment_groups``).
     """
     p, s, law = sim.pairs, sim.discs, sim.law
     i, j = pair_indices(p), p.pair_j
@@ -40,8 +40,13 @@ def elastic_state(sim):
     bond_e = 0.5 * np.sum(law.k_n * (p.L0[bonded] - r[bonded]) ** 2 + law.k_t * xi2[bonded])
     contact_e = 0.5 * np.sum(law.k_n * delta[touching] ** 2 + law.k_t * xi2[touching])
     between = touching & (s.body[i] != s.body[j])
-    return {"bond_energy": float(bond_e), "contact_energy": float(contact_e),
-            "n_bond": int(bonded.sum()), "contacts_between_bodies": int(between.sum())}
+    out = {"bond_energy": float(bond_e), "contact_energy": float(contact_e),
+           "n_bond": int(bonded.sum()), "contacts_between_bodies": int(between.sum())}
+    if group is not None:
+        gi, gj = group[i], group[j]
+        out["contacts_between_groups"] = int(np.sum(touching & (gi >= 0) & (gj >= 0)
+                                                    & (gi != gj)))
+    return out
 
 
 def stress_tensor(sim, area, shear_rate=0.0, y_mid=0.0):
@@ -143,26 +148,107 @@ def fragment_moments(mass, size, frag_body, largest, body_mass):
     return {k: float(np.mean(v)) for k, v in out.items()}
 
 
-def restitution(time, contacts, com_x, com_v):
-    """``(e, e~, V_n, t_start, t_end, note)`` from the time series (see module docstring).
+def largest_fragment_groups(labels, m, body):
+    """The group of each disc for the contact census of a collision: its body's index if
+    the disc lies in its body's largest fragment, -1 otherwise (debris, and the factory's
+    never-bonded discs, which are fragments of one disc). ``labels`` the fragment of each
+    disc, ``m`` its mass [m], ``body`` the body it was built into."""
+    _, _, frag_body, largest = fragments_by_body(labels, m, body)
+    group = np.full(labels.size, -1, np.int32)
+    keep = largest[labels]
+    group[keep] = frag_body[labels[keep]]
+    return group
 
-    All NaN if the bodies never touched; e, e~ and t_end NaN if they still touch at the
-    last sample (the contact has no end t_c yet). ``note`` says why a value is NaN ("" if
-    none is)."""
-    touching = np.flatnonzero(contacts > 0)
-    if touching.size == 0:
+
+def group_com(x, y, vx, vy, m, group, n_groups=2):
+    """Centres of mass [d] and their velocities [d sqrt(k_n/m)] of groups 0 .. n_groups-1
+    (``group`` an int per disc, -1 for none): two arrays of shape (n_groups, 2)."""
+    out_x, out_v = np.zeros((n_groups, 2)), np.zeros((n_groups, 2))
+    for k in range(n_groups):
+        sel = group == k
+        mk = m[sel]
+        out_x[k] = np.sum(mk * x[sel]) / mk.sum(), np.sum(mk * y[sel]) / mk.sum()
+        out_v[k] = np.sum(mk * vx[sel]) / mk.sum(), np.sum(mk * vy[sel]) / mk.sum()
+    return out_x, out_v
+
+
+#: how a collision ended: its largest fragments apart for the window and moving apart;
+#: resting on each other with a steady relative normal velocity over the window; or
+#: neither by t_max
+SEPARATED, SETTLED, T_MAX = "separated", "settled", "t_max"
+#: why e and e~ are NaN for a run that reached t_max
+NOT_ENDED = "neither separated nor settled by t_max: no end t_c"
+
+
+def normal_velocity(rel_x, rel_v):
+    """Relative velocity along the line of centres, ``V.n`` with ``n = rel_x / |rel_x|``
+    [d sqrt(k_n/m)], per sample (positive when the centres move apart); ``rel_x`` and
+    ``rel_v`` arrays (samples, 2): A's centre of mass less B's, and its velocity."""
+    return np.sum(rel_x * rel_v, axis=1) / np.linalg.norm(rel_x, axis=1)
+
+
+def end_state(time, touching, v_n, n_bond, window, tol_v):
+    """How a collision that has begun stands at its last sample: ``SEPARATED``,
+    ``SETTLED`` or "" (not ended). Arrays over samples: ``time`` [sqrt(m/k_n)],
+    ``touching`` the contacts between the bodies' largest fragments, ``v_n`` their
+    relative normal velocity (``normal_velocity``) [d sqrt(k_n/m)], ``n_bond``.
+
+    It has ended if over the last ``window`` [sqrt(m/k_n)] no bond broke and either the
+    largest fragments did not touch and now move apart (separated), or ``v_n`` stayed
+    within ``tol_v`` [d sqrt(k_n/m)] of its mean and the fragments touch now or are at
+    rest along n (``|v_n| <= tol_v``: resting on each other through a layer of debris)
+    (settled). A gap that has not lasted the window, or across which the fragments still
+    approach, ends nothing: they meet again. Fewer than ``window`` of samples: not ended."""
+    t = time[-1]
+    if t - time[0] < window:
+        return ""
+    k = int(np.searchsorted(time, t - window, side="left"))
+    if n_bond[max(k - 1, 0)] != n_bond[-1]:
+        return ""
+    if not np.any(touching[k:]) and v_n[-1] > 0:
+        return SEPARATED
+    steady = np.max(np.abs(v_n[k:] - np.mean(v_n[k:]))) <= tol_v
+    if steady and (touching[-1] > 0 or abs(v_n[-1]) <= tol_v):
+        return SETTLED
+    return ""
+
+
+def collision_end(time, touching, v_n, n_bond, window, tol_v):
+    """The first sample at which a collision has ended (``end_state``) and how:
+    ``(index, reason)``, or ``(last index, T_MAX)`` if it never ended. The collision
+    begins at the first contact of the largest fragments; before that nothing ends it
+    (``(last index, T_MAX)`` if they never touched)."""
+    start = np.flatnonzero(touching > 0)
+    if start.size:
+        for k in range(start[0] + 1, time.size):
+            reason = end_state(time[start[0]:k + 1], touching[start[0]:k + 1],
+                               v_n[start[0]:k + 1], n_bond[start[0]:k + 1], window, tol_v)
+            if reason:
+                return k, reason
+    return time.size - 1, T_MAX
+
+
+def restitution(time, touching, com_x, com_v, end_reason):
+    """``(e, e~, V_n, t_start, t_end, note)`` of a collision (see ``crush.collision``)
+    from its time series up to its end: ``touching`` the contacts between the bodies'
+    largest fragments, ``com_x`` and ``com_v`` (samples, body, xy) their centres of mass
+    and velocities, ``end_reason`` how the run ended (its last sample is the end).
+
+    All NaN if the largest fragments never touched; e, e~ and t_end NaN if the run
+    reached t_max without ending. ``note`` says why a value is NaN ("" if none is)."""
+    first = np.flatnonzero(touching > 0)
+    if first.size == 0:
         return (np.nan,) * 5 + ("bodies never touched",)
-    k0 = touching[0]
+    k0 = first[0]
     rel_x = com_x[:, 0] - com_x[:, 1]
     rel_v = com_v[:, 0] - com_v[:, 1]
     n0 = rel_x[k0] / np.linalg.norm(rel_x[k0])
     v0n = rel_v[0] @ n0  # free flight before contact: V(0) is the initial velocity
-    if touching[-1] == time.size - 1:
-        return np.nan, np.nan, float(-v0n), float(time[k0]), np.nan, STILL_IN_CONTACT
-    k1 = touching[-1] + 1
-    n1 = rel_x[k1] / np.linalg.norm(rel_x[k1])
-    return (float(-(rel_v[k1] @ n0) / v0n), float(-(rel_v[k1] @ n1) / v0n), float(-v0n),
-            float(time[k0]), float(time[k1]), "")
+    if end_reason == T_MAX:
+        return np.nan, np.nan, float(-v0n), float(time[k0]), np.nan, NOT_ENDED
+    n1 = rel_x[-1] / np.linalg.norm(rel_x[-1])
+    return (float(-(rel_v[-1] @ n0) / v0n), float(-(rel_v[-1] @ n1) / v0n), float(-v0n),
+            float(time[k0]), float(time[-1]), "")
 
 
 def block_mean(x, blocks=BLOCKS):

@@ -165,8 +165,8 @@ properties:
         exclusiveMinimum: 0
         default: 3.0
         description: >
-          longest run, in units of D/V (a run ends earlier once the bodies have separated
-          and nothing has changed for the quiet time)
+          longest run, in units of D/V (a run ends earlier once its largest fragments have
+          separated or settled over the end window; see quiet_D_over_V)
       sample_dt:
         type: number
         exclusiveMinimum: 0
@@ -177,15 +177,23 @@ properties:
         exclusiveMinimum: 0
         default: 0.1
         description: >
-          a run ends after this long without inter-body contact or bond breakage, after the
-          bodies have touched [D/V]
+          the end window [D/V]: a run ends once, over this long, no bond has broken and the
+          bodies' largest fragments have either not touched and move apart (separated) or
+          touch with a steady relative normal velocity (settled)
       quiet_min:
         type: number
         minimum: 0
         default: 60.0
         description: >
-          the quiet time is at least this long [sqrt(m/k_n)] (about 20 contact durations
+          the end window is at least this long [sqrt(m/k_n)] (about 20 contact durations
           of two small discs)
+      settle_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.02
+        description: >
+          a contact has settled when the largest fragments' relative normal velocity stays
+          within this many V of its mean over the end window [V]
       gap:
         type: number
         minimum: 0

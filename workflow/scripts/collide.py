@@ -29,14 +29,15 @@ t_max = max([coll["t_max_D_over_V"] * D / V, *snapshot_times])
 quiet = max(coll["quiet_D_over_V"] * D / V, coll["quiet_min"])
 print(f"collide: N = {pa.n}, V = {V:g}, b = {b:g} D, sample {s} (seeds {run['seed_a']}, "
       f"{run['seed_b']}), D = {D:.4g} d, dt = {coll['dt']:g}, t_max = {t_max:.6g}, "
-      f"quiet = {quiet:.4g}, snapshots at {snapshot_times}; threads {snakemake.threads}, "
+      f"end window = {quiet:.4g}, snapshots at {snapshot_times}; threads {snakemake.threads}, "
       f"numba threads {numba.get_num_threads()}")
 
 progress = Progress(t_max, coll["dt"], label=f"V={V:g} b={b:g} s={s}", stream=sys.stderr,
                     every_s=30.0)
 ds = run_collision(pa, read_bonds(a), pb, read_bonds(b_ds), V, b, law=law, dt=coll["dt"],
                    t_max=t_max, sample_dt=coll["sample_dt"], snapshot_times=snapshot_times,
-                   quiet=quiet, gap=coll["gap"], progress=progress)
+                   quiet=quiet, settle_tol=coll["settle_tolerance"], gap=coll["gap"],
+                   progress=progress)
 ds.attrs.update(sample=s, seed_a=run["seed_a"], seed_b=run["seed_b"])
 config = {"physics": params.physics, "packing": params.packing,
           "collision": {**coll, "V": V, "b": b, "sample": s}}
@@ -45,4 +46,4 @@ write_dataset(ds, snakemake.output.run, config, run["seed_a"],
               f"B: seed {run['seed_b']})",
               parents=[snakemake.input.a, snakemake.input.b])
 print(f"broken fraction {float(ds.broken_fraction):.4f}, e = {float(ds.e):.4g}, "
-      f"e~ = {float(ds.e_tilde):.4g}, reached t_max: {bool(ds.reached_t_max)}")
+      f"e~ = {float(ds.e_tilde):.4g}, ended: {ds.end_reason.item()} at t = {float(ds.t[-1]):.6g}")

@@ -1,0 +1,163 @@
+"""The threshold analysis (``crush.analysis.threshold``) on synthetic broken fractions
+whose answer is known: a broken power law, a pure power law (no break), a step; the grid
+dependence of V_c, the bound on V_f where M2 has no interior peak, the steepness of the
+rise, and the energy estimates (docs/model.md, Threshold)."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from crush import analysis as A
+
+#: the reference campaign's speeds [d sqrt(k_n/m)]
+GRID = np.array([0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032])
+
+
+def _table(curve, speeds=GRID, samples=3, noise=0.05, seed=0, m2=None, n=500):
+    """Runs with broken fraction ``curve(V)`` times lognormal noise, and M2 ``m2(V, s)``."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    for s in range(samples):
+        for v in speeds:
+            rows.append({"N": n, "b": 0.0, "V": float(v), "sample": s,
+                         "broken_fraction": float(curve(v) * np.exp(rng.normal(0, noise))),
+                         "bonds_per_disc_initial": 1.74,
+                         "M2": float(m2(v, s)) if m2 else 0.0})
+    return pd.DataFrame(rows)
+
+
+def _broken(v, v_c=1.0e-2, low=2.0, high=0.7):
+    return float(np.exp(A.broken_power_law(np.log(v), np.log(v_c), np.log(0.05), low, high)))
+
+
+def test_threshold_fit_recovers_known_threshold():
+    """A broken power law (f ~ V^2 below V_c = 1.2e-2, ~ V^0.7 above) with 5 % noise on
+    ten speeds, 3 samples: the break is detected, the fit recovers V_c within 10 % and the
+    slopes within 0.2, with a finite error, and the energy estimates come out of N_bond/N."""
+    thr = A.threshold(_table(lambda v: _broken(v, 1.2e-2), np.geomspace(3e-3, 8e-2, 10)),
+                      u=5e-3, n_boot=50)
+    row = thr.iloc[0]
+    assert row["break_detected"] == 1 and row["break_p"] < A.BREAK_P
+    assert row["V_c"] == pytest.approx(1.2e-2, rel=0.1)
+    assert row["slope_below"] == pytest.approx(2.0, abs=0.2)
+    assert row["slope_above"] == pytest.approx(0.7, abs=0.2)
+    assert 0 < row["V_c_err"] < 3e-3
+    assert row["V_c_err"] == pytest.approx(np.hypot(row["V_c_err_grid"],
+                                                    row["V_c_err_samples"]))
+    assert row["V_c_energy_estimate"] == pytest.approx(5e-3 * np.sqrt(4 * 1.74))
+    assert row["V_c_energy_estimate_real_mass"] == pytest.approx(
+        5e-3 * np.sqrt(4 * 1.74 / 1.48))
+
+
+def test_curve_without_a_break_reports_no_threshold():
+    """A pure power law V^1.3 with 10 % noise: the crossover fit alone would still return
+    a V_c somewhere on the grid; the break test does not reject the single law, so the
+    table gives no V_c and says why."""
+    curve = lambda v: 0.05 * (v / 0.01) ** 1.3  # noqa: E731
+    forced = A.fit_threshold(*_table(curve, noise=0.1)[["V", "broken_fraction"]].T.values)
+    assert GRID[2] * (1 - 1e-9) <= forced[0] <= GRID[-3]  # a crossover exists for any data
+    for seed in range(3):
+        row = A.threshold(_table(curve, noise=0.1, seed=seed), u=5e-3, n_boot=20).iloc[0]
+        assert row["break_detected"] == 0 and row["break_p"] >= A.BREAK_P, seed
+        assert np.isnan(row["V_c"]) and np.isnan(row["V_c_err"])
+        assert "no break" in row["method"]
+        assert row["slope_single"] == pytest.approx(1.3, abs=0.15)
+
+
+def test_each_branch_holds_three_speeds():
+    """Data that bend between the second and third speed: the crossover cannot sit below
+    the third speed (two points would fix the lower branch whatever the data)."""
+    v_c, *_ = A.fit_threshold(GRID, [_broken(v, 0.007, 4.0, 1.0) for v in GRID])
+    assert v_c >= GRID[2] * (1 - 1e-9)
+    with pytest.raises(ValueError, match="5 or more speeds"):
+        A.fit_threshold(GRID[:4], [_broken(v) for v in GRID[:4]])
+
+
+def test_error_of_v_c_covers_a_dropped_grid_point():
+    """The jackknife over speeds makes V_c's error cover how much V_c moves when one speed
+    is dropped: the V_c of the grid without its lowest (or highest) speed lies within two
+    errors of the full grid's, which the bootstrap over samples alone does not ensure."""
+    table = _table(lambda v: _broken(v, 1.0e-2, 2.0, 0.7), noise=0.15, seed=3)
+    row = A.threshold(table, u=5e-3, n_boot=50).iloc[0]
+    assert row["break_detected"] == 1 and row["V_c_err_grid"] > 0
+    for drop in (GRID[0], GRID[-1]):
+        sub = table[table["V"] != drop]
+        v_c = A.fit_threshold(sub["V"], sub["broken_fraction"])[0]
+        assert abs(v_c - row["V_c"]) < 2 * row["V_c_err"], drop
+
+
+def test_error_of_a_group_ignores_the_other_groups():
+    """A group's bootstrap error depends on its own runs: N = 10^4 alone and beside an
+    N = 500 group (processed first) get the same V_c_err."""
+    table = pd.concat([_table(lambda v: _broken(v), noise=0.2, seed=1, n=n)
+                       for n in (500, 10_000)])
+    both = A.threshold(table, u=5e-3, n_boot=30).set_index("N")
+    alone = A.threshold(table[table["N"] == 10_000], u=5e-3, n_boot=30).set_index("N")
+    assert both.loc[10_000, "V_c_err"] > 0
+    assert both.loc[10_000, "V_c_err"] == alone.loc[10_000, "V_c_err"]
+
+
+def test_threshold_with_too_few_speeds_says_so():
+    """With fewer than 5 speeds that break bonds the table reports V_c = NaN and why."""
+    rows = [{"N": 100, "b": 0.0, "V": v, "sample": s, "broken_fraction": 0.1 * v / 0.01,
+             "bonds_per_disc_initial": 1.7} for v in (0.01, 0.03) for s in range(2)]
+    thr = A.threshold(pd.DataFrame(rows), u=5e-3)
+    assert np.isnan(thr.loc[0, "V_c"])
+    assert "not fitted" in thr.loc[0, "method"]
+
+
+def test_v_f_is_a_bound_where_m2_still_grows():
+    """M2 that still grows at the top of the grid gives V_f > top speed, stated as a bound
+    (``> 0.032``), never as the value 0.032; an interior peak gives a value inside the
+    grid with its error."""
+    rising = _table(_broken, m2=lambda v, s: 0.1 * v / 0.032)
+    row = A.threshold(rising, u=5e-3, n_boot=20).iloc[0]
+    assert np.isnan(row["V_f"]) and row["V_f_kind"] == "above"
+    assert row["V_f_bound"] == pytest.approx(0.032) and row["V_f_text"] == "> 0.032"
+    peaked = _table(_broken, m2=lambda v, s: 0.05 * np.exp(-np.log(v / 0.011) ** 2 / 0.05)
+                    * (1 + 0.05 * s))
+    row = A.threshold(peaked, u=5e-3, n_boot=20).iloc[0]
+    assert row["V_f_kind"] == "value" and GRID[3] < row["V_f"] < GRID[5]
+    assert row["V_f_text"].startswith(f"{row['V_f']:.3g} +- ")
+
+
+def test_one_sample_crack_is_not_a_fragmentation_peak():
+    """An M2 spike in one sample at one speed (one crack), nothing in the others: the mean
+    peaks inside the grid, but not beyond its own error, so V_f is not resolved."""
+    spike = _table(_broken, samples=2,
+                   m2=lambda v, s: 0.1 if (s == 0 and v == 0.012) else 1e-4 * v / 0.032)
+    row = A.threshold(spike, u=5e-3, n_boot=20).iloc[0]
+    assert row["V_f_kind"] == "unresolved" and np.isnan(row["V_f"])
+    assert row["V_f_text"] == "not resolved"
+
+
+def test_largest_local_slope_tells_a_step_from_a_power_law():
+    """The steepest rise d ln f / d ln V: a power law V^1.3 gives 1.3 within its error on
+    this grid; a step (f from 0.01 to 0.2 between 0.010 and 0.012) gives a slope far above
+    it, beyond its error. V_90/V_10 gives 4.3 and 3.8 for V^1.0 and V^1.3 on this grid and
+    cannot tell them apart; this metric can."""
+    flat = A.seed_means(_table(lambda v: 0.05 * (v / 0.01) ** 1.3, noise=0.05),
+                        ["broken_fraction"])
+    slope, err, _ = A.max_local_slope(flat["V"], flat["broken_fraction"],
+                                      flat["broken_fraction_se"])
+    assert abs(slope - 1.3) < 3 * err + 0.3
+    step = A.seed_means(_table(lambda v: 0.01 if v <= 0.010 else 0.2, noise=0.05),
+                        ["broken_fraction"])
+    s_step, e_step, v_mid = A.max_local_slope(step["V"], step["broken_fraction"],
+                                              step["broken_fraction_se"])
+    assert s_step > 10 and s_step - 3 * e_step > slope + 3 * err
+    assert v_mid == pytest.approx(np.sqrt(0.010 * 0.012))
+
+
+def test_energy_estimates_of_one_particle():
+    """The bond energy of one particle, k_n u^2 N_bond, and the speed at which the initial
+    kinetic energy M V^2 / 4 reaches it: with M = N m and with the discs' real mean mass
+    (half of mass 1, half 1.96: 1.48 m), which is lower by sqrt(1.48)."""
+    assert A.MEAN_DISC_MASS == pytest.approx(1.48)
+    assert A.energy_estimate(8700, 5e-3) == pytest.approx(8700 * 2.5e-5)
+    n, nb, u = 10_000, 1.74, 5e-3
+    for mass in (1.0, A.MEAN_DISC_MASS):
+        v = A.threshold_estimate(nb, u, mass)
+        assert (n * mass) * v**2 / 4 == pytest.approx(A.energy_estimate(nb * n, u))
+    assert A.threshold_estimate(nb, u) == pytest.approx(0.0132, abs=1e-4)
+    assert A.threshold_estimate(nb, u, A.MEAN_DISC_MASS) == pytest.approx(0.0108, abs=1e-4)
