@@ -3,7 +3,7 @@
 #   snakemake --cores 2                 everything (config/config.yaml)
 #   snakemake --cores 2 fig3            only what Fig. 3 needs (targets: fig1 ... fig6,
 #                                       threshold, fig_fragments, fig_energy, fig_vc_n, ablation,
-#                                       movie_collision, movie_shear, all)
+#                                       movie_collision, movie_shear, convergence, all)
 #   snakemake --report results/report.html
 # Rules by stage in workflow/rules/, helpers and config validation in common.smk.
 
@@ -27,6 +27,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/ablation.smk"
 include: "workflow/rules/movies.smk"
 include: "workflow/rules/threshold_n.smk"
+include: "workflow/rules/convergence.smk"
 
 
 localrules:
@@ -50,6 +51,8 @@ localrules:
     movie_shear,
     threshold_n_table,
     fig_vc_n,
+    convergence_table,
+    convergence,
 
 
 rule all:

@@ -89,3 +89,11 @@ fig6:
   N: 500
   rates_log10: [-2.5, -3.5, -4.5]
   smooth_strain: 0.1
+
+convergence:        # the time step: the same 5 samples of N = 500 at three dt
+  N: 500
+  samples: 5
+  b: 0.0
+  dt: [0.04, 0.02, 0.01]
+  V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
+  t_max_D_over_V: 3.0   # runs that end: e needs them

@@ -198,6 +198,18 @@ def test_reference_config_dry_run(clean):
     assert jobs == expected_jobs(cfg, "all")
     assert jobs["collide"] == 17 and jobs["collide_n"] == 48 and jobs["shear_run"] == 4
     assert "movie_collision" not in jobs and "collide_other_reading" not in jobs
+
+
+def test_convergence_dry_run(clean):
+    """The time-step study plans every (dt, V, sample) of its section on the threshold_n
+    particles, the same samples at every dt, and one table."""
+    cfg = load_config("reference.yaml")["convergence"]
+    out = snakemake(clean, "-n", "convergence", "--configfile", "config/reference.yaml")
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout) == {
+        "grain_n": 2 * cfg["samples"],
+        "collide_dt": len(cfg["dt"]) * len(cfg["V"]) * cfg["samples"],
+        "convergence_table": 1, "convergence": 1}
     assert cfg["packing"]["N"] == 10_000 and cfg["shear"]["strain_end"] == 10.0
 
 

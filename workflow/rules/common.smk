@@ -30,10 +30,13 @@ FIG5 = config["fig5"]
 FIG6 = config["fig6"]
 MOVIES = config["movies"]
 THRESHOLD_N = config["threshold_n"]
+CONVERGENCE = config["convergence"]
 
-# the grid's speeds and impact parameters, and Fig. 1's (its run may lie off the grid)
-V_OF = {label(v): v for v in COLLISION["V"] + [FIG1["V"]]}
-B_OF = {label(b): b for b in COLLISION["b"] + [FIG1["b"]]}
+# the grid's speeds and impact parameters, Fig. 1's (its run may lie off the grid) and the
+# time-step study's
+V_OF = {label(v): v for v in COLLISION["V"] + [FIG1["V"]] + CONVERGENCE["V"]}
+B_OF = {label(b): b for b in COLLISION["b"] + [FIG1["b"]] + [CONVERGENCE["b"]]}
+DT_OF = {label(x): x for x in CONVERGENCE["dt"]}
 SAMPLES = list(range(config["samples"]))
 SEEDS = list(range(2 * config["samples"]))  # sample s: seeds 2s (body A), 2s + 1 (B)
 RATE_OF = {rate_label(x): x for x in SHEAR["rates_log10"] + [FIG5["rate_log10"]]}
@@ -50,6 +53,7 @@ wildcard_constraints:
     b="|".join(re.escape(x) for x in B_OF),
     N=r"\d+",
     rate="|".join(re.escape(x) for x in RATE_OF),
+    dt="|".join(re.escape(x) for x in DT_OF),
 
 
 def packing_params(*keys):
@@ -150,6 +154,38 @@ def threshold_n_runs():
         V=[label(v) for v in COLLISION["V"]],
         b=label(THRESHOLD_N["b"]),
         sample=range(THRESHOLD_N["samples"]),
+    )
+
+
+def convergence_runs():
+    """The time-step study's collision files: every dt, speed and sample."""
+    return expand(
+        rules.collide_dt.output.run,
+        N=CONVERGENCE["N"],
+        dt=list(DT_OF),
+        V=[label(v) for v in CONVERGENCE["V"]],
+        b=label(CONVERGENCE["b"]),
+        sample=range(CONVERGENCE["samples"]),
+    )
+
+
+def convergence_collision(wildcards):
+    """The collision section with the run's own time step and the study's longest run."""
+    return {
+        **{k: v for k, v in COLLISION.items() if k not in ("V", "b")},
+        "dt": DT_OF[wildcards.dt],
+        "t_max_D_over_V": CONVERGENCE["t_max_D_over_V"],
+    }
+
+
+def convergence_runtime(wildcards, threads, attempt):
+    """Wall-time request of a time-step study's collision [minutes]: a grid run's, scaled
+    by its smaller time step and its longer t_max."""
+    scale = (COLLISION["dt"] / DT_OF[wildcards.dt]) * (
+        CONVERGENCE["t_max_D_over_V"] / COLLISION["t_max_D_over_V"]
+    )
+    return collide_runtime(wildcards, threads, attempt, int(wildcards.N)) * math.ceil(
+        scale
     )
 
 

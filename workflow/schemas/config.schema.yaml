@@ -120,6 +120,60 @@ properties:
         exclusiveMaximum: 1
         default: 0.0
         description: impact parameter [D], one of collision.b
+  convergence:
+    description: >
+      The time-step convergence of the collision results: b collisions of particles of N
+      discs at the speeds V for every dt, the same samples (seeds) at each dt; table
+      results/tables/convergence.csv (target `convergence`, not in `all`).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      N:
+        type: integer
+        minimum: 100
+        multipleOf: 2
+        default: 500
+        description: constituent discs per particle
+      samples:
+        type: integer
+        minimum: 2
+        default: 5
+        description: >
+          samples per (dt, V), sample s colliding the particles of seeds 2s, 2s + 1; at
+          least two, so that a difference between time steps can be set against the
+          spread between samples
+      b:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+        description: impact parameter [D]
+      dt:
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items:
+          type: number
+          exclusiveMinimum: 0
+        default: [0.04, 0.02, 0.01]
+        description: time steps [sqrt(m/k_n)], compared with the smallest
+      V:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          type: number
+          exclusiveMinimum: 0
+        default: [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
+        description: relative speeds [d sqrt(k_n/m)]
+      t_max_D_over_V:
+        type: number
+        exclusiveMinimum: 0
+        default: 3.0
+        description: >
+          longest run [D/V] (the collision section's own may be shorter where large
+          particles make long runs dear; the time step's effect on e needs runs that end)
   criterion_ablation:
     type: boolean
     default: false

@@ -1,0 +1,45 @@
+"""``python -m crush.reference``: collecting a run's products for the repository keeps the
+job times of jobs the run did not redo, and writes each collision's series at a reduced
+cadence that still ends at the run's end."""
+
+import numpy as np
+import pandas as pd
+
+from crush import packing as P
+from crush.collision import run_collision
+from crush.io import read_dataset
+from crush.reference import SERIES_SAMPLES, collect, series_dataset
+
+
+def _bench(path, seconds):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    pd.DataFrame({"s": [seconds], "cpu_time": [seconds], "max_rss": [100.0]}).to_csv(
+        path, sep="\t", index=False)
+
+
+def test_collect_merges_job_times_and_reduces_series(tmp_path):
+    particles = []
+    for seed in (0, 1):
+        relaxed, _ = P.relax(P.place(100, seed))
+        particles.append((relaxed, P.detect_bonds(relaxed)))
+    ds = run_collision(*particles[0], *particles[1], 0.02, 0.0, t_max=1500.0, sample_dt=0.5)
+    results, out = tmp_path / "results", tmp_path / "out"
+    (results / "collision").mkdir(parents=True)
+    ds.to_netcdf(results / "collision" / "V0.02_b0_s0.nc")
+    _bench(results / "benchmarks" / "collide" / "V0.02_b0_s0.tsv", 12.0)
+    out.mkdir()
+    pd.DataFrame({"rule": ["shear_run", "collide"], "job": ["x", "V0.02_b0_s0"],
+                  "wall_s": [5.0, 99.0], "cpu_s": [5.0, 99.0], "max_rss_MB": [1.0, 1.0]}
+                 ).to_csv(out / "job_times.csv", index=False)
+    copied, missing = collect(results, out)
+    times = pd.read_csv(out / "job_times.csv").set_index("job")
+    assert times.loc["x", "wall_s"] == 5.0  # kept: not rerun
+    assert times.loc["V0.02_b0_s0", "wall_s"] == 12.0  # replaced by the new run
+    assert "series/V0.02_b0_s0.nc" in copied and "tables/collisions.csv" in missing
+    reduced = read_dataset(out / "series" / "V0.02_b0_s0.nc")
+    assert ds.sizes["t"] > SERIES_SAMPLES + 1 >= reduced.sizes["t"]
+    assert float(reduced.t[-1]) == float(ds.t[-1])
+    assert reduced.end_reason.item() == ds.end_reason.item()
+    np.testing.assert_array_equal(reduced.break_time, ds.break_time)
+    assert reduced.v_n_largest.attrs["reduced_units"] == "d sqrt(k_n/m)"
+    assert series_dataset(ds, samples=10).sizes["t"] <= 11
