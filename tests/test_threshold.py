@@ -13,14 +13,16 @@ from crush import analysis as A
 GRID = np.array([0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032])
 
 
-def _table(curve, speeds=GRID, samples=3, noise=0.05, seed=0, m2=None, n=500):
-    """Runs with broken fraction ``curve(V)`` times lognormal noise, and M2 ``m2(V, s)``."""
+def _table(curve, speeds=GRID, samples=3, noise=0.05, seed=0, m2=None, n=500, spread=0.0):
+    """Runs with broken fraction ``curve(V)`` times lognormal noise and a factor
+    ``exp(spread s)`` for sample s (a weaker pair of particles), and M2 ``m2(V, s)``."""
     rng = np.random.default_rng(seed)
     rows = []
     for s in range(samples):
         for v in speeds:
             rows.append({"N": n, "b": 0.0, "V": float(v), "sample": s,
-                         "broken_fraction": float(curve(v) * np.exp(rng.normal(0, noise))),
+                         "broken_fraction": float(curve(v) * np.exp(spread * s
+                                                                    + rng.normal(0, noise))),
                          "bonds_per_disc_initial": 1.74,
                          "M2": float(m2(v, s)) if m2 else 0.0})
     return pd.DataFrame(rows)
@@ -64,11 +66,31 @@ def test_curve_without_a_break_reports_no_threshold():
         assert row["slope_single"] == pytest.approx(1.3, abs=0.15)
 
 
+def test_a_weaker_pair_of_particles_shifts_the_curve_not_its_shape():
+    """Two samples, one breaking 40 % more at every speed (the reference campaign's two
+    pairs at N = 10^4 differ so): the offset is the sample's, not scatter about the curve.
+    With an intercept per sample the bend of a broken law is detected at the noise of a
+    single pair, and V_c comes out as without the offset; a pure power law with the same
+    offset still shows no break."""
+    broken = _table(lambda v: _broken(v, 1.0e-2, 2.0, 1.3), samples=2, noise=0.05,
+                    spread=np.log(1.4), seed=4)
+    row = A.threshold(broken, u=5e-3, n_boot=20).iloc[0]
+    assert row["break_detected"] == 1 and row["V_c"] == pytest.approx(1.0e-2, rel=0.15)
+    pooled = A.break_test(broken["V"], broken["broken_fraction"])  # one intercept
+    assert pooled[0] < row["break_F"]
+    straight = _table(lambda v: 0.05 * (v / 0.01) ** 1.6, samples=2, noise=0.05,
+                      spread=np.log(1.4), seed=4)
+    assert A.threshold(straight, u=5e-3, n_boot=20).iloc[0]["break_detected"] == 0
+
+
 def test_each_branch_holds_three_speeds():
     """Data that bend between the second and third speed: the crossover cannot sit below
     the third speed (two points would fix the lower branch whatever the data)."""
     v_c, *_ = A.fit_threshold(GRID, [_broken(v, 0.007, 4.0, 1.0) for v in GRID])
     assert v_c >= GRID[2] * (1 - 1e-9)
+    table = _table(lambda v: _broken(v, 0.007, 4.0, 1.0), noise=0.02)
+    row = A.threshold(table, u=5e-3, n_boot=10).iloc[0]
+    assert row["V_c"] == pytest.approx(GRID[2]) and row["V_c_at_edge"] == 1
     with pytest.raises(ValueError, match="5 or more speeds"):
         A.fit_threshold(GRID[:4], [_broken(v) for v in GRID[:4]])
 
@@ -82,7 +104,7 @@ def test_error_of_v_c_covers_a_dropped_grid_point():
     assert row["break_detected"] == 1 and row["V_c_err_grid"] > 0
     for drop in (GRID[0], GRID[-1]):
         sub = table[table["V"] != drop]
-        v_c = A.fit_threshold(sub["V"], sub["broken_fraction"])[0]
+        v_c = A.fit_threshold(sub["V"], sub["broken_fraction"], sub["sample"])[0]
         assert abs(v_c - row["V_c"]) < 2 * row["V_c_err"], drop
 
 

@@ -151,85 +151,97 @@ def _break_grid(speeds, n_grid):
     return np.linspace(speeds[BRANCH_SPEEDS - 1], speeds[-BRANCH_SPEEDS], n_grid)
 
 
-def _fit_batch(lnv, lnf, grid):
+def _offsets(sample, n):
+    """One column per sample (1 on its runs): each pair of particles its own intercept;
+    a single column of ones without samples."""
+    if sample is None:
+        return np.ones((n, 1))
+    _, index = np.unique(np.asarray(sample), return_inverse=True)
+    return np.eye(index.max() + 1)[index]
+
+
+def _fit_batch(lnv, lnf, grid, offsets):
     """Least squares of the broken power law for every crossover of ``grid`` and every
-    row of ``lnf`` (shape (B, n)): ``(cost, coef)`` of the best crossover per row,
-    ``cost`` (B,) the residual sum of squares, ``coef`` (B, 4) = ln V_c, c, a_low, a_high."""
+    row of ``lnf`` (shape (B, n)), with the intercept columns ``offsets`` (n, S): ``(cost,
+    coef)`` of the best crossover per row, ``cost`` (B,) the residual sum of squares,
+    ``coef`` (B, 3 + S) = ln V_c, a_low, a_high, the S intercepts."""
     x = lnv[None, :] - grid[:, None]  # (G, n)
-    design = np.stack([np.ones_like(x), np.minimum(x, 0.0), np.maximum(x, 0.0)], axis=2)
-    gram = np.einsum("gni,gnj->gij", design, design)  # (G, 3, 3)
-    rhs = np.einsum("gni,bn->bgi", design, lnf)  # (B, G, 3)
-    coef = np.linalg.solve(gram[None], rhs[..., None])[..., 0]  # (B, G, 3)
+    design = np.concatenate([np.minimum(x, 0.0)[..., None], np.maximum(x, 0.0)[..., None],
+                             np.broadcast_to(offsets, x.shape + offsets.shape[1:])], axis=2)
+    gram = np.einsum("gni,gnj->gij", design, design)  # (G, 2 + S, 2 + S)
+    rhs = np.einsum("gni,bn->bgi", design, lnf)  # (B, G, 2 + S)
+    coef = np.linalg.solve(gram[None], rhs[..., None])[..., 0]
     cost = np.sum(lnf**2, axis=1)[:, None] - np.sum(coef * rhs, axis=2)  # (B, G)
     best = np.argmin(cost, axis=1)
     rows = np.arange(lnf.shape[0])
     return cost[rows, best], np.column_stack([grid[best], coef[rows, best]])
 
 
-def _positive(v, f):
+def _positive(v, f, sample=None):
     v, f = np.asarray(v, float), np.asarray(f, float)
     keep = f > 0
-    return np.log(v[keep]), np.log(f[keep])
-
-
-def fit_threshold(v, f, n_grid=400):
-    """Least-squares broken power law in (ln V, ln f) over the runs with f > 0; returns
-    ``(V_c, a_low, a_high, c)``. The crossover is searched so that each branch holds at
-    least ``BRANCH_SPEEDS`` speeds (``MIN_SPEEDS`` speeds with f > 0 in all)."""
-    lnv, lnf = _positive(v, f)
-    speeds = np.unique(lnv)
+    speeds = np.unique(v[keep])
     if speeds.size < MIN_SPEEDS:
         raise ValueError(f"the threshold fit needs runs at {MIN_SPEEDS} or more speeds "
                          f"with f > 0 ({BRANCH_SPEEDS} on each branch), got {speeds.size}")
-    _, coef = _fit_batch(lnv, lnf[None], _break_grid(speeds, n_grid))
-    ln_vc, c, a_low, a_high = coef[0]
-    return float(np.exp(ln_vc)), float(a_low), float(a_high), float(c)
+    offsets = _offsets(None if sample is None else np.asarray(sample)[keep], keep.sum())
+    return np.log(v[keep]), np.log(f[keep]), np.log(speeds), offsets
 
 
-def break_test(v, f, n_null=BREAK_NULL_DRAWS, n_grid=200, seed=0):
-    """Is there a break? The broken power law (4 parameters) against a single power law
-    ``ln f = c + a ln V`` (2) over the runs with f > 0: the statistic
-    ``F = ((RSS_1 - RSS_2) / 2) / (RSS_2 / (n - 4))`` and its p-value under the single
-    power law, from ``n_null`` residual-bootstrap draws of that law each refitted with the
-    same crossover search (the tabulated F distribution does not apply: the crossover is
-    searched, which inflates F). Returns ``(F, p, a_single)``, ``a_single`` the single
+def fit_threshold(v, f, sample=None, n_grid=400):
+    """Least-squares broken power law in (ln V, ln f) over the runs with f > 0; returns
+    ``(V_c, a_low, a_high, c)``, ``c`` the mean over samples of ``ln f(V_c)``. With
+    ``sample`` (the sample of each run) each sample has its own intercept: a pair of
+    particles that breaks more at every speed shifts its curve, not the shape the fit
+    reads. The crossover is searched so that each branch holds at least
+    ``BRANCH_SPEEDS`` speeds (``MIN_SPEEDS`` speeds with f > 0 in all)."""
+    lnv, lnf, speeds, offsets = _positive(v, f, sample)
+    _, coef = _fit_batch(lnv, lnf[None], _break_grid(speeds, n_grid), offsets)
+    ln_vc, a_low, a_high = coef[0, :3]
+    return float(np.exp(ln_vc)), float(a_low), float(a_high), float(np.mean(coef[0, 3:]))
+
+
+def break_test(v, f, sample=None, n_null=BREAK_NULL_DRAWS, n_grid=200, seed=0):
+    """Is there a break? The broken power law (``fit_threshold``: S intercepts for S
+    samples, two slopes and V_c) against a single power law ``ln f = c_s + a ln V``
+    (S + 1 parameters) over the runs with f > 0: the statistic
+    ``F = ((RSS_1 - RSS_2) / 2) / (RSS_2 / (n - S - 3))`` and its p-value under the
+    single law, from ``n_null`` residual-bootstrap draws of that law each refitted with
+    the same crossover search (the tabulated F distribution does not apply: the crossover
+    is searched, which inflates F). Returns ``(F, p, a_single)``, ``a_single`` the single
     law's exponent."""
-    lnv, lnf = _positive(v, f)
-    speeds = np.unique(lnv)
-    if speeds.size < MIN_SPEEDS:
-        raise ValueError(f"the break test needs runs at {MIN_SPEEDS} or more speeds with "
-                         f"f > 0, got {speeds.size}")
-    n = lnv.size
-    line = np.column_stack([np.ones(n), lnv])
-    coef1, *_ = np.linalg.lstsq(line, lnf, rcond=None)
-    resid = lnf - line @ coef1
+    lnv, lnf, speeds, offsets = _positive(v, f, sample)
+    n, dof = lnv.size, max(lnv.size - offsets.shape[1] - 3, 1)
+    line = np.column_stack([lnv, offsets])
+    proj = line @ np.linalg.pinv(line)
+    fit1 = proj @ lnf
+    resid = lnf - fit1
     grid = _break_grid(speeds, n_grid)
 
     def stat(y):
-        rss1 = np.sum((y - (y @ np.linalg.pinv(line).T) @ line.T) ** 2, axis=1)
-        rss2, _ = _fit_batch(lnv, y, grid)
-        rss2 = np.maximum(rss2, 1e-300)
-        return ((rss1 - rss2) / 2.0) / (rss2 / max(n - 4, 1))
+        rss1 = np.sum((y - y @ proj.T) ** 2, axis=1)
+        rss2 = np.maximum(_fit_batch(lnv, y, grid, offsets)[0], 1e-300)
+        return ((rss1 - rss2) / 2.0) / (rss2 / dof)
 
     f_obs = float(stat(lnf[None])[0])
     rng = np.random.default_rng(seed)
-    null = (line @ coef1)[None, :] + rng.choice(resid, size=(n_null, n), replace=True)
-    f_null = stat(null)
-    p = (1 + np.count_nonzero(f_null >= f_obs)) / (n_null + 1)
-    return f_obs, float(p), float(coef1[1])
+    null = fit1[None, :] + rng.choice(resid, size=(n_null, n), replace=True)
+    p = (1 + np.count_nonzero(stat(null) >= f_obs)) / (n_null + 1)
+    slope = np.linalg.lstsq(line, lnf, rcond=None)[0][0]
+    return f_obs, float(p), float(slope)
 
 
-def jackknife_speeds(v, f, estimate):
-    """The jackknife over speeds of ``estimate(v, f)`` (a number, e.g. ln V_c): the
-    standard error ``sqrt((n-1)/n sum (theta_(k) - mean)^2)`` over the fits with speed k
-    left out (all its runs), over the speeds whose omission leaves a valid fit. NaN if
-    fewer than two such fits. This is how much the number hangs on the grid."""
-    v, f = np.asarray(v, float), np.asarray(f, float)
+def jackknife_speeds(v, f, sample, estimate):
+    """The jackknife over speeds of ``estimate(v, f, sample)`` (a number, e.g. ln V_c):
+    the standard error ``sqrt((k-1)/k sum (theta_(i) - mean)^2)`` over the fits with
+    speed i left out (all its runs), over the k speeds whose omission leaves a valid fit.
+    NaN if fewer than two such fits. This is how much the number hangs on the grid."""
+    v, f, sample = np.asarray(v, float), np.asarray(f, float), np.asarray(sample)
     thetas = []
     for speed in np.unique(v):
         keep = v != speed
         try:
-            thetas.append(estimate(v[keep], f[keep]))
+            thetas.append(estimate(v[keep], f[keep], sample[keep]))
         except ValueError:
             continue
     thetas = np.array(thetas)
@@ -303,6 +315,7 @@ def threshold(table, u, n_boot=200, seed=0):
         samples = grp["sample"].unique() if "sample" in grp else np.arange(len(grp))
         nb = float(grp["bonds_per_disc_initial"].mean())
         v, f = grp["V"].values, grp["broken_fraction"].values
+        smp = grp["sample"].values if "sample" in grp else np.zeros(len(grp), int)
         n_speeds = np.unique(v[f > 0]).size
         boots = [pd.concat([grp[grp["sample"] == s]
                             for s in rng.choice(samples, size=len(samples), replace=True)])
@@ -312,34 +325,35 @@ def threshold(table, u, n_boot=200, seed=0):
         row.update(V_c=nan, V_c_err=nan, V_c_err_grid=nan, V_c_err_samples=nan,
                    slope_below=nan, slope_above=nan, slope_ratio=nan, slope_ratio_err=nan,
                    broken_fraction_at_V_c=nan, break_F=nan, break_p=nan, break_detected=0,
-                   slope_single=nan)
+                   slope_single=nan, V_c_at_edge=0)
         if n_speeds >= MIN_SPEEDS:
-            f_stat, p, a_single = break_test(v, f, seed=seed)
+            f_stat, p, a_single = break_test(v, f, smp, seed=seed)
             row.update(break_F=f_stat, break_p=p, break_detected=int(p < BREAK_P),
                        slope_single=a_single)
         if row["break_detected"]:
-            v_c, a_low, a_high, c = fit_threshold(v, f)
+            v_c, a_low, a_high, c = fit_threshold(v, f, smp)
 
-            def ln_vc(vv, ff):
-                return np.log(fit_threshold(vv, ff)[0])
+            def ln_vc(vv, ff, ss):
+                return np.log(fit_threshold(vv, ff, ss)[0])
 
-            def ratio(vv, ff):
-                _, lo, hi, _ = fit_threshold(vv, ff)
+            def ratio(vv, ff, ss):
+                _, lo, hi, _ = fit_threshold(vv, ff, ss)
                 return lo / hi
 
-            err_grid = jackknife_speeds(v, f, ln_vc)
-            err_samples = _spread([ln_vc(x["V"].values, x["broken_fraction"].values)
-                                   for x in boots])
-            r_grid = jackknife_speeds(v, f, ratio)
-            r_samples = _spread([ratio(x["V"].values, x["broken_fraction"].values)
-                                 for x in boots])
+            def resampled(estimate):
+                return _spread([_or_nan(estimate, x["V"].values, x["broken_fraction"].values,
+                                        x["sample"].values) for x in boots])
+
+            err_grid, err_samples = jackknife_speeds(v, f, smp, ln_vc), resampled(ln_vc)
+            r_grid, r_samples = jackknife_speeds(v, f, smp, ratio), resampled(ratio)
             row.update(V_c=v_c, V_c_err_grid=v_c * err_grid, V_c_err_samples=v_c * err_samples,
                        V_c_err=v_c * float(np.hypot(np.nan_to_num(err_grid),
                                                     np.nan_to_num(err_samples))),
                        slope_below=a_low, slope_above=a_high, slope_ratio=a_low / a_high,
                        slope_ratio_err=float(np.hypot(np.nan_to_num(r_grid),
                                                       np.nan_to_num(r_samples))),
-                       broken_fraction_at_V_c=float(np.exp(c)))
+                       broken_fraction_at_V_c=float(np.exp(c)),
+                       V_c_at_edge=int(_at_search_edge(v_c, v[f > 0])))
         means = seed_means(grp, ("broken_fraction",))
         slope, slope_err, slope_v = max_local_slope(means["V"], means["broken_fraction"],
                                                     means["broken_fraction_se"])
@@ -374,9 +388,28 @@ def threshold(table, u, n_boot=200, seed=0):
     return pd.DataFrame(rows)
 
 
+def _at_search_edge(v_c, speeds):
+    """Whether the crossover sits on an end of its search range (the third speed from
+    either end): then the data would put it further out, where a branch has fewer than
+    three speeds, and V_c is a bound of the grid's making."""
+    speeds = np.unique(speeds)
+    edges = speeds[BRANCH_SPEEDS - 1], speeds[-BRANCH_SPEEDS]
+    return bool(np.any(np.isclose(v_c, edges, rtol=1e-6)))
+
+
 def _spread(values):
-    """Standard deviation of resampled values; NaN for none."""
-    return float(np.std(values)) if len(values) else float("nan")
+    """Standard deviation of the finite resampled values; NaN for none."""
+    values = np.asarray(values, float)
+    values = values[np.isfinite(values)]
+    return float(np.std(values)) if values.size else float("nan")
+
+
+def _or_nan(estimate, *args):
+    """``estimate(*args)``, or NaN where a resample leaves too few speeds for the fit."""
+    try:
+        return estimate(*args)
+    except ValueError:
+        return float("nan")
 
 
 def convergence(table, u, columns=("broken_fraction", "e", "e_tilde")):
@@ -505,6 +538,7 @@ THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "n_speeds": "1",
                    "slope_below": "1", "slope_above": "1", "slope_ratio": "1",
                    "slope_ratio_err": "1", "broken_fraction_at_V_c": "1", "break_F": "1",
                    "break_p": "1", "break_detected": "1", "slope_single": "1",
+                   "V_c_at_edge": "1",
                    "max_local_slope": "1", "max_local_slope_err": "1",
                    "max_local_slope_V": "d sqrt(k_n/m)", "V_f": "d sqrt(k_n/m)",
                    "V_f_err": "d sqrt(k_n/m)", "V_f_bound": "d sqrt(k_n/m)", "V_f_kind": "-",

@@ -112,7 +112,8 @@ def vc_text(row):
     """V_c of a threshold row as the figures state it: ``V_c = 0.0101 +- 0.0012``, or why
     there is none (no break, or too few speeds)."""
     if np.isfinite(row["V_c"]):
-        return f"V_c = {row['V_c']:.3g} +- {np.nan_to_num(row['V_c_err']):.2g}"
+        edge = " (search edge)" if row.get("V_c_at_edge", 0) else ""
+        return f"V_c = {row['V_c']:.3g} +- {np.nan_to_num(row['V_c_err']):.2g}{edge}"
     if np.isfinite(row.get("break_p", np.nan)):
         return f"no break (p = {row['break_p']:.2g})"
     return "V_c not fitted (too few speeds)"
@@ -436,9 +437,11 @@ def fig_energy(table, u, k_n=1.0):
                    label=f"E0 = U_bonds at V* = {v_est:.3g} ({name})")
     plain_log_axis(ax)
     ax.set_yscale("log")
+    low, high = ax.get_ylim()
+    ax.set_ylim(low, high * (high / low) ** 0.6)  # head room for the legend above the data
     ax.set_xlabel("V*")
     ax.set_ylabel("energy [k_n d^2]")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6.5, loc="upper left", ncol=2 if len(bs) > 1 else 1)
     fig.tight_layout()
     return fig
 
