@@ -43,3 +43,29 @@ def test_collect_merges_job_times_and_reduces_series(tmp_path):
     np.testing.assert_array_equal(reduced.break_time, ds.break_time)
     assert reduced.v_n_largest.attrs["reduced_units"] == "d sqrt(k_n/m)"
     assert series_dataset(ds, samples=10).sizes["t"] <= 11
+
+
+def test_reanalyse_recomputes_the_threshold_tables_from_the_committed_runs(tmp_path):
+    """``--reanalyse`` on a copy of docs/reference/ rewrites the threshold tables from its
+    per-run tables: the same sizes, the committed runs' N = 10^4 rows unchanged, every
+    threshold with its break test, and the figures drawn from tables."""
+    import shutil
+    from pathlib import Path
+
+    import yaml
+
+    from crush.config import check
+    from crush.reference import reanalyse
+
+    root = Path(__file__).resolve().parents[1]
+    out = tmp_path / "reference"
+    shutil.copytree(root / "docs" / "reference", out)
+    cfg = yaml.safe_load((root / "config" / "reference.yaml").read_text())
+    check(cfg)
+    before = pd.read_csv(out / "collisions.csv")
+    written = reanalyse(out, cfg)
+    assert {"threshold.csv", "threshold_n.csv", "fig3.png", "fig_vc_n.png"} <= set(written)
+    per_n = pd.read_csv(out / "threshold_n.csv")
+    assert sorted(per_n["N"]) == sorted(cfg["threshold_n"]["N"] + [cfg["packing"]["N"]])
+    assert per_n["break_p"].notna().all()
+    pd.testing.assert_frame_equal(pd.read_csv(out / "collisions.csv"), before)

@@ -238,7 +238,7 @@ def fig4(table, e_n):
     """(a) e and (b) e~ against V_n* for each b: every run that ended (separated: circles;
     settled, the bodies resting on each other: squares) and the mean over them (line with
     its standard error), dashed at e_n. Runs that reached t_max without ending have no e,
-    e~; the figure counts them."""
+    e~; the figure counts them. Several N in ``table``: a curve per (N, b)."""
     ended = table[table["end_reason"] != "t_max"]
     means = seed_means(ended)
     counts = table["end_reason"].value_counts()
@@ -247,13 +247,15 @@ def fig4(table, e_n):
     fig.text(0.5, 0.005, f"{len(table)} runs: {counts.get('separated', 0)} separated, "
              f"{counts.get('settled', 0)} settled, {counts.get('t_max', 0)} reached t_max "
              "without ending (no e, e~; left out)", ha="center", va="bottom", fontsize=8)
+    several_n = table["N"].nunique() > 1
     for name, ax, label in ((("e"), axes[0], "(a) e"), ("e_tilde", axes[1], "(b) e~")):
-        for k, (b, grp) in enumerate(means.groupby("b")):
+        for k, ((n, b), grp) in enumerate(means.groupby(["N", "b"])):
             c = colours[k % len(colours)]
             ax.errorbar(grp["V_n"], grp[name], yerr=grp[name + "_se"], color=c, capsize=3,
-                        label=f"b = {b:.2g} D, mean")
+                        label=(f"N = {n}, " if several_n else "") + f"b = {b:.2g} D, mean")
             for reason, marker in END_MARKERS.items():
-                runs = ended[np.isclose(ended["b"], b) & (ended["end_reason"] == reason)]
+                runs = ended[(ended["N"] == n) & np.isclose(ended["b"], b)
+                             & (ended["end_reason"] == reason)]
                 ax.plot(runs["V_n"], runs[name], ls="none", marker=marker, ms=4, color=c,
                         mfc="white" if reason == "settled" else c, alpha=0.8)
         for reason, marker in END_MARKERS.items():
@@ -356,6 +358,7 @@ def fig_fragments(table, thresholds, exponents):
         ax.set_xlabel("V*")
         ax.set_title(name, fontsize=9)
         ax.legend(fontsize=6.5)
+    ax_b.legend(fontsize=6.5, loc="upper left")
     ax_a.set_ylabel("m / M")
     ax_b.set_ylabel("M2")
     ax_c.set_ylabel("mass fraction")
@@ -364,7 +367,11 @@ def fig_fragments(table, thresholds, exponents):
     ax_d.set_xlabel("fragment mass m [m]")
     ax_d.set_ylabel("n(m) [fragments per body per m]")
     ax_d.set_title("(d) fragment masses above V_f, largest left out", fontsize=9)
-    ax_d.legend(fontsize=6.5)
+    if ax_d.lines:
+        ax_d.legend(fontsize=6.5)
+    else:
+        ax_d.text(0.5, 0.5, "no run above V_f:\nV_f not resolved or only bounded",
+                  transform=ax_d.transAxes, ha="center", va="center", fontsize=9)
     fig.tight_layout()
     return fig
 

@@ -17,7 +17,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import yaml
 
+from .config import check
 from .io import read_dataset, write_table
 
 TABLES = ("collisions", "threshold", "threshold_n", "threshold_n_runs", "shear")
@@ -32,7 +34,7 @@ SERIES = ("n_bond", "contacts_between_bodies", "contacts_between_largest", "v_n_
 SERIES_SCALARS = ("N", "V", "b", "D", "dt", "V_n", "e", "e_tilde", "t_contact_start",
                   "t_contact_end", "end_reason", "end_window", "broken_fraction")
 #: samples a reduced series keeps at most (plus the last)
-SERIES_SAMPLES = 600
+SERIES_SAMPLES = 250
 
 
 def job_times(results):
@@ -111,12 +113,71 @@ def collect(results, out):
     if runs:
         (out / "series").mkdir(exist_ok=True)
     for path in runs:
-        reduced = series_dataset(read_dataset(path))
-        reduced.to_netcdf(out / "series" / path.name, engine="netcdf4",
-                          encoding={v: {"zlib": True} for v in reduced.data_vars
-                                    if reduced[v].dtype.kind in "fiu"})
+        write_series(read_dataset(path), out / "series" / path.name)
         copied.append(f"series/{path.name}")
     return copied, missing
+
+
+def write_series(ds, path):
+    """Write ``series_dataset(ds)`` to ``path``, as classic NetCDF (64-bit offsets): for a
+    few hundred samples HDF5's own overhead would outweigh the data."""
+    series_dataset(ds).to_netcdf(path, engine="netcdf4", format="NETCDF3_64BIT")
+
+
+def reanalyse(out, config, threshold_n_runs=None):
+    """Recompute the page's threshold tables and the figures drawn from tables alone from
+    the per-run tables in ``out`` (for an analysis that changed while the runs did not):
+    ``threshold.csv`` from ``collisions.csv``; ``threshold_n.csv`` from the b = 0 rows of
+    ``collisions.csv`` and ``threshold_n_runs`` (collision NetCDF files of the other sizes,
+    whose rows replace those of ``threshold_n_runs.csv``); ``fig3``, ``threshold``,
+    ``fig_vc_n``, ``fig_energy`` and ``fig_fragments`` (without the pooled mass
+    distribution, which needs the runs), and ``fig4`` from the threshold_n runs where they
+    carry the end of each collision; and those runs' series at a reduced cadence
+    (``OUT/series/threshold_n/N<N>/``). ``config``: the campaign's config, checked
+    (``crush.config.check``). Returns the names written."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from . import analysis as A
+    from . import figures as F
+    out, cfg = Path(out), config
+    u = cfg["packing"]["u"]
+    grid = pd.read_csv(out / "collisions.csv")
+    thresholds = A.threshold(grid, u)
+    thresholds[["tau", "tau_err", "tau_runs"]] = np.nan, np.nan, 0
+    write_table(thresholds, out / "threshold.csv", out / "threshold.units.csv",
+                A.THRESHOLD_UNITS)
+    if threshold_n_runs:
+        others = A.collision_table(threshold_n_runs)
+        for path in map(Path, threshold_n_runs):  # their series: OUT/series/threshold_n/N../
+            folder = out / "series" / "threshold_n" / path.parent.name
+            folder.mkdir(parents=True, exist_ok=True)
+            write_series(read_dataset(path), folder / path.name)
+    else:
+        others = pd.read_csv(out / "threshold_n_runs.csv")
+        others = others[others["N"] != int(grid["N"].iloc[0])]
+    b = cfg["threshold_n"]["b"]
+    runs = pd.concat([grid[np.isclose(grid["b"], b)], others], ignore_index=True)
+    per_n = A.threshold_n(runs, u, b)
+    write_table(per_n, out / "threshold_n.csv", out / "threshold_n.units.csv",
+                A.THRESHOLD_UNITS, "-")
+    write_table(runs, out / "threshold_n_runs.csv", out / "threshold_n_runs.units.csv",
+                A.UNITS, "-")
+    figures = {"fig3": lambda: F.fig3(grid, thresholds),
+               "threshold": lambda: F.threshold_figure(grid, thresholds),
+               "fig_vc_n": lambda: F.fig_vc_n(runs, per_n),
+               "fig_energy": lambda: F.fig_energy(grid, u, cfg["physics"]["k_n"]),
+               "fig_fragments": lambda: F.fig_fragments(grid, thresholds, {})}
+    if "end_reason" in others:  # runs made under the end rule: Fig. 4 at their sizes
+        from .params import ContactLaw
+
+        e_n = ContactLaw(**cfg["physics"]).restitution(1.0, 1.0)
+        figures["fig4"] = lambda: F.fig4(others, e_n)
+    for name, draw in figures.items():
+        fig = draw()
+        fig.savefig(out / f"{name}.png", dpi=150)
+    return ["threshold.csv", "threshold_n.csv", "threshold_n_runs.csv",
+            *(f"{name}.png" for name in figures)]
 
 
 def main(argv=None):
@@ -124,7 +185,21 @@ def main(argv=None):
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results", help="the workflow's results/ folder")
     ap.add_argument("out", help="where the products go (e.g. docs/reference)")
+    ap.add_argument("--reanalyse", action="store_true",
+                    help="recompute the threshold tables and the figures drawn from tables "
+                         "from the per-run tables already in OUT (collisions.csv, "
+                         "threshold_n_runs.csv), taking the threshold_n runs under "
+                         "RESULTS/threshold_n/ where there are any; copy nothing else")
+    ap.add_argument("--config", default="config/reference.yaml",
+                    help="the campaign's config for --reanalyse (default %(default)s)")
     args = ap.parse_args(argv)
+    if args.reanalyse:
+        cfg = yaml.safe_load(Path(args.config).read_text())
+        check(cfg)
+        runs = sorted((Path(args.results) / "threshold_n").glob("N*/*.nc"))
+        written = reanalyse(args.out, cfg, [str(p) for p in runs] or None)
+        print(f"rewrote {len(written)}: {', '.join(written)}")
+        return 0
     if not (Path(args.results) / "benchmarks").is_dir():
         ap.error(f"{args.results} has no benchmarks/: not a workflow's results folder")
     copied, missing = collect(args.results, args.out)
