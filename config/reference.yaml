@@ -34,9 +34,9 @@ collision:          # b = 0, densely around the paper's V_c ~ 1e-2
   V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
   b: [0.0]
   dt: 0.04
-  t_max_D_over_V: 1.0   # at N = 10^4 the bodies stay in contact, so runs last to t_max;
-                        # their bonds have stopped breaking by ~0.6 D/V (99.6 % of the
-                        # breaks of the Fig. 1 case happen before 1 D/V)
+  t_max_D_over_V: 1.0   # at N = 10^4 the bodies stick; their bonds have stopped breaking
+                        # by ~0.6 D/V (99.6 % of the breaks of the Fig. 1 case happen
+                        # before 1 D/V), so a run that has not settled by 1 D/V stops there
   sample_dt: 1.0
   quiet_D_over_V: 0.1
   quiet_min: 60.0

@@ -22,15 +22,18 @@ import xarray as xr
 import yaml
 
 from crush.datasets import REDUCED_UNITS
+from crush.packing import particle_diameter
 
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW_FILES = ("Snakefile", "workflow", "config")
 # The end-to-end run belongs in the default suite while it takes about a minute (24 s on
 # an idle 2-core machine with Numba's cache warm; compiling the kernels from cold adds about
-# a minute). Over the budget it warns; at several times the budget config/test.yaml has
-# stopped being tiny and the test fails.
+# a minute). Over the budget it warns: the time depends on the machine, so the test holds
+# config/test.yaml to its size instead (E2E_MAX_PARTICLE_STEPS).
 E2E_BUDGET_S = 120
-E2E_LIMIT_S = 360
+#: the most disc-steps config/test.yaml's collisions may ask for (t_max, both particles):
+#: 1.1e8 now; a config that grows past it has stopped being tiny
+E2E_MAX_PARTICLE_STEPS = 2.5e8
 
 
 def copy_workflow(dest: Path) -> Path:
@@ -263,8 +266,13 @@ def test_e2e_runs_every_job_in_budget(e2e):
     assert job_counts(out) == expected_jobs(cfg, "all")
     if seconds > E2E_BUDGET_S:
         warnings.warn(f"end-to-end run of config/test.yaml took {seconds:.0f} s "
-                      f"(budget {E2E_BUDGET_S} s; a busy machine or a cold Numba cache?)")
-    assert seconds < E2E_LIMIT_S, f"end-to-end run took {seconds:.0f} s"
+                      f"(budget {E2E_BUDGET_S} s; a slow or busy machine, or a cold Numba "
+                      f"cache?)")
+    col, n = cfg["collision"], cfg["packing"]["N"]
+    d_big = particle_diameter(n, cfg["packing"]["phi"])
+    steps = sum(2 * n * col["t_max_D_over_V"] * d_big / v / col["dt"]
+                for v, _, _ in grid(cfg))
+    assert steps < E2E_MAX_PARTICLE_STEPS, f"config/test.yaml asks for {steps:.3g} disc-steps"
 
 
 def grid(cfg):
