@@ -22,7 +22,8 @@ import yaml
 from .config import check
 from .io import read_dataset, write_table
 
-TABLES = ("collisions", "threshold", "threshold_n", "threshold_n_runs", "shear")
+TABLES = ("collisions", "threshold", "threshold_n", "threshold_n_runs", "shear", "convergence",
+          "convergence_threshold")
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "fig_fragments",
            "fig_energy", "fig_vc_n")
 JOB_UNITS = {"rule": "-", "job": "-", "wall_s": "s", "cpu_s": "s", "max_rss_MB": "MB"}
