@@ -201,6 +201,7 @@ def test_reference_config_dry_run(clean):
     assert jobs == expected_jobs(cfg, "all")
     assert jobs["collide"] == 17 and jobs["collide_n"] == 48 and jobs["shear_run"] == 4
     assert "movie_collision" not in jobs and "collide_other_reading" not in jobs
+    assert cfg["packing"]["N"] == 10_000 and cfg["shear"]["strain_end"] == 10.0
 
 
 def test_convergence_dry_run(clean):
@@ -213,7 +214,6 @@ def test_convergence_dry_run(clean):
         "grain_n": 2 * cfg["samples"],
         "collide_dt": len(cfg["dt"]) * len(cfg["V"]) * cfg["samples"],
         "convergence_table": 1, "convergence": 1}
-    assert cfg["packing"]["N"] == 10_000 and cfg["shear"]["strain_end"] == 10.0
 
 
 def test_lint_reports_nothing(clean):
