@@ -232,9 +232,10 @@ def break_test(v, f, sample=None, n_null=BREAK_NULL_DRAWS, n_grid=200, seed=0):
 
 
 def jackknife_speeds(v, f, sample, estimate):
-    """The jackknife over speeds of ``estimate(v, f, sample)`` (a number, e.g. ln V_c):
-    the standard error ``sqrt((k-1)/k sum (theta_(i) - mean)^2)`` over the fits with
-    speed i left out (all its runs), over the k speeds whose omission leaves a valid fit.
+    """The jackknife over speeds of ``estimate(v, f, sample)`` (a number, e.g. ln V_c, or
+    an array of numbers, each taken on its own): the standard error
+    ``sqrt((k-1)/k sum (theta_(i) - mean)^2)`` over the fits with speed i left out (all
+    its runs), over the k speeds whose omission leaves a valid fit (no ValueError, no NaN).
     NaN if fewer than two such fits. This is how much the number hangs on the grid."""
     v, f, sample = np.asarray(v, float), np.asarray(f, float), np.asarray(sample)
     thetas = []
@@ -244,11 +245,12 @@ def jackknife_speeds(v, f, sample, estimate):
             thetas.append(estimate(v[keep], f[keep], sample[keep]))
         except ValueError:
             continue
-    thetas = np.array(thetas)
-    if thetas.size < 2:
-        return float("nan")
-    k = thetas.size
-    return float(np.sqrt((k - 1) / k * np.sum((thetas - thetas.mean()) ** 2)))
+    thetas = np.array([x for x in thetas if np.all(np.isfinite(x))], float)
+    k = len(thetas)
+    if k < 2:
+        return np.full(thetas.shape[1:], np.nan) if thetas.ndim > 1 else float("nan")
+    se = np.sqrt((k - 1) / k * np.sum((thetas - thetas.mean(axis=0)) ** 2, axis=0))
+    return se if se.ndim else float(se)
 
 
 def max_local_slope(v, f, f_se):
@@ -333,19 +335,11 @@ def threshold(table, u, n_boot=200, seed=0):
         if row["break_detected"]:
             v_c, a_low, a_high, c = fit_threshold(v, f, smp)
 
-            def ln_vc(vv, ff, ss):
-                return np.log(fit_threshold(vv, ff, ss)[0])
-
-            def ratio(vv, ff, ss):
-                _, lo, hi, _ = fit_threshold(vv, ff, ss)
-                return lo / hi
-
-            def resampled(estimate):
-                return _spread([_or_nan(estimate, x["V"].values, x["broken_fraction"].values,
-                                        x["sample"].values) for x in boots])
-
-            err_grid, err_samples = jackknife_speeds(v, f, smp, ln_vc), resampled(ln_vc)
-            r_grid, r_samples = jackknife_speeds(v, f, smp, ratio), resampled(ratio)
+            # NaN (no valid fit left out) stands for both numbers
+            err_grid, r_grid = np.broadcast_to(jackknife_speeds(v, f, smp, _ln_vc_and_ratio), 2)
+            err_samples, r_samples = _spread([
+                _ln_vc_and_ratio(x["V"].values, x["broken_fraction"].values,
+                                 x["sample"].values) for x in boots], width=2)
             row.update(V_c=v_c, V_c_err_grid=v_c * err_grid, V_c_err_samples=v_c * err_samples,
                        V_c_err=v_c * float(np.hypot(np.nan_to_num(err_grid),
                                                     np.nan_to_num(err_samples))),
@@ -365,8 +359,6 @@ def threshold(table, u, n_boot=200, seed=0):
             if kind == "value":
                 vals = [fragment_peak(x["V"].values, x["M2"].values) for x in boots]
                 v_f_err = _spread([x for x, k in vals if k == "value"])
-            else:
-                v_f = v_f if kind in ("above", "below") else nan
         row.update(V_f=v_f if kind == "value" else nan, V_f_err=v_f_err,
                    V_f_bound=v_f if kind in ("above", "below") else nan, V_f_kind=kind,
                    V_f_text=fragment_peak_text(v_f, kind, v_f_err),
@@ -397,19 +389,23 @@ def _at_search_edge(v_c, speeds):
     return bool(np.any(np.isclose(v_c, edges, rtol=1e-6)))
 
 
-def _spread(values):
-    """Standard deviation of the finite resampled values; NaN for none."""
-    values = np.asarray(values, float)
-    values = values[np.isfinite(values)]
-    return float(np.std(values)) if values.size else float("nan")
+def _spread(values, width=None):
+    """Standard deviation of the finite resampled values (numbers, or rows of ``width``
+    numbers, each column on its own; rows with a NaN left out); NaN for none."""
+    values = np.asarray(values, float).reshape(-1, width or 1)
+    values = values[np.all(np.isfinite(values), axis=1)]
+    out = np.std(values, axis=0) if len(values) else np.full(values.shape[1], np.nan)
+    return out if width else float(out[0])
 
 
-def _or_nan(estimate, *args):
-    """``estimate(*args)``, or NaN where a resample leaves too few speeds for the fit."""
+def _ln_vc_and_ratio(v, f, sample):
+    """``[ln V_c, a_low / a_high]`` of ``fit_threshold``, NaN where a resample leaves too
+    few speeds for the fit."""
     try:
-        return estimate(*args)
+        v_c, a_low, a_high, _ = fit_threshold(v, f, sample)
     except ValueError:
-        return float("nan")
+        return np.array([np.nan, np.nan])
+    return np.array([np.log(v_c), a_low / a_high])
 
 
 def convergence(table, u, columns=("broken_fraction", "e", "e_tilde")):

@@ -20,8 +20,9 @@ Contact between the bodies means contact between their largest fragments: debris
 factory's never-bonded discs touching the other body do not hold a collision open. The
 collision ends (``end_reason``, ``observables.end_state``) once, over the end window
 ``quiet``, no bond has broken and either the largest fragments have not touched and move
-apart (``separated``) or they touch with a relative normal velocity constant to
-``settle_tol`` V (``settled``), every snapshot being taken; otherwise at ``t_max``
+apart (``separated``) or their relative normal velocity stayed constant to ``settle_tol``
+V while they touch or rest on each other through debris (``settled``), every snapshot
+being taken; otherwise at ``t_max``
 (``t_max``). The window and the tolerance are chosen in docs/model.md.
 """
 

@@ -4,7 +4,7 @@ copies the tables (CSV with their ``.units.csv``) and figures (PNG) that the run
 ``OUT/job_times.csv`` (with ``job_times.units.csv``): the wall and CPU time of every job
 from Snakemake's benchmark files, merged with the jobs ``OUT`` already lists (a job run
 again replaces its row). It also writes, for every collision run of the grid, its time
-series at a reduced cadence (``OUT/series/``: ``series_dataset``), a few hundred kB each,
+series at a reduced cadence (``OUT/series/``: ``series_dataset``), some 40 kB each,
 so that the numbers a page reads off a run's course can be checked without the run.
 Products the run has not made yet are listed, not invented; running it again after more of
 the campaign has finished updates ``OUT``.
