@@ -2,8 +2,9 @@
 # sections 3.1 and 3.2).
 #   snakemake --cores 2                 everything (config/config.yaml)
 #   snakemake --cores 2 fig3            only what Fig. 3 needs (targets: fig1 ... fig6,
-#                                       threshold, fig_fragments, fig_energy, fig_vc_n, ablation,
-#                                       movie_collision, movie_shear, convergence, all)
+#                                       fig6_pressure, threshold, fig_fragments, fig_energy,
+#                                       fig_vc_n, ablation, movie_collision, movie_shear,
+#                                       convergence, sensitivity, all)
 #   snakemake --report results/report.html
 # Rules by stage in workflow/rules/, helpers and config validation in common.smk.
 
@@ -28,6 +29,7 @@ include: "workflow/rules/ablation.smk"
 include: "workflow/rules/movies.smk"
 include: "workflow/rules/threshold_n.smk"
 include: "workflow/rules/convergence.smk"
+include: "workflow/rules/sensitivity.smk"
 
 
 localrules:
@@ -41,6 +43,7 @@ localrules:
     fig4,
     fig5,
     fig6,
+    fig6_pressure,
     threshold,
     fig_fragments,
     fig_energy,
@@ -53,6 +56,9 @@ localrules:
     fig_vc_n,
     convergence_table,
     convergence,
+    sensitivity_table,
+    fig_sensitivity,
+    sensitivity,
 
 
 rule all:
@@ -66,7 +72,8 @@ rule all:
         rules.collision_table.output,
         rules.threshold_table.output,
         rules.fig5.output,
-        rules.fig6.output,
+        rules.fig6.output if "volume" in SHEAR["controls"] else [],
+        rules.fig6_pressure.output if "pressure" in SHEAR["controls"] else [],
         rules.shear_table.output,
         rules.fig_fragments.output,
         rules.fig_energy.output,

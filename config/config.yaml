@@ -12,11 +12,13 @@ physics:            # contact and bond law: the paper's values
   F0_n: 5.0e-3
   F0_t: 5.0e-3
   spring_only: false
+  bond_dashpots: true
 
 packing:
   N: 500            # paper: 10^4 (config/paper.yaml)
   phi: 0.80
   u: 5.0e-3
+  rest_length: created
 
 samples: 3          # sample s collides the packings of seeds 2s (A) and 2s+1 (B)
 
@@ -53,14 +55,20 @@ shear:              # many-body shear (paper 3.2): M particles of N discs, Lees-
   M: 20
   samples: 2        # sample s: particle seeds seed_base + sM ... + M - 1, placement seed s
   seed_base: 1000
-  phi_M: 0.82       # particles press (P ~ 5e-5 k_n), almost no bond breaks in the setup
+  pressure: 5.0e-5   # particles press on each other; no bond breaks in the setup
+  controls: [volume, pressure]
   rates_log10: [-2.5, -3.5, -4.5]
   strain_end: 1.0   # paper: 10 (config/paper.yaml)
   sample_strain: 0.005
   snapshot_strains: [0.0, 1.0]
   dt: 0.04
   compress_speed: 1.0e-3
-  settle_time: 200.0
+  barostat_time: 50.0
+  barostat_modulus: 1.0e-2
+  settle_window: 100.0
+  settle_tolerance: 0.05
+  rest_kinetic: 1.0e-3
+  settle_max_time: 2.0e4
   checkpoint_minutes: 5.0
 
 fig5:               # snapshots of the run (N, rate, sample) at the strains

@@ -13,11 +13,13 @@ physics:
   F0_n: 5.0e-3
   F0_t: 5.0e-3
   spring_only: false
+  bond_dashpots: true
 
 packing:
   N: 10000
   phi: 0.80
   u: 5.0e-3
+  rest_length: created
 
 samples: 10
 
@@ -47,14 +49,20 @@ shear:              # the paper's section 3.2: 20 particles of 500 and 1000 disc
   M: 20
   samples: 10
   seed_base: 1000
-  phi_M: 0.82
+  pressure: 5.0e-5
+  controls: [volume, pressure]
   rates_log10: [-2.5, -3.5, -4.5]
   strain_end: 10.0
   sample_strain: 0.01
   snapshot_strains: [0.0, 1.0, 5.0, 10.0]
   dt: 0.04
   compress_speed: 1.0e-3
-  settle_time: 500.0
+  barostat_time: 50.0
+  barostat_modulus: 1.0e-2
+  settle_window: 100.0
+  settle_tolerance: 0.05
+  rest_kinetic: 1.0e-3
+  settle_max_time: 4.0e4
   checkpoint_minutes: 30.0
 
 fig5:               # the paper's Fig. 5: gamma_dot* = 1e-4, strains 0 and 10

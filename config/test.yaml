@@ -12,11 +12,13 @@ physics:
   F0_n: 5.0e-3
   F0_t: 5.0e-3
   spring_only: false
+  bond_dashpots: true
 
 packing:
   N: 100
   phi: 0.80
   u: 5.0e-3
+  rest_length: created
 
 samples: 2
 
@@ -53,14 +55,21 @@ shear:              # 4 particles of 160 discs (120 jams in the factory for some
   M: 4
   samples: 1
   seed_base: 1000
-  phi_M: 0.75
+  pressure: 5.0e-5
+  phi_start: 0.7
+  controls: [volume, pressure]
   rates_log10: [-2.0, -2.5]
   strain_end: 0.05
   sample_strain: 0.005
   snapshot_strains: [0.0, 0.05]
   dt: 0.04
   compress_speed: 1.0e-3
-  settle_time: 20.0
+  barostat_time: 20.0
+  barostat_modulus: 1.0e-2
+  settle_window: 20.0
+  settle_tolerance: 0.2
+  rest_kinetic: 1.0e-2
+  settle_max_time: 4.0e3
   checkpoint_minutes: 5.0
 
 fig5:
@@ -73,3 +82,17 @@ fig6:
   N: 160
   rates_log10: [-2.0, -2.5]
   smooth_strain: 0.01
+
+sensitivity:        # the target `sensitivity` at the test's size: two variants and the default
+  N: 200
+  samples: 2
+  b: 0.0
+  V: [0.01, 0.02, 0.03, 0.05, 0.08]
+  shear_N: 160
+  shear_samples: 1
+  rates_log10: [-2.0, -2.5]
+  strain_end: 1.5
+  variants:
+    default: {}
+    bond_springs: {physics: {bond_dashpots: false}}
+    pressure: {control: pressure}

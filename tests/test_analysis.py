@@ -34,17 +34,19 @@ def test_running_mean_is_centred_and_shrinks_at_the_ends():
     np.testing.assert_allclose(A.running_mean(y, 5)[2:-2], y[2:-2])
 
 
-def _run(strain, pxy, k):
-    return xr.Dataset({"strain": ("t", strain), "P_xy": ("t", pxy),
-                       "k_mean": ("t", k), "k_mass": ("t", 2 * k)})
+def _run(strain, tau, k):
+    return xr.Dataset({"strain": ("t", strain), "shear_stress": ("t", tau),
+                       "mu": ("t", tau / 10), "inertial": ("t", 0 * tau + 0.1),
+                       "k_mean": ("t", k), "k_bonded": ("t", k + 1), "k_mass": ("t", 2 * k)})
 
 
 def test_shear_means_average_samples_then_smooth():
-    """Sample mean of -P_xy, <k> and <k>_m, cut to the shortest run; smoothing over
-    0.02 of strain at a 0.01 spacing is a 3-point running mean."""
+    """Sample mean of the shear stress, mu, I and the fragment sizes, cut to the shortest
+    run; smoothing over 0.02 of strain at a 0.01 spacing is a 3-point running mean, for
+    mu and I as for the stress."""
     strain = np.arange(6) * 0.01
-    a = _run(strain, -np.array([1.0, 2, 3, 4, 5, 6]), np.arange(6.0))
-    b = _run(strain[:5], -np.array([3.0, 2, 1, 0, 1]), np.arange(5.0) + 2)
+    a = _run(strain, np.array([1.0, 2, 3, 4, 5, 6]), np.arange(6.0))
+    b = _run(strain[:5], np.array([3.0, 2, 1, 0, 1]), np.arange(5.0) + 2)
     m = A.shear_means([a, b], smooth_strain=0.02)
     assert len(m) == 5 and (m.n_samples == 2).all()
     raw = np.array([2.0, 2, 2, 2, 3])
@@ -52,8 +54,11 @@ def test_shear_means_average_samples_then_smooth():
     np.testing.assert_allclose(m.shear_stress, A.running_mean(raw, 3))
     np.testing.assert_allclose(m.k_mean, np.arange(5.0) + 1)
     np.testing.assert_allclose(m.k_mass, 2 * (np.arange(5.0) + 1))
+    np.testing.assert_allclose(m.k_bonded, np.arange(5.0) + 2)
+    np.testing.assert_allclose(m.mu, A.running_mean(raw / 10, 3))
+    np.testing.assert_allclose(m.inertial, 0.1)
     with pytest.raises(ValueError, match="different strains"):
-        A.shear_means([a, _run(strain * 2, a.P_xy.values, a.k_mean.values)])
+        A.shear_means([a, _run(strain * 2, a.shear_stress.values, a.k_mean.values)])
 
 
 def test_block_mean_error_of_independent_samples():

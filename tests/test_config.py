@@ -26,10 +26,10 @@ def test_defaults_filled_in_depth():
     """An absent section takes its default, then the defaults of its own keys."""
     cfg = default()
     del cfg["physics"]
-    del cfg["shear"]["settle_time"]
+    del cfg["shear"]["settle_window"]
     C.check(cfg)
     assert cfg["physics"]["F0_t"] == 5.0e-3 and cfg["physics"]["spring_only"] is False
-    assert cfg["shear"]["settle_time"] == 200.0
+    assert cfg["shear"]["settle_window"] == 100.0
 
 
 def test_numbers_given_as_strings_are_numbers():
@@ -71,9 +71,11 @@ def test_every_shear_key_says_who_uses_it():
         assert sub.get("x-used-by") and set(sub["x-used-by"]) <= allowed, key
     cfg = C.check(default())
     assert set(C.keys_used_by(cfg, "shear", "shear_setup")) == {
-        "M", "phi_M", "dt", "compress_speed", "settle_time"}
+        "M", "pressure", "phi_start", "barostat_time", "barostat_modulus", "settle_window",
+        "settle_tolerance", "rest_kinetic", "settle_max_time", "dt", "compress_speed"}
     assert set(C.keys_used_by(cfg, "shear", "shear_run")) == {
-        "dt", "strain_end", "sample_strain", "snapshot_strains"}
+        "pressure", "barostat_time", "barostat_modulus", "dt", "strain_end", "sample_strain",
+        "snapshot_strains"}
     assert C.keys_used_by(cfg, "shear", "shear_run")["dt"] == cfg["shear"]["dt"]
 
 
@@ -103,7 +105,9 @@ BAD_CONFIGS = [
     ({"fig2": {"b": 0.5}}, "fig2.b"),
     ({"shear": {"N": [99]}}, "shear.N[0]"),
     ({"shear": {"M": 1}}, "shear.M"),
-    ({"shear": {"phi_M": 1.0}}, "shear.phi_M"),
+    ({"shear": {"pressure": 0.0}}, "shear.pressure"),
+    ({"shear": {"controls": ["volume", "stress"]}}, "shear.controls[1]"),
+    ({"fig5": {"control": "stress"}}, "fig5.control"),
     ({"shear": {"rates_log10": [-2.5, 0.0]}}, "shear.rates_log10[1]"),
     ({"shear": {"dt": 0.1}}, "shear.dt"),
     ({"shear": {"snapshot_strains": [0.0, 1.5]}}, "shear.snapshot_strains"),

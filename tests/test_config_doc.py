@@ -11,6 +11,7 @@ def test_config_page_is_in_step_with_the_schema():
 
 def test_every_leaf_key_has_a_row_with_its_meaning():
     page = config_doc.markdown()
-    for key in ("physics.F0_t", "packing.u", "collision.dt", "shear.phi_M", "fig6.smooth_strain"):
+    for key in ("physics.F0_t", "packing.u", "collision.dt", "shear.pressure",
+                "fig6.smooth_strain"):
         row = next(line for line in page.splitlines() if line.startswith(f"| `{key}`"))
         assert row.rstrip(" |").split("|")[-1].strip(), key  # a meaning, not an empty cell

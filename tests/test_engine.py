@@ -99,7 +99,7 @@ def test_momentum_conserved_in_breaking_collision(triangular_patch, bonds_within
 
 # -- (b) energy with the dashpots off -----------------------------------------------------
 def _energy_deviation(patch, bonds_within, dt, k_t, drop, T=100.0, seed=0, gap=False,
-                      omega=0.0):
+                      omega=0.0, eta=0.0):
     """Max |E(t) - E(0)|/E(0) over t in (0, T], and the same over the first and second
     halves, for a bonded perfect triangular patch (109 small discs, spacing = d = L0,
     so no bond starts with an overlap) with random velocities and spins ~1e-3, dashpots
@@ -109,7 +109,9 @@ def _energy_deviation(patch, bonds_within, dt, k_t, drop, T=100.0, seed=0, gap=F
     ``gap``: spacing 1.0025 d and rest lengths drawn uniformly in [d_ij, (1 + u) d_ij]
     (u = 5e-3), so every bond has a gap (delta < 0) and a rest length that differs from
     both d_ij and the distance; ``omega`` [sqrt(k_n/m)]: the patch also turns rigidly at
-    that rate (velocities omega z x r, spins omega) on top of the noise."""
+    that rate (velocities omega z x r, spins omega) on top of the noise. ``eta``: the
+    contacts' dashpots ``eta_n = eta_t`` with the bonds' switched off (``bond_dashpots``
+    false), so that only contacts could take energy out."""
     rng = np.random.default_rng(seed)
     pos = patch(5.5, 1.0025 if gap else 1.0)
     n = len(pos)
@@ -123,7 +125,8 @@ def _energy_deviation(patch, bonds_within, dt, k_t, drop, T=100.0, seed=0, gap=F
     vy -= vy.mean()
     vx, vy, w = vx - omega * pos[:, 1], vy + omega * pos[:, 0], w + omega
     discs = Discs.make(pos[:, 0], pos[:, 1], d, vx, vy, w)
-    law = ContactLaw(k_t=k_t, eta_n=0.0, eta_t=0.0, mu=1e9, F0_n=1e9, F0_t=1e9)
+    law = ContactLaw(k_t=k_t, eta_n=eta, eta_t=eta, mu=1e9, F0_n=1e9, F0_t=1e9,
+                     bond_dashpots=eta == 0.0)
     sim = Simulation(discs, law, dt=dt, bonds=(bi[keep], bj[keep], L0[keep]))
     e0 = total_energy(sim)
     chunk = int(round(0.4 / dt))
@@ -140,12 +143,13 @@ def _energy_deviation(patch, bonds_within, dt, k_t, drop, T=100.0, seed=0, gap=F
     return dev.max(), dev[:half].max(), dev[half:].max(), np.array(touching)
 
 
-@pytest.mark.parametrize("k_t, drop, gap, omega",
-                         [(0.0, 0.1, False, 0.0), (1.0, 0.0, False, 0.0), (0.7, 0.0, True, 2e-3)],
+@pytest.mark.parametrize("k_t, drop, gap, omega, eta",
+                         [(0.0, 0.1, False, 0.0, 0.0), (1.0, 0.0, False, 0.0, 0.0),
+                          (0.7, 0.0, True, 2e-3, 0.0), (0.7, 0.0, True, 2e-3, 1.0)],
                          ids=["normal-springs-and-contacts", "full-bond-law",
-                              "spinning-gap-bonds"])
+                              "spinning-gap-bonds", "gap-bonds-without-bond-dashpots"])
 def test_energy_conserved_without_damping(triangular_patch, bonds_within, k_t, drop, gap,
-                                          omega):
+                                          omega, eta):
     """Velocity Verlet keeps a shadow energy: |E - E0| stays bounded (no drift) and
     shrinks as dt^2. Tolerances: the ratio of the max deviations at dt = 0.04 and 0.02
     must lie in [3, 5.5] (4 for second order; measured 4.00 and 4.02); no secular drift:
@@ -162,11 +166,16 @@ def test_energy_conserved_without_damping(triangular_patch, bonds_within, k_t, d
     and the patch turns by 0.2 rad. The tangential spring's work equals the power of the
     tangential force only if the sliding velocity uses the torques' lever arms
     ``a_i = d_i/2 - delta/2``; with the full radii the spring winds up by ~(|r| - d_ij)
-    per radian and the energy drifts."""
+    per radian and the energy drifts.
+
+    ``gap-bonds-without-bond-dashpots``: the same gap bonds (no unbonded pair touches) with
+    the paper's dashpots ``eta_n = eta_t = 1`` but ``bond_dashpots`` false: energy is
+    conserved as without damping (with the bonds' dashpots on, it falls to 35 % of E0
+    within T)."""
     coarse, c1, c2, touching = _energy_deviation(triangular_patch, bonds_within, 0.04, k_t,
-                                                 drop, gap=gap, omega=omega)
+                                                 drop, gap=gap, omega=omega, eta=eta)
     fine = _energy_deviation(triangular_patch, bonds_within, 0.02, k_t, drop, gap=gap,
-                             omega=omega)[0]
+                             omega=omega, eta=eta)[0]
     assert coarse < 5e-3
     assert c2 <= 1.5 * c1
     assert 3.0 <= coarse / fine <= 5.5, (coarse, fine)

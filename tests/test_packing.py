@@ -65,6 +65,21 @@ def test_bonds_are_all_pairs_within_bond_distance(relaxed500):
                                       relaxed.y[bi] - relaxed.y[bj]), rtol=0, atol=0)
 
 
+def test_bonds_at_contact_length_start_stretched(relaxed500):
+    """With ``rest_length="contact"`` the same bonds get L0 = d_ij: a bond with a gap
+    starts in tension k_n (|r_ij| - d_ij), which eq. 1 compares with F0_n (the defaults'
+    largest gap u d_ij gives up to k_n u d_ij = 5e-3 to 7e-3 > F0_n = 5e-3 for the larger
+    pairs: some break at once)."""
+    _, relaxed, _ = relaxed500
+    bi, bj, rest = P.detect_bonds(relaxed, 5e-3, "contact")
+    assert (bi.tolist(), bj.tolist()) == tuple(a.tolist() for a in P.detect_bonds(relaxed)[:2])
+    np.testing.assert_array_equal(rest, (relaxed.d[bi] + relaxed.d[bj]) / 2)
+    stretch = np.hypot(relaxed.x[bi] - relaxed.x[bj], relaxed.y[bi] - relaxed.y[bj]) - rest
+    assert stretch.max() > 5e-3 and np.mean(stretch > 0) > 0.5
+    with pytest.raises(ValueError, match="rest_length"):
+        P.detect_bonds(relaxed, 5e-3, "zero")
+
+
 def test_bonds_per_disc_near_paper_value():
     """N_bond/N ~ 1.7 (paper). Band for the mean of seeds 0-2 at N = 500: 1.6-1.85.
     Seed-to-seed scatter at N = 500 is sigma = 0.04 (10 seeds; docs/validation.md), the paper gives

@@ -24,7 +24,7 @@ LAW = ContactLaw(k_t=0.6, eta_t=0.7, F0_n=4.0e-3, F0_t=7.0e-3, mu=0.3)
 DT = 0.04
 
 
-def _state(triangular_patch, bonds_within, box_kind):
+def _state(triangular_patch, bonds_within, box_kind, law=LAW):
     """A jittered patch of discs (diameters 0.92-1.02 d) with random velocities and spins,
     bonded within 1.02 d_ij, run for a few steps; then a few bonds flagged broken by hand
     (since the kernel's index was built) and a few shortened past eq. 1 (they break in
@@ -44,7 +44,7 @@ def _state(triangular_patch, bonds_within, box_kind):
         discs.y[up] -= side
         discs.x[up] -= offset
         discs.x[:] %= side
-    sim = Simulation(discs, LAW, dt=DT, box=box, bonds=(bi, bj, L0))
+    sim = Simulation(discs, law, dt=DT, box=box, bonds=(bi, bj, L0))
     sim.run(3)
     intact = np.flatnonzero(sim.pairs.bond == INTACT)
     sim.pairs.bond[intact[::17]] = NO_BOND  # broken since the index was built
@@ -73,7 +73,8 @@ def _reference(sim, hist_dt):
                        kin[a, 6] + kin[b, 6], kin[a, 7] + kin[b, 7], sim.rad[a], sim.rad[b],
                        bond[k] == INTACT, xi[k], p.L0[k], law.k_n, law.eta_n, law.k_t,
                        law.eta_t, law.mu, 1.0 / law.F0_n, 1.0 / law.F0_t,
-                       int(law.spring_only), sim.dt, hist_dt))
+                       int(law.spring_only), sim.dt, hist_dt,
+                       law.eta_n * law.bond_dashpots, law.eta_t * law.bond_dashpots))
         xi[k] = xi_new
         if broke:
             bond[k] = NO_BOND
@@ -88,9 +89,14 @@ def _reference(sim, hist_dt):
     return fx, fy, tq, xi, bond, virial, ledger
 
 
+@pytest.mark.parametrize("bond_dashpots", [True, False], ids=["bond-dashpots", "bond-springs"])
 @pytest.mark.parametrize("box_kind", [OPEN, LEES_EDWARDS], ids=["open", "lees-edwards"])
-def test_kernel_matches_the_law_pair_by_pair(triangular_patch, bonds_within, box_kind):
-    sim = _state(triangular_patch, bonds_within, box_kind)
+def test_kernel_matches_the_law_pair_by_pair(triangular_patch, bonds_within, box_kind,
+                                             bond_dashpots):
+    """The fast path against ``pair_force`` pair by pair, with the dashpots on intact
+    bonds and without them (contacts keep theirs either way)."""
+    law = ContactLaw(**{**LAW.as_dict(), "bond_dashpots": bond_dashpots})
+    sim = _state(triangular_patch, bonds_within, box_kind, law)
     p = sim.pairs
     kinds = {"intact": np.count_nonzero(p.bond == INTACT),
              "touching": 0, "cross-block": 0}
@@ -109,6 +115,7 @@ def test_kernel_matches_the_law_pair_by_pair(triangular_patch, bonds_within, box
     assert np.array_equal(p.bond, bond)
     np.testing.assert_allclose(sim.virial, virial, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(sim.ledger - ledger0, ledger, rtol=1e-10, atol=1e-18)
+    assert (ledger[0] > 0) and (ledger[1] > 0)  # contacts' dashpots act either way
     # every kind of pair took part
     i = pair_indices(p)
     dx, dy = min_image_array(sim.discs.x[i] - sim.discs.x[p.pair_j],

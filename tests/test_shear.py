@@ -63,7 +63,41 @@ def test_shear_starts_from_the_setup_stress(system):
     assert abs(float(dropped.P_xy[0]) - p[0, 1]) > 100 * scale
 
 
+@pytest.fixture(scope="module")
+def pressed(particles):
+    """The particles pressed to P = 5e-5 k_n and settled until at rest."""
+    return shear.setup(particles, seed=1, P_target=5e-5, settle_window=100.0)
+
+
+def test_setup_pressed_to_a_pressure_ends_at_rest_at_that_pressure(particles, pressed):
+    """The last two settling windows have a mean pressure within 5 % of the target, the
+    kinetic energy at the end is below 1e-3 P L^2, the box's fraction is the one reported,
+    at most 3 % of the bonds broke, and the trace of the windows is in the result."""
+    discs, bonds, _, side, info = pressed
+    trace = info["settle_trace"]
+    assert trace.shape[0] >= 2 and np.all(np.diff(trace[:, 0]) > 0)
+    np.testing.assert_array_less(np.abs(trace[-2:, 2] / 5e-5 - 1), 0.05)
+    assert info["P_settled"] == trace[-1, 2] and info["P_target"] == 5e-5
+    assert info["kinetic_settled"] <= 1e-3 * 5e-5 * side**2
+    assert info["phi_M"] == pytest.approx(shear.macroscopic_fraction(particles, side), rel=1e-12)
+    assert info["phi_M"] > info["phi_M_quenched"]  # compressed from the placement
+    assert info["bonds_after_setup"] >= 0.97 * info["bonds_initial"]
+    assert bonds[0].size == info["bonds_after_setup"]
+    assert not np.any(discs.vx) and not np.any(discs.vy) and not np.any(discs.w)
+
+
+def test_setup_not_at_rest_in_time_is_an_error(particles):
+    with pytest.raises(shear.SetupError, match="not at rest"):
+        shear.setup(particles, seed=1, P_target=5e-5, settle_window=20.0, settle_max_time=30.0)
+
+
 def test_setup_rejects_bad_parameters(particles):
+    with pytest.raises(ValueError, match="exactly one"):
+        shear.setup(particles, 0.8, seed=0, P_target=5e-5)
+    with pytest.raises(ValueError, match="exactly one"):
+        shear.setup(particles, seed=0)
+    with pytest.raises(ValueError, match="P_target"):
+        shear.setup(particles, seed=0, P_target=-1.0)
     with pytest.raises(ValueError, match="phi_M"):
         shear.setup(particles, 1.2, seed=0)
     with pytest.raises(ValueError, match="compress_speed"):
@@ -105,11 +139,17 @@ def test_fragment_stats_by_hand():
     assert k_mass == pytest.approx((3.96 * 3 + 1.96) / 5.92, rel=1e-14)
 
 
-def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path):
+@pytest.mark.parametrize("control", ["volume", "pressure"])
+def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path, control):
     """Interrupted after a checkpoint, then resumed from the file: the dataset is identical
-    (bitwise) to the run that never stopped, snapshots included."""
+    (bitwise) to the run that never stopped, snapshots included, bonds breaking, at fixed
+    volume and with the box following the pressure (updated every 5 steps)."""
+    from crush.barostat import Barostat
+
     discs, bonds, springs, side, _ = system
-    kw = dict(rate=10**-2.5, strain_end=0.06, sample_strain=0.01, snapshot_strains=(0.0, 0.05))
+    baro = None if control == "volume" else Barostat(5e-5, 10.0, 10**-2.5, 1e-2, 5)
+    kw = dict(rate=10**-2.5, strain_end=0.06, sample_strain=0.01, snapshot_strains=(0.0, 0.05),
+              barostat=baro)
     whole = shear.run_shear(discs, bonds, side, springs=springs, **kw)
 
     path = tmp_path / "run.ckpt"
@@ -131,6 +171,8 @@ def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path):
     resumed = shear.run_shear(None, None, side, restart=state, **kw)
     xr.testing.assert_identical(resumed, whole)
     assert len(saved) == 3 and whole.sizes["snapshot"] == 2
+    assert int(whole.n_bond[-1]) < int(whole.n_bond[0])  # bonds broke on the way
+    assert (np.ptp(whole.L_y.values) > 0) == (control == "pressure")
     assert 0.06 <= float(whole.strain[-1]) < 0.06 + kw["rate"] * float(whole.dt)
     np.testing.assert_allclose(whole.snapshot_strain, [0.0, 0.05], atol=kw["rate"] * 0.04)
 

@@ -74,8 +74,11 @@ def job_counts(output: str) -> dict:
 
 
 def load_config(name):
+    """A shipped config with the schema's defaults filled in (as the workflow sees it)."""
+    from crush.config import check
+
     with open(ROOT / "config" / name) as fh:
-        return yaml.safe_load(fh)
+        return check(yaml.safe_load(fh))
 
 
 def label(x):
@@ -83,26 +86,28 @@ def label(x):
 
 
 def shear_jobs(cfg, target):
-    """Jobs of the shear rules that ``target`` (fig5, fig6, shear_table, all) needs."""
+    """Jobs of the shear rules that ``target`` (fig5, fig6, fig6_pressure, shear_table,
+    all) needs: one setup per sample, one run per (N, control, rate, sample)."""
     sh, fig5, fig6 = cfg["shear"], cfg["fig5"], cfg["fig6"]
     s, m = sh["samples"], sh["M"]
     if target == "fig5":
         return {"grain": m, "shear_setup": 1, "shear_run": 1, "fig5": 1}
-    if target == "fig6":
+    if target in ("fig6", "fig6_pressure"):
         return {"grain": m * s, "shear_setup": s, "shear_run": len(fig6["rates_log10"]) * s,
-                "fig6": 1}
-    runs = {(n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(s)}
-    runs.add((fig5["N"], fig5["rate_log10"], fig5["sample"]))  # the table has Fig. 5's run
+                target: 1}
+    runs = {(n, c, r, k) for n in sh["N"] for c in sh["controls"] for r in sh["rates_log10"]
+            for k in range(s)}
+    runs.add((fig5["N"], fig5["control"], fig5["rate_log10"], fig5["sample"]))  # in the table
     jobs = {"grain": m * s * len(sh["N"]), "shear_setup": s * len(sh["N"]),
             "shear_run": len(runs), "shear_table": 1}
     if target == "all":
-        jobs.update(fig5=1, fig6=1)
+        jobs.update(fig5=1, fig6=1, fig6_pressure=1)
     return jobs
 
 
 def expected_jobs(cfg, target):
     """Jobs per rule that ``target`` needs from scratch, computed from the config."""
-    if target in ("fig5", "fig6", "shear_table"):
+    if target in ("fig5", "fig6", "fig6_pressure", "shear_table"):
         return shear_jobs(cfg, target)
     if target == "movie_shear":
         return {"grain": cfg["shear"]["M"], "shear_setup": 1, "movie_shear_run": 1,
@@ -156,7 +161,8 @@ def clean(tmp_path_factory):
 
 # --- dry runs -------------------------------------------------------------------------
 
-TARGETS = ["all", "fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "shear_table",
+TARGETS = ["all", "fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "fig6_pressure",
+           "shear_table",
            "fig_fragments", "fig_energy", "ablation", "movie_collision", "movie_shear"]
 
 
@@ -169,6 +175,49 @@ def test_dry_run_jobs(clean, config_name, target):
     out = snakemake(clean, *args)
     assert out.returncode == 0, out.stdout
     assert job_counts(out.stdout) == expected_jobs(cfg, target)
+
+
+def sensitivity_jobs(cfg):
+    """Jobs of the target `sensitivity` from scratch: particles per rest length in use,
+    collisions of the variants that reach them, one shear setup and run per rate and
+    sample for those that reach the shear."""
+    from crush.sensitivity import experiments
+
+    sens, sh = cfg["sensitivity"], cfg["shear"]
+    variants = sens["variants"]
+    rests = {v.get("packing", {}).get("rest_length", cfg["packing"]["rest_length"])
+             for v in variants.values()}
+    reach = [experiments(v) for v in variants.values()]
+    n_coll = sum("collision" in r for r in reach)
+    n_shear = sum("shear" in r for r in reach)
+    grains = len(rests) * (2 * sens["samples"] + sh["M"] * sens["shear_samples"])
+    return {"sens_grain": grains,
+            "sens_collide": n_coll * len(sens["V"]) * sens["samples"],
+            "sens_shear_setup": n_shear * sens["shear_samples"],
+            "sens_shear_run": n_shear * sens["shear_samples"] * len(sens["rates_log10"]),
+            "sensitivity_table": 1, "fig_sensitivity": 1, "sensitivity": 1}
+
+
+@pytest.mark.parametrize("config_name", ["config.yaml", "test.yaml"])
+def test_sensitivity_dry_run(clean, config_name):
+    """The target `sensitivity` plans every variant on the same seeds: the default and the
+    variants that change the physics run both experiments, a collision-only or shear-only
+    change runs one, and particles are made once per rest length."""
+    cfg = load_config(config_name)
+    args = ["-n", "sensitivity"] + (["--configfile", f"config/{config_name}"]
+                                    if config_name != "config.yaml" else [])
+    out = snakemake(clean, *args)
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout) == sensitivity_jobs(cfg)
+
+
+def test_bad_sensitivity_variant_is_refused_before_any_job(clean, tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump({"sensitivity": {"variants": {
+        "default": {}, "fast": {"collision": {"dt": 0.5}}}}}))
+    out = snakemake(clean, "-n", "sensitivity", "--configfile", str(path))
+    assert out.returncode != 0
+    assert "sensitivity variant 'fast'" in out.stdout and "collision.dt" in out.stdout
 
 
 def test_default_target_is_all(clean):
@@ -192,14 +241,14 @@ def test_paper_config_dry_run(clean):
 def test_reference_config_dry_run(clean):
     """The reference campaign plans the runs docs/reference/ reports: b = 0 collisions of
     N = 10^4 on 8 speeds, two samples, and the Fig. 1 case off that grid, the same speeds
-    at N = 500 and 2000, shear of 20 particles of N = 500 to strain 10 at the three rates
-    and Fig. 5's."""
+    at N = 500 and 2000, shear of 20 particles of N = 500 to strain 10 at the three rates,
+    at fixed volume and at fixed normal stress, and Fig. 5's."""
     cfg = load_config("reference.yaml")
     out = snakemake(clean, "-n", "--configfile", "config/reference.yaml")
     assert out.returncode == 0, out.stdout
     jobs = job_counts(out.stdout)
     assert jobs == expected_jobs(cfg, "all")
-    assert jobs["collide"] == 17 and jobs["collide_n"] == 48 and jobs["shear_run"] == 4
+    assert jobs["collide"] == 17 and jobs["collide_n"] == 48 and jobs["shear_run"] == 7
     assert "movie_collision" not in jobs and "collide_other_reading" not in jobs
     assert cfg["packing"]["N"] == 10_000 and cfg["shear"]["strain_end"] == 10.0
 
@@ -283,7 +332,7 @@ def grid(cfg):
 def test_e2e_targets_exist(e2e):
     work, cfg, _, _ = e2e
     res = work / "results"
-    for name in ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6",
+    for name in ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "fig6_pressure",
                  "fig_fragments", "fig_energy", "fig3_criterion"):
         for ext in ("png", "pdf"):
             path = res / "figures" / f"{name}.{ext}"
@@ -383,8 +432,9 @@ def shear_grid(cfg):
     return runs | {(fig5["N"], fig5["rate_log10"], fig5["sample"])}
 
 
-def shear_path(work, n, rate, sample):
-    return work / "results" / "shear" / "runs" / f"N{n}" / f"rate1e{rate:g}_s{sample}.nc"
+def shear_path(work, n, rate, sample, control="volume"):
+    return (work / "results" / "shear" / "runs" / f"N{n}" / control
+            / f"rate1e{rate:g}_s{sample}.nc")
 
 
 def test_e2e_shear_run_provenance_and_series(e2e):
@@ -394,7 +444,8 @@ def test_e2e_shear_run_provenance_and_series(e2e):
     sh, fig5 = cfg["shear"], cfg["fig5"]
     path = shear_path(work, fig5["N"], fig5["rate_log10"], fig5["sample"])
     with xr.open_dataset(path, engine="netcdf4") as ds:
-        assert ds.attrs["config.shear.phi_M"] == sh["phi_M"]
+        assert ds.attrs["config.shear.pressure"] == sh["pressure"]
+        assert ds.attrs["config.shear.control"] == "volume"
         assert ds.attrs["config.shear.rate_log10"] == fig5["rate_log10"]
         assert ds.attrs["config.shear.strain_end"] == sh["strain_end"]
         history = ds.attrs["history"].splitlines()
@@ -404,7 +455,9 @@ def test_e2e_shear_run_provenance_and_series(e2e):
         assert float(ds.gamma_dot) == pytest.approx(10 ** fig5["rate_log10"], rel=1e-12)
         assert float(ds.strain[0]) == 0.0 and float(ds.strain[-1]) >= sh["strain_end"]
         assert ds.P_xy.attrs["reduced_units"] == "k_n"
-        assert "shear stress is -P_xy" in ds.P_xy.attrs["long_name"]
+        assert "symmetric part" in ds.shear_stress.attrs["long_name"]
+        for name in ("mu", "inertial", "k_bonded", "L_y", "P_yx"):
+            assert np.all(np.isfinite(ds[name].values[1:])), name
         assert ds["snapshot_strain"].values == pytest.approx(sh["snapshot_strains"], abs=1e-3)
         assert int(ds.n_particles) == sh["M"] and ds.sizes["disc"] == sh["M"] * fig5["N"]
         assert np.all(np.diff(ds.n_bond.values) <= 0)  # bonds only break
@@ -430,7 +483,7 @@ def test_e2e_shear_run_resumes_after_interruption(e2e, tmp_path):
     target = shear_path(work, n, rate, 0).relative_to(work)
     args = [sys.executable, "-m", "snakemake", "--cores", "2", target, "--configfile",
             "config/test.yaml", override]
-    ckpt = work / "results" / "shear" / "checkpoints" / f"N{n}_rate1e{rate:g}_s0.pkl"
+    ckpt = work / "results" / "shear" / "checkpoints" / f"N{n}_volume_rate1e{rate:g}_s0.pkl"
     proc = subprocess.Popen(args, cwd=work, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     try:
@@ -476,10 +529,13 @@ def test_e2e_tables(e2e):
     shear = pd.read_csv(work / "results" / "tables" / "shear.csv")
     sh = cfg["shear"]
     fig5 = (cfg["fig5"]["N"], cfg["fig5"]["rate_log10"], cfg["fig5"]["sample"])
-    assert sorted(zip(shear["N"], shear["rate_log10"], shear["sample"])) == sorted(
-        {(n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(sh["samples"])}
-        | {fig5})
-    assert (shear["phi_M"] == sh["phi_M"]).all() and (shear["M"] == sh["M"]).all()
+    assert sorted(zip(shear["N"], shear["control"], shear["rate_log10"], shear["sample"])) == \
+        sorted({(n, c, r, k) for n in sh["N"] for c in sh["controls"] for r in sh["rates_log10"]
+                for k in range(sh["samples"])} | {(fig5[0], "volume", *fig5[1:])})
+    assert (shear["P_setup"] == sh["pressure"]).all() and (shear["M"] == sh["M"]).all()
+    assert (abs(shear["P_settled"] / sh["pressure"] - 1) <= sh["settle_tolerance"]).all()
+    pressure = shear[shear["control"] == "pressure"]
+    assert (pressure["P_target"] == sh["pressure"]).all()
     assert shear["pieces_strain"].to_numpy() == pytest.approx(sh["snapshot_strains"][-1], abs=1e-3)
     assert ((shear["largest_piece_min"] <= shear["largest_piece_median"])
             & (shear["largest_piece_median"] <= shear["largest_piece_max"])

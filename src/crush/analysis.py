@@ -547,8 +547,12 @@ THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "n_speeds": "1",
 
 
 #: units of the shear table's columns
-SHEAR_UNITS = {"N": "1", "M": "1", "rate_log10": "1", "gamma_dot": "sqrt(k_n/m)",
-               "sample": "1", "L": "d", "phi_M": "1", "P_settled": "k_n",
+SHEAR_UNITS = {"N": "1", "M": "1", "control": "1", "rate_log10": "1",
+               "gamma_dot": "sqrt(k_n/m)", "sample": "1", "L": "d", "phi_M": "1",
+               "P_setup": "k_n", "P_settled": "k_n", "kinetic_settled": "k_n d^2",
+               "settle_time": "sqrt(m/k_n)", "P_target": "k_n", "n_unbonded": "1",
+               "k_bonded_start": "1", "k_bonded_end": "1", "L_y_end": "d", "phi_M_end": "1",
+               "mu": "1", "mu_err": "1", "inertial": "1",
                "bonds_initial": "1", "n_bond_start": "1", "n_bond_end": "1",
                "broken_fraction": "1", "k_mean_start": "1", "k_mean_end": "1",
                "k_mass_start": "1", "k_mass_end": "1", "strain_end": "1",
@@ -563,20 +567,33 @@ WHOLE_FRACTION = 0.9
 
 def shear_row(ds: xr.Dataset):
     """The scalars of one shear run (``crush.shear.run_shear``) as a dict. Stress means
-    are over the second half of the run in strain; shear stress = -P_xy (P compression
-    positive). How each particle broke is read from the last snapshot (at strain
+    are over the second half of the run in strain; shear stress = -(P_xy + P_yx)/2, the
+    symmetric part (P compression positive); mu = shear stress / P and the inertial
+    number I are means over the same samples (I of the mean P). How each particle broke
+    is read from the last snapshot (at strain
     ``pieces_strain``): the mass fraction of its largest piece (``largest_piece_*``: the
     least, the median and the most over the particles) and the number of particles whose
     largest piece keeps at least ``WHOLE_FRACTION`` of their mass (``whole_particles``)."""
     late = ds.strain.values >= 0.5 * float(ds.strain[-1])
     largest = largest_piece_by_body(ds.fragment.values[-1].astype(np.int64),
                                     disc_mass(ds.diameter.values), ds.body.values)
-    tau, tau_err = block_mean(-ds.P_xy.values[late])
+    tau, tau_err = block_mean(ds.shear_stress.values[late])
     p, p_err = block_mean(ds.P.values[late])
+    mu, mu_err = block_mean(ds.shear_stress.values[late] / ds.P.values[late])
     n0, n1 = int(ds.n_bond[0]), int(ds.n_bond[-1])
-    return {"N": int(ds.N), "M": int(ds.n_particles), "rate_log10": float(ds.attrs["rate_log10"]),
+    L_y = float(ds.L_y[-1])
+    return {"N": int(ds.N), "M": int(ds.n_particles), "control": str(ds.control.values),
+            "rate_log10": float(ds.attrs["rate_log10"]),
             "gamma_dot": float(ds.gamma_dot), "sample": int(ds.attrs["sample"]),
-            "L": float(ds.L), "phi_M": float(ds.phi_M), "P_settled": float(ds.P_settled),
+            "L": float(ds.L), "phi_M": float(ds.phi_M), "P_setup": float(ds.P_setup),
+            "P_settled": float(ds.P_settled), "kinetic_settled": float(ds.kinetic_settled),
+            "settle_time": float(ds.settle_time), "P_target": float(ds.P_target),
+            "n_unbonded": int(ds.n_unbonded), "k_bonded_start": float(ds.k_bonded[0]),
+            "k_bonded_end": float(ds.k_bonded[-1]), "L_y_end": L_y,
+            "phi_M_end": float(ds.phi_M) * float(ds.L) / L_y,
+            "mu": mu, "mu_err": mu_err,
+            "inertial": float(ds.gamma_dot * ds.D_particle * np.sqrt(ds.rho_particle / p))
+            if p > 0 else np.nan,
             "bonds_initial": int(ds.bonds_initial), "n_bond_start": n0, "n_bond_end": n1,
             "broken_fraction": (n0 - n1) / n0, "k_mean_start": float(ds.k_mean[0]),
             "k_mean_end": float(ds.k_mean[-1]), "k_mass_start": float(ds.k_mass[0]),
@@ -596,8 +613,8 @@ def shear_table(paths):
         with xr.open_dataset(path, engine="netcdf4") as ds:
             rows.append(shear_row(ds))
     table = pd.DataFrame(rows)
-    return table.sort_values(["N", "rate_log10", "sample"],
-                             ascending=[True, False, True]).reset_index(drop=True)
+    return table.sort_values(["N", "control", "rate_log10", "sample"],
+                             ascending=[True, False, False, True]).reset_index(drop=True)
 
 
 def running_mean(x, width):
@@ -611,9 +628,11 @@ def running_mean(x, width):
 
 
 def shear_means(runs, smooth_strain=0.0):
-    """Mean over the samples of one rate: a DataFrame of strain, shear stress -P_xy
-    (running mean over ``smooth_strain`` of strain, after the sample mean), <k> and
-    mass-weighted <k>, with ``n_samples``. The runs share their sampling grid; a longer
+    """Mean over the samples of one rate: a DataFrame of strain, shear stress -(P_xy +
+    P_yx)/2 (running mean over ``smooth_strain`` of strain, after the sample mean), the
+    friction ratio mu and the inertial number I (both smoothed alike), the number mean
+    fragment size over all fragments and over those of bonded discs, and the mass-weighted
+    one, with ``n_samples``. The runs share their sampling grid; a longer
     run is cut to the shortest."""
     n = min(ds.sizes["t"] for ds in runs)
     strain = runs[0].strain.values[:n]
@@ -625,8 +644,10 @@ def shear_means(runs, smooth_strain=0.0):
         return sign * np.mean([ds[name].values[:n] for ds in runs], axis=0)
 
     step = float(strain[1] - strain[0]) if n > 1 else 1.0
-    tau = mean("P_xy", -1.0)
-    return pd.DataFrame({"strain": strain,
-                         "shear_stress": running_mean(tau, round(smooth_strain / step) | 1),
-                         "shear_stress_raw": tau, "k_mean": mean("k_mean"),
+    width = round(smooth_strain / step) | 1
+    tau = mean("shear_stress")
+    return pd.DataFrame({"strain": strain, "shear_stress": running_mean(tau, width),
+                         "shear_stress_raw": tau, "mu": running_mean(mean("mu"), width),
+                         "inertial": running_mean(mean("inertial"), width),
+                         "k_mean": mean("k_mean"), "k_bonded": mean("k_bonded"),
                          "k_mass": mean("k_mass"), "n_samples": len(runs)})

@@ -127,7 +127,7 @@ def bench_shear_setup(m, n, cache, seed=0):
     config = {"packing": {"N": n}, "shear": {
         "M": m, "phi_M": SHEAR_PHI_M, "dt": PRODUCTION_DT, "compress_speed": SHEAR_COMPRESS_SPEED,
         "settle_time": SHEAR_SETTLE_TIME, "seed_base": SHEAR_SEED_BASE}}
-    write_dataset(shear_setup_dataset(discs, bonds, springs, side, info, SHEAR_PHI_M), path,
+    write_dataset(shear_setup_dataset(discs, bonds, springs, side, info), path,
                   config, seed, "bench shear setup")
     print(f"# shear setup M = {m}, N = {n} in {time.perf_counter() - t0:.1f} s "
           f"(bonds {info['bonds_initial']} -> {info['bonds_after_setup']})", flush=True)

@@ -225,6 +225,11 @@ def shear_config_errors(config, law):
             f"config key 'fig5.strains': {missing} not in shear.snapshot_strains = "
             f"{sh['snapshot_strains']} (the runs record snapshots only there)"
         )
+    if fig5["control"] not in sh["controls"]:
+        errors.append(
+            f"config key 'fig5.control' = {fig5['control']!r} is not one of shear.controls = "
+            f"{sh['controls']}"
+        )
     missing = [x for x in fig6["rates_log10"] if x not in sh["rates_log10"]]
     if missing:
         errors.append(

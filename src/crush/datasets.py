@@ -21,7 +21,7 @@ from .packing import Packing, bonds_per_disc_by_layer
 
 #: the reduced units a variable can be measured in (``docs/model.md``, Units)
 REDUCED_UNITS = ("1", "d", "D", "sqrt(m/k_n)", "sqrt(k_n/m)", "d sqrt(k_n/m)", "k_n",
-                 "k_n d", "k_n d^2")
+                 "k_n d", "k_n d^2", "m/d^2")
 
 
 def variable(dims, data, units, long_name, **extra):
@@ -91,15 +91,17 @@ def packing_dataset(p: Packing, stage, info=None):
     return ds
 
 
-def bonded_dataset(p: Packing, bi, bj, rest, u, max_overlap):
-    """Dataset of a bonded crushable particle: the relaxed packing and its bonds."""
+def bonded_dataset(p: Packing, bi, bj, rest, u, max_overlap, rest_length="created"):
+    """Dataset of a bonded crushable particle: the relaxed packing and its bonds
+    (``rest_length``: how their rest lengths were set, ``packing.detect_bonds``)."""
     ds = packing_dataset(p, "bonded particle")
     n_per, n_outer, n_inner = bonds_per_disc_by_layer(p, bi, bj)
     ds["bond_i"] = variable("bond", np.asarray(bi, np.int64), "1", "first disc of the bond (index)")
     ds["bond_j"] = variable("bond", np.asarray(bj, np.int64), "1",
                             "second disc of the bond (index)")
     ds["bond_L0"] = variable("bond", np.asarray(rest, np.float64), "d",
-                             "bond rest length (distance at creation)")
+                             "bond rest length (distance at creation)" if rest_length == "created"
+                             else "bond rest length (d_ij: the bond starts stretched)")
     ds["u"] = variable((), float(u), "1", "bond factor: bonds join pairs with |r_ij| <= (1+u) d_ij")
     ds["max_overlap"] = variable((), float(max_overlap), "d",
                                  "largest overlap of any pair or with the wall")
@@ -123,7 +125,7 @@ def read_bonds(ds):
             ds["bond_L0"].values.astype(np.float64))
 
 
-def shear_setup_dataset(discs, bonds, springs, side, info, phi_M):
+def shear_setup_dataset(discs, bonds, springs, side, info):
     """Dataset of a shear setup (``crush.shear.setup``): the discs at rest in the periodic
     box, their particles, the intact bonds, the tangential springs of bonds and contacts,
     and the setup's diagnostics."""
@@ -146,8 +148,16 @@ def shear_setup_dataset(discs, bonds, springs, side, info, phi_M):
         "spring_xi": variable("spring", np.asarray(xi, np.float64), "d",
                               "tangential spring displacement along t = z x n, n from j to i"),
         "L": variable((), float(side), "d", "side of the periodic square box"),
-        "phi_M": variable((), float(phi_M), "1",
+        "phi_M": variable((), float(info["phi_M"]), "1",
                           "macroscopic area fraction of the particles' circles M pi D^2/4 / L^2"),
+        "P_target": variable((), float(info["P_target"]), "k_n",
+                             "pressure the setup pressed the particles to (NaN: pressed to "
+                             "a fixed phi_M instead)"),
+        **_settle_variables(info["settle_trace"]),
+        "D_particle": variable((), float(info["D_particle"]), "d",
+                               "mean diameter D of the particles' circles"),
+        "rho_particle": variable((), float(info["rho_particle"]), "m/d^2",
+                                 "mass of the discs per area of the particles' circles"),
         "phi": variable((), float(np.pi / 4 * np.sum(discs.d**2) / side**2), "1",
                         "area fraction of the discs"),
         "phi_M_quenched": variable((), info["phi_M_quenched"], "1",
@@ -159,9 +169,10 @@ def shear_setup_dataset(discs, bonds, springs, side, info, phi_M):
         "compression_time": variable((), info["compression_time"], "sqrt(m/k_n)",
                                      "duration of the compression with the dynamics"),
         "settle_time": variable((), info["settle_time"], "sqrt(m/k_n)",
-                                "duration of the run with the box fixed"),
+                                "duration of the settling after the compression"),
         "P_settled": variable((), float(info["P_settled"]), "k_n",
-                              "pressure (P_xx + P_yy)/2 after settling (compression positive)"),
+                              "pressure (P_xx + P_yy)/2 after settling, mean over the last "
+                              "settling window under a target pressure (compression positive)"),
         "kinetic_settled": variable((), float(info["kinetic_settled"]), "k_n d^2",
                                     "kinetic energy after settling (then set to zero)"),
         "max_overlap": variable((), float(info["max_overlap"]), "d",
@@ -170,6 +181,20 @@ def shear_setup_dataset(discs, bonds, springs, side, info, phi_M):
     ds = xr.Dataset(data)
     ds.attrs["title"] = "crush: crushable particles packed for shear"
     return ds
+
+
+def _settle_variables(trace):
+    """The setup's settling windows (``crush.shear._settle``) as variables."""
+    trace = np.asarray(trace, np.float64).reshape(-1, 4)
+    return {
+        "settle_t": variable("window", trace[:, 0], "sqrt(m/k_n)",
+                             "end of a settling window (none: a fixed settle time)"),
+        "settle_L": variable("window", trace[:, 1], "d", "box side at the end of the window"),
+        "settle_P": variable("window", trace[:, 2], "k_n",
+                             "mean pressure (P_xx + P_yy)/2 over the window"),
+        "settle_kinetic": variable("window", trace[:, 3], "k_n d^2",
+                                   "kinetic energy at the end of the window"),
+    }
 
 
 def read_shear_setup(ds):
@@ -181,6 +206,12 @@ def read_shear_setup(ds):
     springs = (ds["spring_i"].values.astype(np.int64), ds["spring_j"].values.astype(np.int64),
                ds["spring_xi"].values.astype(np.float64))
     return discs, read_bonds(ds), springs, float(ds["L"])
+
+
+def read_shear_particle(ds):
+    """``(D, rho)`` of a shear setup dataset: mean diameter of the particles' circles [d]
+    and mass of the discs per area of those circles [m/d^2] (the inertial number's)."""
+    return float(ds["D_particle"]), float(ds["rho_particle"])
 
 
 def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, end_reason,
@@ -345,9 +376,10 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
     return xr.Dataset(data, attrs={"title": "crush: two-body collision of crushable particles"})
 
 
-def shear_dataset(sim, series, snaps, side, rate):
+def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None):
     """Dataset of a shear run (``crush.shear.run_shear``): the time series of ``observe``,
-    the snapshots and the fragment sizes at the end."""
+    the snapshots, the fragment sizes at the end and the run's control (``barostat``:
+    None for volume control)."""
     s = sim.discs
     bi, bj, _ = sim.pairs.bonds()
     labels, _ = label_fragments(s.n, bi, bj)
@@ -360,13 +392,27 @@ def shear_dataset(sim, series, snaps, side, rate):
     data = {
         "strain": variable("t", col("strain"), "1", "shear strain gamma_dot t"),
         "t": variable("t", col("strain") / rate, "sqrt(m/k_n)", "time of the sample"),
-        "P_xy": variable("t", col("P_xy"), "k_n", "pressure tensor P_xy (compression "
-                         "positive; shear stress is -P_xy)"),
+        "P_xy": variable("t", col("P_xy"), "k_n", "pressure tensor P_xy, sum of r_x f_y "
+                         "(compression positive; under this shear P_xy < 0)"),
+        "P_yx": variable("t", col("P_yx"), "k_n", "pressure tensor P_yx, sum of r_y f_x"),
+        "shear_stress": variable("t", col("shear_stress"), "k_n",
+                                 "shear stress tau = -(P_xy + P_yx)/2, the symmetric part"),
         "P": variable("t", col("P"), "k_n", "pressure (P_xx + P_yy)/2"),
+        "P_yy": variable("t", col("P_yy"), "k_n",
+                         "normal stress P_yy on the shear planes (the controlled one under "
+                         "pressure control)"),
+        "mu": variable("t", col("mu"), "1", "friction ratio mu = tau / P"),
+        "inertial": variable("t", col("inertial"), "1",
+                             "inertial number I = gamma_dot D sqrt(rho / P)"),
+        "L_y": variable("t", col("L_y"), "d", "box height (fixed under volume control)"),
         "kinetic_energy": variable("t", col("kinetic"), "k_n d^2",
                                    "kinetic energy relative to the linear profile"),
         "n_bond": variable("t", col("n_bond"), "1", "intact bonds N_bond"),
-        "k_mean": variable("t", col("k_mean"), "1", "number mean fragment size <k> [discs]"),
+        "k_mean": variable("t", col("k_mean"), "1",
+                           "number mean fragment size <k> over all fragments [discs]"),
+        "k_bonded": variable("t", col("k_bonded"), "1",
+                             "number mean fragment size over the fragments of discs that had "
+                             "a bond at the start (never-bonded discs apart) [discs]"),
         "k_mass": variable("t", col("k_mass"), "1", "mass-weighted mean fragment size [discs]"),
         "fragment_size": variable("size", np.arange(hist.size), "1", "fragment size k [discs]"),
         "fragment_count": variable("size", hist, "1", "number of fragments of size k at the end"),
@@ -375,12 +421,20 @@ def shear_dataset(sim, series, snaps, side, rate):
         "snapshot_strain": variable("snapshot", np.array([x[0] for x in snaps]), "1",
                                     "strain of the snapshot"),
         **_snapshot_variables(snaps, s.n),
-        "L": variable((), side, "d", "side of the periodic square box"),
+        "L": variable((), side, "d", "side L_x of the box (and its height at the start)"),
         "gamma_dot": variable((), rate, "sqrt(k_n/m)", "shear rate"),
         "dt": variable((), sim.dt, "sqrt(m/k_n)", "time step"),
         "n_particles": variable((), int(s.body.max()) + 1, "1", "crushable particles M"),
         "N": variable((), s.n // (int(s.body.max()) + 1), "1", "constituents per particle"),
-        "phi": variable((), float(np.sum(s.d**2) * np.pi / 4 / side**2), "1",
-                        "area fraction of the discs"),
+        "n_unbonded": variable((), int(n_unbonded), "1",
+                               "discs that never had a bond (single-disc fragments throughout)"),
+        "phi": variable((), float(np.sum(s.d**2) * np.pi / 4 / (side * sim.box[2])), "1",
+                        "area fraction of the discs at the end"),
+        "control": variable((), "volume" if barostat is None else "pressure", "1",
+                            "what the box holds: its volume, or the normal stress P_yy"),
+        "P_target": variable((), np.nan if barostat is None else barostat.P_target, "k_n",
+                             "target of P_yy under pressure control (NaN: volume control)"),
+        "barostat_time": variable((), np.nan if barostat is None else barostat.tau,
+                                  "sqrt(m/k_n)", "relaxation time tau_p of the barostat"),
     }
     return xr.Dataset(data, attrs={"title": "crush: crushable particles under shear"})

@@ -499,30 +499,94 @@ def fig5(ds, strains):
 
 
 def fig6(runs_by_rate, smooth_strain):
-    """Shear stress -P_xy* (P compression positive, so -P_xy > 0 is the stress the
-    material resists shear with) against the mean fragment size <k>, mean over samples,
-    one curve per rate, arrows along time. ``runs_by_rate``: {log10 rate: [datasets]}."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    """Shear stress tau = -(P_xy + P_yx)/2 (P compression positive, so tau > 0 is the
+    stress the material resists shear with) against the mean fragment size of the bonded
+    discs, mean over samples, one curve per rate, arrows along time; beside it the
+    friction ratio mu = tau / P and the inertial number I against strain.
+    ``runs_by_rate``: {log10 rate: [datasets]}, one control."""
+    fig, (ax, ax_mu, ax_i) = plt.subplots(1, 3, figsize=(14.0, 4.6),
+                                          gridspec_kw={"width_ratios": [1.4, 1, 1]})
+    controls = {str(ds.control.values) for runs in runs_by_rate.values() for ds in runs}
+    n_unbonded = sorted({int(ds.n_unbonded) for runs in runs_by_rate.values() for ds in runs})
     for n, (lg, runs) in enumerate(sorted(runs_by_rate.items(), reverse=True)):
         m = shear_means(runs, smooth_strain)
         colour = f"C{n}"
-        ax.plot(m.k_mean, m.shear_stress, color=colour, lw=1.2,
+        ax.plot(m.k_bonded, m.shear_stress, color=colour, lw=1.2,
                 label=f"gamma_dot* = 10^{lg:g} ({int(m.n_samples[0])} "
                       f"sample{'s' if int(m.n_samples[0]) != 1 else ''}, to strain "
                       f"{m.strain.iloc[-1]:.3g})")
-        ax.plot(m.k_mean.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
+        ax.plot(m.k_bonded.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
         for f in (0.2, 0.45, 0.7, 0.95):
             i = int(f * (len(m) - 1))
             j = min(i + max(1, len(m) // 50), len(m) - 1)
             if j > i:
-                ax.annotate("", xy=(m.k_mean.iloc[j], m.shear_stress.iloc[j]),
-                            xytext=(m.k_mean.iloc[i], m.shear_stress.iloc[i]),
+                ax.annotate("", xy=(m.k_bonded.iloc[j], m.shear_stress.iloc[j]),
+                            xytext=(m.k_bonded.iloc[i], m.shear_stress.iloc[i]),
                             arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2,
                                            "mutation_scale": 16})
+        ax_mu.plot(m.strain, m.mu, color=colour, lw=1.0, label=f"10^{lg:g}")
+        ax_i.plot(m.strain, m.inertial, color=colour, lw=1.0, label=f"10^{lg:g}")
     plain_log_axis(ax)
-    ax.set_xlabel("mean fragment size <k> [discs]")
-    ax.set_ylabel("shear stress -P_xy* [k_n]")
-    ax.set_title("shear stress against <k>; dots: strain 0, arrows: time")
+    ax.set_xlabel("mean fragment size of the bonded discs <k> [discs]")
+    ax.set_ylabel("shear stress tau* = -(P_xy + P_yx)/2 [k_n]")
+    ax.set_title(f"{' / '.join(sorted(controls))} control; dots: strain 0, arrows: time\n"
+                 f"({', '.join(map(str, n_unbonded))} never-bonded discs left out of <k>)",
+                 fontsize=9)
     ax.legend(fontsize=8)
+    ax_mu.set_xlabel("strain gamma_dot t [1]")
+    ax_mu.set_ylabel("friction ratio mu = tau / P [1]")
+    ax_mu.set_title("mu against strain", fontsize=9)
+    ax_mu.legend(fontsize=8, title="gamma_dot*", title_fontsize=8)
+    ax_i.set_yscale("log")
+    ax_i.set_xlabel("strain gamma_dot t [1]")
+    ax_i.set_ylabel("inertial number I = gamma_dot D sqrt(rho / P) [1]")
+    ax_i.set_title("I against strain (quasi-static: I << 1e-2)", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+#: the panels of the sensitivity figure: column, its error column (or None), axis label
+SENSITIVITY_PANELS = (
+    ("V_c", "V_c_err", "collisions: V_c [d sqrt(k_n/m)]"),
+    ("slope_ratio", "slope_ratio_err", "collisions: slope ratio above/below V_c [1]"),
+    ("max_local_slope", "max_local_slope_err", "collisions: largest d ln f / d ln V [1]"),
+    ("flatness_fast", "flatness_fast_err", "shear: flatness, fastest rate [1]"),
+    ("flatness_slow", "flatness_slow_err", "shear: flatness, slowest rate [1]"),
+    ("rate_spread", "rate_spread_err", "shear: rate spread, fastest / slowest [1]"),
+    ("broken_fraction_slow", None, "shear: broken fraction, slowest rate [1]"),
+)
+
+
+def fig_sensitivity(table):
+    """Every variant of the sensitivity table (``crush.sensitivity``) against the default:
+    one panel per finding, variants on the vertical axis, the default's value and error
+    as a grey band; variants that do not reach an experiment are left out of its panels."""
+    fig, axes = plt.subplots(2, 4, figsize=(15.0, 7.0))
+    names = list(table["variant"])
+    y = np.arange(len(names))[::-1]
+    base = table[table["variant"] == "default"]
+    for ax, (col, err, label) in zip(axes.flat, SENSITIVITY_PANELS):
+        vals = table[col].to_numpy(dtype=float)
+        errs = table[err].to_numpy(dtype=float) if err else np.zeros(len(vals))
+        ok = np.isfinite(vals)
+        ax.errorbar(vals[ok], y[ok], xerr=np.nan_to_num(errs[ok]), fmt="o", color="C0",
+                    capsize=3, ms=4)
+        if len(base) and np.isfinite(base[col].iloc[0]):
+            v0 = float(base[col].iloc[0])
+            e0 = float(base[err].iloc[0]) if err else 0.0
+            ax.axvspan(v0 - e0, v0 + e0, color="0.85", zorder=0)
+            ax.axvline(v0, color="0.5", lw=0.8, zorder=0)
+        if col in ("flatness_fast", "flatness_slow", "rate_spread"):
+            ax.axvline(1.0, color="C3", lw=0.8, ls="--")  # the paper's finding
+        ax.set_yticks(y)
+        ax.set_yticklabels(names, fontsize=8)
+        ax.set_xlabel(label, fontsize=8)
+        ax.tick_params(axis="x", labelsize=8)
+    axes.flat[-1].axis("off")
+    axes.flat[-1].text(0.0, 0.5, "grey: the default within its error\n"
+                       "red dashed: the paper's reading (flat, rate independent)",
+                       fontsize=9, va="center")
+    fig.suptitle("Sensitivity of the threshold (Fig. 3) and of the shear stress (Fig. 6) "
+                 "to the choices the paper leaves open", fontsize=10)
     fig.tight_layout()
     return fig

@@ -133,7 +133,7 @@ def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, dt0=0.05, dt_max=0.25,
         pair_forces(kin, rad, pairs.blocks, pairs.pair_j, pairs.xi, pairs.bond, pairs.L0,
                     pairs.bond_index, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0, 0.0, 0.0,
                     pair_box, fx, fy, tq, pairs.pfx, pairs.pfy, pairs.ptq_j,
-                    pairs.crit_n, pairs.crit_t, np.inf, np.zeros(4), np.zeros(4))
+                    pairs.crit_n, pairs.crit_t, np.inf, np.zeros(4), np.zeros(4), 0.0)
         gather_forces(pairs.t_ptr, pairs.t_pair, pairs.pfx, pairs.pfy, pairs.ptq_j,
                       fx, fy, tq)
         if not periodic:
@@ -201,26 +201,35 @@ def relax(placed: Packing, stages=INFLATION_STAGES, stage_tol=1e-3,
     return Packing(x, y, placed.d.copy(), placed.D), info
 
 
-def detect_bonds(packing: Packing, u=5e-3):
+#: how a bond's rest length is set: the distance at creation (a fresh particle is force
+#: free) or the contact distance d_ij (every bond with a gap starts stretched)
+REST_LENGTHS = ("created", "contact")
+
+
+def detect_bonds(packing: Packing, u=5e-3, rest_length="created"):
     """Bonds between every pair with ``|r_ij| <= (1 + u) d_ij``: arrays ``(i, j, L0)``
-    with ``i < j`` and the rest length ``L0 = |r_ij|`` [d] at creation."""
+    with ``i < j`` and the rest length ``L0`` [d]: ``|r_ij|`` at creation, or ``d_ij``
+    (``rest_length="contact"``)."""
     if not u >= 0:
         raise ValueError(f"bond factor u must be >= 0, got {u}")
+    if rest_length not in REST_LENGTHS:
+        raise ValueError(f"rest_length must be one of {REST_LENGTHS}, got {rest_length!r}")
     rad = 0.5 * packing.d
     pairs = PairList(max(0.1, 1.5 * u * SIZE_RATIO), make_box(OPEN))
     pairs.build(packing.x, packing.y, rad)
     i = np.repeat(np.arange(packing.n), np.diff(pairs.row_ptr))
     j = pairs.pair_j.copy()
     r = np.hypot(packing.x[i] - packing.x[j], packing.y[i] - packing.y[j])
-    keep = r <= (1.0 + u) * (rad[i] + rad[j])
-    return i[keep], j[keep], r[keep]
+    d_ij = rad[i] + rad[j]
+    keep = r <= (1.0 + u) * d_ij
+    return i[keep], j[keep], (r if rest_length == "created" else d_ij)[keep]
 
 
-def bonded_particle(n, seed, phi=0.80, u=5e-3, verbose=False):
+def bonded_particle(n, seed, phi=0.80, u=5e-3, verbose=False, rest_length="created"):
     """The whole factory for one crushable particle: ``place``, ``relax``, ``detect_bonds``.
     Returns ``(packing, (bi, bj, L0), relax_info)``; raises PackingError like ``relax``."""
     relaxed, info = relax(place(n, seed, phi), verbose=verbose)
-    return relaxed, detect_bonds(relaxed, u), info
+    return relaxed, detect_bonds(relaxed, u, rest_length), info
 
 
 def bonds_per_disc_by_layer(packing: Packing, bi, bj, layer=None):

@@ -22,7 +22,9 @@ class ContactLaw:
     Attributes: ``k_n``, ``k_t`` spring constants [k_n]; ``eta_n``, ``eta_t`` dashpot
     coefficients [sqrt(m k_n)]; ``mu`` Coulomb friction coefficient [1]; ``F0_n``, ``F0_t``
     bond strengths in tension and shear [k_n d]; ``spring_only``: test eq. 1 on the spring
-    forces alone instead of spring + dashpot (the paper's reading is the default).
+    forces alone instead of spring + dashpot (the paper's reading is the default);
+    ``bond_dashpots``: intact bonds carry the dashpots ``eta_n, eta_t`` as contacts do
+    (the default: the paper gives one set of coefficients) or springs alone.
     """
 
     k_n: float = 1.0
@@ -33,6 +35,7 @@ class ContactLaw:
     F0_n: float = 5.0e-3
     F0_t: float = 5.0e-3
     spring_only: bool = False
+    bond_dashpots: bool = True
 
     def __post_init__(self):
         for name in ("k_n", "k_t", "eta_n", "eta_t", "mu", "F0_n", "F0_t"):
@@ -47,8 +50,10 @@ class ContactLaw:
 
     def as_array(self):
         """The law as the kernels take it: float64 values in the order of ``LAW_FIELDS``
-        (indices ``K_N`` ... ``F0_T``; ``spring_only`` travels as its own flag)."""
-        return np.array([getattr(self, name) for name in LAW_FIELDS], dtype=np.float64)
+        (indices ``K_N`` ... ``F0_T``), then ``BOND_DAMPING``, 1.0 or 0.0 for
+        ``bond_dashpots`` (``spring_only`` travels as its own flag)."""
+        return np.array([getattr(self, name) for name in LAW_FIELDS]
+                        + [1.0 if self.bond_dashpots else 0.0], dtype=np.float64)
 
     def restitution(self, m_i, m_j):
         """Analytic normal restitution coefficient of a head-on contact between discs of
@@ -70,6 +75,7 @@ class ContactLaw:
 #: the order of ``ContactLaw.as_array``; kernels read entries by these names' indices
 LAW_FIELDS = ("k_n", "k_t", "eta_n", "eta_t", "mu", "F0_n", "F0_t")
 K_N, K_T, ETA_N, ETA_T, MU, F0_N, F0_T = range(len(LAW_FIELDS))
+BOND_DAMPING = len(LAW_FIELDS)  #: index of the bond-dashpot factor in ``as_array``
 
 
 def disc_mass(d):

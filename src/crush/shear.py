@@ -29,6 +29,7 @@ import time
 
 import numpy as np
 
+from .barostat import Barostat, FragmentLabels, rescale_box
 from .datasets import shear_dataset
 from .engine import Discs, Simulation
 from .io import file_sha256, git_commit, read_checkpoint, write_checkpoint
@@ -65,7 +66,7 @@ def _place_quenched(radii, side, rng, margin=0.05):
                    tol=1e-3 * margin / unit, max_steps=50_000)
     except PackingError as err:
         raise SetupError(f"the {radii.size} particles' circles do not fit without overlap at "
-                         f"this fraction ({err}); lower phi_quench") from None
+                         f"this fraction ({err}); lower the starting fraction") from None
     return unit * np.column_stack([x, y])
 
 
@@ -84,26 +85,16 @@ def body_centres(discs, side):
     return out
 
 
-def _rescale(discs, side, new_side):
-    """Scale the particles' centres of mass by new_side/side, each particle moved rigidly,
-    positions wrapped into the new box."""
-    com = body_centres(discs, side)
-    scale = new_side / side
-    for col, coord in enumerate((discs.x, discs.y)):
-        c = com[discs.body, col]
-        coord[:] = (scale * c + _min_image(coord - c, side)) % new_side
-
-
-def assemble(particles, phi_M, seed, phi_quench=0.8):
+def assemble(particles, seed, phi_quench=0.8):
     """M particles turned at random and placed without overlap of their circles at the
-    macroscopic fraction min(phi_M, phi_quench) (``_place_quenched``).
+    macroscopic fraction ``phi_quench`` (``_place_quenched``).
 
     ``particles``: list of ``(Packing, (bi, bj, L0))``. Returns ``(discs, bonds, side)``.
     """
     rng = np.random.default_rng(seed)
     area = circles_area(particles)
     reach = np.array([np.max(np.hypot(p.x, p.y) + p.d / 2) for p, _ in particles])
-    side = float(np.sqrt(area / min(phi_quench, phi_M)))
+    side = float(np.sqrt(area / phi_quench))
     centres = _place_quenched(reach, side, rng)
     xs, ys, ds, body, bi, bj, rest = [], [], [], [], [], [], []
     offset = 0
@@ -134,51 +125,135 @@ def macroscopic_fraction(particles, side):
     return circles_area(particles) / side**2
 
 
-def setup(particles, phi_M, seed, law=ContactLaw(), dt=PRODUCTION_DT, compress_speed=1e-3,
-          settle_time=500.0, phi_quench=0.8, progress=None):
-    """Build the sheared system at macroscopic fraction ``phi_M`` (module docstring).
+def _pressure(sim):
+    """(P_xx + P_yy)/2 [k_n] of a simulation at rest in its box (no streaming profile)."""
+    p = stress_tensor(sim, sim.box[1] * sim.box[2])
+    return 0.5 * (p[0, 0] + p[1, 1])
+
+
+def setup(particles, phi_M=None, seed=0, P_target=None, law=ContactLaw(), dt=PRODUCTION_DT,
+          compress_speed=1e-3, settle_time=500.0, barostat_time=50.0, barostat_modulus=1e-2,
+          settle_window=100.0,
+          settle_tolerance=0.05, rest_kinetic=1e-3, settle_max_time=2e4, phi_quench=0.8,
+          progress=None):
+    """Build the sheared system at rest (module docstring), either pressed to the
+    pressure ``P_target`` [k_n] or compressed to the macroscopic fraction ``phi_M``
+    (exactly one of the two).
 
     ``particles``: list of ``(Packing, (bi, bj, L0))``; ``compress_speed``
-    [d sqrt(k_n/m)]: approach speed of neighbouring centres in the compression;
-    ``settle_time`` [sqrt(m/k_n)]: run with the box fixed afterwards. ``progress(phi_M,
-    n_bond, P)`` is called as the compression goes. Returns ``(discs, bonds, springs,
-    side, info)``: positions in [0, side)^2, zero velocities, the intact bonds ``(i, j,
-    L0)``, the tangential springs ``(i, j, xi)`` of bonds and contacts, ``info`` the bonds
-    before and after, the time spent, the pressure and largest overlap after settling.
+    [d sqrt(k_n/m)]: approach speed of neighbouring centres in the compression (its
+    strain rate, compress_speed / D, also caps the barostat's).
+
+    Under ``P_target`` the box shrinks until the pressure reaches the target, then an
+    isotropic barostat (``crush.barostat``, relaxation time ``barostat_time``
+    [sqrt(m/k_n)]) holds it while the system settles, in windows of ``settle_window``
+    [sqrt(m/k_n)], until the system is at rest: two windows in a row whose mean pressure
+    lies within ``settle_tolerance`` of the target, and a kinetic energy at the end of
+    the window below ``rest_kinetic`` times P_target L^2 (the kinetic stress a small
+    fraction of the pressure). Not at rest within ``settle_max_time`` is a
+    ``SetupError``. Under ``phi_M`` the box is held fixed for ``settle_time`` after the
+    compression and what it reaches is reported.
+
+    ``progress(phi_M, n_bond, P)`` is called as the compression goes. Returns ``(discs,
+    bonds, springs, side, info)``: positions in [0, side)^2, zero velocities, the intact
+    bonds ``(i, j, L0)``, the tangential springs ``(i, j, xi)`` of bonds and contacts,
+    ``info`` the bonds before and after, the times spent, the pressure, kinetic energy
+    and largest overlap at the end, the fraction reached.
     """
-    if not 0 < phi_M < 1:
+    if (phi_M is None) == (P_target is None):
+        raise ValueError("give exactly one of phi_M (a fixed fraction) and P_target "
+                         "(a pressure to press the particles to)")
+    if phi_M is not None and not 0 < phi_M < 1:
         raise ValueError(f"phi_M must lie in (0, 1), got {phi_M}")
+    if P_target is not None and not P_target > 0:
+        raise ValueError(f"P_target must be > 0 k_n, got {P_target}")
     if not compress_speed > 0:
         raise ValueError(f"compress_speed must be > 0, got {compress_speed}")
-    discs, bonds, side = assemble(particles, phi_M, seed, phi_quench)
-    target = float(np.sqrt(circles_area(particles) / phi_M))
+    for name, value in (("settle_window", settle_window), ("settle_max_time", settle_max_time),
+                        ("settle_tolerance", settle_tolerance), ("rest_kinetic", rest_kinetic)):
+        if not value > 0:
+            raise ValueError(f"{name} must be > 0, got {value}")
+    discs, bonds, side = assemble(particles, seed,
+                                  phi_quench if phi_M is None else min(phi_M, phi_quench))
     D_mean = float(np.mean([p.D for p, _ in particles]))
     strain_rate = compress_speed / D_mean  # 1/L dL/dt [sqrt(k_n/m)]
     every = max(1, int(SHIFT_PER_STEP / (compress_speed * dt)))
     box = make_box(LEES_EDWARDS, side, side, 0.0, 0.0)
     sim = Simulation(discs, law, dt, box=box, bonds=bonds)
+    labels = FragmentLabels()
     n0 = sim.pairs.n_intact()
     phi_quenched = macroscopic_fraction(particles, side)
+    target = 0.0 if phi_M is None else float(np.sqrt(circles_area(particles) / phi_M))
     while box[1] > target:
         new = max(target, box[1] * (1.0 - strain_rate * every * dt))
-        _rescale(discs, box[1], new)
-        box[1] = box[2] = new
+        rescale_box(sim, labels(sim), new, new)
         sim.refresh()
         sim.run(every)
+        P = _pressure(sim)
         if progress is not None:
-            p = stress_tensor(sim, new * new)
-            progress(macroscopic_fraction(particles, new), sim.pairs.n_intact(),
-                     0.5 * (p[0, 0] + p[1, 1]))
+            progress(macroscopic_fraction(particles, box[1]), sim.pairs.n_intact(), P)
+        if P_target is not None and P >= P_target:
+            break
+        if macroscopic_fraction(particles, box[1]) > 1.0:
+            raise SetupError(f"the particles were compressed beyond phi_M = 1 without "
+                             f"reaching P = {P_target:g} k_n")
     t_compress = sim.t
-    sim.run(int(round(settle_time / dt)))
-    p = stress_tensor(sim, box[1] * box[2])
+    if P_target is None:
+        sim.run(int(round(settle_time / dt)))
+        P_end, trace = _pressure(sim), np.zeros((0, 4))
+    else:
+        baro = Barostat.for_run(P_target, barostat_time, strain_rate, barostat_modulus, dt,
+                                "isotropic")
+        side_progress = None if progress is None else (
+            lambda L, n_bond, P: progress(macroscopic_fraction(particles, L), n_bond, P))
+        P_end, trace = _settle(sim, baro, settle_window, settle_tolerance, rest_kinetic,
+                               settle_max_time, t_compress, side_progress)
+    side = float(box[1])
     info = {"bonds_initial": n0, "bonds_after_setup": int(sim.pairs.n_intact()),
             "phi_M_quenched": phi_quenched, "compression_time": t_compress,
-            "settle_time": sim.t - t_compress, "P_settled": 0.5 * (p[0, 0] + p[1, 1]),
-            "kinetic_settled": discs.kinetic_energy(),
-            "max_overlap": sim.max_overlap(), "L": float(box[1])}
+            "settle_time": sim.t - t_compress, "P_settled": P_end,
+            "P_target": np.nan if P_target is None else float(P_target),
+            "settle_trace": trace, "kinetic_settled": discs.kinetic_energy(),
+            "max_overlap": sim.max_overlap(), "L": side,
+            "phi_M": macroscopic_fraction(particles, side), "D_particle": D_mean,
+            "rho_particle": float(np.sum(discs.m)) / circles_area(particles)}
     discs.vx[:] = discs.vy[:] = discs.w[:] = 0.0
-    return discs, sim.pairs.bonds(), sim.pairs.springs(), float(box[1]), info
+    return discs, sim.pairs.bonds(), sim.pairs.springs(), side, info
+
+
+def _settle(sim, baro, window, tolerance, rest_kinetic, max_time, t0, progress=None):
+    """Hold the pressure at its target with the isotropic barostat ``baro`` until at rest
+    (``setup``). Returns the last window's mean pressure [k_n] and the trace of the
+    windows: time [sqrt(m/k_n)], side L [d], mean pressure [k_n] and kinetic energy
+    [k_n d^2] at the end of each, as an array (windows, 4)."""
+    P_target = baro.P_target
+    updates = max(1, int(round(window / (baro.every * sim.dt))))
+    in_tolerance, trace = 0, []
+    while True:
+        P_mean = float(np.mean([_barostat_step(sim, baro) for _ in range(updates)]))
+        area = sim.box[1] * sim.box[2]
+        close = abs(P_mean - P_target) <= tolerance * P_target
+        in_tolerance = in_tolerance + 1 if close else 0
+        kinetic = sim.discs.kinetic_energy()
+        trace.append((sim.t, sim.box[1], P_mean, kinetic))
+        if progress is not None:
+            progress(sim.box[1], sim.pairs.n_intact(), P_mean)
+        if in_tolerance >= 2 and kinetic <= rest_kinetic * P_target * area:
+            return P_mean, np.array(trace)
+        if sim.t - t0 > max_time:
+            raise SetupError(
+                f"not at rest after {sim.t - t0:.4g} time units of settling: mean pressure "
+                f"{P_mean:.4g} k_n against the target {P_target:.4g} (tolerance "
+                f"{tolerance:g}), kinetic energy {kinetic:.3g} k_n d^2 against "
+                f"{rest_kinetic * P_target * area:.3g}; raise settle_max_time or lower "
+                f"the pressure")
+
+
+def _barostat_step(sim, baro, rate=0.0):
+    """One barostat interval: run ``baro.every`` steps, then move the box; returns the
+    pressure it measured [k_n]."""
+    sim.run(baro.every)
+    return baro.update(sim, rate)
 
 
 def com_profile_velocities(discs, rate, side):
@@ -207,16 +282,35 @@ def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_D
     return Simulation(discs, law, dt, box=box, bonds=bonds, springs=springs)
 
 
-def observe(sim, side, rate):
-    """One sample of the shear observables (module docstring) as a dict."""
-    s = sim.discs
-    p = stress_tensor(sim, side * side, rate, side / 2)
+def ever_bonded(sim):
+    """Mask of the discs that had a bond at the start of the run (the bond graph keeps
+    every pair ever bonded, broken ones included)."""
+    gi, gj = sim.pairs.graph()
+    mask = np.zeros(sim.discs.n, bool)
+    mask[gi] = mask[gj] = True
+    return mask
+
+
+def observe(sim, rate, particle=None, n_unbonded=0):
+    """One sample of the shear observables (module docstring) as a dict. ``particle``:
+    ``(D, rho)``, the particles' mean diameter [d] and mass per area of their circles
+    [m/d^2] for the inertial number (NaN without it); ``n_unbonded``: discs that never
+    had a bond (excluded from ``k_bonded``)."""
+    s, box = sim.discs, sim.box
+    p = stress_tensor(sim, box[1] * box[2], rate, box[2] / 2)
     bi, bj, _ = sim.pairs.bonds()
-    labels, _ = label_fragments(s.n, bi, bj)
+    labels, sizes = label_fragments(s.n, bi, bj)
     k_mean, k_mass, _ = fragment_stats(labels, s.m)
-    kinetic = profile_kinetic_energy(s, rate, side / 2)
-    return {"strain": rate * sim.t, "P_xy": p[0, 1], "P": 0.5 * (p[0, 0] + p[1, 1]),
-            "kinetic": kinetic, "n_bond": int(bi.size), "k_mean": k_mean, "k_mass": k_mass}
+    P = 0.5 * (p[0, 0] + p[1, 1])
+    tau = -0.5 * (p[0, 1] + p[1, 0])
+    D, rho = particle if particle is not None else (np.nan, np.nan)
+    return {"strain": rate * sim.t, "P_xy": p[0, 1], "P_yx": p[1, 0], "shear_stress": tau,
+            "P": P, "P_yy": p[1, 1], "mu": tau / P if P > 0 else np.nan,
+            "inertial": rate * D * np.sqrt(rho / P) if P > 0 else np.nan,
+            "L_y": float(box[2]), "kinetic": profile_kinetic_energy(s, rate, box[2] / 2),
+            "n_bond": int(bi.size), "k_mean": k_mean, "k_mass": k_mass,
+            "k_bonded": (s.n - n_unbonded) / (sizes.size - n_unbonded)
+            if sizes.size > n_unbonded else np.nan}
 
 
 def _snapshot(sim, rate):
@@ -232,9 +326,15 @@ def sample_every(sample_strain, rate, dt):
 
 
 def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCTION_DT,
-              sample_strain=0.01, snapshot_strains=(), springs=None, restart=None,
-              checkpoint=None, checkpoint_every_s=600.0, progress=None):
+              sample_strain=0.01, snapshot_strains=(), springs=None, barostat=None,
+              particle=None, restart=None, checkpoint=None, checkpoint_every_s=600.0,
+              progress=None):
     """Shear at ``rate`` [sqrt(k_n/m)] to ``strain_end``; returns an ``xr.Dataset``.
+
+    Volume control without ``barostat``; with one (``crush.barostat.Barostat``, component
+    ``"yy"``) the box height follows the normal stress P_yy toward its target, updated
+    every ``barostat.every`` steps. ``particle``: ``(D, rho)`` for the inertial number
+    (``observe``).
 
     ``discs``, ``bonds``, ``springs``, ``side`` [d]: from ``setup`` (velocities are set
     here; the tangential springs carry on, so a run of zero strain starts from the
@@ -251,12 +351,15 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     if any(not 0 <= g <= strain_end for g in snapshot_strains):
         raise ValueError(f"snapshot strains {list(snapshot_strains)} must lie in "
                          f"[0, strain_end = {strain_end:g}]")
+    if barostat is not None and barostat.component != "yy":
+        raise ValueError(f"a shear run's barostat controls P_yy, got {barostat.component!r}")
     every = sample_every(sample_strain, rate, dt)
-    total = int(np.ceil(strain_end / rate / dt))
+    baro_every = barostat.every if barostat is not None else total_steps(strain_end, rate, dt)
+    total = total_steps(strain_end, rate, dt)
     snap_steps = sorted({min(total, int(round(g / rate / dt))) for g in snapshot_strains})
     if restart is None:
         sim = start_simulation(discs, bonds, side, rate, law, dt, springs)
-        series, snaps, snap_done = [observe(sim, side, rate)], [], -1
+        series, snaps, snap_done = [], [], -1
     else:
         discs = restart["discs"].copy()
         sim = Simulation(discs, law, dt, box=restart["sim"]["box"], bonds=restart["bonds"],
@@ -264,6 +367,9 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
         series, snaps = [dict(row) for row in restart["series"]], list(restart["snaps"])
         snap_done = restart["snap_done"]
         snap_steps = [k for k in snap_steps if k > snap_done]
+    n_unbonded = int(np.count_nonzero(~ever_bonded(sim)))
+    if restart is None:
+        series.append(observe(sim, rate, particle, n_unbonded))
     last_ck = time.perf_counter()
     while True:
         while snap_steps and snap_steps[0] <= sim.steps:
@@ -271,10 +377,13 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
             snap_done = snap_steps.pop(0)
         if sim.steps >= total:
             break
-        nxt = min(total, (sim.steps // every + 1) * every, *snap_steps[:1])
+        nxt = min(total, (sim.steps // every + 1) * every,
+                  (sim.steps // baro_every + 1) * baro_every, *snap_steps[:1])
         sim.run(nxt - sim.steps)
+        if barostat is not None and sim.steps % baro_every == 0:
+            barostat.update(sim, rate)
         if sim.steps % every == 0 or sim.steps == total:
-            series.append(observe(sim, side, rate))
+            series.append(observe(sim, rate, particle, n_unbonded))
             if progress is not None:
                 progress(sim.t, series[-1]["n_bond"])
             if (checkpoint is not None and sim.steps < total
@@ -286,7 +395,12 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
                 last_ck = time.perf_counter()
     if progress is not None:
         progress.done(sim.t, series[-1]["n_bond"])
-    return shear_dataset(sim, series, snaps, side, rate)
+    return shear_dataset(sim, series, snaps, side, rate, n_unbonded, barostat)
+
+
+def total_steps(strain_end, rate, dt):
+    """Steps of a run to ``strain_end`` at ``rate`` [sqrt(k_n/m)] with time step ``dt``."""
+    return int(np.ceil(strain_end / rate / dt))
 
 
 def checkpoint_key(setup_path, physics, run):

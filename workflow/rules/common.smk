@@ -9,6 +9,7 @@ from snakemake.exceptions import WorkflowError
 
 from crush.config import ConfigError, check, keys_used_by, label, rate_label
 from crush.packing import particle_diameter
+from crush.sensitivity import experiments, variant_config
 
 try:
     check(config)
@@ -31,15 +32,34 @@ FIG6 = config["fig6"]
 MOVIES = config["movies"]
 THRESHOLD_N = config["threshold_n"]
 CONVERGENCE = config["convergence"]
+SENSITIVITY = config["sensitivity"]
+try:  # each variant's whole configuration, validated, and its shear control
+    _VARIANTS = {
+        name: variant_config(config, name, changes)
+        for name, changes in SENSITIVITY["variants"].items()
+    }
+except (ConfigError, ValueError) as err:
+    raise WorkflowError(str(err)) from None
+VARIANT = {name: cfg for name, (cfg, _) in _VARIANTS.items()}
+VARIANT_CONTROL = {name: control for name, (_, control) in _VARIANTS.items()}
 
 # the grid's speeds and impact parameters, Fig. 1's (its run may lie off the grid) and the
 # time-step study's
-V_OF = {label(v): v for v in COLLISION["V"] + [FIG1["V"]] + CONVERGENCE["V"]}
-B_OF = {label(b): b for b in COLLISION["b"] + [FIG1["b"]] + [CONVERGENCE["b"]]}
+V_OF = {
+    label(v): v
+    for v in COLLISION["V"] + [FIG1["V"]] + CONVERGENCE["V"] + SENSITIVITY["V"]
+}
+B_OF = {
+    label(b): b
+    for b in COLLISION["b"] + [FIG1["b"]] + [CONVERGENCE["b"], SENSITIVITY["b"]]
+}
 DT_OF = {label(x): x for x in CONVERGENCE["dt"]}
 SAMPLES = list(range(config["samples"]))
 SEEDS = list(range(2 * config["samples"]))  # sample s: seeds 2s (body A), 2s + 1 (B)
-RATE_OF = {rate_label(x): x for x in SHEAR["rates_log10"] + [FIG5["rate_log10"]]}
+RATE_OF = {
+    rate_label(x): x
+    for x in SHEAR["rates_log10"] + [FIG5["rate_log10"]] + SENSITIVITY["rates_log10"]
+}
 SHEAR_SAMPLES = list(range(SHEAR["samples"]))
 SHEAR_RUN_KEYS = keys_used_by(config, "shear", "shear_run")
 # the other reading of eq. 1 for the criterion ablation (rules/ablation.smk)
@@ -53,7 +73,19 @@ wildcard_constraints:
     b="|".join(re.escape(x) for x in B_OF),
     N=r"\d+",
     rate="|".join(re.escape(x) for x in RATE_OF),
+    control="volume|pressure",
+    variant="|".join(re.escape(x) for x in SENSITIVITY["variants"]),
+    rest="created|contact",
     dt="|".join(re.escape(x) for x in DT_OF),
+
+
+def grain_packing(wildcards):
+    """The factory's keys for a particle of N = wildcards.N discs (the packing section's
+    phi, u and rest length)."""
+    return {
+        "N": int(wildcards.N),
+        **{k: PACKING[k] for k in ("phi", "u", "rest_length")},
+    }
 
 
 def packing_params(*keys):
@@ -203,13 +235,14 @@ def shear_setup_inputs(wildcards):
 
 def shear_run_params(wildcards):
     """What identifies one shear run: gamma_dot* [sqrt(k_n/m)] and its log10, the sample,
-    and the run control of the shear section."""
+    what the box holds (volume or pressure) and the run keys of the shear section."""
     lg = RATE_OF[wildcards.rate]
     return {
         "gamma_dot": 10.0**lg,
         "rate_log10": lg,
         "sample": int(wildcards.sample),
         "N": int(wildcards.N),
+        "control": wildcards.control,
         **SHEAR_RUN_KEYS,
     }
 
@@ -220,11 +253,13 @@ def movie_shear_params(wildcards):
     return {**shear_run_params(wildcards), "snapshot_strains": frames}
 
 
-def shear_runs(sizes, rates):
-    """Shear run files for every (N, rate, sample) with N in ``sizes``, rates as log10."""
+def shear_runs(sizes, rates, controls=None):
+    """Shear run files for every (N, control, rate, sample) with N in ``sizes``, rates as
+    log10, controls those of the shear section unless given."""
     return expand(
         rules.shear_run.output.run,
         N=sizes,
+        control=SHEAR["controls"] if controls is None else controls,
         rate=[rate_label(x) for x in rates],
         sample=SHEAR_SAMPLES,
     )
@@ -235,9 +270,78 @@ def fig5_run(pattern=None):
     return expand(
         pattern or rules.shear_run.output.run,
         N=FIG5["N"],
+        control=FIG5["control"],
         rate=rate_label(FIG5["rate_log10"]),
         sample=FIG5["sample"],
     )[0]
+
+
+# ---------------------------------------------------------------------------------------
+# The sensitivity study (rules/sensitivity.smk): one configuration per variant.
+
+
+def sens_grain(variant, n, seed):
+    """A sensitivity particle file: N discs, seed, the variant's rest length."""
+    rest = VARIANT[variant]["packing"]["rest_length"]
+    return expand(rules.sens_grain.output.particle, rest=rest, N=n, seed=seed)[0]
+
+
+def sens_collide_inputs(wildcards):
+    """The particles of a sensitivity collision: seeds 2s (A) and 2s + 1 (B)."""
+    s = int(wildcards.sample)
+    return {
+        k: sens_grain(wildcards.variant, SENSITIVITY["N"], 2 * s + i)
+        for i, k in enumerate("ab")
+    }
+
+
+def sens_shear_setup_inputs(wildcards):
+    return [
+        sens_grain(wildcards.variant, wildcards.N, seed)
+        for seed in grain_seeds(wildcards.sample)
+    ]
+
+
+def sens_shear_params(wildcards):
+    """``shear_run_params`` of a sensitivity run: the variant's shear keys and control,
+    to sensitivity.strain_end."""
+    lg = RATE_OF[wildcards.rate]
+    end = SENSITIVITY["strain_end"]
+    return {
+        "gamma_dot": 10.0**lg,
+        "rate_log10": lg,
+        "sample": int(wildcards.sample),
+        "N": int(wildcards.N),
+        "control": VARIANT_CONTROL[wildcards.variant],
+        **keys_used_by(VARIANT[wildcards.variant], "shear", "shear_run"),
+        "strain_end": end,
+        "snapshot_strains": [0.0, end],
+    }
+
+
+def sensitivity_inputs(wildcards):
+    """Every variant's runs, by the variant's place in sensitivity.variants:
+    ``collision_<k>`` and ``shear_<k>`` for the experiments it reaches."""
+    out = {}
+    for k, (name, changes) in enumerate(SENSITIVITY["variants"].items()):
+        reach = experiments(changes)
+        if "collision" in reach:
+            out[f"collision_{k}"] = expand(
+                rules.sens_collide.output.run,
+                variant=name,
+                V=[label(v) for v in SENSITIVITY["V"]],
+                b=label(SENSITIVITY["b"]),
+                sample=range(SENSITIVITY["samples"]),
+            )
+        if "shear" in reach:
+            out[f"shear_{k}"] = expand(
+                rules.sens_shear_run.output.run,
+                variant=name,
+                N=SENSITIVITY["shear_N"],
+                rate=[rate_label(x) for x in SENSITIVITY["rates_log10"]],
+                sample=range(SENSITIVITY["shear_samples"]),
+            )
+    return out
 
 
 # ---------------------------------------------------------------------------------------
@@ -285,6 +389,27 @@ def shear_run_runtime(wildcards, threads, attempt):
     steps = SHEAR["strain_end"] / (10.0 ** RATE_OF[wildcards.rate] * SHEAR["dt"])
     seconds = (
         SHEAR["M"]
+        * int(wildcards.N)
+        * steps
+        / (SHEAR_ENGINE_RATE * min(max(threads, 1), 2))
+    )
+    return attempt * (STARTUP_MIN + math.ceil(RUNTIME_SAFETY * seconds / 60))
+
+
+def sens_collide_runtime(wildcards, threads, attempt):
+    """Wall-time request of a sensitivity collision [minutes] (its variant's time step)."""
+    dt = VARIANT[wildcards.variant]["collision"]["dt"]
+    return collide_runtime(wildcards, threads, attempt, SENSITIVITY["N"]) * math.ceil(
+        COLLISION["dt"] / dt
+    )
+
+
+def sens_shear_runtime(wildcards, threads, attempt):
+    """Wall-time request of a sensitivity shear run [minutes]."""
+    cfg = VARIANT[wildcards.variant]["shear"]
+    steps = SENSITIVITY["strain_end"] / (10.0 ** RATE_OF[wildcards.rate] * cfg["dt"])
+    seconds = (
+        cfg["M"]
         * int(wildcards.N)
         * steps
         / (SHEAR_ENGINE_RATE * min(max(threads, 1), 2))

@@ -17,7 +17,7 @@ use rule collide as collide_dt with:
         runtime=convergence_runtime,
     params:
         physics=PHYSICS,
-        packing=lambda w: {"N": int(w.N), "phi": PACKING["phi"], "u": PACKING["u"]},
+        packing=grain_packing,
         collision=convergence_collision,
         run=run_params_no_snapshots,
 

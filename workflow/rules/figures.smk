@@ -124,7 +124,7 @@ rule fig5:
 
 rule fig6:
     input:
-        runs=shear_runs([FIG6["N"]], FIG6["rates_log10"]),
+        runs=shear_runs([FIG6["N"]], FIG6["rates_log10"], ["volume"]),
     output:
         png=report(
             "results/figures/fig6.png",
@@ -141,6 +141,22 @@ rule fig6:
         smooth_strain=FIG6["smooth_strain"],
     script:
         "../scripts/figure.py"
+
+
+# Fig. 6 for the runs that hold the normal stress instead of the volume
+use rule fig6 as fig6_pressure with:
+    input:
+        runs=shear_runs([FIG6["N"]], FIG6["rates_log10"], ["pressure"]),
+    output:
+        png=report(
+            "results/figures/fig6_pressure.png",
+            caption="../report/fig6.rst",
+            category="Figures",
+            labels={"figure": "Fig. 6, pressure control"},
+        ),
+        pdf="results/figures/fig6_pressure.pdf",
+    log:
+        "results/logs/fig6_pressure.log",
 
 
 rule fig_fragments:

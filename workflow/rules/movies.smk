@@ -19,15 +19,15 @@ use rule collide as movie_collision_run with:
 
 use rule shear_run as movie_shear_run with:
     output:
-        run="results/movies/shear_N{N}_rate{rate}_s{sample}.nc",
+        run="results/movies/shear_N{N}_{control}_rate{rate}_s{sample}.nc",
     log:
-        "results/logs/movies/shear/N{N}_rate{rate}_s{sample}.log",
+        "results/logs/movies/shear/N{N}_{control}_rate{rate}_s{sample}.log",
     benchmark:
-        "results/benchmarks/movies/shear/N{N}_rate{rate}_s{sample}.tsv"
+        "results/benchmarks/movies/shear/N{N}_{control}_rate{rate}_s{sample}.tsv"
     params:
         physics=PHYSICS,
         run=movie_shear_params,
-        checkpoint="results/shear/checkpoints/movie_N{N}_rate{rate}_s{sample}.pkl",
+        checkpoint="results/shear/checkpoints/movie_N{N}_{control}_rate{rate}_s{sample}.pkl",
 
 
 rule movie_collision:

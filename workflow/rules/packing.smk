@@ -58,6 +58,6 @@ rule bond:
         mem_mb=engine_mem_mb(),
         runtime=10,
     params:
-        config=packing_params("N", "phi", "u"),
+        config=packing_params("N", "phi", "u", "rest_length"),
     script:
         "../scripts/bond.py"

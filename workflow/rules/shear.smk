@@ -1,5 +1,6 @@
 # Many crushable particles under shear (paper section 3.2): the particles (the factory in
-# one job per seed), one setup per (N, sample), one Lees-Edwards run per (N, rate, sample),
+# one job per seed), one setup per (N, sample) pressed to shear.pressure and at rest, one
+# Lees-Edwards run per (N, control, rate, sample) at fixed volume or at fixed normal stress,
 # and the table of runs. A run checkpoints to results/shear/checkpoints/ (not an output)
 # and resumes from there when it is started again after an interruption. The shear chain
 # has priority over the collisions: its runs are the longest jobs, and started first they
@@ -21,9 +22,7 @@ rule grain:
         mem_mb=engine_mem_mb(),
         runtime=lambda w, attempt: attempt * (STARTUP_MIN + math.ceil(int(w.N) / 100)),
     params:
-        config=lambda w: {
-            "packing": {"N": int(w.N), "phi": PACKING["phi"], "u": PACKING["u"]}
-        },
+        config=lambda w: {"packing": grain_packing(w)},
     script:
         "../scripts/grain.py"
 
@@ -57,11 +56,11 @@ rule shear_run:
     input:
         setup=rules.shear_setup.output.setup,
     output:
-        run="results/shear/runs/N{N}/rate{rate}_s{sample}.nc",
+        run="results/shear/runs/N{N}/{control}/rate{rate}_s{sample}.nc",
     log:
-        "results/logs/shear/runs/N{N}_rate{rate}_s{sample}.log",
+        "results/logs/shear/runs/N{N}_{control}_rate{rate}_s{sample}.log",
     benchmark:
-        "results/benchmarks/shear/runs/N{N}_rate{rate}_s{sample}.tsv"
+        "results/benchmarks/shear/runs/N{N}_{control}_rate{rate}_s{sample}.tsv"
     priority: 1
     conda:
         "../envs/crush.yaml"
@@ -72,7 +71,7 @@ rule shear_run:
     params:
         physics=PHYSICS,
         run=shear_run_params,
-        checkpoint="results/shear/checkpoints/N{N}_rate{rate}_s{sample}.pkl",
+        checkpoint="results/shear/checkpoints/N{N}_{control}_rate{rate}_s{sample}.pkl",
     script:
         "../scripts/shear_run.py"
 

@@ -26,7 +26,7 @@ use rule collide as collide_n with:
         runtime=collide_n_runtime,
     params:
         physics=PHYSICS,
-        packing=lambda w: {"N": int(w.N), "phi": PACKING["phi"], "u": PACKING["u"]},
+        packing=grain_packing,
         collision={k: v for k, v in COLLISION.items() if k not in ("V", "b")},
         run=run_params_no_snapshots,
 

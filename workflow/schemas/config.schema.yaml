@@ -58,6 +58,13 @@ properties:
         description: >
           test eq. 1 on the spring forces alone instead of spring + dashpot (false is
           the paper's reading)
+      bond_dashpots:
+        type: boolean
+        default: true
+        description: >
+          intact bonds carry the dashpots eta_n, eta_t as contacts do (true: the paper
+          gives one set of coefficients) or their springs alone (false; contacts keep
+          their dashpots)
   packing:
     description: The crushable-particle factory (place, relax, bond detection).
     type: object
@@ -83,6 +90,13 @@ properties:
         minimum: 0
         default: 5.0e-3
         description: bond factor, bonds join pairs with |r_ij| <= (1 + u) d_ij [1]
+      rest_length:
+        enum: [created, contact]
+        default: created
+        description: >
+          rest length of a new bond: its length at creation (created: a fresh particle is
+          force free) or d_ij (contact: a bond with a gap u d_ij starts at tension
+          k_n u d_ij, up to F0_n at the defaults)
   samples:
     type: integer
     minimum: 1
@@ -341,7 +355,8 @@ properties:
     description: >
       Many crushable particles under simple shear with Lees-Edwards boundaries (paper
       section 3.2; crush.shear). One setup per (N, sample): M particles from the factory,
-      packed to the macroscopic fraction phi_M; one run per (N, rate, sample).
+      pressed to shear.pressure and settled until at rest; one run per (N, control,
+      rate, sample).
     type: object
     additionalProperties: false
     default: {}
@@ -379,17 +394,85 @@ properties:
         minimum: 0
         default: 1000
         description: first particle seed of the shear runs (their particles are made apart from the collisions')
-      phi_M:
+      pressure:
+        x-used-by: [shear_setup, shear_run]
+        type: number
+        exclusiveMinimum: 0
+        default: 5.0e-5
+        description: >
+          pressure the setup presses the particles to, and the normal stress P_yy that a
+          pressure-controlled run holds [k_n]. The paper gives neither this nor a packing
+          fraction. At 5e-5 (M = 20, N = 200) the particles press on each other with
+          contact forces well below the bond strength and no bond breaks in the setup
+          (docs/model.md, section 7)
+      phi_start:
         x-used-by: [shear_setup]
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
-        default: 0.82
+        default: 0.8
         description: >
-          macroscopic area fraction of the particles' circles, M pi D^2 / 4 / L^2 [1]. The
-          paper does not give it. At 0.82 (M = 20, N = 200, 3 placements) the particles
-          press on each other (pressure 1e-5 to 6e-5 k_n after settling) and at most 4 of
-          6974 bonds break in the setup; at 0.83, 0.4-2 % break, at 0.85, 3-6 %
+          macroscopic fraction of the random placement that the setup compresses from [1];
+          a few particles in a small box may not fit at 0.8 (a SetupError says so)
+      controls:
+        x-used-by: [grid]
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          enum: [volume, pressure]
+        default: [volume, pressure]
+        description: >
+          what a run holds: the box of the setup (volume) or the normal stress P_yy at
+          shear.pressure, the box height following it (pressure); one run per control
+      barostat_time:
+        x-used-by: [shear_setup, shear_run]
+        type: number
+        exclusiveMinimum: 0
+        default: 50.0
+        description: >
+          relaxation time tau_p of the pressure control [sqrt(m/k_n)]: longer than a
+          collision between two particles (~40), shorter than a unit of strain at the
+          fastest rate (316 at 10^-2.5); the box strain rate is (P - P_target) /
+          (barostat_modulus tau_p)
+      barostat_modulus:
+        x-used-by: [shear_setup, shear_run]
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-2
+        description: >
+          stiffness scale K of the pressure control [k_n], of the order of the measured
+          response of these packings to a change of area dP/d(ln A) (docs/validation.md)
+      settle_window:
+        x-used-by: [shear_setup]
+        type: number
+        exclusiveMinimum: 0
+        default: 100.0
+        description: >
+          window over which the setup's settling averages the pressure [sqrt(m/k_n)];
+          at rest = two windows in a row within settle_tolerance of the pressure and a
+          kinetic energy below rest_kinetic P L^2
+      settle_tolerance:
+        x-used-by: [shear_setup]
+        type: number
+        exclusiveMinimum: 0
+        default: 0.05
+        description: relative tolerance of the settled mean pressure [1]
+      rest_kinetic:
+        x-used-by: [shear_setup]
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-3
+        description: >
+          largest kinetic energy of a setup at rest, as a fraction of P L^2 (the kinetic
+          stress against the pressure) [1]
+      settle_max_time:
+        x-used-by: [shear_setup]
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0e4
+        description: >
+          settling time after which a setup not at rest is an error [sqrt(m/k_n)]
       rates_log10:
         x-used-by: [grid]
         type: array
@@ -437,12 +520,6 @@ properties:
         description: >
           speed at which neighbouring centres approach in the setup's compression
           [d sqrt(k_n/m)], well below the breakage threshold V_c ~ 1e-2
-      settle_time:
-        x-used-by: [shear_setup]
-        type: number
-        minimum: 0
-        default: 200.0
-        description: run with the box fixed after the compression [sqrt(m/k_n)]
       checkpoint_minutes:
         x-used-by: [control]
         type: number
@@ -451,6 +528,97 @@ properties:
         description: >
           wall time between checkpoints of a shear run [min]; an interrupted run resumes
           from its last checkpoint and ends bitwise as if it had not stopped
+  sensitivity:
+    description: >
+      The sensitivity of the threshold (Fig. 3) and of the shear stress (Fig. 6) to the
+      choices the paper leaves open (crush.sensitivity; target `sensitivity`, not in
+      `all`): every variant is this configuration with the keys of its entry changed, run
+      on the same seeds as the default; table results/tables/sensitivity.csv and figure
+      results/figures/sensitivity.png.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      N:
+        type: integer
+        minimum: 100
+        multipleOf: 2
+        default: 500
+        description: constituents per particle of the collisions (2000 in config/reference.yaml)
+      samples:
+        type: integer
+        minimum: 2
+        default: 3
+        description: collision samples per speed (sample s collides seeds 2s and 2s + 1)
+      b:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+        description: impact parameter of the collisions [D]
+      V:
+        type: array
+        minItems: 5
+        uniqueItems: true
+        items:
+          type: number
+          exclusiveMinimum: 0
+        default: [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
+        description: collision speeds [d sqrt(k_n/m)], the reference campaign's grid
+      shear_N:
+        type: integer
+        minimum: 100
+        multipleOf: 2
+        default: 200
+        description: constituents per particle of the shear runs
+      shear_samples:
+        type: integer
+        minimum: 1
+        default: 1
+        description: shear samples per rate (the shear section's seeds)
+      rates_log10:
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items:
+          type: number
+          minimum: -8
+          maximum: -1
+        default: [-2.5, -3.5]
+        description: >
+          shear rates as log10(gamma_dot*); the first two of the paper's three by default
+          (a run at 10^-4.5 to strain 3 takes about 80 min of one core at N = 200)
+      strain_end:
+        type: number
+        minimum: 1.5
+        default: 3.0
+        description: strain at which the shear runs end [1] (the flatness compares its last third with strain 0.2-1)
+      variants:
+        type: object
+        minProperties: 1
+        default:
+          default: {}
+          spring_only: {physics: {spring_only: true}}
+          bond_springs: {physics: {bond_dashpots: false}}
+          rest_contact: {packing: {rest_length: contact}}
+          dt_0.02: {collision: {dt: 0.02}, shear: {dt: 0.02}}
+          pressure: {control: pressure}
+          pressure_2e-5: {control: pressure, shear: {pressure: 2.0e-5}}
+        description: >
+          name -> changes: keys of the physics, packing, collision and shear sections (as
+          in this file) and control (volume or pressure, the shear's; default the first
+          of shear.controls). `default` (no change) is the reference of the others.
+        propertyNames:
+          pattern: "^[A-Za-z0-9_.+-]+$"
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            physics: {type: object}
+            packing: {type: object}
+            collision: {type: object}
+            shear: {type: object}
+            control: {enum: [volume, pressure]}
   fig5:
     description: >
       Fig. 5, snapshots of one shear run coloured by fragment; the rate may lie outside
@@ -475,6 +643,10 @@ properties:
         minimum: 0
         default: 0
         description: sample of the run, below shear.samples
+      control:
+        enum: [volume, pressure]
+        default: volume
+        description: control of the run, one of shear.controls
       strains:
         type: array
         minItems: 1

@@ -11,13 +11,14 @@ from crush.packing import detect_bonds  # noqa: E402
 
 config = snakemake.params.config
 seed = int(snakemake.wildcards.seed)
-u = config["packing"]["u"]
+u, rest_length = config["packing"]["u"], config["packing"]["rest_length"]
 relaxed = read_dataset(snakemake.input.packing)
 packing = read_packing(relaxed)
 
-bi, bj, rest = detect_bonds(packing, u)
-ds = bonded_dataset(packing, bi, bj, rest, u, float(relaxed["max_overlap"]))
+bi, bj, rest = detect_bonds(packing, u, rest_length)
+ds = bonded_dataset(packing, bi, bj, rest, u, float(relaxed["max_overlap"]), rest_length)
 write_dataset(ds, snakemake.output.particle, config, seed,
-              f"bond: seed {seed}, bonds where |r_ij| <= (1 + {u:g}) d_ij",
+              f"bond: seed {seed}, bonds where |r_ij| <= (1 + {u:g}) d_ij, rest length "
+              f"{rest_length}",
               parents=[snakemake.input.packing])
 print(f"N_bond/N = {float(ds.bonds_per_disc):.4f} ({bi.size} bonds, N = {packing.n})")

@@ -1,5 +1,6 @@
-"""Rules fig1 ... fig6, threshold, fig_fragments, fig_energy, fig3_criterion, fig_vc_n: draw the
-(crush.figures) and save it as png (dpi 150, for the report) and pdf."""
+"""Rules fig1 ... fig6, fig6_pressure, threshold, fig_fragments, fig_energy, fig3_criterion,
+fig_vc_n, fig_sensitivity: draw the (crush.figures) and save it as png (dpi 150, for the
+report) and pdf."""
 
 from crush.script import start
 
@@ -35,6 +36,7 @@ DRAW = {
                                                   pd.read_csv(inp.thresholds)),
     "fig5": lambda: figures.fig5(read_dataset(inp.run), params.strains),
     "fig6": lambda: figures.fig6(runs_by_rate(inp.runs), params.smooth_strain),
+    "fig6_pressure": lambda: figures.fig6(runs_by_rate(inp.runs), params.smooth_strain),
     "fig_fragments": lambda: figures.fig_fragments(
         pd.read_csv(inp.table), pd.read_csv(inp.thresholds),
         mass_exponents([read_dataset(path) for path in inp.runs], pd.read_csv(inp.thresholds))),
@@ -42,6 +44,7 @@ DRAW = {
                                                      pd.read_csv(inp.thresholds)),
     "fig_vc_n": lambda: figures.fig_vc_n(pd.read_csv(inp.table), pd.read_csv(inp.thresholds)),
     "fig_energy": lambda: figures.fig_energy(pd.read_csv(inp.table), params.u, params.k_n),
+    "fig_sensitivity": lambda: figures.fig_sensitivity(pd.read_csv(inp.table)),
 }
 
 fig = DRAW[snakemake.rule]()

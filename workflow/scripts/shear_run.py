@@ -12,7 +12,8 @@ start(snakemake, mode="a")
 import numba  # noqa: E402
 
 from crush import shear  # noqa: E402
-from crush.datasets import read_shear_setup  # noqa: E402
+from crush.barostat import Barostat  # noqa: E402
+from crush.datasets import read_shear_particle, read_shear_setup  # noqa: E402
 from crush.io import config_from_attrs, read_dataset, write_dataset  # noqa: E402
 from crush.params import ContactLaw  # noqa: E402
 from crush.progress import Progress  # noqa: E402
@@ -23,21 +24,34 @@ rate, sample = run["gamma_dot"], run["sample"]
 setup = read_dataset(snakemake.input.setup)
 discs, bonds, springs, side = read_shear_setup(setup)
 t_end = run["strain_end"] / rate
-print(f"shear_run: N = {run['N']}, gamma_dot = 10^{run['rate_log10']:g} = {rate:.6g}, sample "
+print(f"shear_run: N = {run['N']}, {run['control']} control, gamma_dot = "
+      f"10^{run['rate_log10']:g} = {rate:.6g}, sample "
       f"{sample}, L = {side:.6g} d, dt = {run['dt']:g}, to strain {run['strain_end']:g} "
       f"(t = {t_end:.6g}); threads {snakemake.threads}, numba threads {numba.get_num_threads()}")
 
+law = ContactLaw(**params.physics)
+barostat = None
+if run["control"] == "pressure":
+    # the box height changes no faster than the shear
+    barostat = Barostat.for_run(run["pressure"], run["barostat_time"], rate,
+                                run["barostat_modulus"], run["dt"])
+    print(f"pressure control: P_yy -> {run['pressure']:g} k_n, tau_p = "
+          f"{run['barostat_time']:g}, K = {run['barostat_modulus']:g} k_n, box updated every "
+          f"{barostat.every} steps")
 minutes = snakemake.config["shear"]["checkpoint_minutes"]  # not a param: no effect on results
 progress = Progress(t_end, run["dt"], label=f"rate=1e{run['rate_log10']:g} s={sample}",
                     stream=sys.stderr, every_s=30.0)
 ds, resumed = shear.run_checkpointed(
     params.checkpoint, shear.checkpoint_key(snakemake.input.setup, params.physics, run),
     60.0 * minutes, discs=discs, bonds=bonds, side=side, rate=rate,
-    strain_end=run["strain_end"], law=ContactLaw(**params.physics), dt=run["dt"],
+    strain_end=run["strain_end"], law=law, dt=run["dt"],
     sample_strain=run["sample_strain"], snapshot_strains=run["snapshot_strains"],
-    springs=springs, progress=progress)
-for k in ("phi_M", "P_settled", "bonds_initial", "bonds_after_setup"):
+    springs=springs, barostat=barostat, particle=read_shear_particle(setup),
+    progress=progress)
+for k in ("phi_M", "P_settled", "kinetic_settled", "settle_time", "bonds_initial",
+          "bonds_after_setup", "D_particle", "rho_particle"):
     ds[k] = setup[k]
+ds["P_setup"] = setup["P_target"]
 ds.attrs.update(sample=sample, rate_log10=run["rate_log10"])
 config = {"physics": params.physics, "packing": {"N": run["N"]},
           "shear": {**config_from_attrs(setup.attrs)["shear"], **run}}  # setup's, then run's
@@ -47,4 +61,5 @@ write_dataset(ds, snakemake.output.run, config, sample,
               parents=[snakemake.input.setup])
 shear.discard_checkpoint(params.checkpoint)
 print(f"N_bond {int(ds.n_bond[0])} -> {int(ds.n_bond[-1])}, <k> {float(ds.k_mean[0]):.4g} -> "
-      f"{float(ds.k_mean[-1]):.4g}, mean P_xy {float(ds.P_xy[1:].mean()):.4g} k_n")
+      f"{float(ds.k_mean[-1]):.4g}, mean shear stress {float(ds.shear_stress[1:].mean()):.4g} "
+      f"k_n, L_y {float(ds.L_y[0]):.5g} -> {float(ds.L_y[-1]):.5g} d")

@@ -108,7 +108,8 @@ def out_of_reach(r2, d_ij, rvx, rvy, dt):
 
 @njit(inline="always", cache=True, fastmath=_FAST)
 def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bonded, xi_p, L0_p,
-               k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt):
+               k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt,
+               eta_n_bond, eta_t_bond):
     """Force of one pair on disc i, and the pair's new state.
 
     ``dx, dy`` = r_i - r_j [d]; ``rvx, rvy`` = v_i - v_j predicted at t and ``rvhx, rvhy``
@@ -116,8 +117,10 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
     ``w_pair = w_i + w_j`` [sqrt(k_n/m)], spins at mid-step, from which the spins' share
     of ``v_t`` is ``a_i w_i + a_j w_j = rim_sum - (delta/2) w_pair`` (dashpot and spring
     alike); ``bonded``: the pair is an intact bond of rest length ``L0_p`` [d]; ``xi_p``
-    its tangential spring [d]. Scalars only: an array handed to an inlined function costs
-    numba a reference count per call, which in the pair loop costs more than the force.
+    its tangential spring [d]; ``eta_n_bond, eta_t_bond`` the dashpots of an intact bond
+    (``eta_n, eta_t``, or 0 without dashpots on bonds). Scalars only: an array handed to
+    an inlined function costs numba a reference count per call, which in the pair loop
+    costs more than the force.
     Returns ``(f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide,
     released)``: force on i [k_n d] (j gets the opposite), its tangential component
     (torques are ``-(r - delta/2) f_t`` on each disc), the overlap [d], the new spring
@@ -147,11 +150,11 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
     ct = 0.0
     s_old = xi_p
     if bonded:
-        fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi_p, L0_p, k_n, eta_n, k_t, eta_t,
-                                     inv_F0_n, inv_F0_t, spring_only, hist_dt)
+        fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi_p, L0_p, k_n, eta_n_bond, k_t,
+                                     eta_t_bond, inv_F0_n, inv_F0_t, spring_only, hist_dt)
         if cn + ct < 1.0:
             return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, s, False, 0.0, 0.0,
-                    eta_n * v_n * v_n, eta_t * v_t * v_t, 0.0, 0.0)
+                    eta_n_bond * v_n * v_n, eta_t_bond * v_t * v_t, 0.0, 0.0)
         stretch = L0_p - r
         released = 0.5 * (k_n * stretch * stretch + k_t * s * s)
         if delta > 0.0:
@@ -202,17 +205,18 @@ def _one_pair(ki0, ki1, ki2, ki3, ki4, ki5, ki6, ki7, kj0, kj1, kj2, kj3, kj4, k
     """``pair_force`` of a pair from the discs' ``kin`` rows ``ki*``, ``kj*`` (the columns
     of ``pair_forces``' ``kin``) under the boundary ``image = (sheared, lx, ly, offset,
     jump)`` (``min_image_le``), with ``law = (k_n, eta_n, k_t, eta_t, mu, inv_F0_n,
-    inv_F0_t, spring_only, dt, hist_dt)``; returns ``(dx, dy)`` [d] and then
+    inv_F0_t, spring_only, dt, hist_dt, eta_n_bond, eta_t_bond)``; returns ``(dx, dy)`` [d] and then
     ``pair_force``'s tuple. (Tuples keep the call under the 30 arguments beyond which
     Python passes them as ``*args``, which numba cannot inline.)"""
     sheared, lx, ly, offset, jump = image
-    k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt = law
+    (k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, eta_n_b,
+     eta_t_b) = law
     dx, dy, dvx = min_image_le(ki0 - kj0, ki1 - kj1, sheared, lx, ly, offset, jump)
     f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide, released = pair_force(
         dx, dy, ki2 - kj2 + dvx, ki3 - kj3, ki4 - kj4 + dvx, ki5 - kj5,
         ki6 + kj6, ki7 + kj7,  # spins at mid-step
         rad_i, rad_j, bonded, xi_p, L0_p, k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t,
-        spring_only, dt, hist_dt)
+        spring_only, dt, hist_dt, eta_n_b, eta_t_b)
     return (dx, dy, f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide,
             released)
 
@@ -276,7 +280,8 @@ def bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, 
 @njit(parallel=prange_only(), cache=True, fastmath=_FAST)
 def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
                 k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
-                fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger):
+                fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger,
+                bond_damping):
     """Forces of every listed pair (``pair_force``), summed onto the discs.
 
     Inputs: ``kin`` (N, 8), one row per disc (one cache line): position x, y [d] at time
@@ -289,9 +294,10 @@ def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
     it breaks here) and ``L0`` (rest length [d]); ``bonds``: the pairs in the kernel's
     order with two buffers (``PairList.bond_index``, ``neighbours.index_pairs``).
     Parameters in reduced units; ``spring_only`` 1 to test eq. 1 on the spring forces
-    alone; ``dt`` the step [sqrt(m/k_n)] (window of the contact average), ``hist_dt`` the
-    time over which the tangential springs grow in this call (dt in a step, 0 for a force
-    evaluation only).
+    alone; ``bond_damping`` 1 for the dashpots on intact bonds too, 0 for springs alone
+    there (contacts keep theirs); ``dt`` the step [sqrt(m/k_n)] (window of the contact
+    average), ``hist_dt`` the time over which the tangential springs grow in this call (dt
+    in a step, 0 for a force evaluation only).
 
     The pairs of the bond graph first go through ``bond_pass`` (vectorised, as if
     intact); then each block deposits its intact bonds that hold, and sends the rest
@@ -321,10 +327,13 @@ def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
     sheared = box[0] == LEES_EDWARDS
     lx, ly, offset, jump = box[1], box[2], box[3], box[4]
     bond_i, bond_j, bond_p, bond_blk, other_i, other_p, other_blk, bond_out, deferred = bonds
-    bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, inv_F0_n,
-              inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump, bond_out)
+    eta_n_bond = eta_n * bond_damping
+    eta_t_bond = eta_t * bond_damping
+    bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n_bond, k_t, eta_t_bond,
+              inv_F0_n, inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump, bond_out)
     image = (sheared, lx, ly, offset, jump)
-    law = (k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt)
+    law = (k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt,
+           eta_n_bond, eta_t_bond)
     for blk in prange(n_blocks):
         lo = blocks[blk]
         end = blocks[blk + 1]

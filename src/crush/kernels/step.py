@@ -10,7 +10,7 @@ pair index, into a log whose capacity is the number of bonds (a bond breaks once
 import numpy as np
 from numba import njit
 
-from ..params import ETA_N, ETA_T, F0_N, F0_T, K_N, K_T, MU
+from ..params import BOND_DAMPING, ETA_N, ETA_T, F0_N, F0_T, K_N, K_T, MU
 from .forces import BROKEN_NOW, INTACT, NO_BOND, pair_forces
 from .geometry import LEES_EDWARDS
 from .integrate import gather_kick_drift, kick_drift
@@ -39,7 +39,8 @@ def _forces(t, discs, pairs, log, box, law, spring_only, dt, hist_dt, overlap_li
         kin, rad, blocks, pair_j, xi, bond, L0, bonds,
         law[K_N], law[ETA_N], law[K_T], law[ETA_T], law[MU], law[F0_N], law[F0_T],
         spring_only, dt, hist_dt, box,
-        fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger)
+        fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger,
+        law[BOND_DAMPING])
     if n_broken > 0:
         k = log_n[0]
         for i in range(row_ptr.size - 1):

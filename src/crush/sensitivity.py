@@ -1,0 +1,175 @@
+"""How much each choice the paper leaves open moves its two findings (docs/model.md,
+section 8): the collision threshold of Fig. 3 and the flat, rate-independent shear stress
+of Fig. 6.
+
+A variant is the project's configuration with a few keys changed (config section
+``sensitivity.variants``: physics, packing, collision or shear keys, the schema's own, and
+``control``, what the shear holds: volume or pressure, by default the first of
+shear.controls), run on the same seeds as the default. Per variant:
+
+* **collisions** (when the variant touches physics, packing or collision keys, and the
+  default): V_c with its error, the largest local slope d ln f / d ln V with its error
+  and the slope ratio above/below V_c (the sharpness of the rise), from
+  ``crush.analysis.threshold`` over the variant's speed grid at b = sensitivity.b;
+* **shear** (when the variant touches physics, packing or shear keys, and the default):
+  for every rate the mean shear stress tau over the last third of the strain and over
+  strain 0.2-1, with block errors averaged over the samples; the **flatness**, their ratio
+  (1 for a stress that stays where it was at strain 1, as the paper reports; < 1 for a
+  stress that falls); the **rate spread**, tau of the fastest over tau of the slowest rate
+  over the last third (1: rate independent); and the broken fraction of the slowest rate
+  at the end.
+"""
+
+import copy
+
+import numpy as np
+import pandas as pd
+
+from .analysis import collision_table, threshold
+from .config import ConfigError, check
+from .observables import block_mean
+
+#: the sections a variant may change (and its shear control), and the experiments each
+#: change reaches
+SECTIONS = {"physics": ("collision", "shear"), "packing": ("collision", "shear"),
+            "collision": ("collision",), "shear": ("shear",), "control": ("shear",)}
+
+#: the strain window of the early stress [1] (after the start's transient)
+EARLY_STRAIN = (0.2, 1.0)
+
+UNITS = {"variant": "1", "changes": "1", "N_collision": "1", "n_collision_runs": "1",
+         "V_c": "d sqrt(k_n/m)", "V_c_err": "d sqrt(k_n/m)", "break_detected": "1",
+         "max_local_slope": "1", "max_local_slope_err": "1", "slope_ratio": "1",
+         "slope_ratio_err": "1", "N_shear": "1", "control": "1", "strain_end": "1",
+         "n_shear_samples": "1", "flatness_fast": "1", "flatness_fast_err": "1",
+         "flatness_slow": "1", "flatness_slow_err": "1", "rate_spread": "1",
+         "rate_spread_err": "1", "broken_fraction_slow": "1", "tau_late_fast": "k_n",
+         "tau_late_slow": "k_n", "mu_late_slow": "1"}
+
+
+def experiments(overrides):
+    """The experiments (``collision``, ``shear``) a variant's ``overrides`` reach; the
+    default (no override) reaches both."""
+    bad = set(overrides) - set(SECTIONS)
+    if bad:
+        raise ValueError(f"a sensitivity variant may change only {sorted(SECTIONS)}, "
+                         f"not {sorted(bad)}")
+    if not overrides:
+        return ("collision", "shear")
+    return tuple(e for e in ("collision", "shear")
+                 if any(e in SECTIONS[k] for k in overrides))
+
+
+def variant_config(config, name, overrides):
+    """The configuration of variant ``name``: a copy of ``config`` with the keys of
+    ``overrides`` changed, validated by the schema, and the variant's shear control (the
+    override's, else the first of shear.controls). Returns ``(config, control)``."""
+    experiments(overrides)
+    cfg = copy.deepcopy(config)
+    for section, keys in overrides.items():
+        if section != "control":
+            cfg[section].update(copy.deepcopy(keys))
+    try:
+        check(cfg)
+    except ConfigError as err:
+        raise ConfigError(f"sensitivity variant {name!r}: {err}") from None
+    return cfg, overrides.get("control", cfg["shear"]["controls"][0])
+
+
+def describe(overrides):
+    """The variant's changes as ``section.key = value`` text ("-" for the default)."""
+    parts = [f"control = {keys}" if sec == "control" else
+             "; ".join(f"{sec}.{k} = {v}" for k, v in keys.items())
+             for sec, keys in overrides.items()]
+    return "; ".join(parts) or "-"
+
+
+def window_mean(ds, name, lo, hi):
+    """Block mean and error of ``ds[name]`` over lo <= strain <= hi."""
+    s = ds.strain.values
+    return block_mean(ds[name].values[(s >= lo) & (s <= hi)])
+
+
+def sample_mean(pairs):
+    """Mean of (value, error) pairs over independent samples, with the error of the mean
+    of the per-sample means: their own errors combined, or their scatter if larger."""
+    v, e = np.array(pairs, dtype=np.float64).T
+    own = np.sqrt(np.sum(e**2)) / v.size
+    scatter = np.std(v, ddof=1) / np.sqrt(v.size) if v.size > 1 else 0.0
+    return float(v.mean()), float(max(own, scatter))
+
+
+def ratio(a, b):
+    """a/b of two (value, error) pairs, errors propagated to first order."""
+    r = a[0] / b[0]
+    return r, abs(r) * float(np.hypot(a[1] / a[0], b[1] / b[0]))
+
+
+def shear_summary(runs_by_rate):
+    """Flatness per rate, rate spread and the slowest rate's breakage (module docstring)
+    of one variant's shear runs ``{log10 rate: [datasets]}``."""
+    rates = sorted(runs_by_rate)
+    strain_end = min(float(ds.strain[-1]) for runs in runs_by_rate.values() for ds in runs)
+    late = (2.0 * strain_end / 3.0, strain_end)
+    if strain_end < EARLY_STRAIN[1] * 1.5:
+        raise ValueError(f"the shear runs end at strain {strain_end:g}: the flatness needs "
+                         f"a last third beyond strain {EARLY_STRAIN[1]:g}")
+    out = {"strain_end": strain_end}
+    taus = {}
+    for lg in rates:
+        runs = runs_by_rate[lg]
+        early = sample_mean([window_mean(ds, "shear_stress", *EARLY_STRAIN) for ds in runs])
+        tau = sample_mean([window_mean(ds, "shear_stress", *late) for ds in runs])
+        taus[lg] = tau
+        out[lg] = ratio(tau, early)
+    slow, fast = rates[0], rates[-1]
+    out["rate_spread"] = ratio(taus[fast], taus[slow])
+    out["tau_late_fast"], out["tau_late_slow"] = taus[fast][0], taus[slow][0]
+    out["mu_late_slow"] = sample_mean([window_mean(ds, "mu", *late)
+                                       for ds in runs_by_rate[slow]])[0]
+    out["broken_fraction_slow"] = float(np.mean(
+        [1.0 - float(ds.n_bond[-1]) / float(ds.n_bond[0]) for ds in runs_by_rate[slow]]))
+    out["n_samples"] = min(len(runs) for runs in runs_by_rate.values())
+    out["control"] = str(runs_by_rate[slow][0].control.values)
+    out["N"] = int(runs_by_rate[slow][0].N)
+    out["fast"], out["slow"] = fast, slow
+    return out
+
+
+def variant_row(name, overrides, collision_paths, shear_runs, u):
+    """One row of the sensitivity table (``UNITS``); NaN where the variant does not reach
+    an experiment."""
+    nan = float("nan")
+    row = {"variant": name, "changes": describe(overrides), "N_collision": 0,
+           "n_collision_runs": len(collision_paths), "V_c": nan, "V_c_err": nan,
+           "break_detected": 0, "max_local_slope": nan, "max_local_slope_err": nan,
+           "slope_ratio": nan, "slope_ratio_err": nan, "N_shear": 0, "control": "",
+           "strain_end": nan, "n_shear_samples": 0, "flatness_fast": nan,
+           "flatness_fast_err": nan, "flatness_slow": nan, "flatness_slow_err": nan,
+           "rate_spread": nan, "rate_spread_err": nan, "broken_fraction_slow": nan,
+           "tau_late_fast": nan, "tau_late_slow": nan, "mu_late_slow": nan}
+    if collision_paths:
+        th = threshold(collision_table(collision_paths), u).iloc[0]
+        row.update(N_collision=int(th.N), V_c=float(th.V_c), V_c_err=float(th.V_c_err),
+                   break_detected=int(th.break_detected),
+                   max_local_slope=float(th.max_local_slope),
+                   max_local_slope_err=float(th.max_local_slope_err),
+                   slope_ratio=float(th.slope_ratio), slope_ratio_err=float(th.slope_ratio_err))
+    if shear_runs:
+        sh = shear_summary(shear_runs)
+        row.update(N_shear=sh["N"], control=sh["control"], strain_end=sh["strain_end"],
+                   n_shear_samples=sh["n_samples"],
+                   flatness_fast=sh[sh["fast"]][0], flatness_fast_err=sh[sh["fast"]][1],
+                   flatness_slow=sh[sh["slow"]][0], flatness_slow_err=sh[sh["slow"]][1],
+                   rate_spread=sh["rate_spread"][0], rate_spread_err=sh["rate_spread"][1],
+                   broken_fraction_slow=sh["broken_fraction_slow"],
+                   tau_late_fast=sh["tau_late_fast"], tau_late_slow=sh["tau_late_slow"],
+                   mu_late_slow=sh["mu_late_slow"])
+    return row
+
+
+def sensitivity_table(rows):
+    """The table of ``variant_row``s, the default first, columns in ``UNITS`` order."""
+    table = pd.DataFrame(rows)[list(UNITS)]
+    order = np.argsort(table["variant"].ne("default").to_numpy(), kind="stable")
+    return table.iloc[order].reset_index(drop=True)

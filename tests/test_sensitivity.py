@@ -1,0 +1,92 @@
+"""The sensitivity study's definitions (crush.sensitivity): which experiments a variant
+reaches, its configuration, and the shear's flatness and rate spread on series whose
+answers are known."""
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from crush import sensitivity as S
+from crush.config import ConfigError, check
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+
+
+def default_config():
+    return check(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()))
+
+
+def test_a_variant_reaches_the_experiments_its_keys_act_in():
+    assert S.experiments({}) == ("collision", "shear")
+    assert S.experiments({"physics": {"spring_only": True}}) == ("collision", "shear")
+    assert S.experiments({"collision": {"dt": 0.02}}) == ("collision",)
+    assert S.experiments({"control": "pressure"}) == ("shear",)
+    assert S.experiments({"shear": {"pressure": 2e-5}, "control": "pressure"}) == ("shear",)
+    with pytest.raises(ValueError, match="fig6"):
+        S.experiments({"fig6": {}})
+
+
+def test_variant_config_changes_only_its_keys_and_is_validated():
+    cfg = default_config()
+    v, control = S.variant_config(cfg, "x", {"physics": {"bond_dashpots": False},
+                                             "control": "pressure"})
+    assert v["physics"]["bond_dashpots"] is False and cfg["physics"]["bond_dashpots"] is True
+    assert v["physics"]["k_n"] == cfg["physics"]["k_n"] and control == "pressure"
+    assert S.variant_config(cfg, "d", {})[1] == cfg["shear"]["controls"][0]
+    with pytest.raises(ConfigError, match="(?s)variant .bad.*physics.bogus"):
+        S.variant_config(cfg, "bad", {"physics": {"bogus": 1}})
+    with pytest.raises(ConfigError, match="variant 'slow'"):
+        S.variant_config(cfg, "slow", {"collision": {"dt": 0.2}})  # beyond the stable step
+    assert S.describe({"physics": {"spring_only": True}, "control": "pressure"}) == \
+        "physics.spring_only = True; control = pressure"
+    assert S.describe({}) == "-"
+
+
+def _run(strain, tau, n_bond=(100, 90), rate_log10=-3.0, control="volume", noise=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    tau = tau + noise * rng.normal(size=strain.size)
+    return xr.Dataset({"strain": ("t", strain), "shear_stress": ("t", tau),
+                       "mu": ("t", tau / 1e-4), "n_bond": ("t", np.linspace(*n_bond, strain.size)),
+                       "control": ((), control), "N": ((), 200)},
+                      attrs={"rate_log10": rate_log10})
+
+
+STRAIN = np.arange(0, 3.0001, 0.005)
+
+
+def test_flatness_of_a_flat_stress_after_a_start_transient_is_one():
+    """A stress that overshoots at the start (strain < 0.2) and then stays at 1e-4: the
+    flatness is 1 within its error; the overshoot, which a window from strain 0 would
+    count, does not enter."""
+    tau = 1e-4 * (1 + 4 * np.exp(-STRAIN / 0.03))
+    runs = {-3.0: [_run(STRAIN, tau, noise=1e-6, seed=k) for k in range(2)],
+            -2.0: [_run(STRAIN, 2 * tau, noise=1e-6, seed=5 + k, rate_log10=-2.0)
+                   for k in range(2)]}
+    out = S.shear_summary(runs)
+    value, err = out[-3.0]
+    assert abs(value - 1) < 3 * err + 1e-3 and err < 0.01
+    assert out["rate_spread"][0] == pytest.approx(2.0, rel=0.01)
+    assert out["broken_fraction_slow"] == pytest.approx(0.1)
+    assert out["fast"] == -2.0 and out["slow"] == -3.0 and out["strain_end"] == 3.0
+
+
+def test_flatness_of_a_stress_that_halves():
+    """tau falls linearly from 1e-4 at strain 0.6 (mid early window) to 0.5e-4 at 2.5
+    (mid last third): flatness 0.5."""
+    tau = 1e-4 * (1 - 0.5 * (STRAIN - 0.6) / 1.9)
+    runs = {-3.0: [_run(STRAIN, tau)], -2.0: [_run(STRAIN, tau, rate_log10=-2.0)]}
+    assert S.shear_summary(runs)[-3.0][0] == pytest.approx(0.5, rel=1e-6)
+
+
+def test_sample_error_is_the_scatter_when_samples_disagree():
+    value, err = S.sample_mean([(1.0, 0.01), (2.0, 0.01)])
+    assert value == 1.5 and err == pytest.approx(0.5)
+    assert S.sample_mean([(1.0, 0.1), (1.0, 0.1)])[1] == pytest.approx(0.1 / np.sqrt(2))
+
+
+def test_runs_too_short_for_a_last_third_are_rejected():
+    short = np.arange(0, 1.2, 0.005)
+    with pytest.raises(ValueError, match="last third"):
+        S.shear_summary({-3.0: [_run(short, 1e-4 + 0 * short)],
+                         -2.0: [_run(short, 1e-4 + 0 * short, rate_log10=-2.0)]})
