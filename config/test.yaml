@@ -90,7 +90,7 @@ sensitivity:        # the target `sensitivity` at the test's size: two variants 
   V: [0.01, 0.02, 0.03, 0.05, 0.08]
   shear_N: 160
   shear_samples: 1
-  rates_log10: [-2.0, -2.5]
+  rates_log10: [-2.5, -3.0]
   strain_end: 1.5
   variants:
     default: {}

@@ -58,6 +58,27 @@ def test_box_strain_rate_follows_the_pressure_error():
         Barostat(1e-3, 50.0, 1e-3, 1e-2, 10, component="xx")
 
 
+def test_rescale_scales_the_centre_where_it_lies_in_the_box():
+    """A bonded pair whose first disc lies just below the top and whose centre of mass
+    lies just above the bottom (in the first disc's frame: above the top): the centre, at
+    y = 0.3 in the box, moves to 0.33 when L_y grows by 10 %, not by the growth of the
+    box (a naive affine move in the first disc's frame would shift it by 0.1 L_y)."""
+    lx, ly = 10.0, 8.0
+    box = make_box(LEES_EDWARDS, lx, ly, 2.0, 0.0)
+    # disc 0 at (5, 7.9); disc 1's image above at (5, 8.7): stored at (5 - 2, 0.7)
+    x, y = np.array([5.0, 5.0 - 2.0]), np.array([7.9, 0.7])
+    discs = Discs.make(x, y, [0.8, 0.8], body=[0, 0])
+    sim = Simulation(discs, LAW, 0.04, box=box, bonds=(np.array([0]), np.array([1]),
+                                                       np.array([0.8])))
+    rescale_box(sim, np.zeros(2, np.int64), lx, 1.1 * ly)
+    s = sim.discs
+    # the pair stays rigid and straddles the boundary with its centre at 0.33
+    sep = min_image_array(s.x[:1] - s.x[1:], s.y[:1] - s.y[1:], sim.box)
+    np.testing.assert_allclose(np.ravel(sep), [0.0, -0.8], atol=1e-12)
+    centre = 0.5 * ((s.y[0] - sim.box[2]) + s.y[1])
+    assert centre == pytest.approx(0.33, rel=1e-12)
+
+
 def test_rescale_moves_fragments_rigidly_across_the_sheared_boundary():
     """A bonded pair straddling the sheared boundary (image offset 3.1, jump 0.05) and
     loose discs: after the box height grows by 10 % the pair keeps its separation and its

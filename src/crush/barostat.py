@@ -70,17 +70,19 @@ def rescale_box(sim, labels, lx_new, ly_new, rate=0.0):
     mass = np.bincount(labels, weights=s.m, minlength=n_frag)
     cx = (np.bincount(labels, weights=s.m * ux, minlength=n_frag) / mass)[labels]
     cy = (np.bincount(labels, weights=s.m * uy, minlength=n_frag) / mass)[labels]
-    centre_image = np.floor(cy / ly)  # scaling keeps it: c_y / L_y does not change
-    # velocities in the frame of the image of the box that holds the fragment's centre
-    vx = s.vx + (image - centre_image) * box[4]
-    ux = ux + (lx_new / lx - 1.0) * cx
+    # move each fragment to the image of the box that holds its centre of mass, whose
+    # coordinates and velocities are the ones the box scales
+    centre = np.floor(cy / ly)
+    ux, uy, cx, cy = ux - centre * offset, uy - centre * ly, cx - centre * offset, cy - centre * ly
+    vx = s.vx + (image - centre) * box[4]
+    ux = ux + (lx_new / lx - 1.0) * (cx - np.floor(cx / lx) * lx)
     uy = uy + (ly_new / ly - 1.0) * cy
     box[1], box[2], box[4] = lx_new, ly_new, rate * ly_new
     wrap = np.floor(uy / ly_new)
     s.y[:] = uy - wrap * ly_new
     x = ux - wrap * offset
     s.x[:] = x - np.floor(x / lx_new) * lx_new
-    s.vx[:] = vx - (wrap - centre_image) * box[4]
+    s.vx[:] = vx - wrap * box[4]
 
 
 def box_strain_rate(P, P_target, modulus, tau, rate_max):
