@@ -90,3 +90,32 @@ def test_runs_too_short_for_a_last_third_are_rejected():
     with pytest.raises(ValueError, match="last third"):
         S.shear_summary({-3.0: [_run(short, 1e-4 + 0 * short)],
                          -2.0: [_run(short, 1e-4 + 0 * short, rate_log10=-2.0)]})
+
+
+def test_figure_draws_every_variant_and_leaves_out_what_a_variant_does_not_reach():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import pandas as pd
+
+    from crush.figures import fig_sensitivity
+
+    rows = []
+    for name, coll, shear in (("default", True, True), ("collisions_only", True, False),
+                              ("shear_only", False, True)):
+        row = {k: np.nan for k in S.UNITS}
+        row.update(variant=name, changes="-", control="volume")
+        if coll:
+            row.update(V_c=0.01, V_c_err=0.002, slope_ratio=0.4, slope_ratio_err=0.1,
+                       max_local_slope=2.0, max_local_slope_err=0.3)
+        if shear:
+            row.update(flatness_fast=0.6, flatness_fast_err=0.05, flatness_slow=0.9,
+                       flatness_slow_err=0.1, rate_spread=3.0, rate_spread_err=0.4,
+                       broken_fraction_slow=0.05)
+        rows.append(row)
+    fig = fig_sensitivity(pd.DataFrame(rows))
+    v_c_panel, flat_panel = fig.axes[0], fig.axes[3]
+    assert [t.get_text() for t in v_c_panel.get_yticklabels()] == \
+        ["default", "collisions_only", "shear_only"]
+    points = lambda ax: ax.lines[0].get_xydata()  # noqa: E731
+    assert len(points(v_c_panel)) == 2 and len(points(flat_panel)) == 2

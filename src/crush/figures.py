@@ -540,7 +540,7 @@ def fig6(runs_by_rate, smooth_strain):
     ax_i.set_yscale("log")
     ax_i.set_xlabel("strain gamma_dot t [1]")
     ax_i.set_ylabel("inertial number I = gamma_dot D sqrt(rho / P) [1]")
-    ax_i.set_title("I against strain (quasi-static: I << 1e-2)", fontsize=9)
+    ax_i.set_title("I against strain (quasi-static below 1e-3)", fontsize=9)
     fig.tight_layout()
     return fig
 
