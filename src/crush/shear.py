@@ -4,24 +4,27 @@ Setup (``setup``): M bonded particles from the factory, each turned by a random 
 placed at random in a periodic square box at the macroscopic fraction ``phi_quench`` =
 0.80 (the particles' circles at random centres, their overlaps removed by a FIRE quench as
 soft discs: disordered, where a slow stepwise compression of these equal circles
-crystallises them), then compressed to the macroscopic area fraction
-``phi_M = sum(pi D^2/4) / L^2`` with the dynamics running: every few steps the
-box shrinks by a small factor and every particle is moved rigidly with its centre of mass
-(the particles are never strained by the box), at a rate set by the speed at which
-neighbouring centres approach (``compress_speed``, well below the breakage threshold
-V_c ~ 1e-2). The box is then held fixed for ``settle_time`` and the velocities are set to
-zero; the tangential springs of bonds and contacts are kept with the state, so that a run
-starts from the forces the setup ended with. Bonds can break where particles press on
-each other; the setup reports how many did.
+crystallises them), then compressed with the dynamics running: every few steps the box
+shrinks by a small factor and every fragment is moved rigidly with its centre of mass
+(``crush.barostat.rescale_box``: the particles are never strained by the box), at a rate
+set by the speed at which neighbouring centres approach (``compress_speed``, well below
+the breakage threshold V_c ~ 1e-2), until the pressure reaches its target; an isotropic
+barostat then holds it while the system settles until at rest (``_settle``), and the
+velocities are set to zero. (Or, with ``phi_M``: compressed to that macroscopic fraction
+``sum(pi D^2/4) / L^2`` and held for ``settle_time``.) The tangential springs of bonds and
+contacts are kept with the state, so that a run starts from the forces the setup ended
+with. Bonds can break where particles press on each other; the setup reports how many did.
 
 Run (``run_shear``): the particles start with their centres of mass on the linear profile
 ``v_x = gamma_dot (y - L/2)`` (each particle moves rigidly: a velocity gradient inside a
 particle would load its bonds through the dashpots); the image offset and velocity jump
-follow Lees & Edwards. Time series every ``sample_strain``: strain, P_xy, P = (P_xx +
-P_yy)/2 (pressure tensor, compression positive; under this shear P_xy < 0 and the shear
-stress is -P_xy), kinetic energy relative to the profile, N_bond, number mean fragment
-size <k> and mass-weighted <k>_m; snapshots at given strains; the fragment size
-distribution at the end.
+follow Lees & Edwards. The box holds its volume, or (``barostat``) its height follows the
+normal stress P_yy. Time series every ``sample_strain`` (``observe``): strain, the
+pressure tensor's P_xy, P_yx, P_yy and P = (P_xx + P_yy)/2 (compression positive; under
+this shear P_xy < 0), the shear stress tau = -(P_xy + P_yx)/2, mu = tau/P, the inertial
+number, the box height, the kinetic energy relative to the profile, N_bond, the mean
+fragment sizes (number mean over all fragments and over those of bonded discs,
+mass-weighted); snapshots at given strains; the fragment size distribution at the end.
 """
 
 import os
