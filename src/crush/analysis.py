@@ -568,8 +568,8 @@ WHOLE_FRACTION = 0.9
 def shear_row(ds: xr.Dataset):
     """The scalars of one shear run (``crush.shear.run_shear``) as a dict. Stress means
     are over the second half of the run in strain; shear stress = -(P_xy + P_yx)/2, the
-    symmetric part (P compression positive); mu = shear stress / P and the inertial
-    number I are means over the same samples (I of the mean P). How each particle broke
+    symmetric part (P compression positive); mu is the ratio of those means of the shear
+    stress and P, and the inertial number I that of the mean P. How each particle broke
     is read from the last snapshot (at strain
     ``pieces_strain``): the mass fraction of its largest piece (``largest_piece_*``: the
     least, the median and the most over the particles) and the number of particles whose
@@ -579,7 +579,8 @@ def shear_row(ds: xr.Dataset):
                                     disc_mass(ds.diameter.values), ds.body.values)
     tau, tau_err = block_mean(ds.shear_stress.values[late])
     p, p_err = block_mean(ds.P.values[late])
-    mu, mu_err = block_mean(ds.shear_stress.values[late] / ds.P.values[late])
+    mu = tau / p  # of the means: a sample's P can be ~0 or negative (bonds in tension)
+    mu_err = abs(mu) * float(np.hypot(tau_err / tau, p_err / p))
     n0, n1 = int(ds.n_bond[0]), int(ds.n_bond[-1])
     L_y = float(ds.L_y[-1])
     return {"N": int(ds.N), "M": int(ds.n_particles), "control": str(ds.control.values),

@@ -582,9 +582,13 @@ def fig_sensitivity(table):
         ax.set_yticklabels(names, fontsize=8)
         ax.set_xlabel(label, fontsize=8)
         ax.tick_params(axis="x", labelsize=8)
+        ax.ticklabel_format(axis="x", useOffset=False)
+        lo, hi = ax.get_xlim()
+        if hi - lo < 1e-9 * max(abs(hi), 1e-300):  # all equal: a visible range around them
+            ax.set_xlim(lo * 0.9, hi * 1.1)
     axes.flat[-1].axis("off")
-    axes.flat[-1].text(0.0, 0.5, "grey: the default within its error\n"
-                       "red dashed: the paper's reading (flat, rate independent)",
+    axes.flat[-1].text(0.0, 0.5, "grey: the default\nwithin its error\n\n"
+                       "red dashed: the paper's\nreading (flat stress,\nrate independent)",
                        fontsize=9, va="center")
     fig.suptitle("Sensitivity of the threshold (Fig. 3) and of the shear stress (Fig. 6) "
                  "to the choices the paper leaves open", fontsize=10)

@@ -125,8 +125,8 @@ def shear_summary(runs_by_rate):
     slow, fast = rates[0], rates[-1]
     out["rate_spread"] = ratio(taus[fast], taus[slow])
     out["tau_late_fast"], out["tau_late_slow"] = taus[fast][0], taus[slow][0]
-    out["mu_late_slow"] = sample_mean([window_mean(ds, "mu", *late)
-                                       for ds in runs_by_rate[slow]])[0]
+    P_slow = sample_mean([window_mean(ds, "P", *late) for ds in runs_by_rate[slow]])
+    out["mu_late_slow"] = taus[slow][0] / P_slow[0]  # of the means (a sample's P can be ~0)
     out["broken_fraction_slow"] = float(np.mean(
         [1.0 - float(ds.n_bond[-1]) / float(ds.n_bond[0]) for ds in runs_by_rate[slow]]))
     out["n_samples"] = min(len(runs) for runs in runs_by_rate.values())
