@@ -47,7 +47,8 @@ def _run(strain, tau, n_bond=(100, 90), rate_log10=-3.0, control="volume", noise
     rng = np.random.default_rng(seed)
     tau = tau + noise * rng.normal(size=strain.size)
     return xr.Dataset({"strain": ("t", strain), "shear_stress": ("t", tau),
-                       "P": ("t", 0 * tau + 1e-4), "n_bond": ("t", np.linspace(*n_bond, strain.size)),
+                       "P": ("t", 0 * tau + 1e-4),
+                       "n_bond": ("t", np.linspace(*n_bond, strain.size)),
                        "control": ((), control), "N": ((), 200)},
                       attrs={"rate_log10": rate_log10})
 
