@@ -359,7 +359,7 @@ def run_shear_workload(args, limits):
     if args.breakdown:
         numba.set_num_threads(BREAKDOWN_THREADS)
         sim, builds_per_step = shear_simulation(start, rate, timed[0][1])
-        parts = kernel_breakdown(sim, builds_per_step, lambda s: observe(s, side, rate), every)
+        parts = kernel_breakdown(sim, builds_per_step, lambda s: observe(s, rate), every)
         print_breakdown(f"shear M = {m}, N = {n}", sim, parts, limits,
                         _whole_ns(rates, args.threads))
     return rates

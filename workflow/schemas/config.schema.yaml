@@ -601,13 +601,14 @@ properties:
           spring_only: {physics: {spring_only: true}}
           bond_springs: {physics: {bond_dashpots: false}}
           rest_contact: {packing: {rest_length: contact}}
-          dt_0.02: {collision: {dt: 0.02}, shear: {dt: 0.02}}
+          dt_0.02: {collision: {dt: 0.02}}
           pressure: {control: pressure}
-          pressure_2e-5: {control: pressure, shear: {pressure: 2.0e-5}}
         description: >
           name -> changes: keys of the physics, packing, collision and shear sections (as
           in this file) and control (volume or pressure, the shear's; default the first
-          of shear.controls). `default` (no change) is the reference of the others.
+          of shear.controls). `default` (no change) is the reference of the others. More
+          in the same form, e.g. `pressure_2e-5: {control: pressure, shear: {pressure:
+          2.0e-5}}` (the target pressure) or `{shear: {dt: 0.02}}` (the shear's step)
         propertyNames:
           pattern: "^[A-Za-z0-9_.+-]+$"
         additionalProperties:
