@@ -347,7 +347,7 @@ def run_shear_workload(args, limits):
     m, n, rate = args.shear_M, args.shear_N, 10.0**args.shear_rate_log10
     every = shear_sample_every(rate)
     start = bench_shear_setup(m, n, args.cache)
-    discs, side = start[0], start[3]
+    discs = start[0]
     print(f"# crush bench: shear (Lees-Edwards), M = {m} particles of N = {n}, phi_M = "
           f"{SHEAR_PHI_M}, gamma_dot = 10^{args.shear_rate_log10:g}, dt = {PRODUCTION_DT}, "
           f"observed every {SHEAR_SAMPLE_STRAIN} strain ({every} steps), {args.steps} steps")

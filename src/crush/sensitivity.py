@@ -139,15 +139,10 @@ def shear_summary(runs_by_rate):
 def variant_row(name, overrides, collision_paths, shear_runs, u):
     """One row of the sensitivity table (``UNITS``); NaN where the variant does not reach
     an experiment."""
-    nan = float("nan")
-    row = {"variant": name, "changes": describe(overrides), "N_collision": 0,
-           "n_collision_runs": len(collision_paths), "V_c": nan, "V_c_err": nan,
-           "break_detected": 0, "max_local_slope": nan, "max_local_slope_err": nan,
-           "slope_ratio": nan, "slope_ratio_err": nan, "N_shear": 0, "control": "",
-           "strain_end": nan, "n_shear_samples": 0, "flatness_fast": nan,
-           "flatness_fast_err": nan, "flatness_slow": nan, "flatness_slow_err": nan,
-           "rate_spread": nan, "rate_spread_err": nan, "broken_fraction_slow": nan,
-           "tau_late_fast": nan, "tau_late_slow": nan, "mu_late_slow": nan}
+    row = {k: float("nan") for k in UNITS}
+    row.update(variant=name, changes=describe(overrides), N_collision=0,
+               n_collision_runs=len(collision_paths), break_detected=0, N_shear=0,
+               control="", n_shear_samples=0)
     if collision_paths:
         th = threshold(collision_table(collision_paths), u).iloc[0]
         row.update(N_collision=int(th.N), V_c=float(th.V_c), V_c_err=float(th.V_c_err),
