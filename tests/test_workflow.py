@@ -427,9 +427,11 @@ def test_e2e_outputs_pass_the_cf_checker(e2e, tmp_path):
 
 
 def shear_grid(cfg):
+    """Every shear run: (N, control, rate, sample), Fig. 5's included."""
     sh, fig5 = cfg["shear"], cfg["fig5"]
-    runs = {(n, r, k) for n in sh["N"] for r in sh["rates_log10"] for k in range(sh["samples"])}
-    return runs | {(fig5["N"], fig5["rate_log10"], fig5["sample"])}
+    runs = {(n, c, r, k) for n in sh["N"] for c in sh["controls"] for r in sh["rates_log10"]
+            for k in range(sh["samples"])}
+    return runs | {(fig5["N"], fig5["control"], fig5["rate_log10"], fig5["sample"])}
 
 
 def shear_path(work, n, rate, sample, control="volume"):
