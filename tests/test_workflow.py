@@ -500,7 +500,7 @@ def test_e2e_shear_run_resumes_after_interruption(e2e, tmp_path):
     snakemake(work, "--unlock", "--configfile", "config/test.yaml", override)
     out = snakemake(work, "--cores", "2", target, "--configfile", "config/test.yaml", override)
     assert out.returncode == 0, out.stdout
-    log = (work / "results" / "logs" / "shear" / "runs" / f"N{n}_rate1e{rate:g}_s0.log")
+    log = (work / "results" / "logs" / "shear" / "runs" / f"N{n}_volume_rate1e{rate:g}_s0.log")
     assert "resuming from" in log.read_text()
     assert not ckpt.exists()
     resumed = xr.load_dataset(work / target, engine="netcdf4")
