@@ -29,6 +29,9 @@ def test_running_mean_is_centred_and_shrinks_at_the_ends():
     x = np.array([1.0, 2.0, 3.0, 4.0, 10.0])
     np.testing.assert_allclose(A.running_mean(x, 3), [1.5, 2.0, 3.0, 17 / 3, 7.0])
     np.testing.assert_allclose(A.running_mean(x, 1), x)
+    # a sample without a value leaves its windows, and only a window of none is NaN
+    gap = np.array([1.0, np.nan, 3.0, np.nan, np.nan, np.nan, 7.0])
+    np.testing.assert_allclose(A.running_mean(gap, 3), [1.0, 2.0, 3.0, 3.0, np.nan, 7.0, 7.0])
     # a linear series is its own centred mean away from the ends
     y = np.arange(20.0)
     np.testing.assert_allclose(A.running_mean(y, 5)[2:-2], y[2:-2])
@@ -113,3 +116,14 @@ def test_convergence_pairs_samples_across_time_steps():
     assert sorted(thresholds["dt"]) == [0.02, 0.04]
     with pytest.raises(ValueError, match="single time step"):
         convergence(pd.DataFrame(rows)[lambda t: t["dt"] == 0.02], u=5e-3)
+
+
+def test_shear_means_of_mu_skip_a_sample_without_pressure():
+    """Where one sample's mu is NaN (its P <= 0) the mean is the other sample's, and the
+    smoothed curve goes on past it."""
+    strain = np.arange(5) * 0.01
+    a = _run(strain, np.array([1.0, 2, 3, 4, 5]), np.arange(5.0))
+    b = _run(strain, np.array([3.0, 2, 1, 0, 1]), np.arange(5.0))
+    b["mu"].values[2] = np.nan
+    m = A.shear_means([a, b])
+    np.testing.assert_allclose(m.mu, [0.2, 0.2, 0.3, 0.2, 0.3])

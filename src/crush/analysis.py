@@ -619,13 +619,19 @@ def shear_table(paths):
 
 
 def running_mean(x, width):
-    """Centred running mean over ``width`` samples (odd; shrinking at the ends)."""
+    """Centred running mean over ``width`` samples (odd; shrinking at the ends) of the
+    finite samples in each window (NaN where a window holds none): a sample without a
+    value, such as mu where P <= 0, drops out of its windows instead of blanking them."""
     x = np.asarray(x, dtype=np.float64)
+    ok = np.isfinite(x)
     half = max(0, int(width) // 2)
-    c = np.concatenate([[0.0], np.cumsum(x)])
+    c = np.concatenate([[0.0], np.cumsum(np.where(ok, x, 0.0))])
+    n = np.concatenate([[0], np.cumsum(ok)])
     lo = np.maximum(np.arange(x.size) - half, 0)
     hi = np.minimum(np.arange(x.size) + half + 1, x.size)
-    return (c[hi] - c[lo]) / (hi - lo)
+    count = n[hi] - n[lo]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(count > 0, (c[hi] - c[lo]) / count, np.nan)
 
 
 def shear_means(runs, smooth_strain=0.0):
@@ -642,7 +648,13 @@ def shear_means(runs, smooth_strain=0.0):
             raise ValueError("shear_means: runs sampled at different strains")
 
     def mean(name, sign=1.0):
-        return sign * np.mean([ds[name].values[:n] for ds in runs], axis=0)
+        """Sample mean; mu and I (NaN where a sample's P <= 0) over the samples with one."""
+        values = np.array([ds[name].values[:n] for ds in runs])
+        ok = np.isfinite(values)
+        with np.errstate(invalid="ignore"):
+            return sign * np.where(ok.any(axis=0),
+                                   np.where(ok, values, 0.0).sum(axis=0) / ok.sum(axis=0),
+                                   np.nan)
 
     step = float(strain[1] - strain[0]) if n > 1 else 1.0
     width = round(smooth_strain / step) | 1
