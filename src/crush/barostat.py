@@ -9,9 +9,9 @@ wraps it: x shifted by the image offset, v_x by the velocity jump.
 
 Pressure control follows the measured normal stress: every ``every`` steps the box strain
 rate is ``(1/L) dL/dt = (P_meas - P_target) / (K tau_p)``, capped at ``rate_max``, with
-``K = k_n`` a stiffness scale of the packing (a packing of Hookean discs near jamming has a
-2D bulk modulus below k_n, so the pressure relaxes over a time a few times ``tau_p``; the
-measured relaxation is in docs/validation.md) and ``P_meas`` the pressure tensor of
+``K`` a stiffness scale of the packing (``shear.barostat_modulus``; the pressure relaxes
+over ``tau_p`` times the ratio of K to the packing's response dP/d(ln A), docs/model.md
+section 7) and ``P_meas`` (``measured_pressure``) from the pressure tensor of
 ``observables.stress_tensor``: P_yy with only L_y moving (plane shear at constant normal
 stress, as in da Cruz et al., PRE 72, 021309, 2005, and LAMMPS ``fix press/berendsen`` on
 y), or (P_xx + P_yy)/2 with both sides scaled (isotropic, the setup).
@@ -85,6 +85,15 @@ def rescale_box(sim, labels, lx_new, ly_new, rate=0.0):
     s.vx[:] = vx - wrap * box[4]
 
 
+def measured_pressure(sim, component, rate=0.0):
+    """The pressure a barostat of ``component`` controls, now [k_n]: P_yy (``"yy"``) or
+    (P_xx + P_yy)/2 (``"isotropic"``), kinetic part relative to the streaming profile of
+    ``rate`` [sqrt(k_n/m)] in ``sim``'s box."""
+    box = sim.box
+    p = stress_tensor(sim, box[1] * box[2], rate, box[2] / 2)
+    return p[1, 1] if component == "yy" else 0.5 * (p[0, 0] + p[1, 1])
+
+
 def box_strain_rate(P, P_target, modulus, tau, rate_max):
     """Berendsen box strain rate (1/L) dL/dt [sqrt(k_n/m)] for the measured pressure ``P``
     and its target ``P_target`` [k_n], stiffness scale ``modulus`` [k_n], relaxation time
@@ -99,7 +108,7 @@ class Barostat:
 
     ``P_target`` [k_n]; ``tau`` [sqrt(m/k_n)]; ``rate_max`` [sqrt(k_n/m)]: largest box
     strain rate; ``component``: ``"yy"`` or ``"isotropic"``; ``every``: steps between
-    two updates; ``modulus`` [k_n]: stiffness scale (the contact law's k_n)."""
+    two updates; ``modulus`` [k_n]: the stiffness scale K."""
 
     P_target: float
     tau: float
@@ -132,17 +141,10 @@ class Barostat:
         return cls(float(P_target), float(tau), float(rate_max), float(modulus), every,
                    component)
 
-    def measure(self, sim, rate=0.0):
-        """The controlled pressure now [k_n]: P_yy or (P_xx + P_yy)/2 relative to the
-        streaming profile of ``rate``."""
-        box = sim.box
-        p = stress_tensor(sim, box[1] * box[2], rate, box[2] / 2)
-        return p[1, 1] if self.component == "yy" else 0.5 * (p[0, 0] + p[1, 1])
-
     def update(self, sim, rate=0.0):
         """Move the box by one update interval toward the target; returns the pressure
         measured before the move [k_n]."""
-        P = self.measure(sim, rate)
+        P = measured_pressure(sim, self.component, rate)
         eps = box_strain_rate(P, self.P_target, self.modulus, self.tau, self.rate_max)
         scale = 1.0 + eps * self.every * sim.dt
         lx = sim.box[1] * (scale if self.component == "isotropic" else 1.0)

@@ -32,7 +32,7 @@ import time
 
 import numpy as np
 
-from .barostat import Barostat, FragmentLabels, rescale_box
+from .barostat import Barostat, FragmentLabels, measured_pressure, rescale_box
 from .datasets import shear_dataset
 from .engine import Discs, Simulation
 from .io import file_sha256, git_commit, read_checkpoint, write_checkpoint
@@ -128,12 +128,6 @@ def macroscopic_fraction(particles, side):
     return circles_area(particles) / side**2
 
 
-def _pressure(sim):
-    """(P_xx + P_yy)/2 [k_n] of a simulation at rest in its box (no streaming profile)."""
-    p = stress_tensor(sim, sim.box[1] * sim.box[2])
-    return 0.5 * (p[0, 0] + p[1, 1])
-
-
 def setup(particles, phi_M=None, seed=0, P_target=None, law=ContactLaw(), dt=PRODUCTION_DT,
           compress_speed=1e-3, settle_time=500.0, barostat_time=50.0, barostat_modulus=1e-2,
           settle_window=100.0,
@@ -192,7 +186,7 @@ def setup(particles, phi_M=None, seed=0, P_target=None, law=ContactLaw(), dt=PRO
         rescale_box(sim, labels(sim), new, new)
         sim.refresh()
         sim.run(every)
-        P = _pressure(sim)
+        P = measured_pressure(sim, "isotropic")
         if progress is not None:
             progress(macroscopic_fraction(particles, box[1]), sim.pairs.n_intact(), P)
         if P_target is not None and P >= P_target:
@@ -203,7 +197,7 @@ def setup(particles, phi_M=None, seed=0, P_target=None, law=ContactLaw(), dt=PRO
     t_compress = sim.t
     if P_target is None:
         sim.run(int(round(settle_time / dt)))
-        P_end, trace = _pressure(sim), np.zeros((0, 4))
+        P_end, trace = measured_pressure(sim, "isotropic"), np.zeros((0, 4))
     else:
         baro = Barostat.for_run(P_target, barostat_time, strain_rate, barostat_modulus, dt,
                                 "isotropic")

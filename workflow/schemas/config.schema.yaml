@@ -441,8 +441,9 @@ properties:
         exclusiveMinimum: 0
         default: 1.0e-2
         description: >
-          stiffness scale K of the pressure control [k_n], of the order of the measured
-          response of these packings to a change of area dP/d(ln A) (docs/validation.md)
+          stiffness scale K of the pressure control [k_n], of the order of the response of
+          these packings to a change of area dP/d(ln A) (docs/model.md, section 7: with
+          K = k_n the setup stayed at half its target pressure after 2e4 time units)
       settle_window:
         x-used-by: [shear_setup]
         type: number
