@@ -75,7 +75,7 @@ def test_every_shear_key_says_who_uses_it():
         "settle_tolerance", "rest_kinetic", "settle_max_time", "dt", "compress_speed"}
     assert set(C.keys_used_by(cfg, "shear", "shear_run")) == {
         "pressure", "barostat_time", "barostat_modulus", "dt", "strain_end", "sample_strain",
-        "snapshot_strains"}
+        "snapshot_strains", "ramp_strain"}
     assert C.keys_used_by(cfg, "shear", "shear_run")["dt"] == cfg["shear"]["dt"]
 
 
@@ -106,6 +106,7 @@ BAD_CONFIGS = [
     ({"shear": {"N": [99]}}, "shear.N[0]"),
     ({"shear": {"M": 1}}, "shear.M"),
     ({"shear": {"pressure": 0.0}}, "shear.pressure"),
+    ({"shear": {"ramp_strain": -0.1}}, "shear.ramp_strain"),
     ({"shear": {"controls": ["volume", "stress"]}}, "shear.controls[1]"),
     ({"fig5": {"control": "stress"}}, "fig5.control"),
     ({"shear": {"rates_log10": [-2.5, 0.0]}}, "shear.rates_log10[1]"),

@@ -139,17 +139,19 @@ def test_fragment_stats_by_hand():
     assert k_mass == pytest.approx((3.96 * 3 + 1.96) / 5.92, rel=1e-14)
 
 
-@pytest.mark.parametrize("control", ["volume", "pressure"])
-def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path, control):
+@pytest.mark.parametrize("control, ramp_strain",
+                         [("volume", 0.0), ("pressure", 0.0), ("volume", 0.04)])
+def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path, control, ramp_strain):
     """Interrupted after a checkpoint, then resumed from the file: the dataset is identical
     (bitwise) to the run that never stopped, snapshots included, bonds breaking, at fixed
-    volume and with the box following the pressure (updated every 5 steps)."""
+    volume, with the box following the pressure (updated every 5 steps), and interrupted
+    within a ramp of the rate (300 steps, the checkpoint at step 237)."""
     from crush.barostat import Barostat
 
     discs, bonds, springs, side, _ = system
     baro = None if control == "volume" else Barostat(5e-5, 10.0, 10**-2.5, 1e-2, 5)
     kw = dict(rate=10**-2.5, strain_end=0.06, sample_strain=0.01, snapshot_strains=(0.0, 0.05),
-              barostat=baro)
+              barostat=baro, ramp_strain=ramp_strain)
     whole = shear.run_shear(discs, bonds, side, springs=springs, **kw)
 
     path = tmp_path / "run.ckpt"
@@ -175,6 +177,71 @@ def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path, control):
     assert (np.ptp(whole.L_y.values) > 0) == (control == "pressure")
     assert 0.06 <= float(whole.strain[-1]) < 0.06 + kw["rate"] * float(whole.dt)
     np.testing.assert_allclose(whole.snapshot_strain, [0.0, 0.05], atol=kw["rate"] * 0.04)
+
+
+def test_rate_schedule_strain_is_the_sum_of_its_steps():
+    """The ramp's bookkeeping against brute force: the strain after n steps is the sum of
+    rate dt over the steps taken, ``steps_to`` inverts it (the first step count that
+    reaches a strain, within the ramp and after it), the rate rises in equal pieces to
+    gamma_dot and stays there; an impulsive start is gamma_dot from step 0 and ends at
+    ceil(strain / (gamma_dot dt)) steps."""
+    rate, dt = 10**-3.5, 0.04
+    ramp = shear.RateSchedule.for_run(rate, dt, 0.1, pieces=7)
+    assert ramp.ramped and ramp.ramp_steps % 7 == 0
+    assert ramp.ramp_steps == 7 * round(0.1 / rate / dt / 7)
+    n = np.arange(ramp.ramp_steps + 40)
+    rates = np.array([ramp.rate_at(k) for k in n])
+    assert np.all(np.diff(rates) >= 0) and rates[0] == rate / 7
+    assert np.unique(rates[:ramp.ramp_steps]).size == 7 and np.all(rates[ramp.ramp_steps:] == rate)
+    brute = np.concatenate([[0.0], np.cumsum(rates * dt)])
+    np.testing.assert_allclose([ramp.strain(k) for k in range(n.size + 1)], brute,
+                               rtol=1e-12, atol=1e-18)
+    for k in (1, 5, ramp.piece + 3, ramp.ramp_steps - 1, ramp.ramp_steps, ramp.ramp_steps + 17):
+        assert ramp.steps_to(ramp.strain(k)) == k
+        assert ramp.steps_to(0.5 * (brute[k - 1] + brute[k])) == k
+        assert ramp.steps_to(0.7 * brute[k - 1] + 0.3 * brute[k], nearest=True) == k - 1
+    changes = [ramp.next_change(k) for k in range(ramp.ramp_steps + 2)]
+    assert changes[0] == ramp.piece and changes[-1] is None
+    assert all(c is None or rates[c] > rates[c - 1] for c in changes)
+    kick = shear.RateSchedule.for_run(rate, dt)
+    assert not kick.ramped and kick.rate_at(0) == rate and kick.next_change(0) is None
+    assert kick.steps_to(0.5) == int(np.ceil(0.5 / rate / dt))
+    assert kick.strain(1000) == pytest.approx(1000 * rate * dt, rel=1e-15)
+    with pytest.raises(ValueError, match="ramp strain"):
+        shear.RateSchedule.for_run(rate, dt, -0.1)
+    with pytest.raises(ValueError, match="multiple"):
+        shear.RateSchedule(rate, dt, ramp_steps=101, pieces=50)
+
+
+def test_ramped_start_moves_the_box_as_scheduled(system):
+    """A ramped start begins at rest in a box at the first piece's rate, and the box
+    follows the schedule: at every sample the image offset is the strain times the height
+    (mod L_x), which would fail if the jump were left at any one rate; the run takes
+    longer than the impulsive one to the same strain, by the ramp's lag."""
+    discs, bonds, springs, side, _ = system
+    rate = 10**-2.5
+    sched = shear.RateSchedule.for_run(rate, 0.04, 0.1)
+    sim = shear.start_simulation(discs, bonds, side, sched.rate_at(0), springs=springs,
+                                 at_rest=True)
+    assert not np.any(sim.discs.vx) and not np.any(sim.discs.vy) and not np.any(sim.discs.w)
+    assert sim.box[4] == pytest.approx(rate / shear.RAMP_PIECES * side, rel=1e-12)
+    boxes, strains = [], []
+
+    def checkpoint(state):
+        boxes.append(state["sim"]["box"].copy())
+        strains.append(state["series"][-1]["strain"])
+
+    ramp = shear.run_shear(discs, bonds, side, rate, 0.08, springs=springs, sample_strain=0.01,
+                           ramp_strain=0.1, checkpoint=checkpoint, checkpoint_every_s=0.0)
+    kick = shear.run_shear(discs, bonds, side, rate, 0.08, springs=springs, sample_strain=0.01)
+    assert float(ramp.ramp_time) == sched.ramp_steps * 0.04 and float(kick.ramp_time) == 0.0
+    assert len(boxes) >= 8 and max(strains) > sched.strain(sched.ramp_steps)  # past the ramp
+    for box, g in zip(boxes, strains):
+        assert box[3] == pytest.approx((g * side) % side, abs=1e-9)
+    assert float(ramp.strain[-1]) >= 0.08 and float(kick.strain[-1]) >= 0.08
+    lag = 0.5 * (sched.ramp_steps - sched.piece) * 0.04
+    assert float(ramp.t[-1]) - float(kick.t[-1]) == pytest.approx(lag, abs=0.04 * 1.01)
+    assert np.all(np.diff(ramp.t.values) > 0)
 
 
 def test_higher_rate_breaks_more(system):

@@ -376,10 +376,11 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
     return xr.Dataset(data, attrs={"title": "crush: two-body collision of crushable particles"})
 
 
-def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None):
+def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None, schedule=None):
     """Dataset of a shear run (``crush.shear.run_shear``): the time series of ``observe``,
-    the snapshots, the fragment sizes at the end and the run's control (``barostat``:
-    None for volume control)."""
+    the snapshots, the fragment sizes at the end, the run's control (``barostat``: None
+    for volume control) and its start (``schedule``, a ``crush.shear.RateSchedule``: None
+    for an impulsive start)."""
     s = sim.discs
     bi, bj, _ = sim.pairs.bonds()
     labels, _ = label_fragments(s.n, bi, bj)
@@ -390,8 +391,9 @@ def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None):
         return np.array([row[k] for row in series])
 
     data = {
-        "strain": variable("t", col("strain"), "1", "shear strain gamma_dot t"),
-        "t": variable("t", col("strain") / rate, "sqrt(m/k_n)", "time of the sample"),
+        "strain": variable("t", col("strain"), "1",
+                           "shear strain of the box, the sum of its rate times dt"),
+        "t": variable("t", col("t"), "sqrt(m/k_n)", "time of the sample"),
         "P_xy": variable("t", col("P_xy"), "k_n", "pressure tensor P_xy, sum of r_x f_y "
                          "(compression positive; under this shear P_xy < 0)"),
         "P_yx": variable("t", col("P_yx"), "k_n", "pressure tensor P_yx, sum of r_y f_x"),
@@ -422,7 +424,11 @@ def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None):
                                     "strain of the snapshot"),
         **_snapshot_variables(snaps, s.n),
         "L": variable((), side, "d", "side L_x of the box (and its height at the start)"),
-        "gamma_dot": variable((), rate, "sqrt(k_n/m)", "shear rate"),
+        "gamma_dot": variable((), rate, "sqrt(k_n/m)", "shear rate (after the ramp, if any)"),
+        "ramp_time": variable((), 0.0 if schedule is None else schedule.ramp_steps * sim.dt,
+                              "sqrt(m/k_n)", "time over which the box's rate rose from 0 to "
+                              "gamma_dot, the particles starting at rest (0: impulsive start, "
+                              "on the profile)"),
         "dt": variable((), sim.dt, "sqrt(m/k_n)", "time step"),
         "n_particles": variable((), int(s.body.max()) + 1, "1", "crushable particles M"),
         "N": variable((), s.n // (int(s.body.max()) + 1), "1", "constituents per particle"),

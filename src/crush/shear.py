@@ -17,8 +17,9 @@ with. Bonds can break where particles press on each other; the setup reports how
 
 Run (``run_shear``): the particles start with their centres of mass on the linear profile
 ``v_x = gamma_dot (y - L/2)`` (each particle moves rigidly: a velocity gradient inside a
-particle would load its bonds through the dashpots); the image offset and velocity jump
-follow Lees & Edwards. The box holds its volume, or (``barostat``) its height follows the
+particle would load its bonds through the dashpots), or, with a ramp (``RateSchedule``),
+at rest while the box's rate rises from zero to gamma_dot; the image offset and velocity
+jump follow Lees & Edwards. The box holds its volume, or (``barostat``) its height follows the
 normal stress P_yy. Time series every ``sample_strain`` (``observe``): strain, the
 pressure tensor's P_xy, P_yx, P_yy and P = (P_xx + P_yy)/2 (compression positive; under
 this shear P_xy < 0), the shear stress tau = -(P_xy + P_yx)/2, mu = tau/P, the inertial
@@ -41,6 +42,9 @@ from .kernels.geometry import LEES_EDWARDS, make_box
 from .observables import fragment_stats, profile_kinetic_energy, stress_tensor
 from .packing import PackingError, fire_relax
 from .params import PRODUCTION_DT, ContactLaw
+
+#: equal steps in which a ramped start raises the box's shear rate to gamma_dot
+RAMP_PIECES = 50
 
 #: rigid shift [d] of a particle relative to its neighbours in one step of the compression
 SHIFT_PER_STEP = 2e-4
@@ -253,6 +257,86 @@ def _barostat_step(sim, baro, rate=0.0):
     return baro.update(sim, rate)
 
 
+class RateSchedule:
+    """The box's shear rate over a run, step by step.
+
+    Impulsive start (``ramp_steps = 0``): the rate is gamma_dot from the first step and
+    the particles start on its profile. Ramped start: the particles start at rest and the
+    rate over step ``n`` (from step n to n + 1) rises in ``pieces`` equal steps, gamma_dot
+    (k + 1)/pieces over piece k of ``piece = ramp_steps / pieces`` steps, to gamma_dot at
+    step ``ramp_steps``. The strain is the box's, the sum of rate dt over the steps taken
+    [1]; a ramp of ``ramp_steps`` steps leaves the box behind an impulsive start by
+    gamma_dot dt (ramp_steps - piece)/2.
+    """
+
+    def __init__(self, rate, dt, ramp_steps=0, pieces=RAMP_PIECES):
+        if not (rate > 0 and dt > 0):
+            raise ValueError(f"shear rate and time step must be > 0, got {rate}, {dt}")
+        if ramp_steps < 0 or (ramp_steps > 0 and ramp_steps % pieces):
+            raise ValueError(f"a ramp lasts a multiple of its {pieces} pieces in steps, got "
+                             f"{ramp_steps}")
+        self.rate, self.dt = float(rate), float(dt)
+        self.ramp_steps, self.pieces = int(ramp_steps), int(pieces)
+        self.piece = self.ramp_steps // self.pieces
+
+    @classmethod
+    def for_run(cls, rate, dt, ramp_strain=0.0, pieces=RAMP_PIECES):
+        """The schedule of a run at ``rate`` [sqrt(k_n/m)] whose ramp lasts the time
+        ``ramp_strain / rate`` (0: impulsive), rounded to whole pieces of at least one
+        step."""
+        if not ramp_strain >= 0:
+            raise ValueError(f"ramp strain must be >= 0, got {ramp_strain}")
+        if ramp_strain == 0:
+            return cls(rate, dt)
+        piece = max(1, int(round(ramp_strain / rate / dt / pieces)))
+        return cls(rate, dt, piece * pieces, pieces)
+
+    @property
+    def ramped(self):
+        return self.ramp_steps > 0
+
+    def rate_at(self, n):
+        """Box shear rate over step ``n`` [sqrt(k_n/m)]."""
+        if n >= self.ramp_steps:
+            return self.rate
+        return self.rate * (n // self.piece + 1) / self.pieces
+
+    def next_change(self, n):
+        """First step after ``n`` at which the rate changes (None after the ramp)."""
+        if n + 1 >= self.ramp_steps:
+            return None
+        return (n // self.piece + 1) * self.piece
+
+    def strain(self, n):
+        """Box strain after ``n`` steps [1]."""
+        if n >= self.ramp_steps:
+            lag = 0.5 * (self.ramp_steps + self.piece)
+            return self.rate * self.dt * (lag + (n - self.ramp_steps))
+        k = n // self.piece
+        done = self.piece * k * (k + 1) / (2 * self.pieces)
+        return self.rate * self.dt * (done + (n - k * self.piece) * (k + 1) / self.pieces)
+
+    def steps_to(self, strain, nearest=False):
+        """Steps after which the box has reached ``strain`` [1]: the first (or, with
+        ``nearest``, the closest) step count."""
+        to_int = np.round if nearest else np.ceil
+        x = strain / self.rate / self.dt  # strain in steps at the full rate
+        lag = 0.5 * (self.ramp_steps + self.piece)
+        if x >= lag:
+            n = self.ramp_steps + int(to_int(x - lag))
+        else:  # within the ramp: the piece that reaches it
+            k = next(k for k in range(self.pieces)
+                     if self.piece * (k + 1) * (k + 2) / (2 * self.pieces) >= x)
+            done = self.piece * k * (k + 1) / (2 * self.pieces)
+            n = k * self.piece + int(to_int((x - done) * self.pieces / (k + 1)))
+        if not nearest:  # the first count that reaches it, against rounding in x
+            while n > 0 and self.strain(n - 1) >= strain:
+                n -= 1
+            while self.strain(n) < strain:
+                n += 1
+        return n
+
+
 def com_profile_velocities(discs, rate, side):
     """Give every particle (``discs.body``) the velocity of the linear profile
     ``v_x = rate (y - side/2)`` at its centre of mass, no spin: each moves rigidly.
@@ -268,13 +352,14 @@ def com_profile_velocities(discs, rate, side):
     discs.w[:] = 0.0
 
 
-def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_DT, springs=None):
+def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_DT, springs=None,
+                     at_rest=False):
     """The ``Simulation`` of a shear run at its start: a copy of the setup's ``discs`` on
-    the velocity profile (``com_profile_velocities``), its bonds and tangential springs,
-    in the Lees-Edwards box of side ``side`` [d] with image offset 0 and jump
-    ``rate side``."""
+    the velocity profile (``com_profile_velocities``; at rest with ``at_rest``), its bonds
+    and tangential springs, in the Lees-Edwards box of side ``side`` [d] with image offset
+    0 and jump ``rate side``."""
     discs = discs.copy()
-    com_profile_velocities(discs, rate, side)
+    com_profile_velocities(discs, 0.0 if at_rest else rate, side)
     box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
     return Simulation(discs, law, dt, box=box, bonds=bonds, springs=springs)
 
@@ -288,8 +373,10 @@ def ever_bonded(sim):
     return mask
 
 
-def observe(sim, rate, particle=None, n_unbonded=0):
-    """One sample of the shear observables (module docstring) as a dict. ``particle``:
+def observe(sim, rate, particle=None, n_unbonded=0, strain=None):
+    """One sample of the shear observables (module docstring) as a dict, at the box's
+    shear rate ``rate`` now [sqrt(k_n/m)] and its ``strain`` (``rate t`` unless given: a
+    constant rate since the start). ``particle``:
     ``(D, rho)``, the particles' mean diameter [d] and mass per area of their circles
     [m/d^2] for the inertial number (NaN without it); ``n_unbonded``: discs that never
     had a bond (excluded from ``k_bonded``)."""
@@ -301,7 +388,8 @@ def observe(sim, rate, particle=None, n_unbonded=0):
     P = 0.5 * (p[0, 0] + p[1, 1])
     tau = -0.5 * (p[0, 1] + p[1, 0])
     D, rho = particle if particle is not None else (np.nan, np.nan)
-    return {"strain": rate * sim.t, "P_xy": p[0, 1], "P_yx": p[1, 0], "shear_stress": tau,
+    return {"strain": rate * sim.t if strain is None else strain, "t": sim.t,
+            "P_xy": p[0, 1], "P_yx": p[1, 0], "shear_stress": tau,
             "P": P, "P_yy": p[1, 1], "mu": tau / P if P > 0 else np.nan,
             "inertial": rate * D * np.sqrt(rho / P) if P > 0 else np.nan,
             "L_y": float(box[2]), "kinetic": profile_kinetic_energy(s, rate, box[2] / 2),
@@ -310,10 +398,10 @@ def observe(sim, rate, particle=None, n_unbonded=0):
             if sizes.size > n_unbonded else np.nan}
 
 
-def _snapshot(sim, rate):
+def _snapshot(sim, strain):
     bi, bj, _ = sim.pairs.bonds()
     labels, _ = label_fragments(sim.discs.n, bi, bj)
-    return (rate * sim.t, sim.discs.x.copy(), sim.discs.y.copy(), labels)
+    return (strain, sim.discs.x.copy(), sim.discs.y.copy(), labels)
 
 
 def sample_every(sample_strain, rate, dt):
@@ -324,14 +412,16 @@ def sample_every(sample_strain, rate, dt):
 
 def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCTION_DT,
               sample_strain=0.01, snapshot_strains=(), springs=None, barostat=None,
-              particle=None, restart=None, checkpoint=None, checkpoint_every_s=600.0,
-              progress=None):
+              particle=None, ramp_strain=0.0, restart=None, checkpoint=None,
+              checkpoint_every_s=600.0, progress=None):
     """Shear at ``rate`` [sqrt(k_n/m)] to ``strain_end``; returns an ``xr.Dataset``.
 
     Volume control without ``barostat``; with one (``crush.barostat.Barostat``, component
     ``"yy"``) the box height follows the normal stress P_yy toward its target, updated
     every ``barostat.every`` steps. ``particle``: ``(D, rho)`` for the inertial number
-    (``observe``).
+    (``observe``). ``ramp_strain`` [1]: 0 for an impulsive start, else the particles start
+    at rest and the box's rate rises to ``rate`` over the time ``ramp_strain / rate``
+    (``RateSchedule``); strains are the box's.
 
     ``discs``, ``bonds``, ``springs``, ``side`` [d]: from ``setup`` (velocities are set
     here; the tangential springs carry on, so a run of zero strain starts from the
@@ -350,12 +440,14 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
                          f"[0, strain_end = {strain_end:g}]")
     if barostat is not None and barostat.component != "yy":
         raise ValueError(f"a shear run's barostat controls P_yy, got {barostat.component!r}")
+    schedule = RateSchedule.for_run(rate, dt, ramp_strain)
     every = sample_every(sample_strain, rate, dt)
-    baro_every = barostat.every if barostat is not None else total_steps(strain_end, rate, dt)
-    total = total_steps(strain_end, rate, dt)
-    snap_steps = sorted({min(total, int(round(g / rate / dt))) for g in snapshot_strains})
+    total = schedule.steps_to(strain_end)
+    baro_every = barostat.every if barostat is not None else total
+    snap_steps = sorted({min(total, schedule.steps_to(g, nearest=True)) for g in snapshot_strains})
     if restart is None:
-        sim = start_simulation(discs, bonds, side, rate, law, dt, springs)
+        sim = start_simulation(discs, bonds, side, schedule.rate_at(0), law, dt, springs,
+                               at_rest=schedule.ramped)
         series, snaps, snap_done = [], [], -1
     else:
         discs = restart["discs"].copy()
@@ -365,22 +457,32 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
         snap_done = restart["snap_done"]
         snap_steps = [k for k in snap_steps if k > snap_done]
     n_unbonded = int(np.count_nonzero(~ever_bonded(sim)))
+
+    def sample():
+        n = sim.steps
+        return observe(sim, schedule.rate_at(max(n - 1, 0)), particle, n_unbonded,
+                       schedule.strain(n))
+
     if restart is None:
-        series.append(observe(sim, rate, particle, n_unbonded))
+        series.append(sample())
     last_ck = time.perf_counter()
     while True:
         while snap_steps and snap_steps[0] <= sim.steps:
-            snaps.append(_snapshot(sim, rate))
+            snaps.append(_snapshot(sim, schedule.strain(sim.steps)))
             snap_done = snap_steps.pop(0)
         if sim.steps >= total:
             break
+        change = schedule.next_change(sim.steps)
         nxt = min(total, (sim.steps // every + 1) * every,
-                  (sim.steps // baro_every + 1) * baro_every, *snap_steps[:1])
+                  (sim.steps // baro_every + 1) * baro_every, *snap_steps[:1],
+                  *([] if change is None else [change]))
         sim.run(nxt - sim.steps)
         if barostat is not None and sim.steps % baro_every == 0:
-            barostat.update(sim, rate)
+            barostat.update(sim, schedule.rate_at(sim.steps - 1))
+        if schedule.ramped:  # the jump of the rate over the next step
+            sim.box[4] = schedule.rate_at(sim.steps) * sim.box[2]
         if sim.steps % every == 0 or sim.steps == total:
-            series.append(observe(sim, rate, particle, n_unbonded))
+            series.append(sample())
             if progress is not None:
                 progress(sim.t, series[-1]["n_bond"])
             if (checkpoint is not None and sim.steps < total
@@ -392,7 +494,7 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
                 last_ck = time.perf_counter()
     if progress is not None:
         progress.done(sim.t, series[-1]["n_bond"])
-    return shear_dataset(sim, series, snaps, side, rate, n_unbonded, barostat)
+    return shear_dataset(sim, series, snaps, side, rate, n_unbonded, barostat, schedule)
 
 
 def total_steps(strain_end, rate, dt):

@@ -507,6 +507,16 @@ properties:
           minimum: 0
         default: [0.0, 1.0]
         description: strains at which every run records positions and fragment labels [1]
+      ramp_strain:
+        x-used-by: [shear_run]
+        type: number
+        minimum: 0
+        default: 0.0
+        description: >
+          start of a run [1]: 0, impulsive (the particles start on the profile of the full
+          rate); > 0, the particles start at rest and the box's rate rises linearly, in 50
+          equal steps, from 0 to gamma_dot over the time ramp_strain / gamma_dot (the box
+          has then sheared by about ramp_strain / 2)
       dt:
         x-used-by: [shear_setup, shear_run]
         type: number
@@ -604,6 +614,7 @@ properties:
           rest_contact: {packing: {rest_length: contact}}
           dt_0.02: {collision: {dt: 0.02}}
           pressure: {control: pressure}
+          ramped: {shear: {ramp_strain: 0.2}}
         description: >
           name -> changes: keys of the physics, packing, collision and shear sections (as
           in this file) and control (volume or pressure, the shear's; default the first

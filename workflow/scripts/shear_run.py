@@ -23,11 +23,14 @@ run = params.run
 rate, sample = run["gamma_dot"], run["sample"]
 setup = read_dataset(snakemake.input.setup)
 discs, bonds, springs, side = read_shear_setup(setup)
-t_end = run["strain_end"] / rate
+schedule = shear.RateSchedule.for_run(rate, run["dt"], run["ramp_strain"])
+t_end = schedule.steps_to(run["strain_end"]) * run["dt"]
+start = (f"rate ramped from 0 over t = {schedule.ramp_steps * run['dt']:g}" if schedule.ramped
+         else "impulsive start")
 print(f"shear_run: N = {run['N']}, {run['control']} control, gamma_dot = "
-      f"10^{run['rate_log10']:g} = {rate:.6g}, sample "
-      f"{sample}, L = {side:.6g} d, dt = {run['dt']:g}, to strain {run['strain_end']:g} "
-      f"(t = {t_end:.6g}); threads {snakemake.threads}, numba threads {numba.get_num_threads()}")
+      f"10^{run['rate_log10']:g} = {rate:.6g}, sample {sample}, L = {side:.6g} d, dt = "
+      f"{run['dt']:g}, to strain {run['strain_end']:g} (t = {t_end:.6g}), {start}; threads "
+      f"{snakemake.threads}, numba threads {numba.get_num_threads()}")
 
 law = ContactLaw(**params.physics)
 barostat = None
@@ -47,7 +50,7 @@ ds, resumed = shear.run_checkpointed(
     strain_end=run["strain_end"], law=law, dt=run["dt"],
     sample_strain=run["sample_strain"], snapshot_strains=run["snapshot_strains"],
     springs=springs, barostat=barostat, particle=read_shear_particle(setup),
-    progress=progress)
+    ramp_strain=run["ramp_strain"], progress=progress)
 for k in ("phi_M", "P_settled", "kinetic_settled", "settle_time", "bonds_initial",
           "bonds_after_setup", "D_particle", "rho_particle"):
     ds[k] = setup[k]
