@@ -77,6 +77,38 @@ def test_run_shear_small_packing_tracks_crush():
     assert np.all(np.abs(lm["p"][1:] - cr["p"][1:]) < 0.05 * np.abs(cr["p"]).max())
 
 
+def test_pressure_controlled_shear_tracks_crush():
+    """The box height under pressure control, crush's barostat against the same Berendsen
+    box rate applied to LAMMPS by change_box between runs: 100 discs at phi = 0.83,
+    barely touching at the start (P_yy ~ 0), pressed to P_t = 1.2e-2 k_n with tau_p = 10,
+    K = 1e-2 k_n (box moved every 10 steps), 600 steps at gamma_dot = 1e-2. The box
+    shrinks by over 1 % toward the target and the two heights agree within 3e-4 of L at
+    every sample (measured: 1.0e-4), P_yy within 5 % of its largest value (1.3 %), and
+    both hold P_yy within 5 % of the target over the last half. A barostat that moved
+    one box at another rate, scaled about another point or fed another P_yy would part
+    the heights by far more (the box moves by 2e-2 L)."""
+    from crush.barostat import Barostat
+
+    x, y, d, L, info = make_packing(100, 0.83, seed=3)
+    assert info["max_overlap"] < 1e-3
+    rate, dt, steps, every, target = 1e-2, 0.02, 600, 10, 1.2e-2
+
+    def barostat():
+        return Barostat.for_run(target, 10.0, rate, 1e-2, dt)
+
+    assert barostat().every == 10
+    cr = run_crush(x, y, d, L, rate, dt, steps, every, barostat=barostat())
+    lm = run_lammps(x, y, d, L, rate, dt, steps, every, barostat=barostat())
+    assert lm["natoms_after"] == 100 and lm["l_y"].shape == cr["l_y"].shape
+    assert abs(cr["p_yy"][0]) < 1e-2 * target
+    assert cr["l_y"].min() < 0.99 * L and lm["l_y"].min() < 0.99 * L
+    assert np.all(np.abs(cr["l_y"] - lm["l_y"]) < 3e-4 * L)
+    assert np.all(np.abs(cr["p_yy"] - lm["p_yy"]) < 0.05 * np.abs(cr["p_yy"]).max())
+    half = cr["t"] >= 0.5 * steps * dt
+    for res in (cr, lm):
+        assert abs(res["p_yy"][half].mean() / target - 1.0) < 0.05
+
+
 @pytest.mark.slow
 def test_sheared_packing_mean_stress_agrees_with_lammps():
     """N = 500 bond-free discs (phi = 0.83, seed 2), paper's contact law, gamma_dot =
@@ -107,3 +139,19 @@ def test_sheared_packing_mean_stress_agrees_with_lammps():
         assert res[key]["z"] < 3.0, (key, res[key])
     assert res["p_xy"]["a"][0] < 0 and res["p"]["a"][0] > 0
     assert divergence_strain(cr, lm, rate)[0] > 0.2
+
+
+def test_pressure_control_needs_its_parameters():
+    """A target pressure without a relaxation time, or with a modulus <= 0, is refused
+    before LAMMPS starts; so is a bad target on the command line."""
+    from crush.validate_shear import main
+
+    x = np.array([[1.0, 1.0], [3.0, 3.0]])
+    d, m, v = np.ones(2), np.ones(2), np.zeros((2, 2))
+    with pytest.raises(ValueError, match="pressure control needs"):
+        lammps_ref.run_shear(x, d, m, v, 8.0, 1e-2, 0.02, 10, 5, pressure=1e-2)
+    with pytest.raises(ValueError, match="pressure control needs"):
+        lammps_ref.run_shear(x, d, m, v, 8.0, 1e-2, 0.02, 10, 5, pressure=1e-2,
+                             barostat_time=10.0, barostat_modulus=0.0)
+    with pytest.raises(SystemExit):
+        main(["--pressure", "-1e-2"])

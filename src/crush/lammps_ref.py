@@ -29,6 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .barostat import box_strain_rate
+
 LAMMPS_ARGS = ["-log", "none", "-screen", "none", "-nocite"]
 
 _constructor = None
@@ -294,8 +296,10 @@ def run_bonded_benchmark(x, d, m, bonds, v, dt, n_steps, k_n=1.0, eta_n=1.0, mu=
 
 
 def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.0,
-              eta_n=1.0, k_t=1.0, eta_t_ratio=1.0, mu=0.3, skin=0.3):
-    """Simple shear of N unbonded discs in a periodic square box, LAMMPS serial.
+              eta_n=1.0, k_t=1.0, eta_t_ratio=1.0, mu=0.3, skin=0.3, pressure=None,
+              barostat_time=None, barostat_modulus=None, barostat_every=1):
+    """Simple shear of N unbonded discs in a periodic square box, LAMMPS serial; at fixed
+    volume, or with the box height following P_yy (``pressure``).
 
     x: (N, 2) positions in [0, L)^2, d: (N,) diameters, m: (N,) masses, v: (N, 2)
     velocities (the streaming profile included: the caller passes e.g. v_x = rate (y - L/2)
@@ -315,13 +319,29 @@ def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.
     P_xy < 0 for rate > 0, shear stress -P_xy): the virial part is ``compute pressure NULL
     virial`` (sum over pairs r_ij f_ij / A); the kinetic part is sum m u u / A with the
     peculiar velocity u = v - rate (y - L/2) e_x, computed in LAMMPS from per-atom
-    variables (the same definition as ``crush.observables.stress_tensor`` with y_mid = L/2;
-    LAMMPS keeps y in [0, L] under an xy tilt).
+    variables (the same definition as ``crush.observables.stress_tensor`` with y_mid the
+    box's centre, L/2; LAMMPS keeps y in [0, L] under an xy tilt).
 
-    Returns dict(step, t, p_xx, p_yy, p_xy, p = (p_xx + p_yy)/2, virial (K, 3) xx yy xy,
-    kinetic (K, 3) xx yy xy, seconds (wall time of the run), natoms_after, x, v, omega
-    (final, rows by atom id; x wrapped into the tilted box)).
+    Pressure control (``pressure`` P_t [k_n], ``barostat_time`` tau_p [sqrt(m/k_n)],
+    ``barostat_modulus`` K [k_n]): crush's Berendsen box (``crush.barostat``) driven from
+    here, since LAMMPS's ``fix press/berendsen`` refuses a triclinic box: the run goes in
+    pieces of ``barostat_every`` steps; after each, P_yy (virial plus ``sum m v_y^2``,
+    over the area) gives the box strain rate ``crush.barostat.box_strain_rate`` and
+    ``change_box all y scale (1 + rate every dt) remap`` scales L_y and every y about the
+    box's centre (the tilt, crush's image offset, is kept). Each piece is a new ``run``,
+    at whose start ``fix deform`` takes the tilt rate ``rate L_y`` of the current height:
+    the velocity jump of crush's box. The kinetic part of the stress is taken relative to
+    the profile about the box's centre, ``(ylo + yhi)/2``.
+    Returns dict(step, t, p_xx, p_yy, p_xy, p = (p_xx + p_yy)/2, l_y (box height [d]),
+    virial (K, 3) xx yy xy, kinetic (K, 3) xx yy xy, seconds (wall time of the run),
+    natoms_after, x, v, omega (final, rows by atom id; x wrapped into the tilted box)).
     """
+    if pressure is not None and not (pressure > 0 and barostat_time is not None
+                                     and barostat_time > 0 and barostat_modulus is not None
+                                     and barostat_modulus > 0 and barostat_every >= 1):
+        raise ValueError("pressure control needs pressure, barostat_time, barostat_modulus "
+                         f"> 0 and barostat_every >= 1, got {pressure}, {barostat_time}, "
+                         f"{barostat_modulus}, {barostat_every}")
     x = np.asarray(x, dtype=float).reshape(-1, 2)
     n = len(x)
     d = np.asarray(d, dtype=float).reshape(n)
@@ -335,7 +355,6 @@ def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.
     n_steps = int(n_steps)
     if every < 1 or n_steps < 0:
         raise ValueError("need sample_every >= 1 and n_steps >= 0")
-    y_mid = 0.5 * L
     with _session() as lmp, tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "shear.data")
         out = os.path.join(tmp, "stress.txt")
@@ -356,17 +375,34 @@ def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.
             *_granular_disc_commands(k_n, eta_n, k_t, eta_t_ratio, mu, skin, dt),
             f"fix shear all deform 1 xy erate {_f(rate)} remap v flip yes",
             "compute pv all pressure NULL virial",
-            f"variable ux atom vx-{_f(rate)}*(y-{_f(y_mid)})",
+            "variable ly equal ly",
+            "variable area equal lx*ly",
+            f"variable ux atom vx-{_f(rate)}*(y-0.5*(ylo+yhi))",
             "variable kxx atom mass*v_ux*v_ux",
             "variable kyy atom mass*vy*vy",
             "variable kxy atom mass*v_ux*vy",
             "compute kin all reduce sum v_kxx v_kyy v_kxy",
             f"fix stress all ave/time {every} 1 {every} "
-            f"c_pv[1] c_pv[2] c_pv[4] c_kin[1] c_kin[2] c_kin[3] file {out} format ' %.17g'",
+            f"c_pv[1] c_pv[2] c_pv[4] c_kin[1] c_kin[2] c_kin[3] v_ly v_area "
+            f"file {out} format ' %.17g'",
             "thermo 0",
+            # P_yy on the last step of every run (thermo prints it), for the barostat
+            "thermo_style custom step c_pv[2] c_kin[2]",
+            "variable pyy equal c_pv[2]+c_kin[2]/(lx*ly)",
         ])
         t0 = time.perf_counter()
-        lmp.command(f"run {n_steps}")
+        if pressure is None:
+            lmp.command(f"run {n_steps}")
+        done = 0
+        while pressure is not None and done < n_steps:
+            piece = min(barostat_every, n_steps - done)
+            lmp.command(f"run {piece} post no")
+            done += piece
+            if piece == barostat_every:
+                p_yy = lmp.extract_variable("pyy")
+                eps = box_strain_rate(p_yy, pressure, barostat_modulus, barostat_time,
+                                      rate)
+                lmp.command(f"change_box all y scale {_f(1.0 + eps * piece * dt)} remap")
         seconds = time.perf_counter() - t0
         natoms = int(lmp.get_natoms())
         if natoms != n:
@@ -376,10 +412,9 @@ def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.
         lmp.command("unfix stress")  # flush and close the file
         rows = np.loadtxt(out, comments="#", ndmin=2)
     step = rows[:, 0].astype(np.int64)
-    area = L * L
     vir = rows[:, 1:4]  # already divided by the area (pressure units)
-    kin = rows[:, 4:7] / area
+    kin = rows[:, 4:7] / rows[:, 8:9]
     p_xx, p_yy, p_xy = (vir[:, k] + kin[:, k] for k in range(3))
     return dict(step=step, t=step * float(dt), p_xx=p_xx, p_yy=p_yy, p_xy=p_xy,
-                p=0.5 * (p_xx + p_yy), virial=vir, kinetic=kin, seconds=seconds,
+                p=0.5 * (p_xx + p_yy), l_y=rows[:, 7], virial=vir, kinetic=kin, seconds=seconds,
                 natoms_after=natoms, x=xf, v=vf, omega=wf)

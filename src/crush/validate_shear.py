@@ -7,6 +7,8 @@ Run as ``python -m crush.validate_shear [options]`` (``--help`` lists them). It
    inflation, each stage relaxed by FIRE on the normal springs alone (crush's force
    kernel, periodic box) until the largest overlap is at most 1e-6 d;
 2. starts every disc on the streaming profile ``v_x = rate (y - L/2)``, no spin;
+   with ``--pressure`` the box height then follows P_yy in both engines (crush's
+   barostat; in LAMMPS the same box rate by ``change_box``, ``lammps_ref.run_shear``);
 3. shears the same discs with the paper's contact law (``ContactLaw()``: k_n = k_t = 1,
    eta_n = eta_t = 1, mu = 0.3) at the same rate and time step in crush (Lees-Edwards box,
    ``crush.engine.Simulation``) and in LAMMPS (``lammps_ref.run_shear``: triclinic box
@@ -25,7 +27,10 @@ Measured (``python -m crush.validate_shear``): N = 1000, phi = 0.83, dt = 0.02, 
 standard errors apart). gamma_dot = 1e-3, strain 0.3..1.5, seeds 1-8 (``--rate 1e-3
 --strain 1.5 --seeds 1 2 3 4 5 6 7 8 --lammps-half-dt``): P_xy -2.363e-3 +- 3.3e-5
 against -2.437e-3 +- 3.4e-5 (LAMMPS at dt/2: -2.351e-3 +- 2.7e-5), P 8.34e-3 +- 1.3e-4
-against 8.53e-3 +- 1.0e-4 (8.34e-3 +- 0.7e-4).
+against 8.53e-3 +- 1.0e-4 (8.34e-3 +- 0.7e-4). Pressure control, P_yy -> 1.5e-2 with
+tau_p = 50, K = 1e-2, seeds 1-4 (``--pressure 1.5e-2 --seeds 1 2 3 4``): P_xy -5.451e-3 +-
+3.6e-5 against -5.430e-3 +- 4.5e-5, P 1.503e-2 +- 5e-5 against 1.499e-2 +- 4e-5, L_y 37.91
++- 0.03 against 37.98 +- 0.02 d.
 
 Runs the two engines one after the other, never at once.
 """
@@ -38,6 +43,7 @@ import numba
 import numpy as np
 
 from . import lammps_ref
+from .barostat import Barostat
 from .engine import Discs, Simulation
 from .kernels.geometry import LEES_EDWARDS, make_box
 from .observables import block_mean, stress_tensor
@@ -79,9 +85,11 @@ def make_packing(n, phi, seed, stages=(0.7, 0.8, 0.9, 0.95, 1.0), tol=OVERLAP_TO
 
 
 def run_crush(x, y, d, L, rate, dt, n_steps, sample_every, law=ContactLaw(), skin=0.3,
-              overlap_limit=0.3):
-    """Shear in crush from v_x = rate (y - L/2); pressure tensor every ``sample_every``
-    steps (step 0 included). Returns a dict like ``lammps_ref.run_shear``'s.
+              overlap_limit=0.3, barostat=None):
+    """Shear in crush from v_x = rate (y - L/2); pressure tensor and box height every
+    ``sample_every`` steps (step 0 included). Returns a dict like
+    ``lammps_ref.run_shear``'s. ``barostat``: a ``crush.barostat.Barostat`` on P_yy
+    (pressure control; None: fixed volume).
 
     ``overlap_limit`` [d] is only the engine's blow-up guard: at gamma_dot = 1e-2 and
     phi = 0.83 the mean contact overlap is about 0.02 d and the strongest contacts of the
@@ -90,35 +98,55 @@ def run_crush(x, y, d, L, rate, dt, n_steps, sample_every, law=ContactLaw(), ski
     box = make_box(LEES_EDWARDS, L, L, 0.0, rate * L)
     t0 = time.perf_counter()
     sim = Simulation(discs, law, dt=dt, box=box, skin=skin, overlap_limit=overlap_limit)
-    rows = [stress_tensor(sim, L * L, rate, 0.5 * L)]
-    for _ in range(n_steps // sample_every):
-        sim.run(sample_every)
-        rows.append(stress_tensor(sim, L * L, rate, 0.5 * L))
+
+    def sample():
+        b = sim.box
+        return stress_tensor(sim, b[1] * b[2], rate, 0.5 * b[2]), float(b[2])
+
+    rows = [sample()]
+    baro_every = n_steps if barostat is None else barostat.every
+    while sim.steps < n_steps:
+        nxt = min(n_steps, (sim.steps // sample_every + 1) * sample_every,
+                  (sim.steps // baro_every + 1) * baro_every)
+        sim.run(nxt - sim.steps)
+        if sim.steps % sample_every == 0:  # before the box moves, as LAMMPS samples
+            rows.append(sample())
+        if barostat is not None and sim.steps % baro_every == 0:
+            barostat.update(sim, rate)
     seconds = time.perf_counter() - t0
-    p = np.array(rows)
+    p = np.array([r[0] for r in rows])
     step = sample_every * np.arange(len(rows))
     return dict(step=step, t=step * dt, p_xx=p[:, 0, 0], p_yy=p[:, 1, 1], p_xy=p[:, 0, 1],
-                p=0.5 * (p[:, 0, 0] + p[:, 1, 1]), seconds=seconds, sim=sim)
+                p=0.5 * (p[:, 0, 0] + p[:, 1, 1]), l_y=np.array([r[1] for r in rows]),
+                seconds=seconds, sim=sim)
 
 
-def run_lammps(x, y, d, L, rate, dt, n_steps, sample_every, law=ContactLaw(), skin=0.3):
-    """The same shear in LAMMPS (``lammps_ref.run_shear``)."""
+def run_lammps(x, y, d, L, rate, dt, n_steps, sample_every, law=ContactLaw(), skin=0.3,
+               barostat=None):
+    """The same shear in LAMMPS (``lammps_ref.run_shear``), with the same barostat's
+    target, time and modulus."""
     xy = np.column_stack([x, y])
     v = np.column_stack([rate * (np.asarray(y) - 0.5 * L), np.zeros(len(x))])
+    baro = {} if barostat is None else dict(
+        pressure=barostat.P_target, barostat_time=barostat.tau,
+        barostat_modulus=barostat.modulus, barostat_every=barostat.every)
     return lammps_ref.run_shear(xy, d, disc_mass(d), v, L, rate, dt, n_steps, sample_every,
                                 k_n=law.k_n, eta_n=law.eta_n, k_t=law.k_t,
-                                eta_t_ratio=law.eta_t / law.eta_n, mu=law.mu, skin=skin)
+                                eta_t_ratio=law.eta_t / law.eta_n, mu=law.mu, skin=skin,
+                                **baro)
 
 
-def compare(res_a, res_b, rate, skip_strain, n_blocks=10):
-    """Block means after the transient, for P_xy, P, P_xx, P_yy, per engine, and the
+def compare(res_a, res_b, rate, skip_strain, n_blocks=10,
+            keys=("p_xy", "p", "p_xx", "p_yy")):
+    """Block means after the transient, for ``keys`` (P_xy, P, P_xx, P_yy; ``l_y``, the
+    box height under pressure control), per engine, and the
     agreement |mean_a - mean_b| / sqrt(err_a^2 + err_b^2) (in combined standard errors).
 
     Each engine's error is the larger of the ``n_blocks`` and the ``n_blocks // 2``
     block estimates: the pressure's correlation strain is a sizeable fraction of a block,
     and too short blocks underestimate the error."""
     out = {}
-    for key in ("p_xy", "p", "p_xx", "p_yy"):
+    for key in keys:
         stats = []
         for res in (res_a, res_b):
             keep = rate * res["t"] >= skip_strain
@@ -152,6 +180,11 @@ def _row(label, r):
 
 _HEAD = f"{'':6s} {'crush':>24s} {'LAMMPS':>24s} {'diff':>11s} {'/comb.err':>9s}"
 _KEYS = (("p_xy", "P_xy"), ("p", "P"), ("p_xx", "P_xx"), ("p_yy", "P_yy"))
+_KEY_LY = ("l_y", "L_y")  # the box height [d], under pressure control
+
+
+#: the means whose agreement is the verdict
+VERDICT = ("p_xy", "p")
 
 
 def ensemble(per_seed, key, which):
@@ -161,9 +194,9 @@ def ensemble(per_seed, key, which):
     return float(a.mean()), float(a.std(ddof=1) / np.sqrt(a.size))
 
 
-def _ensemble_rows(per_seed, which_a, which_b):
+def _ensemble_rows(per_seed, which_a, which_b, keys=_KEYS):
     out = {}
-    for key, _ in _KEYS:
+    for key, _ in keys:
         ma, ea = ensemble(per_seed, key, which_a)
         mb, eb = ensemble(per_seed, key, which_b)
         comb = float(np.hypot(ea, eb))
@@ -194,10 +227,27 @@ def main(argv=None):
                     "robust on a shared machine)")
     ap.add_argument("--lammps-half-dt", action="store_true",
                     help="also run LAMMPS at dt/2 (its contact onset is first order in dt)")
+    ap.add_argument("--pressure", type=float, metavar="P_T",
+                    help="hold P_yy at P_T [k_n] (crush.barostat; in LAMMPS the same box "
+                    "rate applied by change_box) instead of the volume")
+    ap.add_argument("--barostat-time", type=float, default=50.0,
+                    help="barostat relaxation time tau_p [sqrt(m/k_n)]")
+    ap.add_argument("--barostat-modulus", type=float, default=1e-2,
+                    help="barostat stiffness scale K [k_n]")
     ap.add_argument("--save", metavar="NPZ", help="write the stress time series here "
                     "(first seed)")
     args = ap.parse_args(argv)
+    if args.pressure is not None and not (args.pressure > 0 and args.barostat_time > 0
+                                          and args.barostat_modulus > 0):
+        ap.error("--pressure, --barostat-time and --barostat-modulus must be > 0")
     numba.set_num_threads(args.threads)
+    keys = _KEYS + ((_KEY_LY,) if args.pressure is not None else ())
+
+    def barostat():  # a fresh one per run: it caches the run's fragment labels
+        if args.pressure is None:
+            return None
+        return Barostat.for_run(args.pressure, args.barostat_time, args.rate,
+                                args.barostat_modulus, args.dt)
 
     shown = sys.argv[1:] if argv is None else list(argv)
     print("command: python -m crush.validate_shear " + " ".join(shown))
@@ -212,6 +262,11 @@ def main(argv=None):
           f"{args.blocks} blocks; k_n = {law.k_n:g}, k_t = {law.k_t:g}, "
           f"eta_n = {law.eta_n:g}, eta_t = {law.eta_t:g}, mu = {law.mu:g}, no bonds; "
           f"crush on {numba.get_num_threads()} Numba thread(s), LAMMPS serial")
+    if args.pressure is not None:
+        print(f"pressure control: P_yy -> {args.pressure:g} k_n, tau_p = "
+              f"{args.barostat_time:g}, K = {args.barostat_modulus:g} k_n, the box moved "
+              f"every {barostat().every} steps in both engines (LAMMPS by change_box "
+              "between runs)")
 
     per_seed, per_seed_half, per_seed_lm = [], [], []
     ok = True
@@ -226,16 +281,18 @@ def main(argv=None):
         if not info["max_overlap"] < 1e-3:
             raise SystemExit("packing not relaxed")
 
-        cr = run_crush(x, y, d, L, args.rate, args.dt, n_steps, args.sample_every, law)
+        cr = run_crush(x, y, d, L, args.rate, args.dt, n_steps, args.sample_every, law,
+                       barostat=barostat())
         print(f"crush:  {cr['seconds']:.1f} s wall "
               f"({args.n * n_steps / cr['seconds']:.3g} particle-steps/s)")
-        lm = run_lammps(x, y, d, L, args.rate, args.dt, n_steps, args.sample_every, law)
+        lm = run_lammps(x, y, d, L, args.rate, args.dt, n_steps, args.sample_every, law,
+                        barostat=barostat())
         print(f"LAMMPS: {lm['seconds']:.1f} s wall "
               f"({args.n * n_steps / lm['seconds']:.3g} particle-steps/s)")
         lm2 = None
         if args.lammps_half_dt:
             lm2 = run_lammps(x, y, d, L, args.rate, 0.5 * args.dt, 2 * n_steps,
-                             2 * args.sample_every, law)
+                             2 * args.sample_every, law, barostat=barostat())
             print(f"LAMMPS at dt/2: {lm2['seconds']:.1f} s wall")
 
         g_div, r_max = divergence_strain(cr, lm, args.rate)
@@ -243,14 +300,14 @@ def main(argv=None):
               f"{g_div:.3g} (largest relative difference before: {r_max:.2e}); then "
               "the trajectories separate (chaos) and only the means can agree")
 
-        res = compare(cr, lm, args.rate, args.skip_strain, args.blocks)
+        res = compare(cr, lm, args.rate, args.skip_strain, args.blocks, [k for k, _ in keys])
         per_seed.append(res)
         print(f"means over strain {args.skip_strain:g}..{strain_end:g} +- standard error "
               f"(larger of the {args.blocks}- and {max(2, args.blocks // 2)}-block "
               "estimates) [k_n]; P = (P_xx + P_yy)/2, compression positive, shear "
               "stress = -P_xy:")
         print(_HEAD)
-        for key, label in _KEYS:
+        for key, label in keys:
             print(_row(label, res[key]))
         mu_a = -res["p_xy"]["a"][0] / res["p"]["a"][0]
         mu_b = -res["p_xy"]["b"][0] / res["p"]["b"][0]
@@ -266,7 +323,7 @@ def main(argv=None):
             for key, label in _KEYS[:2]:
                 print(_row(label, per_seed_half[-1][key]))
         if len(args.seeds) == 1:
-            ok = all(res[key]["z"] < args.tol for key in ("p_xy", "p"))
+            ok = all(res[key]["z"] < args.tol for key in VERDICT)
         if args.save and seed == args.seeds[0]:
             series = {f"crush_{k}": cr[k] for k in ("t", "p_xy", "p_xx", "p_yy")}
             series.update({f"lammps_{k}": lm[k] for k in ("t", "p_xy", "p_xx", "p_yy")})
@@ -276,13 +333,13 @@ def main(argv=None):
             np.savez(args.save, L=L, rate=args.rate, dt=args.dt, seed=seed, **series)
 
     if len(args.seeds) > 1:
-        ens = _ensemble_rows(per_seed, "a", "b")
+        ens = _ensemble_rows(per_seed, "a", "b", keys)
         print(f"\n=== {len(args.seeds)} seeds: mean of the per-seed means +- seed-to-seed "
               "standard error [k_n]:")
         print(_HEAD)
-        for key, label in _KEYS:
+        for key, label in keys:
             print(_row(label, ens[key]))
-        ok = all(ens[key]["z"] < args.tol for key in ("p_xy", "p"))
+        ok = all(ens[key]["z"] < args.tol for key in VERDICT)
         if per_seed_half:
             ens2 = _ensemble_rows(per_seed_half, "a", "b")
             ens3 = _ensemble_rows(per_seed_lm, "a", "b")
