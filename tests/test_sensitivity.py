@@ -47,7 +47,7 @@ def _run(strain, tau, n_bond=(100, 90), rate_log10=-3.0, control="volume", noise
     rng = np.random.default_rng(seed)
     tau = tau + noise * rng.normal(size=strain.size)
     return xr.Dataset({"strain": ("t", strain), "shear_stress": ("t", tau),
-                       "P": ("t", 0 * tau + 1e-4),
+                       "P": ("t", 0 * tau + 1e-4), "P_yy": ("t", 0 * tau + 2e-4),
                        "n_bond": ("t", np.linspace(*n_bond, strain.size)),
                        "control": ((), control), "N": ((), 200)},
                       attrs={"rate_log10": rate_log10})
@@ -70,6 +70,7 @@ def test_flatness_of_a_flat_stress_after_a_start_transient_is_one():
     assert out["rate_spread"][0] == pytest.approx(2.0, rel=0.01)
     assert out["broken_fraction_slow"] == pytest.approx(0.1)
     assert out["mu_late_slow"] == pytest.approx(1.0, rel=0.02)  # tau / P of the means
+    assert out["P_yy_late_slow"] == out["P_yy_late_fast"] == pytest.approx(2e-4, rel=1e-12)
     assert out["fast"] == -2.0 and out["slow"] == -3.0 and out["strain_end"] == 3.0
 
 

@@ -16,8 +16,9 @@ shear.controls), run on the same seeds as the default. Per variant:
   strain 0.2-1, with block errors averaged over the samples; the **flatness**, their ratio
   (1 for a stress that stays where it was at strain 1, as the paper reports; < 1 for a
   stress that falls); the **rate spread**, tau of the fastest over tau of the slowest rate
-  over the last third (1: rate independent); and the broken fraction of the slowest rate
-  at the end.
+  over the last third (1: rate independent); the broken fraction of the slowest rate
+  at the end; and the normal stress P_yy over the last third at both ends of the rates
+  (under pressure control, how closely the box held its target).
 """
 
 import copy
@@ -44,7 +45,8 @@ UNITS = {"variant": "1", "changes": "1", "N_collision": "1", "n_collision_runs":
          "n_shear_samples": "1", "flatness_fast": "1", "flatness_fast_err": "1",
          "flatness_slow": "1", "flatness_slow_err": "1", "rate_spread": "1",
          "rate_spread_err": "1", "broken_fraction_slow": "1", "tau_late_fast": "k_n",
-         "tau_late_slow": "k_n", "mu_late_slow": "1"}
+         "tau_late_slow": "k_n", "mu_late_slow": "1", "P_yy_late_fast": "k_n",
+         "P_yy_late_slow": "k_n"}
 
 
 def experiments(overrides):
@@ -127,6 +129,9 @@ def shear_summary(runs_by_rate):
     out["tau_late_fast"], out["tau_late_slow"] = taus[fast][0], taus[slow][0]
     P_slow = sample_mean([window_mean(ds, "P", *late) for ds in runs_by_rate[slow]])
     out["mu_late_slow"] = taus[slow][0] / P_slow[0]  # of the means (a sample's P can be ~0)
+    for name, lg in (("fast", fast), ("slow", slow)):  # the controlled stress, held or not
+        out[f"P_yy_late_{name}"] = sample_mean(
+            [window_mean(ds, "P_yy", *late) for ds in runs_by_rate[lg]])[0]
     out["broken_fraction_slow"] = float(np.mean(
         [1.0 - float(ds.n_bond[-1]) / float(ds.n_bond[0]) for ds in runs_by_rate[slow]]))
     out["n_samples"] = min(len(runs) for runs in runs_by_rate.values())
@@ -159,7 +164,8 @@ def variant_row(name, overrides, collision_paths, shear_runs, u):
                    rate_spread=sh["rate_spread"][0], rate_spread_err=sh["rate_spread"][1],
                    broken_fraction_slow=sh["broken_fraction_slow"],
                    tau_late_fast=sh["tau_late_fast"], tau_late_slow=sh["tau_late_slow"],
-                   mu_late_slow=sh["mu_late_slow"])
+                   mu_late_slow=sh["mu_late_slow"], P_yy_late_fast=sh["P_yy_late_fast"],
+                   P_yy_late_slow=sh["P_yy_late_slow"])
     return row
 
 
