@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 
 from crush import shear
-from crush.barostat import Barostat, FragmentLabels, box_strain_rate, rescale_box
+from crush.barostat import (
+    Barostat,
+    FragmentLabels,
+    accelerate_profile,
+    box_strain_rate,
+    rescale_box,
+)
 from crush.engine import Discs, Simulation
 from crush.kernels.geometry import LEES_EDWARDS, make_box, min_image_array
 from crush.observables import block_mean
@@ -114,6 +120,33 @@ def test_rescale_moves_fragments_rigidly_across_the_sheared_boundary():
     assert s.y[2] == pytest.approx(1.1 * 7.9, rel=1e-12)
     assert sim.box[4] == pytest.approx(rate * 1.1 * ly) and sim.box[3] == 3.1
     assert np.all((s.y >= 0) & (s.y < sim.box[2]) & (s.x >= 0) & (s.x < lx))
+
+
+def test_profile_raised_rigidly_across_the_sheared_boundary():
+    """Raising the profile by d_rate (a ramped start's step): the bonded pair straddling
+    the boundary gains the profile's velocity at its centre of mass (y_c = 7.9, in the
+    image of disc 0) as one rigid body, its relative velocity with the jump counted kept
+    to round-off; loose discs gain d_rate (y - L/2) at their own y; the jump gains d_rate
+    L_y."""
+    lx, ly, rate, d_rate = 10.0, 8.0, 0.05 / 8.0, 0.01
+    box = make_box(LEES_EDWARDS, lx, ly, 3.1, rate * ly)
+    x = np.array([5.0, 5.6 - 3.1, 2.0, 7.0])
+    y = np.array([7.5, 0.3, 7.9, 1.0])
+    vx = np.array([0.02, 0.02 - 0.05 + 0.001, 0.0, 0.0])
+    discs = Discs.make(x, y, [1.0, 1.0, 1.0, 1.0], vx=vx, body=np.arange(4))
+    sim = Simulation(discs, LAW, 0.04, box=box, bonds=(np.array([0]), np.array([1]),
+                                                       np.array([1.0])))
+    dv0 = discs.vx[0] - discs.vx[1] - box[4]
+    before = discs.vx.copy()
+    accelerate_profile(sim, FragmentLabels()(sim), d_rate)
+    s = sim.discs
+    assert sim.box[4] == pytest.approx((rate + d_rate) * ly, rel=1e-15)
+    assert s.vx[0] - s.vx[1] - sim.box[4] == pytest.approx(dv0, abs=1e-15)
+    y_c = 0.5 * (7.5 + 8.3)
+    assert s.vx[0] - before[0] == pytest.approx(d_rate * (y_c - ly / 2), rel=1e-12)
+    assert s.vx[1] - before[1] == pytest.approx(d_rate * (y_c - ly - ly / 2), rel=1e-12)
+    np.testing.assert_allclose(s.vx[2:] - before[2:], d_rate * (y[2:] - ly / 2), rtol=1e-12)
+    assert np.array_equal(s.x, x) and np.array_equal(s.y, y) and not np.any(s.vy)
 
 
 def test_pressure_holds_its_target_on_a_dense_packing(pressure_run):

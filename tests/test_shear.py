@@ -213,18 +213,17 @@ def test_rate_schedule_strain_is_the_sum_of_its_steps():
         shear.RateSchedule(rate, dt, ramp_steps=101, pieces=50)
 
 
-def test_ramped_start_moves_the_box_as_scheduled(system):
-    """A ramped start begins at rest in a box at the first piece's rate, and the box
-    follows the schedule: at every sample the image offset is the strain times the height
-    (mod L_x), which would fail if the jump were left at any one rate; the run takes
-    longer than the impulsive one to the same strain, by the ramp's lag."""
+def test_ramped_start_raises_box_and_profile_together(system):
+    """A ramped start begins on the profile of the first piece's rate, and the box and the
+    flow follow the schedule: at every sample the image offset is the strain times the
+    height (mod L_x), which would fail if the jump were left at any one rate; the kinetic
+    energy relative to the current profile stays below 3 times the impulsive start's
+    largest (measured: 0.154 against 0.170 k_n d^2; a box raised without the flow leaves
+    the particles behind it and reaches 1.47, 9 times more); the run takes longer to the
+    same strain, by the ramp's lag."""
     discs, bonds, springs, side, _ = system
     rate = 10**-2.5
     sched = shear.RateSchedule.for_run(rate, 0.04, 0.1)
-    sim = shear.start_simulation(discs, bonds, side, sched.rate_at(0), springs=springs,
-                                 at_rest=True)
-    assert not np.any(sim.discs.vx) and not np.any(sim.discs.vy) and not np.any(sim.discs.w)
-    assert sim.box[4] == pytest.approx(rate / shear.RAMP_PIECES * side, rel=1e-12)
     boxes, strains = [], []
 
     def checkpoint(state):
@@ -242,6 +241,7 @@ def test_ramped_start_moves_the_box_as_scheduled(system):
     lag = 0.5 * (sched.ramp_steps - sched.piece) * 0.04
     assert float(ramp.t[-1]) - float(kick.t[-1]) == pytest.approx(lag, abs=0.04 * 1.01)
     assert np.all(np.diff(ramp.t.values) > 0)
+    assert float(ramp.kinetic_energy.max()) < 3.0 * float(kick.kinetic_energy.max())
 
 
 def test_higher_rate_breaks_more(system):

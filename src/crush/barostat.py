@@ -47,6 +47,36 @@ class FragmentLabels:
         return self._labels
 
 
+def _fragment_frames(sim, labels):
+    """Each fragment (``labels``) unwrapped around its first disc: the discs' positions
+    ``ux, uy`` [d] in that frame, the image of each stored position in it (``uy = y +
+    image L_y``), and the fragment's centre of mass ``cx, cy`` [d] per disc."""
+    s, box = sim.discs, sim.box
+    n_frag = int(labels.max()) + 1
+    first = np.zeros(n_frag, np.int64)
+    first[labels[::-1]] = np.arange(labels.size)[::-1]
+    ref = first[labels]
+    dx, dy = min_image_array(s.x - s.x[ref], s.y - s.y[ref], box)
+    ux, uy = s.x[ref] + dx, s.y[ref] + dy
+    image = np.round((uy - s.y) / box[2])
+    mass = np.bincount(labels, weights=s.m, minlength=n_frag)
+    cx = (np.bincount(labels, weights=s.m * ux, minlength=n_frag) / mass)[labels]
+    cy = (np.bincount(labels, weights=s.m * uy, minlength=n_frag) / mass)[labels]
+    return ux, uy, image, cx, cy
+
+
+def accelerate_profile(sim, labels, d_rate):
+    """Raise the streaming profile by ``d_rate`` [sqrt(k_n/m)]: every fragment
+    (``labels``) gains, rigidly, the x velocity ``d_rate (y_c - L_y/2)`` of the profile
+    at its centre of mass y_c, and the box's velocity jump gains ``d_rate L_y``. A disc
+    on the far side of the sheared boundary from its fragment's centre takes the centre's
+    image next to it, so the fragment stays rigid across the boundary."""
+    box = sim.box
+    _, _, image, _, cy = _fragment_frames(sim, labels)
+    sim.discs.vx += d_rate * (cy - image * box[2] - 0.5 * box[2])
+    box[4] += d_rate * box[2]
+
+
 def rescale_box(sim, labels, lx_new, ly_new, rate=0.0):
     """Change ``sim``'s Lees-Edwards box to ``lx_new x ly_new`` [d], moving each fragment
     (``labels``) rigidly with its scaled centre of mass (module docstring); the velocity
@@ -60,16 +90,7 @@ def rescale_box(sim, labels, lx_new, ly_new, rate=0.0):
     if not (lx_new > 0 and ly_new > 0):
         raise ValueError(f"box sides must be > 0, got {lx_new} x {ly_new}")
     lx, ly, offset = box[1], box[2], box[3]
-    n_frag = int(labels.max()) + 1
-    first = np.zeros(n_frag, np.int64)
-    first[labels[::-1]] = np.arange(labels.size)[::-1]
-    ref = first[labels]
-    dx, dy = min_image_array(s.x - s.x[ref], s.y - s.y[ref], box)
-    ux, uy = s.x[ref] + dx, s.y[ref] + dy  # each fragment unwrapped around its first disc
-    image = np.round((uy - s.y) / ly)  # image of the stored position in that frame
-    mass = np.bincount(labels, weights=s.m, minlength=n_frag)
-    cx = (np.bincount(labels, weights=s.m * ux, minlength=n_frag) / mass)[labels]
-    cy = (np.bincount(labels, weights=s.m * uy, minlength=n_frag) / mass)[labels]
+    ux, uy, image, cx, cy = _fragment_frames(sim, labels)
     # move each fragment to the image of the box that holds its centre of mass, whose
     # coordinates and velocities are the ones the box scales
     centre = np.floor(cy / ly)

@@ -17,11 +17,11 @@ with. Bonds can break where particles press on each other; the setup reports how
 
 Run (``run_shear``): the particles start with their centres of mass on the linear profile
 ``v_x = gamma_dot (y - L/2)`` (each particle moves rigidly: a velocity gradient inside a
-particle would load its bonds through the dashpots), or, with a ramp (``RateSchedule``),
-at rest while the box's rate rises from zero to gamma_dot; the image offset and velocity
-jump follow Lees & Edwards. The box holds its volume, or (``barostat``) its height follows the
-normal stress P_yy. Time series every ``sample_strain`` (``observe``): strain, the
-pressure tensor's P_xy, P_yx, P_yy and P = (P_xx + P_yy)/2 (compression positive; under
+particle would load its bonds through the dashpots), or, with a ramp (``RateSchedule``), on
+a profile whose rate rises with the box's from gamma_dot/50 to gamma_dot; the image offset
+and velocity jump follow Lees & Edwards. The box holds its volume, or (``barostat``) its
+height follows the normal stress P_yy. Time series every ``sample_strain`` (``observe``):
+strain, the pressure tensor's P_xy, P_yx, P_yy and P = (P_xx + P_yy)/2 (compression positive; under
 this shear P_xy < 0), the shear stress tau = -(P_xy + P_yx)/2, mu = tau/P, the inertial
 number, the box height, the kinetic energy relative to the profile, N_bond, the mean
 fragment sizes (number mean over all fragments and over those of bonded discs,
@@ -33,7 +33,7 @@ import time
 
 import numpy as np
 
-from .barostat import Barostat, FragmentLabels, measured_pressure, rescale_box
+from .barostat import Barostat, FragmentLabels, accelerate_profile, measured_pressure, rescale_box
 from .datasets import shear_dataset
 from .engine import Discs, Simulation
 from .io import file_sha256, git_commit, read_checkpoint, write_checkpoint
@@ -260,11 +260,15 @@ def _barostat_step(sim, baro, rate=0.0):
 class RateSchedule:
     """The box's shear rate over a run, step by step.
 
-    Impulsive start (``ramp_steps = 0``): the rate is gamma_dot from the first step and
-    the particles start on its profile. Ramped start: the particles start at rest and the
-    rate over step ``n`` (from step n to n + 1) rises in ``pieces`` equal steps, gamma_dot
-    (k + 1)/pieces over piece k of ``piece = ramp_steps / pieces`` steps, to gamma_dot at
-    step ``ramp_steps``. The strain is the box's, the sum of rate dt over the steps taken
+    Impulsive start (``ramp_steps = 0``): the rate is gamma_dot from the first step and the
+    particles start on its profile. Ramped start: the rate over step ``n`` (from step n to n
+    + 1) rises in ``pieces`` equal steps, gamma_dot (k + 1)/pieces over piece k of ``piece =
+    ramp_steps / pieces`` steps, to gamma_dot at step ``ramp_steps``; the particles start on
+    the profile of the first piece's rate, and at each step of the rate every fragment gains
+    the profile's increment at its centre of mass (``crush.barostat.accelerate_profile``):
+    the flow is raised with the box, not left behind it (a box raised alone sets particles
+    at rest against images that move at up to gamma_dot L, twenty times the breakage
+    threshold at 10^-2.5). The strain is the box's, the sum of rate dt over the steps taken
     [1]; a ramp of ``ramp_steps`` steps leaves the box behind an impulsive start by
     gamma_dot dt (ramp_steps - piece)/2.
     """
@@ -352,14 +356,13 @@ def com_profile_velocities(discs, rate, side):
     discs.w[:] = 0.0
 
 
-def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_DT, springs=None,
-                     at_rest=False):
+def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_DT, springs=None):
     """The ``Simulation`` of a shear run at its start: a copy of the setup's ``discs`` on
-    the velocity profile (``com_profile_velocities``; at rest with ``at_rest``), its bonds
-    and tangential springs, in the Lees-Edwards box of side ``side`` [d] with image offset
-    0 and jump ``rate side``."""
+    the velocity profile (``com_profile_velocities``), its bonds and tangential springs,
+    in the Lees-Edwards box of side ``side`` [d] with image offset 0 and jump
+    ``rate side``."""
     discs = discs.copy()
-    com_profile_velocities(discs, 0.0 if at_rest else rate, side)
+    com_profile_velocities(discs, rate, side)
     box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
     return Simulation(discs, law, dt, box=box, bonds=bonds, springs=springs)
 
@@ -419,8 +422,8 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     Volume control without ``barostat``; with one (``crush.barostat.Barostat``, component
     ``"yy"``) the box height follows the normal stress P_yy toward its target, updated
     every ``barostat.every`` steps. ``particle``: ``(D, rho)`` for the inertial number
-    (``observe``). ``ramp_strain`` [1]: 0 for an impulsive start, else the particles start
-    at rest and the box's rate rises to ``rate`` over the time ``ramp_strain / rate``
+    (``observe``). ``ramp_strain`` [1]: 0 for an impulsive start, else the rate of the box
+    and of the particles' profile rises to ``rate`` over the time ``ramp_strain / rate``
     (``RateSchedule``); strains are the box's.
 
     ``discs``, ``bonds``, ``springs``, ``side`` [d]: from ``setup`` (velocities are set
@@ -446,8 +449,7 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     baro_every = barostat.every if barostat is not None else total
     snap_steps = sorted({min(total, schedule.steps_to(g, nearest=True)) for g in snapshot_strains})
     if restart is None:
-        sim = start_simulation(discs, bonds, side, schedule.rate_at(0), law, dt, springs,
-                               at_rest=schedule.ramped)
+        sim = start_simulation(discs, bonds, side, schedule.rate_at(0), law, dt, springs)
         series, snaps, snap_done = [], [], -1
     else:
         discs = restart["discs"].copy()
@@ -457,6 +459,7 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
         snap_done = restart["snap_done"]
         snap_steps = [k for k in snap_steps if k > snap_done]
     n_unbonded = int(np.count_nonzero(~ever_bonded(sim)))
+    ramp_labels = FragmentLabels()
 
     def sample():
         n = sim.steps
@@ -479,8 +482,9 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
         sim.run(nxt - sim.steps)
         if barostat is not None and sim.steps % baro_every == 0:
             barostat.update(sim, schedule.rate_at(sim.steps - 1))
-        if schedule.ramped:  # the jump of the rate over the next step
-            sim.box[4] = schedule.rate_at(sim.steps) * sim.box[2]
+        if schedule.ramped and change == sim.steps:  # the profile of the next piece's rate
+            accelerate_profile(sim, ramp_labels(sim),
+                               schedule.rate_at(sim.steps) - schedule.rate_at(sim.steps - 1))
         if sim.steps % every == 0 or sim.steps == total:
             series.append(sample())
             if progress is not None:

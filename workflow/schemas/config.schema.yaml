@@ -514,9 +514,9 @@ properties:
         default: 0.0
         description: >
           start of a run [1]: 0, impulsive (the particles start on the profile of the full
-          rate); > 0, the particles start at rest and the box's rate rises linearly, in 50
-          equal steps, from 0 to gamma_dot over the time ramp_strain / gamma_dot (the box
-          has then sheared by about ramp_strain / 2)
+          rate); > 0, the rate of the box and of the particles' profile rises together in
+          50 equal steps to gamma_dot over the time ramp_strain / gamma_dot (the box has
+          then sheared by about ramp_strain / 2)
       dt:
         x-used-by: [shear_setup, shear_run]
         type: number
