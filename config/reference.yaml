@@ -107,9 +107,9 @@ convergence:        # the time step: the same 5 samples of N = 500 at three dt
   t_max_D_over_V: 3.0   # runs that end: e needs them
 
 sensitivity:        # the silent choices at the paper's scale of the threshold (target
-  N: 2000           # `sensitivity`, not in `all`): about 13 h of one core, most of it the
-  samples: 3        # six shear runs at 10^-4.5 (80 min each) and the 120 collisions of
-  b: 0.0            # N = 2000 (~3 min each)
+  N: 2000           # `sensitivity`, not in `all`): roughly 8 h of one core, most of it the
+  samples: 3        # seven shear runs at 10^-4.5 (47 min each), then the 120 collisions
+  b: 0.0            # of N = 2000
   V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
   shear_N: 200
   shear_samples: 1

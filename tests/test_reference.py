@@ -137,3 +137,58 @@ def test_series_end_where_the_runs_ended():
     assert ends == {"separated": 9, "settled": 28, "t_max": 11}
     page = (REF / "README.md").read_text()
     assert "9 separated (all at V <= 0.008), 28\nsettled and 11 reached t_max" in page
+
+
+def sensitivity_rows(t):
+    """The page's rows for the sensitivity table ``t``: the threshold's (variants with
+    collisions) and the shear's (variants with shear runs), to the digits printed."""
+    vc, sh = [], []
+    for _, r in t.iterrows():
+        if r.n_collision_runs > 0:
+            vc.append(f"| `{r.variant}` | {r.V_c:.4f} +- {r.V_c_err:.4f} | "
+                      f"{r.max_local_slope:.2f} +- {r.max_local_slope_err:.2f} | "
+                      f"{r.slope_ratio:.2f} +- {r.slope_ratio_err:.2f} |")
+        if r.n_shear_samples > 0:
+            sh.append(f"| `{r.variant}` | {r.control} | {r.flatness_slow:.2f} +- "
+                      f"{r.flatness_slow_err:.2f} | {r.flatness_fast:.2f} +- "
+                      f"{r.flatness_fast_err:.2f} | {r.rate_spread:.2f} +- "
+                      f"{r.rate_spread_err:.2f} | {r.broken_fraction_slow:.3f} | "
+                      f"{r.P_yy_late_fast:.2e} |")
+    return vc, sh
+
+
+def test_sensitivity_page_quotes_its_table():
+    """docs/reference/sensitivity.md: the committed table has every variant of the
+    default study, in its order, each reaching what its changes reach (collisions for
+    physics, packing and collision keys, shear for physics, packing, shear keys and the
+    control), and the page's two tables are its rows to the digits printed."""
+    from crush.config import load_schema
+    from crush.sensitivity import experiments
+
+    t = table("sensitivity")
+    variants = load_schema()["properties"]["sensitivity"]["properties"]["variants"]["default"]
+    assert list(t["variant"]) == list(variants)
+    for _, r in t.iterrows():
+        reach = experiments(variants[r.variant])
+        assert (r.n_collision_runs == 24) == ("collision" in reach), r.variant
+        assert (r.n_shear_samples == 1) == ("shear" in reach), r.variant
+    page = (REF / "sensitivity.md").read_text()
+    vc, sh = sensitivity_rows(t)
+    for line in vc + sh:
+        assert line in page, line
+
+
+def test_sensitivity_page_quotes_the_slowest_rate():
+    """The paper's slowest rate for the default and the pressure variant
+    (sensitivity_rates.csv: three rates, two variants): the page's row per variant to the
+    digits printed, the slowest rate 10^-4.5 with its flatness, breakage, normal stress
+    and the spread from the fastest rate."""
+    t = table("sensitivity_rates")
+    assert list(t["variant"]) == ["default", "pressure"]
+    assert list(t["control"]) == ["volume", "pressure"]
+    page = (REF / "sensitivity.md").read_text()
+    for _, r in t.iterrows():
+        line = (f"| `{r.variant}` | {r.control} | {r.flatness_slow:.2f} +- "
+                f"{r.flatness_slow_err:.2f} | {r.broken_fraction_slow:.3f} | "
+                f"{r.P_yy_late_slow:.2e} | {r.rate_spread:.2f} +- {r.rate_spread_err:.2f} |")
+        assert line in page, line

@@ -598,7 +598,7 @@ properties:
         default: [-2.5, -3.5]
         description: >
           shear rates as log10(gamma_dot*); the first two of the paper's three by default
-          (a run at 10^-4.5 to strain 3 takes about 80 min of one core at N = 200)
+          (a run at 10^-4.5 to strain 3 takes about 47 min of one core at N = 200)
       strain_end:
         type: number
         minimum: 1.5
@@ -614,6 +614,7 @@ properties:
           rest_contact: {packing: {rest_length: contact}}
           dt_0.02: {collision: {dt: 0.02}}
           pressure: {control: pressure}
+          pressure_K1e-3: {control: pressure, shear: {barostat_modulus: 1.0e-3}}
           ramped: {shear: {ramp_strain: 0.2}}
         description: >
           name -> changes: keys of the physics, packing, collision and shear sections (as
