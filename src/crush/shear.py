@@ -501,11 +501,6 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     return shear_dataset(sim, series, snaps, side, rate, n_unbonded, barostat, schedule)
 
 
-def total_steps(strain_end, rate, dt):
-    """Steps of a run to ``strain_end`` at ``rate`` [sqrt(k_n/m)] with time step ``dt``."""
-    return int(np.ceil(strain_end / rate / dt))
-
-
 def checkpoint_key(setup_path, physics, run):
     """What a checkpoint of a run must match to be resumed: the setup file's SHA-256, the
     physics and run parameters, and the code version."""
