@@ -426,9 +426,9 @@ def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None, s
         "L": variable((), side, "d", "side L_x of the box (and its height at the start)"),
         "gamma_dot": variable((), rate, "sqrt(k_n/m)", "shear rate (after the ramp, if any)"),
         "ramp_time": variable((), 0.0 if schedule is None else schedule.ramp_steps * sim.dt,
-                              "sqrt(m/k_n)", "time over which the box's rate rose from 0 to "
-                              "gamma_dot, the particles starting at rest (0: impulsive start, "
-                              "on the profile)"),
+                              "sqrt(m/k_n)", "time over which the rate of the box and of the "
+                              "particles' profile rose to gamma_dot from gamma_dot/50 (0: "
+                              "impulsive start, on the full profile)"),
         "dt": variable((), sim.dt, "sqrt(m/k_n)", "time step"),
         "n_particles": variable((), int(s.body.max()) + 1, "1", "crushable particles M"),
         "N": variable((), s.n // (int(s.body.max()) + 1), "1", "constituents per particle"),

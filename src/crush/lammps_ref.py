@@ -393,16 +393,15 @@ def run_shear(x, d, m, v, L, rate, dt, n_steps, sample_every, omega=None, k_n=1.
         t0 = time.perf_counter()
         if pressure is None:
             lmp.command(f"run {n_steps}")
-        done = 0
-        while pressure is not None and done < n_steps:
-            piece = min(barostat_every, n_steps - done)
-            lmp.command(f"run {piece} post no")
-            done += piece
-            if piece == barostat_every:
-                p_yy = lmp.extract_variable("pyy")
-                eps = box_strain_rate(p_yy, pressure, barostat_modulus, barostat_time,
-                                      rate)
-                lmp.command(f"change_box all y scale {_f(1.0 + eps * piece * dt)} remap")
+        else:
+            for done in range(0, n_steps, barostat_every):
+                piece = min(barostat_every, n_steps - done)
+                lmp.command(f"run {piece} post no")
+                if piece == barostat_every:
+                    p_yy = lmp.extract_variable("pyy")
+                    eps = box_strain_rate(p_yy, pressure, barostat_modulus, barostat_time,
+                                          rate)
+                    lmp.command(f"change_box all y scale {_f(1.0 + eps * piece * dt)} remap")
         seconds = time.perf_counter() - t0
         natoms = int(lmp.get_natoms())
         if natoms != n:

@@ -25,7 +25,8 @@ setup = read_dataset(snakemake.input.setup)
 discs, bonds, springs, side = read_shear_setup(setup)
 schedule = shear.RateSchedule.for_run(rate, run["dt"], run["ramp_strain"])
 t_end = schedule.steps_to(run["strain_end"]) * run["dt"]
-start = (f"rate ramped from 0 over t = {schedule.ramp_steps * run['dt']:g}" if schedule.ramped
+start = (f"rate ramped from gamma_dot/{schedule.pieces} over t = "
+         f"{schedule.ramp_steps * run['dt']:g}" if schedule.ramped
          else "impulsive start")
 print(f"shear_run: N = {run['N']}, {run['control']} control, gamma_dot = "
       f"10^{run['rate_log10']:g} = {rate:.6g}, sample {sample}, L = {side:.6g} d, dt = "
