@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from crush.kernels.geometry import OPEN, make_box
+from crush.kernels.geometry import open_space
 from crush.kernels.neighbours import brute_force_pairs
 
 
@@ -28,8 +28,8 @@ def _bonds_within(x, y, d, factor=1.005):
     rest length = current distance. Returns ``(bi, bj, L0)``, bi < bj."""
     x, y, d = (np.asarray(a, float) for a in (x, y, d))
     rad = 0.5 * d
-    pairs = np.array(brute_force_pairs(x, y, rad, (factor - 1.0) * d.max(), make_box(OPEN)),
-                     dtype=np.int64).reshape(-1, 2)
+    listed = brute_force_pairs(x, y, rad, skin=(factor - 1.0) * d.max(), box=open_space())
+    pairs = np.array(listed, dtype=np.int64).reshape(-1, 2)
     bi, bj = pairs[:, 0], pairs[:, 1]
     r = np.hypot(x[bi] - x[bj], y[bi] - y[bj])
     ok = r <= factor * (rad[bi] + rad[bj])

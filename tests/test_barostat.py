@@ -14,7 +14,7 @@ from crush.barostat import (
     rescale_box,
 )
 from crush.engine import Discs, Simulation
-from crush.kernels.geometry import LEES_EDWARDS, make_box, min_image_array
+from crush.kernels.geometry import JUMP, LY, OFFSET, lees_edwards, min_image_array
 from crush.observables import block_mean
 from crush.packing import fire_relax
 from crush.params import ContactLaw
@@ -35,7 +35,7 @@ def dense_discs():
     d = np.where(np.arange(300) % 2 == 0, 1.0, 1.4)
     side = float(np.sqrt(np.pi / 4 * np.sum(d**2) / 0.82))
     x, y = rng.random(300) * side, rng.random(300) * side
-    fire_relax(x, y, d / 2, make_box(LEES_EDWARDS, side, side, 0.0, 0.0), tol=1e-2,
+    fire_relax(x, y, d / 2, lees_edwards(side, side, 0.0, 0.0), tol=1e-2,
                max_steps=50_000)
     return Discs.make(x, y, d, body=np.arange(300)), side
 
@@ -70,7 +70,7 @@ def test_rescale_scales_the_centre_where_it_lies_in_the_box():
     y = 0.3 in the box, moves to 0.33 when L_y grows by 10 %, not by the growth of the
     box (a naive affine move in the first disc's frame would shift it by 0.1 L_y)."""
     lx, ly = 10.0, 8.0
-    box = make_box(LEES_EDWARDS, lx, ly, 2.0, 0.0)
+    box = lees_edwards(lx, ly, 2.0, 0.0)
     # disc 0 at (5, 7.9); disc 1's image above at (5, 8.7): stored at (5 - 2, 0.7)
     x, y = np.array([5.0, 5.0 - 2.0]), np.array([7.9, 0.7])
     discs = Discs.make(x, y, [0.8, 0.8], body=[0, 0])
@@ -81,7 +81,7 @@ def test_rescale_scales_the_centre_where_it_lies_in_the_box():
     # the pair stays rigid and straddles the boundary with its centre at 0.33
     sep = min_image_array(s.x[:1] - s.x[1:], s.y[:1] - s.y[1:], sim.box)
     np.testing.assert_allclose(np.ravel(sep), [0.0, -0.8], atol=1e-12)
-    centre = 0.5 * ((s.y[0] - sim.box[2]) + s.y[1])
+    centre = 0.5 * ((s.y[0] - sim.box[LY]) + s.y[1])
     assert centre == pytest.approx(0.33, rel=1e-12)
 
 
@@ -92,7 +92,7 @@ def test_rescale_moves_fragments_rigidly_across_the_sheared_boundary():
     disc's y is scaled, and the disc taken across the boundary is wrapped with the offset
     and the jump."""
     lx, ly, rate = 10.0, 8.0, 0.05 / 8.0
-    box = make_box(LEES_EDWARDS, lx, ly, 3.1, rate * ly)
+    box = lees_edwards(lx, ly, 3.1, rate * ly)
     # disc 0 just below the top, disc 1 its bonded partner just above the bottom (image
     # below shifted by the offset); disc 2 loose, high up; disc 3 loose, low
     x = np.array([5.0, 5.6 - 3.1, 2.0, 7.0])  # disc 1's image above at (5.6, 8.3)
@@ -102,7 +102,7 @@ def test_rescale_moves_fragments_rigidly_across_the_sheared_boundary():
     sim = Simulation(discs, LAW, 0.04, box=box, bonds=(np.array([0]), np.array([1]),
                                                        np.array([1.0])))
     sep0 = min_image_array(discs.x[:1] - discs.x[1:2], discs.y[:1] - discs.y[1:2], box)
-    dv0 = discs.vx[0] - discs.vx[1] - box[4]  # 1's image above carries the jump
+    dv0 = discs.vx[0] - discs.vx[1] - box[JUMP]  # 1's image above carries the jump
     labels = FragmentLabels()(sim)
     assert labels.tolist() == [0, 0, 1, 2]
     rescale_box(sim, labels, lx, 1.1 * ly, rate)
@@ -110,16 +110,16 @@ def test_rescale_moves_fragments_rigidly_across_the_sheared_boundary():
     sep1 = min_image_array(s.x[:1] - s.x[1:2], s.y[:1] - s.y[1:2], sim.box)
     np.testing.assert_allclose(np.ravel(sep1), np.ravel(sep0), atol=1e-12)
     # the pair's centre (unwrapped: disc 1 taken to its image above) scales with L_y
-    assert 0.5 * (s.y[0] + (s.y[1] + sim.box[2] if s.y[1] < 4 else s.y[1])) == \
+    assert 0.5 * (s.y[0] + (s.y[1] + sim.box[LY] if s.y[1] < 4 else s.y[1])) == \
         pytest.approx(1.1 * 0.5 * (7.5 + 8.3), rel=1e-12)
-    crossing = np.floor((s.y[0] - s.y[1]) / sim.box[2] + 0.5)
+    crossing = np.floor((s.y[0] - s.y[1]) / sim.box[LY] + 0.5)
     assert crossing == 1  # still straddling; its relative velocity is that of a rigid body
-    assert s.vx[0] - s.vx[1] - crossing * sim.box[4] == pytest.approx(dv0, abs=1e-15)
+    assert s.vx[0] - s.vx[1] - crossing * sim.box[JUMP] == pytest.approx(dv0, abs=1e-15)
     assert s.vx[0] == 0.02  # disc 0 lies in the image of the pair's centre
     assert s.y[3] == pytest.approx(1.1, rel=1e-12) and s.x[3] == 7.0
     assert s.y[2] == pytest.approx(1.1 * 7.9, rel=1e-12)
-    assert sim.box[4] == pytest.approx(rate * 1.1 * ly) and sim.box[3] == 3.1
-    assert np.all((s.y >= 0) & (s.y < sim.box[2]) & (s.x >= 0) & (s.x < lx))
+    assert sim.box[JUMP] == pytest.approx(rate * 1.1 * ly) and sim.box[OFFSET] == 3.1
+    assert np.all((s.y >= 0) & (s.y < sim.box[LY]) & (s.x >= 0) & (s.x < lx))
 
 
 def test_profile_raised_rigidly_across_the_sheared_boundary():
@@ -129,19 +129,19 @@ def test_profile_raised_rigidly_across_the_sheared_boundary():
     to round-off; loose discs gain d_rate (y - L/2) at their own y; the jump gains d_rate
     L_y."""
     lx, ly, rate, d_rate = 10.0, 8.0, 0.05 / 8.0, 0.01
-    box = make_box(LEES_EDWARDS, lx, ly, 3.1, rate * ly)
+    box = lees_edwards(lx, ly, 3.1, rate * ly)
     x = np.array([5.0, 5.6 - 3.1, 2.0, 7.0])
     y = np.array([7.5, 0.3, 7.9, 1.0])
     vx = np.array([0.02, 0.02 - 0.05 + 0.001, 0.0, 0.0])
     discs = Discs.make(x, y, [1.0, 1.0, 1.0, 1.0], vx=vx, body=np.arange(4))
     sim = Simulation(discs, LAW, 0.04, box=box, bonds=(np.array([0]), np.array([1]),
                                                        np.array([1.0])))
-    dv0 = discs.vx[0] - discs.vx[1] - box[4]
+    dv0 = discs.vx[0] - discs.vx[1] - box[JUMP]
     before = discs.vx.copy()
     accelerate_profile(sim, FragmentLabels()(sim), d_rate)
     s = sim.discs
-    assert sim.box[4] == pytest.approx((rate + d_rate) * ly, rel=1e-15)
-    assert s.vx[0] - s.vx[1] - sim.box[4] == pytest.approx(dv0, abs=1e-15)
+    assert sim.box[JUMP] == pytest.approx((rate + d_rate) * ly, rel=1e-15)
+    assert s.vx[0] - s.vx[1] - sim.box[JUMP] == pytest.approx(dv0, abs=1e-15)
     y_c = 0.5 * (7.5 + 8.3)
     assert s.vx[0] - before[0] == pytest.approx(d_rate * (y_c - ly / 2), rel=1e-12)
     assert s.vx[1] - before[1] == pytest.approx(d_rate * (y_c - ly - ly / 2), rel=1e-12)
@@ -201,7 +201,7 @@ def test_momentum_along_y_is_kept_under_pressure_control(dense_discs):
         sim.run(baro.every)
         baro.update(sim, 1e-2)
     assert abs(sim.discs.momentum()[1] - p0) < 1e-12 * scale
-    assert sim.box[2] != side
+    assert sim.box[LY] != side
 
 
 def test_mu_and_stress_are_the_symmetric_part(pressure_run):

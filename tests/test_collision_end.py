@@ -108,7 +108,7 @@ def test_debris_and_never_bonded_discs_are_not_the_bodies():
     discs = Discs.make(x, y, np.ones(7), body=np.array(body, np.int32))
     bonds = (np.array([0, 4, 5]), np.array([1, 5, 6]), np.array([1.0, 1.0, 1.0]))
     sim = Simulation(discs, ContactLaw(), 0.01, bonds=bonds)
-    labels, _ = label_fragments(7, bonds[0], bonds[1])
+    labels, _ = label_fragments(n=7, bi=bonds[0], bj=bonds[1])
     group = largest_fragment_groups(labels, discs.m, discs.body)
     np.testing.assert_array_equal(group, [0, 0, -1, -1, 1, 1, 1])
     st = elastic_state(sim, group)

@@ -1,10 +1,22 @@
-"""Lees-Edwards boundaries in the engine (box kind 2): wrapping and the velocity jump."""
+"""Boundaries in the engine: Lees-Edwards (box kind 2) wrapping and the velocity jump, the
+circular wall (kind 1)."""
 
 import numpy as np
 import pytest
 
 from crush.engine import Discs, Simulation
-from crush.kernels.geometry import LEES_EDWARDS, make_box, min_image
+from crush.kernels.forces import wall_forces
+from crush.kernels.geometry import (
+    CIRCULAR_WALL,
+    K_WALL,
+    KIND,
+    OFFSET,
+    RADIUS,
+    circular_wall,
+    lees_edwards,
+    min_image,
+)
+from crush.kernels.state import Discs as KernelDiscs
 from crush.params import ContactLaw
 
 L = 20.0
@@ -12,7 +24,7 @@ L = 20.0
 
 def _box(rate, t):
     """Box at time t for shear rate ``rate``: image offset rate L t mod L, jump rate L."""
-    return make_box(LEES_EDWARDS, L, L, (rate * L * t) % L, rate * L)
+    return lees_edwards(L, L, (rate * L * t) % L, rate * L)
 
 
 def test_disc_crossing_the_sheared_boundary():
@@ -25,7 +37,7 @@ def test_disc_crossing_the_sheared_boundary():
     sim.run(1)
     x_free = 5.0 + 0.1 * 0.04
     assert discs.y[0] == pytest.approx(L - 0.01 + 0.02 - L, abs=1e-12)
-    assert discs.x[0] == pytest.approx((x_free - box[3]) % L, abs=1e-12)
+    assert discs.x[0] == pytest.approx((x_free - box[OFFSET]) % L, abs=1e-12)
     assert discs.vx[0] == pytest.approx(0.1 - rate * L, abs=1e-12)
     assert discs.vy[0] == pytest.approx(0.5, abs=1e-12)
 
@@ -34,7 +46,7 @@ def test_pair_across_the_sheared_boundary_interacts():
     """Two discs that touch only through the shifted image repel each other along the
     image separation: the same force as the pair placed side by side."""
     offset = 3.3
-    box = make_box(LEES_EDWARDS, L, L, offset, 0.0)
+    box = lees_edwards(L, L, offset, 0.0)
     # disc 1 at the top; its image below the box sits at x - offset (the images above move
     # with +gamma_dot L and are shifted by +offset); disc 0 just above that image
     discs = Discs.make([(2.0 - offset + 0.3) % L, 2.0], [0.3, L - 0.6], [1.0, 1.0])
@@ -66,7 +78,7 @@ def test_dilute_gas_keeps_linear_velocity_profile():
     sim = Simulation(discs, law, dt=dt, box=_box(rate, 0.0))
     for _ in range(50):
         sim.run(10)
-    assert sim.box[3] == pytest.approx((rate * L * sim.t) % L, abs=1e-9)
+    assert sim.box[OFFSET] == pytest.approx((rate * L * sim.t) % L, abs=1e-9)
     slabs = np.digitize(discs.y, np.linspace(0, L, 5)[1:-1])
     for k in range(4):
         sel = slabs == k
@@ -74,3 +86,23 @@ def test_dilute_gas_keeps_linear_velocity_profile():
         mean = np.mean(discs.vx[sel])
         err = np.std(discs.vx[sel]) / np.sqrt(sel.sum())
         assert abs(mean - rate * (centre - L / 2)) < 3 * err + 1e-3
+
+
+def test_circular_wall_pushes_a_disc_back_in():
+    """A disc poking out of the wall by 0.1 d feels k_wall 0.1 d inward, along the radius
+    (k_wall != k_n, centre off the origin, so that a swapped slot cannot pass); a disc
+    inside feels nothing. The force goes through the kernel the factory uses."""
+    centre_x, centre_y, radius, k_wall = 1.0, -2.0, 5.0, 3.0
+    box = circular_wall(centre_x, centre_y, radius, k_wall)
+    assert box[KIND] == CIRCULAR_WALL and box[RADIUS] == radius and box[K_WALL] == k_wall
+    angle = 0.6
+    rho = radius - 0.5 + 0.1  # disc of diameter 1, out by 0.1 d
+    discs = Discs.make([centre_x + rho * np.cos(angle), centre_x],
+                       [centre_y + rho * np.sin(angle), centre_y], [1.0, 1.0])
+    n = discs.n
+    group = KernelDiscs(kin=discs.kin, fx=np.zeros(n), fy=np.zeros(n), tq=np.zeros(n),
+                        inv_m=1.0 / discs.m, inv_inertia=1.0 / discs.inertia,
+                        rad=0.5 * discs.d)
+    wall_forces(group, box)
+    np.testing.assert_allclose(group.fx, [-k_wall * 0.1 * np.cos(angle), 0.0], atol=1e-14)
+    np.testing.assert_allclose(group.fy, [-k_wall * 0.1 * np.sin(angle), 0.0], atol=1e-14)

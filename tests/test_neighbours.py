@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from crush.engine import Discs, PairList, Simulation
-from crush.kernels.geometry import CIRCULAR_WALL, LEES_EDWARDS, OPEN, make_box, min_image
+from crush.kernels.geometry import circular_wall, lees_edwards, min_image, open_space
 from crush.kernels.neighbours import brute_force_pairs
 from crush.params import ContactLaw
 
@@ -41,7 +41,7 @@ def build(x, y, rad, skin, box):
 
 # -- (a) random positions in open space (and inside a circular wall: pairs see open space)
 @pytest.mark.parametrize("skin", [0.3, 0.05])
-@pytest.mark.parametrize("box", [make_box(OPEN), make_box(CIRCULAR_WALL, 0.0, 0.0, 40.0, 1.0)],
+@pytest.mark.parametrize("box", [open_space(), circular_wall(0.0, 0.0, 40.0, 1.0)],
                          ids=["open", "wall"])
 def test_random_bidisperse_matches_brute_force(skin, box):
     rng = np.random.default_rng(1)
@@ -63,8 +63,8 @@ def test_sparse_huge_extent_grows_cells():
     x[:200] = rng.uniform(0, 8, 200)  # one dense corner so that there are pairs at all
     y[:200] = rng.uniform(0, 8, 200)
     rad = 0.5 * rng.choice(D_CHOICES, n)
-    pl = build(x, y, rad, 0.3, make_box(OPEN))
-    ref = brute(x, y, rad, 0.3, make_box(OPEN))
+    pl = build(x, y, rad, 0.3, open_space())
+    ref = brute(x, y, rad, 0.3, open_space())
     assert len(ref) > 100
     assert listed(pl) == ref
 
@@ -78,8 +78,8 @@ def test_dense_lattice_matches_brute_force(triangular_patch, skin):
     assert n > 2000
     rad = np.full(n, 0.5)
     rad[rng.random(n) < 0.2] = 0.55  # a few bigger discs, overlapping their neighbours
-    pl = build(pts[:, 0], pts[:, 1], rad, skin, make_box(OPEN))
-    ref = brute(pts[:, 0], pts[:, 1], rad, skin, make_box(OPEN))
+    pl = build(pts[:, 0], pts[:, 1], rad, skin, open_space())
+    ref = brute(pts[:, 0], pts[:, 1], rad, skin, open_space())
     assert len(ref) > 2 * n  # 2-3 listed neighbours per disc in a triangular lattice
     assert listed(pl) == ref
 
@@ -95,7 +95,7 @@ def test_lees_edwards_matches_brute_force(lx_cells, ly_cells, offset_cells):
     offset = {"half": 0.5 * lx, "almost_lx": lx - 1e-3}.get(offset_cells, None)
     if offset is None:
         offset = offset_cells * CELL
-    box = make_box(LEES_EDWARDS, lx, ly, offset, 0.1)
+    box = lees_edwards(lx, ly, offset, 0.1)
     rng = np.random.default_rng(4)
     n = int(0.7 * lx * ly)  # dense enough that every cell is occupied
     x = rng.uniform(0.0, lx, n)
@@ -115,7 +115,7 @@ def test_lees_edwards_matches_brute_force(lx_cells, ly_cells, offset_cells):
 def test_lees_edwards_sheared_image_is_used():
     """Two discs touching only through the sheared image: listed, with the offset applied."""
     lx, ly, off = 12.0, 10.0, 3.7
-    box = make_box(LEES_EDWARDS, lx, ly, off, 0.0)
+    box = lees_edwards(lx, ly, off, 0.0)
     # disc 1 near the top at x1; its image below sits at x1 - off (min_image convention)
     x = np.array([5.0, 5.0 + off, 5.0])
     y = np.array([0.2, ly - 0.5, ly - 0.5])
@@ -144,8 +144,8 @@ def test_list_stays_complete_through_rebuilds(kind):
     touching pair."""
     rng = np.random.default_rng(5)
     lx, ly = 24.0, 20.0
-    box = (make_box(LEES_EDWARDS, lx, ly, 5.3, 0.0) if kind == "lees_edwards"
-           else make_box(OPEN))
+    box = (lees_edwards(lx, ly, 5.3, 0.0) if kind == "lees_edwards"
+           else open_space())
     n = 150
     pos = _spread(n, (lx, ly), rng)
     d = rng.choice(D_CHOICES, n)
@@ -237,7 +237,7 @@ def test_bonded_cluster_identical_with_forced_rebuilds(triangular_patch, bonds_w
         v = rng.normal(0.0, 0.02, (3, n))
         discs = Discs.make(pts[:, 0], pts[:, 1], d, v[0], v[1], v[2])
         bi, bj, L0 = bonds_within(pts[:, 0], pts[:, 1], d, 1.004)
-        box = make_box(CIRCULAR_WALL, 0.0, 0.0, 6.2, 1.0)
+        box = circular_wall(0.0, 0.0, 6.2, 1.0)
         return Simulation(discs, ContactLaw(), dt=0.04, box=box, bonds=(bi, bj, L0))
 
     ref, forced = make(), make()

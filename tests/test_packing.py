@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from crush import packing as P
-from crush.kernels.geometry import make_box
+from crush.kernels.geometry import open_space
 from crush.kernels.neighbours import brute_force_pairs
 
 
@@ -41,7 +41,7 @@ def test_relaxed_packing_has_no_overlap(relaxed500):
     _, relaxed, info = relaxed500
     rad = relaxed.d / 2
     worst = 0.0
-    for i, j in brute_force_pairs(relaxed.x, relaxed.y, rad, 0.0, make_box(0)):
+    for i, j in brute_force_pairs(relaxed.x, relaxed.y, rad, skin=0.0, box=open_space()):
         worst = max(worst, rad[i] + rad[j] - np.hypot(relaxed.x[i] - relaxed.x[j],
                                                       relaxed.y[i] - relaxed.y[j]))
     wall = np.max(np.hypot(relaxed.x, relaxed.y) + rad - relaxed.D / 2)
@@ -57,7 +57,8 @@ def test_bonds_are_all_pairs_within_bond_distance(relaxed500):
     u = 5e-3
     bi, bj, rest = P.detect_bonds(relaxed, u)
     rad = relaxed.d / 2
-    brute = {(i, j) for i, j in brute_force_pairs(relaxed.x, relaxed.y, rad, 0.1, make_box(0))
+    listed = brute_force_pairs(relaxed.x, relaxed.y, rad, skin=0.1, box=open_space())
+    brute = {(i, j) for i, j in listed
              if np.hypot(relaxed.x[i] - relaxed.x[j], relaxed.y[i] - relaxed.y[j])
              <= (1 + u) * (rad[i] + rad[j])}
     assert set(zip(bi.tolist(), bj.tolist())) == brute

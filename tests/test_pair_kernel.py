@@ -1,14 +1,14 @@
 """The force kernel against the pair law applied pair by pair.
 
-``forces.pair_forces`` takes shortcuts: the intact bonds are computed in a vectorised pass of
-their own, pairs out of reach of the step window leave the loop early, and each sum is
-split into blocks of discs with the cross-block terms gathered afterwards. None of that may
-change the physics. The reference here loops over the listed pairs in Python, calls
-``forces.pair_force`` (the law, written once) for each and sums with NumPy. The
-configuration mixes every kind of pair: intact bonds, bonds that break in this evaluation,
-bonds flagged broken since the kernel's index was built, touching contacts, pairs out of
-reach, pairs across blocks, under open and Lees-Edwards boundaries, with ``k_t != k_n`` and
-``F0_n != F0_t`` so that a swapped term cannot pass.
+``forces.pair_forces`` takes shortcuts: the intact bonds that hold are computed in a loop of
+their own that sums disc i's terms in registers, pairs out of reach of the step window leave
+the loop early, and each sum is split into blocks of discs with the cross-block terms
+gathered afterwards. None of that may change the physics. The reference here loops over the
+listed pairs in Python, calls ``forces.pair_force`` (the law, written once) for each and
+sums with NumPy. The configuration mixes every kind of pair: intact bonds, bonds that break
+in this evaluation, bonds flagged broken since the kernel's index was built, touching
+contacts, pairs out of reach, pairs across blocks, under open and Lees-Edwards boundaries,
+with ``k_t != k_n`` and ``F0_n != F0_t`` so that a swapped term cannot pass.
 """
 
 import numpy as np
@@ -17,7 +17,19 @@ import pytest
 from crush.engine import Discs, Simulation, pair_indices
 from crush.kernels import step as st
 from crush.kernels.forces import INTACT, NO_BOND, pair_force
-from crush.kernels.geometry import LEES_EDWARDS, OPEN, make_box, min_image_array
+from crush.kernels.geometry import JUMP, KIND, LEES_EDWARDS, LY, OPEN, lees_edwards, min_image_array
+from crush.kernels.integrate import gather_kick_drift
+from crush.kernels.state import (
+    KIN_RIM,
+    KIN_VX,
+    KIN_VX_PRED,
+    KIN_VY,
+    KIN_VY_PRED,
+    KIN_W,
+    KIN_X,
+    KIN_Y,
+    Law,
+)
 from crush.params import ContactLaw
 
 LAW = ContactLaw(k_t=0.6, eta_t=0.7, F0_n=4.0e-3, F0_t=7.0e-3, mu=0.3)
@@ -39,7 +51,7 @@ def _state(triangular_patch, bonds_within, box_kind, law=LAW):
     box = None
     if box_kind == LEES_EDWARDS:  # a sheared periodic box that cuts through the patch
         side, offset = 15.0, 3.0
-        box = make_box(LEES_EDWARDS, side, side, offset, 1e-3)
+        box = lees_edwards(side, side, offset, 1e-3)
         up = discs.y >= side  # the image above is shifted by the offset
         discs.y[up] -= side
         discs.x[up] -= offset
@@ -55,29 +67,35 @@ def _state(triangular_patch, bonds_within, box_kind, law=LAW):
 def _reference(sim, hist_dt):
     """Forces [k_n d], torques [k_n d^2], springs, bond flags, virial and ledger of one
     evaluation, pair by pair with ``pair_force`` (numpy sums)."""
-    p, law, kin = sim.pairs, sim.law, sim._kin
+    p, law, kin = sim.pairs, sim.law, sim.discs.kin
+    # the law laid out here from the ContactLaw, not taken from the engine
+    bond = 1.0 if law.bond_dashpots else 0.0
+    pair_law = Law(k_n=law.k_n, k_t=law.k_t, eta_n=law.eta_n, eta_t=law.eta_t, mu=law.mu,
+                   inv_F0_n=1.0 / law.F0_n, inv_F0_t=1.0 / law.F0_t,
+                   eta_n_bond=law.eta_n * bond, eta_t_bond=law.eta_t * bond,
+                   spring_only=int(law.spring_only))
     i, j = pair_indices(p), p.pair_j
-    dx, dy = min_image_array(kin[i, 0] - kin[j, 0], kin[i, 1] - kin[j, 1], sim.box)
+    dx, dy = min_image_array(kin[i, KIN_X] - kin[j, KIN_X], kin[i, KIN_Y] - kin[j, KIN_Y],
+                             sim.box)
     dvx = np.zeros(i.size)
-    if sim.box[0] == LEES_EDWARDS:
-        dvx = -np.floor((kin[i, 1] - kin[j, 1]) / sim.box[2] + 0.5) * sim.box[4]
+    if sim.box[KIND] == LEES_EDWARDS:
+        dvx = -np.floor((kin[i, KIN_Y] - kin[j, KIN_Y]) / sim.box[LY] + 0.5) * sim.box[JUMP]
     n = sim.discs.n
     fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
-    xi, bond = p.xi.copy(), p.bond.copy()
+    xi, flags = p.xi.copy(), p.bond.copy()
     virial, ledger = np.zeros(4), np.zeros(4)
     for k in range(i.size):
         a, b = i[k], j[k]
         f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide, released = (
-            pair_force(dx[k], dy[k], kin[a, 2] - kin[b, 2] + dvx[k], kin[a, 3] - kin[b, 3],
-                       kin[a, 4] - kin[b, 4] + dvx[k], kin[a, 5] - kin[b, 5],
-                       kin[a, 6] + kin[b, 6], kin[a, 7] + kin[b, 7], sim.rad[a], sim.rad[b],
-                       bond[k] == INTACT, xi[k], p.L0[k], law.k_n, law.eta_n, law.k_t,
-                       law.eta_t, law.mu, 1.0 / law.F0_n, 1.0 / law.F0_t,
-                       int(law.spring_only), sim.dt, hist_dt,
-                       law.eta_n * law.bond_dashpots, law.eta_t * law.bond_dashpots))
+            pair_force(dx[k], dy[k], kin[a, KIN_VX_PRED] - kin[b, KIN_VX_PRED] + dvx[k],
+                       kin[a, KIN_VY_PRED] - kin[b, KIN_VY_PRED],
+                       kin[a, KIN_VX] - kin[b, KIN_VX] + dvx[k], kin[a, KIN_VY] - kin[b, KIN_VY],
+                       kin[a, KIN_RIM] + kin[b, KIN_RIM], kin[a, KIN_W] + kin[b, KIN_W],
+                       sim.rad[a], sim.rad[b], flags[k] == INTACT, xi[k], p.L0[k], pair_law,
+                       sim.dt, hist_dt))
         xi[k] = xi_new
         if broke:
-            bond[k] = NO_BOND
+            flags[k] = NO_BOND
         fx[a] += f_x
         fy[a] += f_y
         fx[b] -= f_x
@@ -86,7 +104,7 @@ def _reference(sim, hist_dt):
         tq[b] -= (sim.rad[b] - 0.5 * delta) * f_t
         virial += [dx[k] * f_x, dx[k] * f_y, dy[k] * f_x, dy[k] * f_y]
         ledger += [dash_n * hist_dt, dash_t * hist_dt, slide, released]
-    return fx, fy, tq, xi, bond, virial, ledger
+    return fx, fy, tq, xi, flags, virial, ledger
 
 
 @pytest.mark.parametrize("bond_dashpots", [True, False], ids=["bond-dashpots", "bond-springs"])
@@ -103,8 +121,11 @@ def test_kernel_matches_the_law_pair_by_pair(triangular_patch, bonds_within, box
     expect = _reference(sim, sim.dt)
     ledger0 = sim.ledger.copy()
     breaks0 = sim.breaks.n
-    st._forces(*sim._force_args(sim.dt))
-    st._close_and_open(*sim._integration_args(0.0, False))  # gather, no kick, no drift
+    engine = sim.kernel_state()
+    st.evaluate_forces(sim.t, engine, sim.dt, sim.dt)
+    # the gather, no kick, no drift
+    gather_kick_drift(engine.discs, engine.pairs, engine.box, dt=0.0, drift=False,
+                      limits=engine.limits)
     fx, fy, tq, xi, bond, virial, ledger = expect
     scale = np.abs(fx).max()
     assert scale > 1e-3

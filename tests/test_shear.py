@@ -7,7 +7,7 @@ import pytest
 import xarray as xr
 
 from crush import shear
-from crush.kernels.geometry import LEES_EDWARDS, make_box, min_image_array
+from crush.kernels.geometry import JUMP, OFFSET, lees_edwards, min_image_array
 from crush.packing import bonded_particle, particle_diameter
 
 N, M, PHI_M = 160, 8, 0.82  # 8 circles jam near 0.79-0.80 (20 near 0.82-0.83)
@@ -50,7 +50,7 @@ def test_shear_starts_from_the_setup_stress(system):
     from crush.observables import stress_tensor
 
     discs, bonds, springs, side, _ = system
-    box = make_box(LEES_EDWARDS, side, side, 0.0, 0.0)
+    box = lees_edwards(side, side, 0.0, 0.0)
     at_rest = Simulation(discs.copy(), bonds=bonds, springs=springs, box=box, dt=0.04)
     p = stress_tensor(at_rest, side * side)
     run = shear.run_shear(discs, bonds, side, 1e-12, 1e-12 * 0.04, springs=springs,
@@ -112,11 +112,11 @@ def test_start_moves_every_particle_rigidly_on_the_profile(system):
     d = discs.copy()
     rate = 1e-3
     shear.com_profile_velocities(d, rate, side)
-    box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
+    box = lees_edwards(side, side, 0.0, rate * side)
     dy = d.y[bi] - d.y[bj]
     crossing = np.floor(dy / side + 0.5)
     assert np.any(crossing != 0), "no particle straddles the sheared boundary in this setup"
-    dvx = d.vx[bi] - d.vx[bj] - crossing * box[4]
+    dvx = d.vx[bi] - d.vx[bj] - crossing * box[JUMP]
     np.testing.assert_allclose(dvx, 0.0, atol=1e-15)
     centres = shear.body_centres(d, side)
     for k in range(M):
@@ -132,7 +132,7 @@ def test_fragment_stats_by_hand():
     from crush.kernels.fragments import label_fragments
     from crush.observables import fragment_stats
 
-    labels, _ = label_fragments(4, np.array([0, 1]), np.array([1, 2]))
+    labels, _ = label_fragments(n=4, bi=np.array([0, 1]), bj=np.array([1, 2]))
     k_mean, k_mass, sizes = fragment_stats(labels, np.array([1.0, 1.0, 1.96, 1.96]))
     assert sizes.tolist() == [3, 1]
     assert k_mean == 2.0
@@ -236,7 +236,7 @@ def test_ramped_start_raises_box_and_profile_together(system):
     assert float(ramp.ramp_time) == sched.ramp_steps * 0.04 and float(kick.ramp_time) == 0.0
     assert len(boxes) >= 8 and max(strains) > sched.strain(sched.ramp_steps)  # past the ramp
     for box, g in zip(boxes, strains):
-        assert box[3] == pytest.approx((g * side) % side, abs=1e-9)
+        assert box[OFFSET] == pytest.approx((g * side) % side, abs=1e-9)
     assert float(ramp.strain[-1]) >= 0.08 and float(kick.strain[-1]) >= 0.08
     lag = 0.5 * (sched.ramp_steps - sched.piece) * 0.04
     assert float(ramp.t[-1]) - float(kick.t[-1]) == pytest.approx(lag, abs=0.04 * 1.01)

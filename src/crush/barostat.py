@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .kernels.fragments import label_fragments
-from .kernels.geometry import min_image_array
+from .kernels.geometry import JUMP, LX, LY, OFFSET, min_image_array
 from .observables import stress_tensor
 
 #: how the box follows the pressure: only L_y on P_yy, or both sides on (P_xx + P_yy)/2
@@ -58,7 +58,7 @@ def _fragment_frames(sim, labels):
     ref = first[labels]
     dx, dy = min_image_array(s.x - s.x[ref], s.y - s.y[ref], box)
     ux, uy = s.x[ref] + dx, s.y[ref] + dy
-    image = np.round((uy - s.y) / box[2])
+    image = np.round((uy - s.y) / box[LY])
     mass = np.bincount(labels, weights=s.m, minlength=n_frag)
     cx = (np.bincount(labels, weights=s.m * ux, minlength=n_frag) / mass)[labels]
     cy = (np.bincount(labels, weights=s.m * uy, minlength=n_frag) / mass)[labels]
@@ -73,8 +73,8 @@ def accelerate_profile(sim, labels, d_rate):
     image next to it, so the fragment stays rigid across the boundary."""
     box = sim.box
     _, _, image, _, cy = _fragment_frames(sim, labels)
-    sim.discs.vx += d_rate * (cy - image * box[2] - 0.5 * box[2])
-    box[4] += d_rate * box[2]
+    sim.discs.vx += d_rate * (cy - image * box[LY] - 0.5 * box[LY])
+    box[JUMP] += d_rate * box[LY]
 
 
 def rescale_box(sim, labels, lx_new, ly_new, rate=0.0):
@@ -89,21 +89,21 @@ def rescale_box(sim, labels, lx_new, ly_new, rate=0.0):
     s, box = sim.discs, sim.box
     if not (lx_new > 0 and ly_new > 0):
         raise ValueError(f"box sides must be > 0, got {lx_new} x {ly_new}")
-    lx, ly, offset = box[1], box[2], box[3]
+    lx, ly, offset = box[LX], box[LY], box[OFFSET]
     ux, uy, image, cx, cy = _fragment_frames(sim, labels)
     # move each fragment to the image of the box that holds its centre of mass, whose
     # coordinates and velocities are the ones the box scales
     centre = np.floor(cy / ly)
     ux, uy, cx, cy = ux - centre * offset, uy - centre * ly, cx - centre * offset, cy - centre * ly
-    vx = s.vx + (image - centre) * box[4]
+    vx = s.vx + (image - centre) * box[JUMP]
     ux = ux + (lx_new / lx - 1.0) * (cx - np.floor(cx / lx) * lx)
     uy = uy + (ly_new / ly - 1.0) * cy
-    box[1], box[2], box[4] = lx_new, ly_new, rate * ly_new
+    box[LX], box[LY], box[JUMP] = lx_new, ly_new, rate * ly_new
     wrap = np.floor(uy / ly_new)
     s.y[:] = uy - wrap * ly_new
     x = ux - wrap * offset
     s.x[:] = x - np.floor(x / lx_new) * lx_new
-    s.vx[:] = vx - wrap * box[4]
+    s.vx[:] = vx - wrap * box[JUMP]
 
 
 def measured_pressure(sim, component, rate=0.0):
@@ -111,7 +111,7 @@ def measured_pressure(sim, component, rate=0.0):
     (P_xx + P_yy)/2 (``"isotropic"``), kinetic part relative to the streaming profile of
     ``rate`` [sqrt(k_n/m)] in ``sim``'s box."""
     box = sim.box
-    p = stress_tensor(sim, box[1] * box[2], rate, box[2] / 2)
+    p = stress_tensor(sim, box[LX] * box[LY], rate, box[LY] / 2)
     return p[1, 1] if component == "yy" else 0.5 * (p[0, 0] + p[1, 1])
 
 
@@ -168,6 +168,6 @@ class Barostat:
         P = measured_pressure(sim, self.component, rate)
         eps = box_strain_rate(P, self.P_target, self.modulus, self.tau, self.rate_max)
         scale = 1.0 + eps * self.every * sim.dt
-        lx = sim.box[1] * (scale if self.component == "isotropic" else 1.0)
-        rescale_box(sim, self.labels(sim), lx, sim.box[2] * scale, rate)
+        lx = sim.box[LX] * (scale if self.component == "isotropic" else 1.0)
+        rescale_box(sim, self.labels(sim), lx, sim.box[LY] * scale, rate)
         return P

@@ -31,7 +31,8 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from .kernels.step import _close_and_open, _forces
+from .kernels.integrate import gather_kick_drift
+from .kernels.step import evaluate_forces
 from .params import PRODUCTION_DT
 
 V_THERMAL = 1e-3  #: standard deviation of the initial velocity components [d sqrt(k_n/m)]
@@ -183,17 +184,18 @@ def shear_simulation(start, rate, steps):
 # -- breakdown ------------------------------------------------------------------------
 
 @njit(cache=True)
-def _repeat_forces(k, args):
-    """``k`` force evaluations from compiled code (no Python dispatch per call)."""
+def _repeat_forces(k, t, engine, dt):
+    """``k`` force evaluations of ``engine`` (``kernels.state.Engine``) at time ``t``,
+    springs not grown, from compiled code (no Python dispatch per call)."""
     for _ in range(k):
-        _forces(*args)
+        evaluate_forces(t, engine, dt, hist_dt=0.0)
 
 
 @njit(cache=True)
-def _repeat_integration(k, args):
-    """``k`` integration passes from compiled code (no Python dispatch per call)."""
+def _repeat_integration(k, engine, dt):
+    """``k`` integration passes (gather, kick, drift) of ``engine`` from compiled code."""
     for _ in range(k):
-        _close_and_open(*args)
+        gather_kick_drift(engine.discs, engine.pairs, engine.box, dt, True, engine.limits)
 
 
 def _seconds_per_call(call, seconds=KERNEL_SECONDS, batches=3):
@@ -219,11 +221,11 @@ def kernel_breakdown(sim, builds_per_step, observe=None, observe_every=1):
     current numba thread count. Returns ``{part: (ns per disc per step, seconds per call,
     calls per step)}`` for the parts
 
-    * ``pair forces``: one force evaluation, ``kernels.step._forces`` (``pair_forces`` and
+    * ``pair forces``: one force evaluation, ``kernels.step.evaluate_forces`` (``pair_forces`` and
       the break bookkeeping), with the tangential springs' increment off (``hist_dt`` 0)
       so that repeated calls leave springs and bonds as they are; the arithmetic is that
       of a step;
-    * ``integration``: one ``gather_kick_drift`` pass (``step._close_and_open``) with
+    * ``integration``: one ``kernels.integrate.gather_kick_drift`` pass with
       the next drift, on zeroed forces so that repeated passes only move the copy at
       constant velocity;
     * ``neighbour list``: one ``PairList.build`` at the current positions times
@@ -231,9 +233,8 @@ def kernel_breakdown(sim, builds_per_step, observe=None, observe_every=1):
     * ``observation``: one ``observe(sim)`` divided by ``observe_every`` steps (absent
       when ``observe`` is None).
 
-    The kernels are called repeatedly from a compiled loop, as the engine calls them, with
-    the argument lists of ``Simulation._finish`` and ``Simulation.run`` built from
-    ``sim._force_args`` and ``sim._integration_args``.
+    The kernels are called repeatedly from a compiled loop, as the engine calls them, on
+    the copy's ``Simulation.kernel_state``.
     """
     work = copy.deepcopy(sim)
     s, p, n = work.discs, work.pairs, work.discs.n
@@ -245,14 +246,14 @@ def kernel_breakdown(sim, builds_per_step, observe=None, observe_every=1):
         _seconds_per_call(lambda k: [p.build(s.x, s.y, work.rad) for _ in range(k)]),
         builds_per_step)
 
-    force_args = work._force_args(0.0)
-    out["pair forces"] = (_seconds_per_call(lambda k: _repeat_forces(k, force_args)), 1.0)
+    engine = work.kernel_state()
+    out["pair forces"] = (
+        _seconds_per_call(lambda k: _repeat_forces(k, work.t, engine, work.dt)), 1.0)
 
     for a in (work.fx, work.fy, work.tq, p.pfx, p.pfy, p.ptq_j):
         a[:] = 0.0
-    integ_args = work._integration_args(work.dt, True)
-    out["integration"] = (_seconds_per_call(lambda k: _repeat_integration(k, integ_args)),
-                          1.0)
+    out["integration"] = (
+        _seconds_per_call(lambda k: _repeat_integration(k, engine, work.dt)), 1.0)
     order = ("pair forces", "integration", "neighbour list", "observation")
     return {k: (1e9 * out[k][0] * out[k][1] / n, *out[k]) for k in order if k in out}
 

@@ -10,6 +10,7 @@ import xarray as xr
 
 from .engine import LEDGER
 from .kernels.fragments import label_fragments
+from .kernels.geometry import LY
 from .observables import (
     fragment_moments,
     fragment_stats,
@@ -434,7 +435,7 @@ def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None, s
         "N": variable((), s.n // (int(s.body.max()) + 1), "1", "constituents per particle"),
         "n_unbonded": variable((), int(n_unbonded), "1",
                                "discs that never had a bond (single-disc fragments throughout)"),
-        "phi": variable((), float(np.sum(s.d**2) * np.pi / 4 / (side * sim.box[2])), "1",
+        "phi": variable((), float(np.sum(s.d**2) * np.pi / 4 / (side * sim.box[LY])), "1",
                         "area fraction of the discs at the end"),
         "control": variable((), "volume" if barostat is None else "pressure", "1",
                             "what the box holds: its volume, or the normal stress P_yy"),

@@ -9,10 +9,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .kernels import neighbours as nb
+from .kernels import state as ks
 from .kernels import step as st
-from .kernels.forces import INTACT, N_BOND_OUT, max_overlap
-from .kernels.geometry import OPEN, make_box
-from .kernels.integrate import pack_kinematics
+from .kernels.forces import INTACT, max_overlap
+from .kernels.geometry import open_space
+from .kernels.integrate import gather_kick_drift, start_kinematics
+from .kernels.state import KIN_COLUMNS, KIN_VX, KIN_VY, KIN_W, KIN_X, KIN_Y
 from .params import ContactLaw, disc_inertia, disc_mass
 
 #: the channels of ``Simulation.ledger``, in its order: energy [k_n d^2] taken out by the
@@ -25,25 +27,27 @@ class BlowUpError(RuntimeError):
     """The state became non-finite, too fast, or two discs overlap too deeply."""
 
 
-@dataclass
 class Discs:
-    """Per-disc state as flat float64 arrays (length N).
+    """Per-disc state, held once: the ``kin`` rows (N, 8) float64 that the kernels read and
+    write (``kernels.state.Discs``; one cache line per disc), with the disc constants.
 
     ``x, y`` position [d]; ``vx, vy`` velocity [d sqrt(k_n/m)]; ``w`` spin about z
-    [sqrt(k_n/m)], counter-clockwise positive; ``d`` diameter [d]; ``m`` mass [m];
-    ``inertia`` moment of inertia [m d^2]; ``body`` the crushable particle each disc was
-    built into (int).
+    [sqrt(k_n/m)], counter-clockwise positive: views of their ``kin`` columns (assigning
+    to one writes the column); ``d`` diameter [d]; ``m`` mass [m]; ``inertia`` moment of
+    inertia [m d^2]; ``body`` the crushable particle each disc was built into (int). The
+    other ``kin`` columns (the velocity predicted for the dashpots, the rim speed r w) are
+    the engine's: ``kernels.integrate.start_kinematics`` fills them from the state.
     """
 
-    x: np.ndarray
-    y: np.ndarray
-    vx: np.ndarray
-    vy: np.ndarray
-    w: np.ndarray
-    d: np.ndarray
-    m: np.ndarray
-    inertia: np.ndarray
-    body: np.ndarray
+    def __init__(self, x, y, vx, vy, w, d, m, inertia, body):
+        x = np.asarray(x, dtype=np.float64)
+        self.kin = np.zeros((x.size, KIN_COLUMNS))
+        self.x, self.y, self.vx, self.vy, self.w = x, y, vx, vy, w
+        self.d = np.array(d, dtype=np.float64)
+        self.m = np.array(m, dtype=np.float64)
+        self.inertia = np.array(inertia, dtype=np.float64)
+        self.body = np.array(body, dtype=np.int32)
+        start_kinematics(self.kin, 0.5 * self.d)
 
     @classmethod
     def make(cls, x, y, d, vx=None, vy=None, w=None, body=None, m=None):
@@ -61,12 +65,29 @@ class Discs:
                    disc_inertia(m, d),
                    np.zeros(n, np.int32) if body is None else np.array(body, np.int32))
 
+    def _column(k):
+        def get(self):
+            return self.kin[:, k]
+
+        def put(self, value):
+            self.kin[:, k] = value
+
+        return property(get, put)
+
+    x = _column(KIN_X)
+    y = _column(KIN_Y)
+    vx = _column(KIN_VX)
+    vy = _column(KIN_VY)
+    w = _column(KIN_W)
+    del _column
+
     @property
     def n(self):
-        return self.x.size
+        return self.kin.shape[0]
 
     def copy(self):
-        return Discs(*(np.array(getattr(self, f)) for f in self.__dataclass_fields__))
+        return Discs(self.x, self.y, self.vx, self.vy, self.w, self.d, self.m, self.inertia,
+                     self.body)
 
     def kinetic_energy(self):
         """Translational plus rotational kinetic energy [k_n d^2]."""
@@ -108,6 +129,7 @@ class PairList:
         self.row_ptr = np.zeros(1, np.int64)
         self.graph_ptr = None  # bond graph (CSR over discs, rows sorted), set on first build
         self.graph_j = np.zeros(0, np.int64)
+        self._group = None
         self._alloc(0)
 
     def _alloc(self, capacity):
@@ -116,6 +138,11 @@ class PairList:
         self._bond = np.zeros(capacity, np.int8)
         for name in _PAIR_FLOAT:
             setattr(self, "_" + name, np.zeros(capacity))
+
+    def __getstate__(self):
+        # a copy rebuilds the kernels' group from its own buffers (a copied view would be
+        # a buffer of its own)
+        return {**self.__dict__, "_group": None}
 
     def __getattr__(self, name):
         # views of the live part of each buffer: pair_j, bond, xi, L0, pfx, ...
@@ -167,6 +194,7 @@ class PairList:
         self.index_pairs()
         self.x_ref = x.copy()
         self.y_ref = y.copy()
+        self._group = None
         self.n_builds += 1
 
     def set_bonds(self, bi, bj, rest):
@@ -206,14 +234,27 @@ class PairList:
 
     def index_pairs(self):
         """Index the listed pairs for the force kernel (``neighbours.index_pairs``;
-        ``bond_index`` is the kernel's argument, with the buffers of its vectorised bond
-        pass and of the bonds it leaves to the pair law). It depends on the bond graph and
+        ``bond_index``, a ``kernels.state.PairIndex``, with the buffer of the graph pairs
+        its bond loop leaves to the pair law). It depends on the bond graph and
         the listed pairs, not on the bond flags: called by every method that changes the
         graph or the list."""
-        index = nb.index_pairs(self.row_ptr, self.pair_j, self.graph_ptr, self.graph_j,
-                               self.blocks)
-        n_graph = index[0].size
-        self.bond_index = (*index, np.empty((N_BOND_OUT, n_graph)), np.empty(n_graph, np.int64))
+        bond_i, bond_j, bond_p, bond_blk, other_i, other_p, other_blk = nb.index_pairs(
+            self.row_ptr, self.pair_j, self.graph_ptr, self.graph_j, self.blocks)
+        self.bond_index = ks.PairIndex(
+            bond_i=bond_i, bond_j=bond_j, bond_p=bond_p, bond_blk=bond_blk, other_i=other_i,
+            other_p=other_p, other_blk=other_blk, deferred=np.empty(bond_i.size, np.int64))
+        self._group = None
+
+    def group(self):
+        """The list as the kernels take it (``kernels.state.Pairs``), built once per list
+        build or change of the bond graph (the arrays behind it change then)."""
+        if self._group is None:
+            self._group = ks.Pairs(
+                blocks=self.blocks, row_ptr=self.row_ptr, pair_j=self.pair_j, xi=self.xi,
+                bond=self.bond, L0=self.L0, pfx=self.pfx, pfy=self.pfy, ptq_j=self.ptq_j,
+                crit_n=self.crit_n, crit_t=self.crit_t, t_ptr=self.t_ptr, t_pair=self.t_pair,
+                x_ref=self.x_ref, y_ref=self.y_ref, index=self.bond_index)
+        return self._group
 
     def bonds(self):
         """Intact bonds as ``(i, j, L0)`` arrays."""
@@ -261,6 +302,10 @@ class BreakLog:
     def n(self):
         return int(self.count[0])
 
+    def group(self):
+        """The log as the kernels take it (``kernels.state.Breaks``)."""
+        return ks.Breaks(t=self.t, ij=self.ij, crit=self.crit, count=self.count)
+
     def records(self):
         k = self.n
         return self.t[:k], self.ij[:k], self.crit[:k]
@@ -270,8 +315,9 @@ class Simulation:
     """Velocity-Verlet DEM of discs with contacts and breakable bonds.
 
     Parameters: ``discs`` (modified in place as the run goes), ``law`` (ContactLaw),
-    ``dt`` [sqrt(m/k_n)], ``box`` (``kernels.geometry.make_box``; open space by default),
-    ``skin`` [d] of the neighbour list, ``bonds`` ``(i, j, L0)`` arrays or None,
+    ``dt`` [sqrt(m/k_n)], ``box`` (``kernels.geometry``: ``open_space()`` by default,
+    ``circular_wall`` or ``lees_edwards``), ``skin`` [d] of the neighbour list, ``bonds``
+    ``(i, j, L0)`` arrays or None,
     ``overlap_limit`` [d]: an overlap beyond it is a blow-up, ``speed_limit``
     [d sqrt(k_n/m)]: a disc faster than it is a blow-up (default 0.05 d per step).
     ``springs``: ``(i, j, xi)`` tangential springs to start from (``PairList.springs`` of
@@ -288,7 +334,7 @@ class Simulation:
         self.discs = discs
         self.law = law
         self.dt = float(dt)
-        self.box = make_box(OPEN) if box is None else np.asarray(box, np.float64)
+        self.box = open_space() if box is None else np.asarray(box, np.float64)
         self.rad = 0.5 * discs.d
         self.inv_m = 1.0 / discs.m
         self.inv_inertia = 1.0 / discs.inertia
@@ -297,7 +343,7 @@ class Simulation:
         self.half_skin = 0.5 * skin
         self.t = 0.0
         self.steps = 0
-        self._law = law.as_array()
+        self.kernel_law = law.kernel_law()
         n = discs.n
         self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
         #: pair virial sum r_ij,a f_ij,b [k_n d^2] of the last force evaluation (xx, xy, yx, yy)
@@ -306,6 +352,12 @@ class Simulation:
         #: forces (``LEDGER``): normal dashpots, tangential dashpots, Coulomb sliding, and
         #: released by broken bonds
         self.ledger = np.zeros(len(LEDGER))
+        self.kernel_discs = ks.Discs(kin=discs.kin, fx=self.fx, fy=self.fy, tq=self.tq,
+                                     inv_m=self.inv_m, inv_inertia=self.inv_inertia,
+                                     rad=self.rad)
+        self.limits = ks.Limits(half_skin=self.half_skin, speed_limit=self.speed_limit,
+                                overlap_limit=self.overlap_limit)
+        self.tallies = ks.Tallies(virial=self.virial, ledger=self.ledger)
         self.pairs = PairList(skin, self.box)
         self.pairs.build(discs.x, discs.y, self.rad)
         if bonds is not None:
@@ -315,49 +367,27 @@ class Simulation:
         self.breaks = BreakLog()
         self.breaks.reserve(max(1, self.pairs.n_intact()))
         self.n_bonds_initial = self.pairs.n_intact()
-        self._kin = pack_kinematics(discs.x, discs.y, discs.vx, discs.vy, discs.w, self.rad)
+        start_kinematics(discs.kin, self.rad)
         if restart is None:
             # forces at t = 0, with the current velocities as the dashpots' velocities
             self._finish(apply_kick=False)
         else:
             self._restore(restart)
 
-    # -- kernels' argument groups (``kernels.step.advance``) ---------------------------
-    def _discs_args(self):
-        s = self.discs
-        return (s.x, s.y, s.vx, s.vy, s.w, self._kin, self.fx, self.fy, self.tq, self.inv_m,
-                self.inv_inertia, self.rad)
-
-    def _pairs_args(self):
-        p = self.pairs
-        return (p.blocks, p.row_ptr, p.pair_j, p.xi, p.bond, p.L0, p.t_ptr, p.t_pair, p.pfx,
-                p.pfy, p.ptq_j, p.crit_n, p.crit_t, p.x_ref, p.y_ref, p.bond_index)
-
-    def _log_args(self):
-        b = self.breaks
-        return (b.t, b.ij, b.crit, b.count)
-
-    def _limits(self):
-        return (self.half_skin, self.speed_limit, self.overlap_limit)
-
-    def _force_args(self, hist_dt):
-        """Arguments of ``kernels.step._forces`` for this state (the springs grow over
-        ``hist_dt``; 0 for a force evaluation only)."""
-        return (self.t, self._discs_args(), self._pairs_args(), self._log_args(), self.box,
-                self._law, int(self.law.spring_only), self.dt, hist_dt, self.overlap_limit,
-                self.virial, self.ledger)
-
-    def _integration_args(self, kick_dt, drift):
-        """Arguments of ``kernels.step._close_and_open`` (``gather_kick_drift``)."""
-        return (self._discs_args(), self._pairs_args(), self.box, kick_dt, drift,
-                self._limits())
+    def kernel_state(self):
+        """The engine's state as the step kernels take it (``kernels.state.Engine``):
+        each group built once (the pairs' again after a list build), passed by name."""
+        return ks.Engine(discs=self.kernel_discs, pairs=self.pairs.group(),
+                         breaks=self.breaks.group(), law=self.kernel_law, box=self.box,
+                         limits=self.limits, tallies=self.tallies)
 
     def _finish(self, apply_kick=True):
         """Forces at the current (drifted) positions and, unless this is the force
         evaluation at the start, the half kick that completes the step."""
         kick_dt = self.dt if apply_kick else 0.0
-        n_deep = st._forces(*self._force_args(kick_dt))
-        st._close_and_open(*self._integration_args(kick_dt, False))
+        engine = self.kernel_state()
+        n_deep = st.evaluate_forces(self.t, engine, self.dt, kick_dt)
+        gather_kick_drift(engine.discs, engine.pairs, engine.box, kick_dt, False, engine.limits)
         self._check(st.DEEP_OVERLAP if n_deep > 0 else st.OK)
 
     def _check(self, status):
@@ -382,7 +412,7 @@ class Simulation:
         (tangential springs and bonds are kept)."""
         s = self.discs
         self.pairs.build(s.x, s.y, self.rad)
-        self._kin = pack_kinematics(s.x, s.y, s.vx, s.vy, s.w, self.rad)
+        start_kinematics(s.kin, self.rad)
         self._finish(apply_kick=False)
 
     def checkpoint(self):
@@ -420,10 +450,7 @@ class Simulation:
         s = self.discs
         done = 0
         while done < n_steps:
-            k, status = st.advance(
-                n_steps - done, self.t, self._discs_args(), self._pairs_args(),
-                self._log_args(), self.box, self._law, int(self.law.spring_only), self.dt,
-                self._limits(), self.virial, self.ledger)
+            k, status = st.advance(n_steps - done, self.t, self.kernel_state(), self.dt)
             done += k
             self.steps += k
             self.t = self.steps * self.dt

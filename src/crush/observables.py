@@ -11,7 +11,7 @@ import numpy as np
 from .engine import pair_indices
 from .kernels.forces import INTACT
 from .kernels.fragments import mean_fragment_sizes
-from .kernels.geometry import LEES_EDWARDS, min_image_array
+from .kernels.geometry import KIND, LEES_EDWARDS, min_image_array
 
 BLOCKS = 5  #: blocks of the second half of a run for the standard errors of its means
 
@@ -30,7 +30,7 @@ def elastic_state(sim, group=None):
     p, s, law = sim.pairs, sim.discs, sim.law
     i, j = pair_indices(p), p.pair_j
     dx, dy = s.x[i] - s.x[j], s.y[i] - s.y[j]
-    if sim.box[0] == LEES_EDWARDS:
+    if sim.box[KIND] == LEES_EDWARDS:
         dx, dy = min_image_array(dx, dy, sim.box)
     r = np.hypot(dx, dy)
     bonded = p.bond == INTACT

@@ -18,13 +18,28 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .engine import PairList
+from .engine import Discs, PairList
 from .kernels.forces import gather_forces, max_overlap, pair_forces, wall_forces
-from .kernels.geometry import CIRCULAR_WALL, LEES_EDWARDS, OPEN, make_box
-from .kernels.integrate import fire_move, fire_sums, max_displacement_count, pack_kinematics
-from .params import D_SMALL, SIZE_RATIO, disc_mass
+from .kernels.geometry import (
+    CENTRE_X,
+    CENTRE_Y,
+    CIRCULAR_WALL,
+    KIND,
+    LEES_EDWARDS,
+    LX,
+    LY,
+    RADIUS,
+    circular_wall,
+    open_space,
+)
+from .kernels.integrate import max_displacement_count
+from .kernels.state import KIN_X, KIN_Y, Tallies
+from .kernels.state import Discs as KernelDiscs
+from .minimize import FireParams, fire_init, fire_step
+from .params import D_SMALL, SIZE_RATIO, ContactLaw, disc_mass
 
 OVERLAP_TOL = 1e-6  #: largest overlap of a relaxed packing [d]
+WALL_STIFFNESS = 1.0  #: stiffness of the circular wall the factory packs in [k_n]
 
 
 class PackingError(RuntimeError):
@@ -92,74 +107,71 @@ def z_order(x, y, cell):
 
 def _largest_overlap(pairs, x, y, rad, box, pair_box):
     pair = max_overlap(x, y, rad, pairs.row_ptr, pairs.pair_j, pair_box)
-    if box[0] != CIRCULAR_WALL:
+    if box[KIND] != CIRCULAR_WALL:
         return max(pair, 0.0)
-    wall = np.max(np.hypot(x - box[1], y - box[2]) + rad - box[3])
+    wall = np.max(np.hypot(x - box[CENTRE_X], y - box[CENTRE_Y]) + rad - box[RADIUS])
     return max(pair, wall, 0.0)
 
 
-def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, dt0=0.05, dt_max=0.25,
-               progress=None):
-    """Minimise the elastic energy (normal springs, k_n = 1) with FIRE until the largest
-    overlap is at most ``tol`` [d]. ``box``: a circular wall (kind 1; pairs in open space,
-    plus the wall) or a periodic box (kind 2 with zero offset; positions kept in [0, L)).
-    Positions are updated in place. Returns ``(steps, largest overlap)``; raises
-    PackingError after ``max_steps``."""
+#: the static law of a relaxation: normal springs only (no dashpots, no friction), bonds'
+#: thresholds irrelevant (a packing has no bonds)
+SPRINGS_ONLY = ContactLaw(k_n=1.0, k_t=0.0, eta_n=0.0, eta_t=0.0, mu=0.0,
+                          bond_dashpots=False).kernel_law()
+
+
+def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, params=FireParams(), progress=None):
+    """Minimise the elastic energy (normal springs, k_n = 1: ``SPRINGS_ONLY``) with FIRE
+    (``crush.minimize``, parameters ``params``) until the largest overlap is at most
+    ``tol`` [d]. ``box``: a circular wall (kind 1; pairs in open space, plus the wall) or a
+    periodic box (kind 2 with zero offset; positions kept in [0, L)). Positions are
+    updated in place. Returns ``(steps, largest overlap)``; raises PackingError after
+    ``max_steps`` or on non-finite forces."""
     n = x.size
     m = disc_mass(2.0 * rad)
-    vx, vy = np.zeros(n), np.zeros(n)
-    fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
-    zeros = np.zeros(n)
-    periodic = box[0] == LEES_EDWARDS
-    pair_box = box if periodic else make_box(OPEN)
+    periodic = box[KIND] == LEES_EDWARDS
+    pair_box = box if periodic else open_space()
+    state = Discs.make(x, y, 2.0 * rad, m=m)  # positions in kin rows, velocities zero
+    kin = state.kin
+    discs = KernelDiscs(kin=kin, fx=np.zeros(n), fy=np.zeros(n), tq=np.zeros(n),
+                        inv_m=1.0 / m, inv_inertia=1.0 / state.inertia, rad=rad)
+    tallies = Tallies(np.zeros(4), np.zeros(4))
 
     def wrap():
         if periodic:
-            x[:] %= box[1]
-            y[:] %= box[2]
+            kin[:, KIN_X] %= box[LX]
+            kin[:, KIN_Y] %= box[LY]
+
+    def done(it, worst):
+        wrap()
+        x[:], y[:] = state.x, state.y
+        return it, worst
 
     pairs = PairList(skin, pair_box)
     wrap()
-    pairs.build(x, y, rad)
-    dt, alpha, n_pos = dt0, 0.1, 0
+    pairs.build(state.x, state.y, rad)
+    fire = fire_init(n, params)
     worst = np.inf
     for it in range(max_steps):
-        if max_displacement_count(x, y, pairs.x_ref, pairs.y_ref, 0.5 * skin):
+        if max_displacement_count(state.x, state.y, pairs.x_ref, pairs.y_ref, 0.5 * skin):
             wrap()
-            pairs.build(x, y, rad)
-        # static forces: springs only (no dashpots, no friction, dt = 0 switches off the
-        # contact averaging window)
-        kin = pack_kinematics(x, y, zeros, zeros, zeros, rad)
-        pair_forces(kin, rad, pairs.blocks, pairs.pair_j, pairs.xi, pairs.bond, pairs.L0,
-                    pairs.bond_index, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0, 0.0, 0.0,
-                    pair_box, fx, fy, tq, pairs.pfx, pairs.pfy, pairs.ptq_j,
-                    pairs.crit_n, pairs.crit_t, np.inf, np.zeros(4), np.zeros(4), 0.0)
-        gather_forces(pairs.t_ptr, pairs.t_pair, pairs.pfx, pairs.pfy, pairs.ptq_j,
-                      fx, fy, tq)
+            pairs.build(state.x, state.y, rad)
+        # static forces: the velocities in kin stay zero and dt = 0 switches off the
+        # contact averaging window
+        pair_forces(discs, pairs.group(), SPRINGS_ONLY, pair_box, dt=0.0, hist_dt=0.0,
+                    overlap_limit=np.inf, tallies=tallies)
+        gather_forces(discs, pairs.group())
         if not periodic:
-            wall_forces(x, y, rad, box, fx, fy)
+            wall_forces(discs, box)
+        if not np.isfinite(discs.fx).all():
+            raise PackingError("non-finite forces in the relaxation (coincident discs?)")
         if it % 50 == 0:
-            worst = _largest_overlap(pairs, x, y, rad, box, pair_box)
+            worst = _largest_overlap(pairs, state.x, state.y, rad, box, pair_box)
             if progress is not None and it % 5000 == 0:
                 progress(it, worst)
             if worst <= tol:
-                wrap()
-                return it, worst
-        power, v2, f2 = fire_sums(vx, vy, fx, fy)
-        if power > 0.0:
-            n_pos += 1
-            if n_pos > 5:
-                dt = min(1.1 * dt, dt_max)
-                alpha *= 0.99
-        else:
-            n_pos = 0
-            dt *= 0.5
-            alpha = 0.1
-            x -= 0.5 * dt * vx  # FIRE 2.0: step back half a step, then stop
-            y -= 0.5 * dt * vy
-            vx[:] = 0.0
-            vy[:] = 0.0
-        fire_move(x, y, vx, vy, fx, fy, m, dt, alpha, np.sqrt(v2), np.sqrt(f2))
+                return done(it, worst)
+        fire_step(fire, kin, discs.fx, discs.fy, m, params)
+    x[:], y[:] = state.x, state.y
     raise PackingError(f"FIRE did not bring the largest overlap below {tol:g} d within "
                        f"{max_steps} steps (reached {worst:.3g} d)")
 
@@ -178,7 +190,7 @@ def relax(placed: Packing, stages=INFLATION_STAGES, stage_tol=1e-3,
     stage inside the wall (to ``stage_tol``, the last to ``tol`` [d]). Returns the relaxed
     Packing and a dict of diagnostics (steps per stage, largest overlap, wall time)."""
     x, y = placed.x.copy(), placed.y.copy()
-    box = make_box(CIRCULAR_WALL, 0.0, 0.0, 0.5 * placed.D, 1.0)
+    box = circular_wall(0.0, 0.0, 0.5 * placed.D, WALL_STIFFNESS)
     started = time.perf_counter()
     steps = []
 
@@ -215,7 +227,7 @@ def detect_bonds(packing: Packing, u=5e-3, rest_length="created"):
     if rest_length not in REST_LENGTHS:
         raise ValueError(f"rest_length must be one of {REST_LENGTHS}, got {rest_length!r}")
     rad = 0.5 * packing.d
-    pairs = PairList(max(0.1, 1.5 * u * SIZE_RATIO), make_box(OPEN))
+    pairs = PairList(max(0.1, 1.5 * u * SIZE_RATIO), open_space())
     pairs.build(packing.x, packing.y, rad)
     i = np.repeat(np.arange(packing.n), np.diff(pairs.row_ptr))
     j = pairs.pair_j.copy()

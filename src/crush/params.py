@@ -8,6 +8,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from .kernels.state import Law
+
 D_SMALL = 1.0  #: small-disc diameter d [d]
 SIZE_RATIO = 1.4  #: large/small diameter ratio [1]
 #: production time step [sqrt(m/k_n)]: about half the stable limit of the paper's law, with
@@ -48,12 +50,15 @@ class ContactLaw:
     def as_dict(self):
         return asdict(self)
 
-    def as_array(self):
-        """The law as the kernels take it: float64 values in the order of ``LAW_FIELDS``
-        (indices ``K_N`` ... ``F0_T``), then ``BOND_DAMPING``, 1.0 or 0.0 for
-        ``bond_dashpots`` (``spring_only`` travels as its own flag)."""
-        return np.array([getattr(self, name) for name in LAW_FIELDS]
-                        + [1.0 if self.bond_dashpots else 0.0], dtype=np.float64)
+    def kernel_law(self):
+        """The law as the kernels take it, ``kernels.state.Law`` (one layout, read by
+        field name): the thresholds inverted, the bond dashpots the contact's or zero
+        (``bond_dashpots``), ``spring_only`` as 0 or 1."""
+        bond = 1.0 if self.bond_dashpots else 0.0
+        return Law(k_n=float(self.k_n), k_t=float(self.k_t), eta_n=float(self.eta_n),
+                   eta_t=float(self.eta_t), mu=float(self.mu), inv_F0_n=1.0 / self.F0_n,
+                   inv_F0_t=1.0 / self.F0_t, eta_n_bond=float(self.eta_n) * bond,
+                   eta_t_bond=float(self.eta_t) * bond, spring_only=int(self.spring_only))
 
     def restitution(self, m_i, m_j):
         """Analytic normal restitution coefficient of a head-on contact between discs of
@@ -70,12 +75,6 @@ class ContactLaw:
         m_eff = m_i * m_j / (m_i + m_j)
         omega2 = self.k_n / m_eff - (self.eta_n / (2 * m_eff)) ** 2
         return float(np.pi / np.sqrt(omega2)) if omega2 > 0 else float("inf")
-
-
-#: the order of ``ContactLaw.as_array``; kernels read entries by these names' indices
-LAW_FIELDS = ("k_n", "k_t", "eta_n", "eta_t", "mu", "F0_n", "F0_t")
-K_N, K_T, ETA_N, ETA_T, MU, F0_N, F0_T = range(len(LAW_FIELDS))
-BOND_DAMPING = len(LAW_FIELDS)  #: index of the bond-dashpot factor in ``as_array``
 
 
 def disc_mass(d):

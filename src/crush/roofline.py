@@ -1,9 +1,10 @@
 """Roofline limits for the engine's two per-step kernels: one core's measured memory
 bandwidth and peak flop rate, and the bytes and flops each kernel needs per disc.
 
-Counting rule (the counts below were read off ``kernels/forces.py`` ``bond_pass``,
-``pair_force`` and ``pair_forces`` and ``kernels/integrate.py`` ``gather_kick_drift`` and
-``_kick_drift_one``; they must follow those kernels when they change):
+Counting rule (the counts below were read off ``kernels/forces.py`` ``pair_forces``,
+``pair_frame``, ``bond_law`` and ``pair_force`` and ``kernels/integrate.py``
+``gather_kick_drift`` and ``_kick_drift_one``; they must follow those kernels when they
+change):
 
 * bytes: the compulsory memory traffic of one pass, every array element the pass touches
   counted once at its width, twice if it is both read and written (a buffer written by
@@ -18,24 +19,26 @@ Counting rule (the counts below were read off ``kernels/forces.py`` ``bond_pass`
   so the compute bound is optimistic where they are frequent); comparisons, abs,
   negations folded into a multiply-add and integer work are not counted; a loop-invariant
   subexpression (``0.5 * dt``) is counted once per pass, i.e. not at all per disc.
-  A pair's flops depend on the path it takes: a pair of the bond graph goes through the
-  bond pass; an intact bond that holds is then deposited; the other pairs take
-  ``pair_force``'s branches: touching contact (the elastic path, the Coulomb cap not
-  taken), near (listed, not touching, but within the reach of the step window, ``d_ij +
-  (|v_x| + |v_y|) dt/2``) or far (beyond it: rejected after the distance test, in the
-  loop itself).
+  A pair's flops depend on the path it takes: an intact bond that holds is computed and
+  deposited in the bond loop; the other pairs of the bond graph (broken bonds) are
+  deferred to the pair loop, where all other pairs take ``pair_force``'s branches:
+  touching contact (the elastic path, the Coulomb cap not taken), near (listed, not
+  touching, but within the reach of the step window, ``d_ij + (|v_x| + |v_y|) dt/2``) or
+  far (beyond it: rejected after the distance test, in the loop itself).
 
 Pair forces per disc: ``kin`` row 64 B, ``rad`` 8 B, ``fx, fy, tq`` 24 B written. Per
-listed pair of the bond graph, the bond pass: ``bond_i, bond_j, bond_p`` (uint32) 12 B,
-``xi`` and ``L0`` 16 B read, its output column (10 float64) 80 B written; per intact bond
-deposited: ``bond_p`` 4 B, ``bond`` 1 B, the output column 80 B read, ``bond_i, bond_j``
-8 B, ``xi`` 8 B written. Per other pair: ``other_i, other_p`` 8 B, ``pair_j`` 8 B,
-``bond`` 1 B, ``xi`` read and written 16 B, ``L0`` 8 B (fetched with its cache line);
-a pair whose j lies in a later block also writes ``pfx, pfy, ptq_j`` (24 B).
+listed pair of the bond graph, the bond loop: ``bond_i, bond_j, bond_p`` (uint32) 12 B,
+``bond`` 1 B, ``L0`` 8 B read, ``xi`` read and written 16 B (nothing else leaves the loop
+for an intact bond that holds: its force goes to the discs); a graph pair deferred to the
+pair loop writes and reads its index in ``deferred`` (16 B). Per other pair:
+``other_i, other_p`` 8 B, ``pair_j`` 8 B, ``bond`` 1 B, ``xi`` read and written 16 B,
+``L0`` 8 B (fetched with its cache line); a pair whose j lies in a later block also
+writes ``pfx, pfy, ptq_j`` (24 B).
 Integration (``gather_kick_drift`` with the next drift) per disc: ``t_ptr`` 8 B, ``fx, fy,
-tq`` read and written 48 B, ``inv_m, inv_inertia`` 16 B, ``vx, vy, w`` read and written
-48 B, ``x, y`` read and written 32 B, ``x_ref, y_ref`` 16 B, ``rad`` 8 B, the ``kin`` row
-written 64 B; per cross-block pair gathered: ``t_pair`` 8 B and ``pfx, pfy, ptq_j`` 24 B.
+tq`` read and written 48 B, ``inv_m, inv_inertia`` 16 B, the ``kin`` row (the state:
+positions, velocities, spin, and what the force kernel reads) read and written 128 B,
+``x_ref, y_ref`` 16 B, ``rad`` 8 B; per cross-block pair gathered: ``t_pair`` 8 B and
+``pfx, pfy, ptq_j`` 24 B.
 """
 
 import glob
@@ -45,13 +48,12 @@ import numpy as np
 from numba import njit
 
 from .kernels.forces import INTACT
-from .kernels.geometry import LEES_EDWARDS, min_image_array
+from .kernels.geometry import KIND, LEES_EDWARDS, min_image_array
 
-#: flops per pair of the bond graph in the bond pass: separation and relative velocities,
-#: distance, ``pair_frame``, ``bond_law`` and the force components and dashpot powers
-BOND_PASS_FLOPS = 53
-#: flops per intact bond deposited: dashpot sums, virial, torques, sums onto i and j
-DEPOSIT_FLOPS = 22
+#: flops per intact bond that holds, in the bond loop: separation and relative
+#: velocities, distance, ``pair_frame``, ``bond_law``, the force components and dashpot
+#: powers (53), then dashpot sums, virial, torques, sums onto i and j (22)
+BOND_FLOPS = 75
 #: flops per other pair by the branch it takes (``pair_force`` plus the loop's
 #: separation, relative velocities, torques, virial and sums); far pairs stop at the
 #: distance test and the spring they release
@@ -59,9 +61,9 @@ OTHER_PAIR_FLOPS = {"touching": 81, "near": 58, "far": 13}
 #: flops per pair of the Lees-Edwards minimum image (``geometry.min_image_le``)
 LE_IMAGE_FLOPS = 13
 PAIR_DISC_BYTES = 96  #: pair forces, per disc [B]
-BOND_PASS_BYTES = 108  #: pair forces, per listed pair of the bond graph (bond pass) [B]
-DEPOSIT_BYTES = 101  #: pair forces, per intact bond deposited [B]
-OTHER_PAIR_BYTES = 41  #: pair forces, per other pair [B]
+BOND_BYTES = 37  #: pair forces, per listed pair of the bond graph (bond loop) [B]
+DEFERRED_BYTES = 16  #: pair forces, per graph pair deferred to the pair loop [B]
+OTHER_PAIR_BYTES = 41  #: pair forces, per other pair (deferred ones too) [B]
 CROSS_PAIR_BYTES = 24  #: pair forces, per pair whose j is in a later block [B]
 
 #: flops per disc of the gather, closing half kick and next drift
@@ -69,7 +71,7 @@ INTEGRATION_FLOPS = 38
 #: flops per disc of the Lees-Edwards wrap and image of the displacement check
 LE_INTEGRATION_FLOPS = 16
 GATHER_FLOPS = 3  #: per cross-block pair gathered onto its disc j
-INTEGRATION_DISC_BYTES = 240  #: integration, per disc [B]
+INTEGRATION_DISC_BYTES = 224  #: integration, per disc [B]
 GATHER_BYTES = 32  #: integration, per cross-block pair gathered [B]
 
 FMA_CHAIN_FLOPS = 2 * 8 * 16 + 14  #: flops per element of ``_fma_chains``
@@ -77,7 +79,7 @@ FMA_CHAIN_FLOPS = 2 * 8 * 16 + 14  #: flops per element of ``_fma_chains``
 
 def pair_census(sim):
     """Listed pairs of ``sim`` per disc, by the path they take in ``pair_forces`` now:
-    dict of ``pairs``, ``graph`` (pairs of the bond graph: the bond pass), ``bonded``
+    dict of ``pairs``, ``graph`` (pairs of the bond graph: the bond loop), ``bonded``
     (intact bonds), ``touching``, ``near`` and ``far`` (the other pairs by the branch of
     ``pair_force``; broken bonds among them) and ``cross`` (j in a later block).
     Touching is judged by the overlap at the current positions (``pair_force`` looks at
@@ -94,7 +96,7 @@ def pair_census(sim):
     far = ~bonded & (r2 > reach * reach)
     touching = ~bonded & (r2 < d_ij * d_ij)
     block_end = p.blocks[np.searchsorted(p.blocks, i, side="right")]
-    counts = {"pairs": i.size, "graph": p.bond_index[0].size, "bonded": bonded.sum(),
+    counts = {"pairs": i.size, "graph": p.bond_index.bond_i.size, "bonded": bonded.sum(),
               "touching": touching.sum(), "near": (~bonded & ~far & ~touching).sum(),
               "far": far.sum(), "cross": np.count_nonzero(j >= block_end)}
     return {k: float(v) / n for k, v in counts.items()}
@@ -104,14 +106,14 @@ def kernel_traffic(sim):
     """Bytes and flops per disc per step of the pair forces and of the integration pass
     at ``sim``'s current state (module docstring), as ``{name: (bytes, flops)}``."""
     c = pair_census(sim)
-    sheared = sim.box[0] == LEES_EDWARDS
+    sheared = sim.box[KIND] == LEES_EDWARDS
     others = c["pairs"] - c["bonded"]
-    pair_flops = ((BOND_PASS_FLOPS + sheared * LE_IMAGE_FLOPS) * c["graph"]
-                  + DEPOSIT_FLOPS * c["bonded"]
+    pair_flops = ((BOND_FLOPS + sheared * LE_IMAGE_FLOPS) * c["bonded"]
                   + sum(OTHER_PAIR_FLOPS[k] * c[k] for k in OTHER_PAIR_FLOPS)
                   + sheared * LE_IMAGE_FLOPS * (c["touching"] + c["near"]))
-    pair_bytes = (PAIR_DISC_BYTES + BOND_PASS_BYTES * c["graph"] + DEPOSIT_BYTES * c["bonded"]
-                  + OTHER_PAIR_BYTES * others + CROSS_PAIR_BYTES * c["cross"])
+    pair_bytes = (PAIR_DISC_BYTES + BOND_BYTES * c["graph"]
+                  + DEFERRED_BYTES * (c["graph"] - c["bonded"]) + OTHER_PAIR_BYTES * others
+                  + CROSS_PAIR_BYTES * c["cross"])
     integ_flops = (INTEGRATION_FLOPS + sheared * LE_INTEGRATION_FLOPS
                    + GATHER_FLOPS * c["cross"])
     integ_bytes = INTEGRATION_DISC_BYTES + GATHER_BYTES * c["cross"]
@@ -119,12 +121,13 @@ def kernel_traffic(sim):
 
 
 def working_set_bytes(sim):
-    """Bytes of the arrays a step of ``sim`` touches (disc state, forces, ``kin``, the
-    list and its per-pair state): compare with the caches to judge the memory bound."""
+    """Bytes of the arrays a step of ``sim`` touches (the discs' ``kin`` rows, forces and
+    constants, the list and its per-pair state): compare with the caches to judge the
+    memory bound."""
     s, p = sim.discs, sim.pairs
-    arrays = (s.x, s.y, s.vx, s.vy, s.w, sim.fx, sim.fy, sim.tq, sim.inv_m, sim.inv_inertia,
-              sim.rad, sim._kin, p.x_ref, p.y_ref, p.t_ptr, p.t_pair, p.pair_j, p.xi,
-              p.bond, p.L0, p.pfx, p.pfy, p.ptq_j, *p.bond_index)
+    arrays = (s.kin, sim.fx, sim.fy, sim.tq, sim.inv_m, sim.inv_inertia, sim.rad, p.x_ref,
+              p.y_ref, p.t_ptr, p.t_pair, p.pair_j, p.xi, p.bond, p.L0, p.pfx, p.pfy, p.ptq_j,
+              *p.bond_index)
     return sum(a.nbytes for a in arrays)
 
 

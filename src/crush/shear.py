@@ -38,7 +38,7 @@ from .datasets import shear_dataset
 from .engine import Discs, Simulation
 from .io import file_sha256, git_commit, read_checkpoint, write_checkpoint
 from .kernels.fragments import label_fragments
-from .kernels.geometry import LEES_EDWARDS, make_box
+from .kernels.geometry import LX, LY, lees_edwards
 from .observables import fragment_stats, profile_kinetic_energy, stress_tensor
 from .packing import PackingError, fire_relax
 from .params import PRODUCTION_DT, ContactLaw
@@ -69,7 +69,7 @@ def _place_quenched(radii, side, rng, margin=0.05):
     x, y = rng.random(radii.size) * side / unit, rng.random(radii.size) * side / unit
     try:
         fire_relax(x, y, (radii + margin) / unit,
-                   make_box(LEES_EDWARDS, side / unit, side / unit, 0.0, 0.0),
+                   lees_edwards(side / unit, side / unit, 0.0, 0.0),
                    tol=1e-3 * margin / unit, max_steps=50_000)
     except PackingError as err:
         raise SetupError(f"the {radii.size} particles' circles do not fit without overlap at "
@@ -179,23 +179,23 @@ def setup(particles, phi_M=None, seed=0, P_target=None, law=ContactLaw(), dt=PRO
     D_mean = float(np.mean([p.D for p, _ in particles]))
     strain_rate = compress_speed / D_mean  # 1/L dL/dt [sqrt(k_n/m)]
     every = max(1, int(SHIFT_PER_STEP / (compress_speed * dt)))
-    box = make_box(LEES_EDWARDS, side, side, 0.0, 0.0)
+    box = lees_edwards(side, side, 0.0, 0.0)
     sim = Simulation(discs, law, dt, box=box, bonds=bonds)
     labels = FragmentLabels()
     n0 = sim.pairs.n_intact()
     phi_quenched = macroscopic_fraction(particles, side)
     target = 0.0 if phi_M is None else float(np.sqrt(circles_area(particles) / phi_M))
-    while box[1] > target:
-        new = max(target, box[1] * (1.0 - strain_rate * every * dt))
+    while box[LX] > target:
+        new = max(target, box[LX] * (1.0 - strain_rate * every * dt))
         rescale_box(sim, labels(sim), new, new)
         sim.refresh()
         sim.run(every)
         P = measured_pressure(sim, "isotropic")
         if progress is not None:
-            progress(macroscopic_fraction(particles, box[1]), sim.pairs.n_intact(), P)
+            progress(macroscopic_fraction(particles, box[LX]), sim.pairs.n_intact(), P)
         if P_target is not None and P >= P_target:
             break
-        if macroscopic_fraction(particles, box[1]) > 1.0:
+        if macroscopic_fraction(particles, box[LX]) > 1.0:
             raise SetupError(f"the particles were compressed beyond phi_M = 1 without "
                              f"reaching P = {P_target:g} k_n")
     t_compress = sim.t
@@ -209,7 +209,7 @@ def setup(particles, phi_M=None, seed=0, P_target=None, law=ContactLaw(), dt=PRO
             lambda L, n_bond, P: progress(macroscopic_fraction(particles, L), n_bond, P))
         P_end, trace = _settle(sim, baro, settle_window, settle_tolerance, rest_kinetic,
                                settle_max_time, t_compress, side_progress)
-    side = float(box[1])
+    side = float(box[LX])
     info = {"bonds_initial": n0, "bonds_after_setup": int(sim.pairs.n_intact()),
             "phi_M_quenched": phi_quenched, "compression_time": t_compress,
             "settle_time": sim.t - t_compress, "P_settled": P_end,
@@ -232,13 +232,13 @@ def _settle(sim, baro, window, tolerance, rest_kinetic, max_time, t0, progress=N
     in_tolerance, trace = 0, []
     while True:
         P_mean = float(np.mean([_barostat_step(sim, baro) for _ in range(updates)]))
-        area = sim.box[1] * sim.box[2]
+        area = sim.box[LX] * sim.box[LY]
         close = abs(P_mean - P_target) <= tolerance * P_target
         in_tolerance = in_tolerance + 1 if close else 0
         kinetic = sim.discs.kinetic_energy()
-        trace.append((sim.t, sim.box[1], P_mean, kinetic))
+        trace.append((sim.t, sim.box[LX], P_mean, kinetic))
         if progress is not None:
-            progress(sim.box[1], sim.pairs.n_intact(), P_mean)
+            progress(sim.box[LX], sim.pairs.n_intact(), P_mean)
         if in_tolerance >= 2 and kinetic <= rest_kinetic * P_target * area:
             return P_mean, np.array(trace)
         if sim.t - t0 > max_time:
@@ -363,7 +363,7 @@ def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_D
     ``rate side``."""
     discs = discs.copy()
     com_profile_velocities(discs, rate, side)
-    box = make_box(LEES_EDWARDS, side, side, 0.0, rate * side)
+    box = lees_edwards(side, side, 0.0, rate * side)
     return Simulation(discs, law, dt, box=box, bonds=bonds, springs=springs)
 
 
@@ -384,7 +384,7 @@ def observe(sim, rate, particle=None, n_unbonded=0, strain=None):
     [m/d^2] for the inertial number (NaN without it); ``n_unbonded``: discs that never
     had a bond (excluded from ``k_bonded``)."""
     s, box = sim.discs, sim.box
-    p = stress_tensor(sim, box[1] * box[2], rate, box[2] / 2)
+    p = stress_tensor(sim, box[LX] * box[LY], rate, box[LY] / 2)
     bi, bj, _ = sim.pairs.bonds()
     labels, sizes = label_fragments(s.n, bi, bj)
     k_mean, k_mass, _ = fragment_stats(labels, s.m)
@@ -395,7 +395,7 @@ def observe(sim, rate, particle=None, n_unbonded=0, strain=None):
             "P_xy": p[0, 1], "P_yx": p[1, 0], "shear_stress": tau,
             "P": P, "P_yy": p[1, 1], "mu": tau / P if P > 0 else np.nan,
             "inertial": rate * D * np.sqrt(rho / P) if P > 0 else np.nan,
-            "L_y": float(box[2]), "kinetic": profile_kinetic_energy(s, rate, box[2] / 2),
+            "L_y": float(box[LY]), "kinetic": profile_kinetic_energy(s, rate, box[LY] / 2),
             "n_bond": int(bi.size), "k_mean": k_mean, "k_mass": k_mass,
             "k_bonded": (s.n - n_unbonded) / (sizes.size - n_unbonded)
             if sizes.size > n_unbonded else np.nan}

@@ -45,7 +45,7 @@ import numpy as np
 from . import lammps_ref
 from .barostat import Barostat
 from .engine import Discs, Simulation
-from .kernels.geometry import LEES_EDWARDS, make_box
+from .kernels.geometry import lees_edwards
 from .observables import block_mean, stress_tensor
 from .packing import OVERLAP_TOL, fire_relax, z_order
 from .params import D_SMALL, SIZE_RATIO, ContactLaw, disc_mass
@@ -58,7 +58,7 @@ def box_side(d, phi):
 
 def periodic_fire(x, y, rad, L, tol, max_steps, skin=0.3):
     """FIRE relaxation in the periodic square box [0, L)^2 (``packing.fire_relax``)."""
-    return fire_relax(x, y, rad, make_box(LEES_EDWARDS, L, L, 0.0, 0.0), tol, max_steps,
+    return fire_relax(x, y, rad, lees_edwards(L, L, 0.0, 0.0), tol, max_steps,
                       skin=skin)
 
 
@@ -95,7 +95,7 @@ def run_crush(x, y, d, L, rate, dt, n_steps, sample_every, law=ContactLaw(), ski
     phi = 0.83 the mean contact overlap is about 0.02 d and the strongest contacts of the
     force chains pass 0.1 d (the engine's default limit)."""
     discs = Discs.make(x, y, d, vx=rate * (np.asarray(y) - 0.5 * L))
-    box = make_box(LEES_EDWARDS, L, L, 0.0, rate * L)
+    box = lees_edwards(L, L, 0.0, rate * L)
     t0 = time.perf_counter()
     sim = Simulation(discs, law, dt=dt, box=box, skin=skin, overlap_limit=overlap_limit)
 

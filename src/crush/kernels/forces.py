@@ -37,7 +37,8 @@ import numpy as np
 from numba import njit, prange
 
 from . import prange_only
-from .geometry import LEES_EDWARDS, min_image, min_image_le
+from .geometry import CENTRE_X, CENTRE_Y, K_WALL, RADIUS, image_of, min_image, min_image_le
+from .state import KIN_RIM, KIN_VX, KIN_VX_PRED, KIN_VY, KIN_VY_PRED, KIN_W, KIN_X, KIN_Y
 
 BROKEN_NOW = -1  # bond flag of a bond that broke in the current step (caller records it)
 NO_BOND = 0
@@ -81,19 +82,20 @@ def pair_frame(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, d_ij, r):
 
 
 @njit(inline="always", cache=True, fastmath=_FAST)
-def bond_law(r, v_n, v_t, v_th, xi_p, L0_p, k_n, eta_n, k_t, eta_t, inv_F0_n, inv_F0_t,
-             spring_only, hist_dt):
+def bond_law(r, v_n, v_t, v_th, xi_p, L0_p, law, hist_dt):
     """An intact bond of rest length ``L0_p`` [d] and tangential spring ``xi_p`` [d] at
-    distance ``r`` [d] with the velocities of ``pair_frame``: the spring grown over
-    ``hist_dt``, ``s`` [d], the normal and tangential forces ``fn, ft`` [k_n d] (springs
-    plus dashpots, uncapped) and the two terms ``cn, ct`` of eq. 1 (``breakage_terms``).
+    distance ``r`` [d] with the velocities of ``pair_frame``, under ``law``
+    (``state.Law``; its bond dashpots): the spring grown over ``hist_dt``, ``s`` [d], the
+    normal and tangential forces ``fn, ft`` [k_n d] (springs plus dashpots, uncapped) and
+    the two terms ``cn, ct`` of eq. 1 (``breakage_terms``).
     Returns ``(fn, ft, s, cn, ct)``; the bond holds while ``cn + ct < 1``."""
     s = xi_p + v_th * hist_dt
-    fn_spring = k_n * (L0_p - r)
-    fn = fn_spring - eta_n * v_n
-    ft_spring = -k_t * s
-    ft = ft_spring - eta_t * v_t
-    cn, ct = breakage_terms(fn, ft, fn_spring, ft_spring, inv_F0_n, inv_F0_t, spring_only)
+    fn_spring = law.k_n * (L0_p - r)
+    fn = fn_spring - law.eta_n_bond * v_n
+    ft_spring = -law.k_t * s
+    ft = ft_spring - law.eta_t_bond * v_t
+    cn, ct = breakage_terms(fn, ft, fn_spring, ft_spring, law.inv_F0_n, law.inv_F0_t,
+                            law.spring_only)
     return fn, ft, s, cn, ct
 
 
@@ -108,8 +110,7 @@ def out_of_reach(r2, d_ij, rvx, rvy, dt):
 
 @njit(inline="always", cache=True, fastmath=_FAST)
 def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bonded, xi_p, L0_p,
-               k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt,
-               eta_n_bond, eta_t_bond):
+               law, dt, hist_dt):
     """Force of one pair on disc i, and the pair's new state.
 
     ``dx, dy`` = r_i - r_j [d]; ``rvx, rvy`` = v_i - v_j predicted at t and ``rvhx, rvhy``
@@ -117,10 +118,10 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
     ``w_pair = w_i + w_j`` [sqrt(k_n/m)], spins at mid-step, from which the spins' share
     of ``v_t`` is ``a_i w_i + a_j w_j = rim_sum - (delta/2) w_pair`` (dashpot and spring
     alike); ``bonded``: the pair is an intact bond of rest length ``L0_p`` [d]; ``xi_p``
-    its tangential spring [d]; ``eta_n_bond, eta_t_bond`` the dashpots of an intact bond
-    (``eta_n, eta_t``, or 0 without dashpots on bonds). Scalars only: an array handed to
-    an inlined function costs numba a reference count per call, which in the pair loop
-    costs more than the force.
+    its tangential spring [d]; ``law`` a ``state.Law`` (scalars), ``dt`` the step
+    [sqrt(m/k_n)] (the window of the contact average) and ``hist_dt`` the time over
+    which the spring grows. Scalars only: an array handed to an inlined function costs
+    numba a reference count per call, which in the pair loop costs more than the force.
     Returns ``(f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide,
     released)``: force on i [k_n d] (j gets the opposite), its tangential component
     (torques are ``-(r - delta/2) f_t`` on each disc), the overlap [d], the new spring
@@ -135,6 +136,11 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
     ``k_n (L0 - r)^2/2 + k_t s^2/2 - k_n max(delta, 0)^2/2`` [k_n d^2]. An untouched pair
     returns zeros.
     """
+    k_n = law.k_n
+    k_t = law.k_t
+    eta_n = law.eta_n
+    eta_t = law.eta_t
+    mu = law.mu
     d_ij = rad_i + rad_j
     r2 = dx * dx + dy * dy
     if not bonded and out_of_reach(r2, d_ij, rvx, rvy, dt):
@@ -150,11 +156,10 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
     ct = 0.0
     s_old = xi_p
     if bonded:
-        fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi_p, L0_p, k_n, eta_n_bond, k_t,
-                                     eta_t_bond, inv_F0_n, inv_F0_t, spring_only, hist_dt)
+        fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi_p, L0_p, law, hist_dt)
         if cn + ct < 1.0:
             return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, s, False, 0.0, 0.0,
-                    eta_n_bond * v_n * v_n, eta_t_bond * v_t * v_t, 0.0, 0.0)
+                    law.eta_n_bond * v_n * v_n, law.eta_t_bond * v_t * v_t, 0.0, 0.0)
         stretch = L0_p - r
         released = 0.5 * (k_n * stretch * stretch + k_t * s * s)
         if delta > 0.0:
@@ -199,141 +204,87 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
             eta_n * v_n * v_n * frac, dash_t, slide, released)
 
 
-@njit(inline="always", cache=True, fastmath=_FAST)
-def _one_pair(ki0, ki1, ki2, ki3, ki4, ki5, ki6, ki7, kj0, kj1, kj2, kj3, kj4, kj5, kj6, kj7,
-              rad_i, rad_j, bonded, xi_p, L0_p, image, law):
-    """``pair_force`` of a pair from the discs' ``kin`` rows ``ki*``, ``kj*`` (the columns
-    of ``pair_forces``' ``kin``) under the boundary ``image = (sheared, lx, ly, offset,
-    jump)`` (``min_image_le``), with ``law = (k_n, eta_n, k_t, eta_t, mu, inv_F0_n,
-    inv_F0_t, spring_only, dt, hist_dt, eta_n_bond, eta_t_bond)``; returns ``(dx, dy)`` [d] and then
-    ``pair_force``'s tuple. (Tuples keep the call under the 30 arguments beyond which
-    Python passes them as ``*args``, which numba cannot inline.)"""
-    sheared, lx, ly, offset, jump = image
-    (k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt, eta_n_b,
-     eta_t_b) = law
-    dx, dy, dvx = min_image_le(ki0 - kj0, ki1 - kj1, sheared, lx, ly, offset, jump)
-    f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide, released = pair_force(
-        dx, dy, ki2 - kj2 + dvx, ki3 - kj3, ki4 - kj4 + dvx, ki5 - kj5,
-        ki6 + kj6, ki7 + kj7,  # spins at mid-step
-        rad_i, rad_j, bonded, xi_p, L0_p, k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t,
-        spring_only, dt, hist_dt, eta_n_b, eta_t_b)
-    return (dx, dy, f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide,
-            released)
+@njit(inline="always", cache=True)
+def _deposit_j(j, end, p, f_x, f_y, torque_j, fx, fy, tq, pfx, pfy, ptq_j):
+    """The force ``-f`` [k_n d] and torque ``torque_j`` [k_n d^2] of a pair on its disc j:
+    summed at once if j lies in the current block (below ``end``), else kept in the
+    pair's slot ``p`` for ``gather_forces``."""
+    if j < end:
+        fx[j] -= f_x
+        fy[j] -= f_y
+        tq[j] += torque_j
+    else:
+        pfx[p] = f_x
+        pfy[p] = f_y
+        ptq_j[p] = torque_j
 
 
-#: rows of ``bond_pass``'s output, one column per indexed bond
-BOND_FX, BOND_FY, BOND_FT, BOND_DELTA, BOND_DASH_N, BOND_DASH_T, BOND_S, BOND_CRIT, BOND_DX, \
-    BOND_DY = range(10)
-N_BOND_OUT = 10
-
-
-@njit(cache=True, fastmath=_FAST, error_model="numpy")
-def _bond_one(q, kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, inv_F0_n,
-              inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump):
-    """Column q of ``bond_pass``'s output, as a tuple."""
-    i = bond_i[q]
-    j = bond_j[q]
-    p = bond_p[q]
-    dx, dy, dvx = min_image_le(kin[i, 0] - kin[j, 0], kin[i, 1] - kin[j, 1], sheared, lx, ly,
-                               offset, jump)
-    r = np.sqrt(dx * dx + dy * dy)
-    nx, ny, delta, v_n, v_t, v_th = pair_frame(
-        dx, dy, kin[i, 2] - kin[j, 2] + dvx, kin[i, 3] - kin[j, 3],
-        kin[i, 4] - kin[j, 4] + dvx, kin[i, 5] - kin[j, 5],
-        kin[i, 6] + kin[j, 6], kin[i, 7] + kin[j, 7], rad[i] + rad[j], r)
-    fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi[p], L0[p], k_n, eta_n, k_t, eta_t,
-                                 inv_F0_n, inv_F0_t, spring_only, hist_dt)
-    return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, eta_n * v_n * v_n,
-            eta_t * v_t * v_t, s, cn + ct, dx, dy)
-
-
-# A parallel loop of its own: numba declares the arrays of a parallel loop's body
-# non-aliasing (which lets LLVM vectorise it, with gathers for the discs' rows) unless the
-# body holds numba-inlined tuples, hence the plain call of ``_bond_one``, which LLVM
-# inlines. The numpy error model removes the branch that would raise on r = 0: the force is
-# NaN instead, and the block loop then sends the pair to ``pair_force``, where r = 0 raises.
 @njit(parallel=prange_only(), cache=True, fastmath=_FAST, error_model="numpy")
-def bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t, inv_F0_n,
-              inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump, out):
-    """``bond_law`` for every indexed bond ``q`` (pair ``bond_p[q]`` = (``bond_i[q]``,
-    ``bond_j[q]``)) as if intact, in one branch-free loop; arguments as
-    ``pair_forces``'. Writes column q of ``out`` (N_BOND_OUT, n_bonds): the force on i
-    ``f_x, f_y`` [k_n d], its tangential component [k_n d], the overlap [d], the dashpot
-    powers ``eta_n v_n^2, eta_t v_t^2`` [k_n d^2 sqrt(k_n/m)], the grown spring ``s``
-    [d], ``cn + ct`` of eq. 1 and the separation ``dx, dy`` [d]: what ``pair_force``
-    returns for an intact bond that holds. The state (``xi``) is not touched."""
-    for q in prange(bond_i.size):
-        c = _bond_one(q, kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n, k_t, eta_t,
-                      inv_F0_n, inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump)
-        out[BOND_FX, q] = c[0]
-        out[BOND_FY, q] = c[1]
-        out[BOND_FT, q] = c[2]
-        out[BOND_DELTA, q] = c[3]
-        out[BOND_DASH_N, q] = c[4]
-        out[BOND_DASH_T, q] = c[5]
-        out[BOND_S, q] = c[6]
-        out[BOND_CRIT, q] = c[7]
-        out[BOND_DX, q] = c[8]
-        out[BOND_DY, q] = c[9]
-
-
-@njit(parallel=prange_only(), cache=True, fastmath=_FAST)
-def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
-                k_n, eta_n, k_t, eta_t, mu, F0_n, F0_t, spring_only, dt, hist_dt, box,
-                fx, fy, tq, pfx, pfy, ptq_j, crit_n, crit_t, overlap_limit, virial, ledger,
-                bond_damping):
+def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
     """Forces of every listed pair (``pair_force``), summed onto the discs.
 
-    Inputs: ``kin`` (N, 8), one row per disc (one cache line): position x, y [d] at time
-    t; velocity vx, vy [d sqrt(k_n/m)] predicted at t (for the dashpots); velocity vx, vy
-    and rim speed r w [d sqrt(k_n/m)] at t - dt/2 (for the increment of the tangential
-    spring over [t - dt, t], second order, and the spins' share of the tangential
-    dashpot); column 7 the spin w [sqrt(k_n/m)] at t - dt/2; radii ``rad`` [d]; the
-    partner ``pair_j`` of each listed pair and its state: ``xi`` (tangential spring
-    displacement along t [d], updated in place), ``bond`` (1 intact, 0 none; set to -1 when
-    it breaks here) and ``L0`` (rest length [d]); ``bonds``: the pairs in the kernel's
-    order with two buffers (``PairList.bond_index``, ``neighbours.index_pairs``).
-    Parameters in reduced units; ``spring_only`` 1 to test eq. 1 on the spring forces
-    alone; ``bond_damping`` 1 for the dashpots on intact bonds too, 0 for springs alone
-    there (contacts keep theirs); ``dt`` the step [sqrt(m/k_n)] (window of the contact
-    average), ``hist_dt`` the time over which the tangential springs grow in this call (dt
-    in a step, 0 for a force evaluation only).
+    ``discs``, ``pairs``: ``state.Discs`` (the ``kin`` rows at the force time: positions
+    [d], predicted and half-step velocities [d sqrt(k_n/m)], rim speeds and spins at the
+    half step, for the dashpots and the springs' growth) and ``state.Pairs`` (the
+    neighbour list, its per-pair state ``xi`` [d], ``bond``, ``L0`` [d], updated in place,
+    and its ``PairIndex``); ``law`` a ``state.Law``; ``box`` the boundary
+    (``geometry``); ``dt`` the step [sqrt(m/k_n)] (window of the contact average),
+    ``hist_dt`` the time over which the tangential springs grow in this call (dt in a
+    step, 0 for a force evaluation only); ``overlap_limit`` [d].
 
-    The pairs of the bond graph first go through ``bond_pass`` (vectorised, as if
-    intact); then each block deposits its intact bonds that hold, and sends the rest
-    (bonds breaking now or broken, contacts) through ``pair_force``; a pair out of reach of
-    the step window leaves that loop after the distance test (``out_of_reach``).
-    Discs are processed in the fixed blocks ``blocks[b]:blocks[b+1]``, one thread each:
-    a pair inside a block adds its force to both discs at once; a pair that crosses into
-    a later block stores the force on i ``pfx, pfy`` [k_n d] (j gets the opposite) and the
-    torque on j ``ptq_j`` [k_n d^2] for ``gather_forces``. Every disc thus sums its terms
-    in an order fixed by the block layout, whatever the number of threads.
-    Outputs: ``fx, fy`` [k_n d], ``tq`` [k_n d^2] (all but the cross-block terms); for a
-    bond broken here the two terms of eq. 1 in ``crit_n, crit_t``; ``virial`` (4,) the
-    pair virial ``sum r_ij,a f_ij,b`` [k_n d^2] in the order xx, xy, yx, yy (r_ij = r_i -
-    r_j under the boundary, f_ij the force on i; positive trace for repulsion);
-    ``ledger`` (4,) adds, in this order, the energy [k_n d^2] taken out over ``hist_dt``
-    by the normal dashpots and the tangential dashpots (their power times ``hist_dt``),
-    by Coulomb sliding, and released by the bonds broken here (``pair_force``).
+    Discs are processed in the fixed blocks ``blocks[b]:blocks[b+1]``, one thread each.
+    A block first runs over its pairs of the bond graph, row by row: an intact bond that
+    holds (``bond_law``) deposits its force at once, summed for disc i in registers along
+    the row; the others (a bond that breaks now, or broke) are left to a second loop with
+    the block's other pairs, which goes through ``pair_force``; a pair out of reach of the
+    step window leaves that loop after the distance test (``out_of_reach``). A pair
+    inside a block adds its force to both discs at once; a pair that crosses into a later
+    block stores the force on i ``pfx, pfy`` [k_n d] (j gets the opposite) and the torque
+    on j ``ptq_j`` [k_n d^2] for ``gather_forces``. Every disc thus sums its terms in an
+    order fixed by the bond graph and the block layout, whatever the number of threads or
+    the time of the last list build.
+
+    Outputs: ``discs.fx, fy`` [k_n d], ``tq`` [k_n d^2] (all but the cross-block terms);
+    for a bond broken here ``bond`` -1 (``BROKEN_NOW``) and the two terms of eq. 1 in
+    ``crit_n, crit_t``; ``tallies.virial`` (4,) the pair virial ``sum r_ij,a f_ij,b``
+    [k_n d^2] in the order xx, xy, yx, yy (r_ij = r_i - r_j under the boundary, f_ij the
+    force on i; positive trace for repulsion); ``tallies.ledger`` (4,) adds, in this
+    order, the energy [k_n d^2] taken out over ``hist_dt`` by the normal dashpots and the
+    tangential dashpots (their power times ``hist_dt``), by Coulomb sliding, and released
+    by the bonds broken here (``pair_force``).
     Returns ``(n_broken, n_deep)``: bonds broken in this call and pairs overlapping by more
-    than ``overlap_limit`` [d] (a blow-up).
+    than ``overlap_limit`` [d] (a blow-up). The numpy error model: coincident discs give
+    non-finite forces, which the integrator's state check reports.
     """
+    kin = discs.kin
+    rad = discs.rad
+    fx = discs.fx
+    fy = discs.fy
+    tq = discs.tq
+    blocks = pairs.blocks
+    pair_j = pairs.pair_j
+    xi = pairs.xi
+    bond = pairs.bond
+    L0 = pairs.L0
+    pfx = pairs.pfx
+    pfy = pairs.pfy
+    ptq_j = pairs.ptq_j
+    crit_n = pairs.crit_n
+    crit_t = pairs.crit_t
+    index = pairs.index
+    bond_i = index.bond_i
+    bond_j = index.bond_j
+    bond_p = index.bond_p
+    bond_blk = index.bond_blk
+    other_i = index.other_i
+    other_p = index.other_p
+    other_blk = index.other_blk
+    deferred = index.deferred
+    image = image_of(box)
     n_blocks = blocks.size - 1
     counts = np.zeros((n_blocks, 2), dtype=np.int64)
     block_virial = np.zeros((n_blocks, 4))
     block_ledger = np.zeros((n_blocks, 4))
-    inv_F0_n = 1.0 / F0_n
-    inv_F0_t = 1.0 / F0_t
-    sheared = box[0] == LEES_EDWARDS
-    lx, ly, offset, jump = box[1], box[2], box[3], box[4]
-    bond_i, bond_j, bond_p, bond_blk, other_i, other_p, other_blk, bond_out, deferred = bonds
-    eta_n_bond = eta_n * bond_damping
-    eta_t_bond = eta_t * bond_damping
-    bond_pass(kin, rad, bond_i, bond_j, bond_p, xi, L0, k_n, eta_n_bond, k_t, eta_t_bond,
-              inv_F0_n, inv_F0_t, spring_only, hist_dt, sheared, lx, ly, offset, jump, bond_out)
-    image = (sheared, lx, ly, offset, jump)
-    law = (k_n, eta_n, k_t, eta_t, mu, inv_F0_n, inv_F0_t, spring_only, dt, hist_dt,
-           eta_n_bond, eta_t_bond)
     for blk in prange(n_blocks):
         lo = blocks[blk]
         end = blocks[blk + 1]
@@ -351,46 +302,61 @@ def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
         e_t = 0.0
         e_slide = 0.0
         e_break = 0.0
-        # the block's intact bonds that hold: bond_pass did pair_force's work. (The
-        # deposit below is written out again in the next loop: one loop over both
-        # kinds of pair was 10 % slower, 36-40 against 32-33 ns per disc at N = 2e4.)
-        k0 = bond_blk[blk]
+        # the block's pairs of the bond graph, row by row: the intact bonds that hold
+        k = bond_blk[blk]
         k1 = bond_blk[blk + 1]
-        n_left = k0  # the bonds left to pair_force go to deferred[k0:n_left]
-        for k in range(k0, k1):
-            p = bond_p[k]
-            if bond[p] != INTACT or not bond_out[BOND_CRIT, k] < 1.0:
+        n_left = k  # the pairs left to pair_force go to deferred[bond_blk[blk]:n_left]
+        while k < k1:
+            i = np.int64(bond_i[k])
+            x_i = kin[i, KIN_X]
+            y_i = kin[i, KIN_Y]
+            vpx_i = kin[i, KIN_VX_PRED]
+            vpy_i = kin[i, KIN_VY_PRED]
+            vx_i = kin[i, KIN_VX]
+            vy_i = kin[i, KIN_VY]
+            rim_i = kin[i, KIN_RIM]
+            w_i = kin[i, KIN_W]
+            rad_i = rad[i]
+            sum_fx = fx[i]  # j-side terms of earlier rows already in; none come later
+            sum_fy = fy[i]
+            sum_tq = tq[i]
+            while k < k1 and bond_i[k] == i:
+                p = np.int64(bond_p[k])
+                if bond[p] == INTACT:
+                    j = np.int64(bond_j[k])
+                    dx, dy, dvx = min_image_le(x_i - kin[j, KIN_X], y_i - kin[j, KIN_Y], image)
+                    r = np.sqrt(dx * dx + dy * dy)
+                    nx, ny, delta, v_n, v_t, v_th = pair_frame(
+                        dx, dy, vpx_i - kin[j, KIN_VX_PRED] + dvx, vpy_i - kin[j, KIN_VY_PRED],
+                        vx_i - kin[j, KIN_VX] + dvx, vy_i - kin[j, KIN_VY],
+                        rim_i + kin[j, KIN_RIM], w_i + kin[j, KIN_W], rad_i + rad[j], r)
+                    fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi[p], L0[p], law, hist_dt)
+                    if cn + ct < 1.0:
+                        f_x = fn * nx - ft * ny
+                        f_y = fn * ny + ft * nx
+                        xi[p] = s
+                        e_n += law.eta_n_bond * v_n * v_n
+                        e_t += law.eta_t_bond * v_t * v_t
+                        n_deep += delta > overlap_limit
+                        _deposit_j(j, end, p, f_x, f_y, -(rad[j] - 0.5 * delta) * ft, fx, fy,
+                                   tq, pfx, pfy, ptq_j)
+                        wxx += dx * f_x
+                        wxy += dx * f_y
+                        wyx += dy * f_x
+                        wyy += dy * f_y
+                        sum_fx += f_x
+                        sum_fy += f_y
+                        sum_tq -= (rad_i - 0.5 * delta) * ft
+                        k += 1
+                        continue
                 deferred[n_left] = k
                 n_left += 1
-                continue
-            i = bond_i[k]
-            j = bond_j[k]
-            dx = bond_out[BOND_DX, k]
-            dy = bond_out[BOND_DY, k]
-            f_x = bond_out[BOND_FX, k]
-            f_y = bond_out[BOND_FY, k]
-            f_t = bond_out[BOND_FT, k]
-            delta = bond_out[BOND_DELTA, k]
-            xi[p] = bond_out[BOND_S, k]
-            e_n += bond_out[BOND_DASH_N, k]
-            e_t += bond_out[BOND_DASH_T, k]
-            n_deep += delta > overlap_limit
-            if j < end:
-                fx[j] -= f_x
-                fy[j] -= f_y
-                tq[j] -= (rad[j] - 0.5 * delta) * f_t
-            else:
-                pfx[p] = f_x
-                pfy[p] = f_y
-                ptq_j[p] = -(rad[j] - 0.5 * delta) * f_t
-            wxx += dx * f_x
-            wxy += dx * f_y
-            wyx += dy * f_x
-            wyy += dy * f_y
-            fx[i] += f_x
-            fy[i] += f_y
-            tq[i] -= (rad[i] - 0.5 * delta) * f_t
-        # then the bonds that break now or broke since the indexing, and the other pairs
+                k += 1
+            fx[i] = sum_fx
+            fy[i] = sum_fy
+            tq[i] = sum_tq
+        # then the bonds that break now or broke, and the other pairs
+        k0 = bond_blk[blk]
         o0 = other_blk[blk]
         for k in range(k0, n_left + other_blk[blk + 1] - o0):
             if k < n_left:
@@ -400,26 +366,25 @@ def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
                 i = np.int64(other_i[o0 + k - n_left])
                 p = np.int64(other_p[o0 + k - n_left])
             j = pair_j[p]
+            dx, dy, dvx = min_image_le(kin[i, KIN_X] - kin[j, KIN_X],
+                                       kin[i, KIN_Y] - kin[j, KIN_Y], image)
+            rvx = kin[i, KIN_VX_PRED] - kin[j, KIN_VX_PRED] + dvx
+            rvy = kin[i, KIN_VY_PRED] - kin[j, KIN_VY_PRED]
             bonded = bond[p] == INTACT
-            if not bonded:
+            if not bonded and out_of_reach(dx * dx + dy * dy, rad[i] + rad[j], rvx, rvy, dt):
                 # most listed pairs: out of reach, no force
-                dx, dy, dvx = min_image_le(kin[i, 0] - kin[j, 0], kin[i, 1] - kin[j, 1],
-                                           sheared, lx, ly, offset, jump)
-                if out_of_reach(dx * dx + dy * dy, rad[i] + rad[j],
-                                kin[i, 2] - kin[j, 2] + dvx, kin[i, 3] - kin[j, 3], dt):
-                    e_slide += 0.5 * k_t * xi[p] * xi[p]  # a spring left by a contact
-                    xi[p] = 0.0
-                    if j >= end:  # gather_forces reads the pair's slot
-                        pfx[p] = 0.0
-                        pfy[p] = 0.0
-                        ptq_j[p] = 0.0
-                    continue
-            (dx, dy, f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide,
-             released) = _one_pair(
-                kin[i, 0], kin[i, 1], kin[i, 2], kin[i, 3], kin[i, 4], kin[i, 5],
-                kin[i, 6], kin[i, 7], kin[j, 0], kin[j, 1], kin[j, 2], kin[j, 3],
-                kin[j, 4], kin[j, 5], kin[j, 6], kin[j, 7], rad[i], rad[j],
-                bonded, xi[p], L0[p], image, law)
+                e_slide += 0.5 * law.k_t * xi[p] * xi[p]  # a spring left by a contact
+                xi[p] = 0.0
+                if j >= end:  # gather_forces reads the pair's slot
+                    pfx[p] = 0.0
+                    pfy[p] = 0.0
+                    ptq_j[p] = 0.0
+                continue
+            f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide, released = \
+                pair_force(dx, dy, rvx, rvy, kin[i, KIN_VX] - kin[j, KIN_VX] + dvx,
+                           kin[i, KIN_VY] - kin[j, KIN_VY], kin[i, KIN_RIM] + kin[j, KIN_RIM],
+                           kin[i, KIN_W] + kin[j, KIN_W], rad[i], rad[j], bonded, xi[p], L0[p],
+                           law, dt, hist_dt)
             xi[p] = xi_new
             if broke:
                 bond[p] = BROKEN_NOW
@@ -431,14 +396,8 @@ def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
             e_slide += slide
             e_break += released
             n_deep += delta > overlap_limit
-            if j < end:
-                fx[j] -= f_x
-                fy[j] -= f_y
-                tq[j] -= (rad[j] - 0.5 * delta) * f_t
-            else:
-                pfx[p] = f_x
-                pfy[p] = f_y
-                ptq_j[p] = -(rad[j] - 0.5 * delta) * f_t
+            _deposit_j(j, end, p, f_x, f_y, -(rad[j] - 0.5 * delta) * f_t, fx, fy, tq, pfx,
+                       pfy, ptq_j)
             wxx += dx * f_x
             wxy += dx * f_y
             wyx += dy * f_x
@@ -458,6 +417,8 @@ def pair_forces(kin, rad, blocks, pair_j, xi, bond, L0, bonds,
         counts[blk, 1] = n_deep
     total_broken = 0
     total_deep = 0
+    virial = tallies.virial
+    ledger = tallies.ledger
     virial[:] = 0.0
     for blk in range(n_blocks):
         virial += block_virial[blk]
@@ -486,18 +447,27 @@ def gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j):
 def wall_one(xi, yi, radius, box):
     """Force [k_n d] of a rigid circular wall (box kind 1) on one disc: a frictionless
     linear spring ``k_wall * overlap`` pushing a disc that pokes out of radius R back in."""
-    ex = xi - box[1]
-    ey = yi - box[2]
+    ex = xi - box[CENTRE_X]
+    ey = yi - box[CENTRE_Y]
     rho = np.sqrt(ex * ex + ey * ey)
-    over = rho + radius - box[3]
+    over = rho + radius - box[RADIUS]
     if over > 0.0 and rho > 0.0:
-        return -box[4] * over * ex / rho, -box[4] * over * ey / rho
+        return -box[K_WALL] * over * ex / rho, -box[K_WALL] * over * ey / rho
     return 0.0, 0.0
 
 
 @njit(parallel=prange_only(), cache=True)
-def gather_forces(t_ptr, t_pair, pfx, pfy, ptq_j, fx, fy, tq):
-    """Add the cross-block pair terms to ``fx, fy`` [k_n d] and ``tq`` [k_n d^2]."""
+def gather_forces(discs, pairs):
+    """Add the cross-block pair terms of ``pairs`` (``state.Pairs``) to the forces
+    ``discs.fx, fy`` [k_n d] and torques ``discs.tq`` [k_n d^2] (``state.Discs``)."""
+    t_ptr = pairs.t_ptr
+    t_pair = pairs.t_pair
+    pfx = pairs.pfx
+    pfy = pairs.pfy
+    ptq_j = pairs.ptq_j
+    fx = discs.fx
+    fy = discs.fy
+    tq = discs.tq
     for i in prange(fx.size):
         sx, sy, st = gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j)
         fx[i] += sx
@@ -506,10 +476,14 @@ def gather_forces(t_ptr, t_pair, pfx, pfy, ptq_j, fx, fy, tq):
 
 
 @njit(parallel=prange_only(), cache=True)
-def wall_forces(x, y, rad, box, fx, fy):
-    """Add the circular wall's force (``wall_one``) to ``fx, fy`` [k_n d]."""
-    for i in prange(x.size):
-        wx, wy = wall_one(x[i], y[i], rad[i], box)
+def wall_forces(discs, box):
+    """Add the circular wall's force (``wall_one``) to ``discs.fx, fy`` [k_n d]."""
+    kin = discs.kin
+    rad = discs.rad
+    fx = discs.fx
+    fy = discs.fy
+    for i in prange(fx.size):
+        wx, wy = wall_one(kin[i, KIN_X], kin[i, KIN_Y], rad[i], box)
         fx[i] += wx
         fy[i] += wy
 

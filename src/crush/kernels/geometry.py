@@ -1,21 +1,28 @@
 """Pair geometry under the supported boundaries.
 
-A boundary is encoded as a float64 array ``box`` of length 5 so that one force kernel
-serves every geometry:
+A boundary is a float64 array ``box`` of ``BOX_SIZE`` slots, so that one force kernel
+serves every geometry; slot ``KIND`` says which boundary it is and the others are read by
+the names below (the constructors ``open_space``, ``circular_wall`` and ``lees_edwards``
+fill them). It is an array, not a tuple, because a run changes it: the Lees-Edwards image
+offset advances every step, and a barostat moves the sides.
 
 =====  =================  ==========================================================
-kind   name               box[1:5]
+kind   name               slots
 =====  =================  ==========================================================
-0      open space         unused
-1      circular wall      centre x, centre y, radius R [d], wall stiffness [k_n]
-2      Lees-Edwards       L_x [d], L_y [d], image offset gamma_dot L_y t mod L_x [d],
-                          velocity jump gamma_dot L_y [d sqrt(k_n/m)]
+0      open space         none
+1      circular wall      ``CENTRE_X, CENTRE_Y`` [d], ``RADIUS`` R [d], ``K_WALL``
+                          wall stiffness [k_n]
+2      Lees-Edwards       ``LX, LY`` sides [d], ``OFFSET`` image offset gamma_dot L_y t
+                          mod L_x [d], ``JUMP`` velocity jump gamma_dot L_y
+                          [d sqrt(k_n/m)]
 =====  =================  ==========================================================
 
 Kind 1 acts on single discs (``forces.wall_forces``); pairs see open space there.
 Kind 2 is periodic in x and y with the images above/below shifted by the offset
 (Lees & Edwards 1972); kind 2 with zero offset and jump is plain periodic.
 """
+
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
@@ -24,23 +31,62 @@ OPEN = 0
 CIRCULAR_WALL = 1
 LEES_EDWARDS = 2
 
+BOX_SIZE = 5  #: slots of a ``box`` array
+KIND = 0  #: slot of the boundary's kind
+LX, LY, OFFSET, JUMP = 1, 2, 3, 4  #: slots of a Lees-Edwards box
+CENTRE_X, CENTRE_Y, RADIUS, K_WALL = 1, 2, 3, 4  #: slots of a circular wall
 
-def make_box(kind=OPEN, a=0.0, b=0.0, c=0.0, e=0.0):
-    """Return the ``box`` array for a boundary (see module docstring)."""
-    return np.array([float(kind), a, b, c, e], dtype=np.float64)
+
+def open_space():
+    """The ``box`` of open space (no boundary)."""
+    box = np.zeros(BOX_SIZE)
+    box[KIND] = OPEN
+    return box
+
+
+def circular_wall(centre_x, centre_y, radius, k_wall):
+    """The ``box`` of a rigid circular wall of radius ``radius`` [d] centred at
+    ``(centre_x, centre_y)`` [d], pushing discs back with stiffness ``k_wall`` [k_n]."""
+    box = open_space()
+    box[KIND] = CIRCULAR_WALL
+    box[CENTRE_X], box[CENTRE_Y], box[RADIUS], box[K_WALL] = centre_x, centre_y, radius, k_wall
+    return box
+
+
+def lees_edwards(lx, ly, offset=0.0, jump=0.0):
+    """The ``box`` of a periodic ``lx`` x ``ly`` [d] cell whose images above and below are
+    shifted by ``offset`` [d] and move at ``jump`` [d sqrt(k_n/m)] (plain periodic with
+    both zero)."""
+    box = open_space()
+    box[KIND] = LEES_EDWARDS
+    box[LX], box[LY], box[OFFSET], box[JUMP] = lx, ly, offset, jump
+    return box
+
+
+#: a Lees-Edwards box read into scalars for a hot loop (``image_of``): ``sheared`` (kind 2,
+#: else open space), the sides ``lx, ly`` [d], the image ``offset`` [d] and velocity
+#: ``jump`` [d sqrt(k_n/m)]
+Image = namedtuple("Image", ["sheared", "lx", "ly", "offset", "jump"])
 
 
 @njit(inline="always", cache=True)
-def min_image_le(dx, dy, sheared, lx, ly, offset, jump):
-    """``min_image`` with the box unpacked into scalars (``sheared``: kind 2), for hot
-    loops where the compiler cannot prove that ``box`` is not written."""
-    if not sheared:
+def image_of(box):
+    """The pair geometry of ``box`` as an ``Image`` of scalars (a circular wall's pairs see
+    open space)."""
+    return Image(box[KIND] == LEES_EDWARDS, box[LX], box[LY], box[OFFSET], box[JUMP])
+
+
+@njit(inline="always", cache=True)
+def min_image_le(dx, dy, image):
+    """``min_image`` under an ``Image`` read once from the box, for hot loops where the
+    compiler cannot prove that ``box`` is not written."""
+    if not image.sheared:
         return dx, dy, 0.0
-    shift = np.floor(dy / ly + 0.5)
-    dx -= shift * offset
-    dy -= shift * ly
-    dx -= np.floor(dx / lx + 0.5) * lx
-    return dx, dy, -shift * jump
+    shift = np.floor(dy / image.ly + 0.5)
+    dx -= shift * image.offset
+    dy -= shift * image.ly
+    dx -= np.floor(dx / image.lx + 0.5) * image.lx
+    return dx, dy, -shift * image.jump
 
 
 @njit(inline="always", cache=True)
@@ -51,22 +97,22 @@ def min_image(dx, dy, box):
     must be added to v_i - v_j [d sqrt(k_n/m)] because j's nearest image lies across a
     sheared boundary (zero unless kind 2).
     """
-    if box[0] != LEES_EDWARDS:
+    if box[KIND] != LEES_EDWARDS:
         return dx, dy, 0.0
-    lx = box[1]
-    ly = box[2]
+    lx = box[LX]
+    ly = box[LY]
     shift = np.floor(dy / ly + 0.5)
-    dx -= shift * box[3]
+    dx -= shift * box[OFFSET]
     dy -= shift * ly
     dx -= np.floor(dx / lx + 0.5) * lx
-    return dx, dy, -shift * box[4]
+    return dx, dy, -shift * box[JUMP]
 
 
 def min_image_array(dx, dy, box):
     """``min_image`` for numpy arrays of separations (diagnostics, not hot loops)."""
-    if box[0] != LEES_EDWARDS:
+    if box[KIND] != LEES_EDWARDS:
         return dx, dy
-    shift = np.floor(dy / box[2] + 0.5)
-    dx = dx - shift * box[3]
-    dy = dy - shift * box[2]
-    return dx - np.floor(dx / box[1] + 0.5) * box[1], dy
+    shift = np.floor(dy / box[LY] + 0.5)
+    dx = dx - shift * box[OFFSET]
+    dy = dy - shift * box[LY]
+    return dx - np.floor(dx / box[LX] + 0.5) * box[LX], dy

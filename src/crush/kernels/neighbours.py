@@ -5,7 +5,7 @@ Pairs are stored once, ``i < j``, row ``i`` of a CSR structure:
 ``|r_ij| < (d_i + d_j)/2 + skin``. Each row holds first the pairs of the bond graph (the
 pairs ever bonded, given as a CSR ``graph_ptr, graph_j`` with sorted rows; intact or
 broken), then the others, each part sorted by j. ``index_pairs`` lists them again in the
-force kernel's order (the graph's pairs for its vectorised bond pass, then the others), so
+force kernel's order (the graph's pairs for its bond loop, then the others), so
 the order of every sum depends on the bond graph and the positions only, never on when the
 list was built. The caller
 owns the buffers: ``count_pairs`` reports how many pairs there are, the caller grows
@@ -18,7 +18,7 @@ from numba import njit, prange
 
 from . import prange_only
 from .forces import INTACT
-from .geometry import LEES_EDWARDS, min_image
+from .geometry import KIND, LEES_EDWARDS, LX, LY, OFFSET, min_image
 
 
 @njit(cache=True)
@@ -32,11 +32,11 @@ def bin_particles(x, y, box, cell_min, max_cells):
     ``cell_items[cell_start[c]:cell_start[c+1]]``.
     """
     n = x.size
-    if box[0] == LEES_EDWARDS:
+    if box[KIND] == LEES_EDWARDS:
         x0, y0 = 0.0, 0.0
-        nx = max(1, int(box[1] / cell_min))
-        ny = max(1, int(box[2] / cell_min))
-        cw, ch = box[1] / nx, box[2] / ny
+        nx = max(1, int(box[LX] / cell_min))
+        ny = max(1, int(box[LY] / cell_min))
+        cw, ch = box[LX] / nx, box[LY] / ny
     else:
         x0, y0 = x.min(), y.min()
         w = max(x.max() - x0, cell_min)
@@ -71,7 +71,7 @@ def _stencil(xi, yi, grid, box, out):
     nx, ny = int(grid[4]), int(grid[5])
     cx = min(int((xi - grid[0]) / grid[2]), nx - 1)
     cy = min(int((yi - grid[1]) / grid[3]), ny - 1)
-    periodic = box[0] == LEES_EDWARDS
+    periodic = box[KIND] == LEES_EDWARDS
     m = 0
     for oy in range(-1, 2):
         ry = cy + oy
@@ -83,7 +83,7 @@ def _stencil(xi, yi, grid, box, out):
         shift = 0
         if wrapped:
             sgn = 1.0 if ry < 0 else -1.0
-            shift = int(np.floor(sgn * box[3] / grid[2]))
+            shift = int(np.floor(sgn * box[OFFSET] / grid[2]))
         ry = ry % ny
         for ox in range(-half, half + 1):
             rx = cx + ox + shift
@@ -228,8 +228,8 @@ def index_pairs(row_ptr, pair_j, graph_ptr, graph_j, blocks):
     discs ``blocks``. Returns ``(bond_i, bond_j, bond_p, bond_blk, other_i, other_p,
     other_blk)``: graph pair q is pair ``bond_p[q]`` = (``bond_i[q]``, ``bond_j[q]``), those
     of the rows in block b are ``bond_blk[b]:bond_blk[b+1]``; likewise the others, whose j
-    is ``pair_j[other_p[k]]``. Indices are uint32, which the vectorised bond pass gathers
-    fastest. The parts depend on the graph and the listed pairs only, not on which bonds
+    is ``pair_j[other_p[k]]``. Indices are uint32 (half the bytes of int64 to stream).
+    The parts depend on the graph and the listed pairs only, not on which bonds
     have broken, so the order of every sum does not depend on when the list was built;
     the kernel checks each bond's flag."""
     n_pairs = row_ptr[-1]
