@@ -31,6 +31,8 @@ def test_bench_prints_both_workloads_breakdown_and_roofline(tmp_path):
     assert len(re.findall(r"^  neighbour list: +[\d.]+ ns/disc \(one call", out, re.M)) == 2
     assert len(re.findall(r"^  observation: +[\d.]+ ns/disc \(one call", out, re.M)) == 1
     assert len(re.findall(r"^  sum of parts: +[\d.]+ ns/disc; whole step", out, re.M)) == 2
+    assert len(re.findall(r"^  floor: +[\d.]+ ns/disc for its intact bonds .* [\d.]+ ns/disc "
+                          r"for a plain kick-drift$", out, re.M)) == 2
 
     again = _bench(*TINY, "--cache", str(tmp_path), "--workload", "bonded", "--no-breakdown")
     assert again.returncode == 0, again.stderr

@@ -17,7 +17,9 @@ Figures are particle-steps per second (discs x steps / wall time; crush: best of
 ``REPEATS`` consecutive runs; LAMMPS: one run after a warm-up); the last line is the
 crush/LAMMPS ratio. The breakdown (``kernel_breakdown``, one thread) gives ns per disc per
 step for each part of a step, next to the times the pair and integration kernels'
-bytes and flops (``crush.roofline``) need at this core's measured bandwidth and peak.
+bytes and flops (``crush.roofline``) need at this core's measured bandwidth and peak, and
+a floor: the same intact bonds and discs in the plainest loops numba compiles
+(``floor_breakdown``).
 Run it on an otherwise idle machine: with two busy processes on two cores, OpenMP threads
 wait on each other and the two-thread figures collapse.
 Packings and shear setups are cached in ``--cache`` so a rerun only times.
@@ -258,6 +260,77 @@ def kernel_breakdown(sim, builds_per_step, observe=None, observe_every=1):
     return {k: (1e9 * out[k][0] * out[k][1] / n, *out[k]) for k in order if k in out}
 
 
+# -- floors: the same work in the plainest loops numba compiles ------------------------
+
+@njit(cache=True, fastmath={"contract"})
+def _floor_bond_loop(k, x, y, vx, vy, w, rad, bi, bj, L0, xi, fx, fy, tq, law, dt):
+    """``k`` passes of the plainest bond loop: the intact bonds (bi[q], bj[q]), bi sorted,
+    in structure-of-arrays form, each with ``bond_law``'s springs and dashpots along the
+    normal and the tangent (``law``, a ``kernels.state.Law``; no eq. 1 test, no contacts, no
+    blocks, no virial or ledger), summed onto both discs."""
+    for _ in range(k):
+        fx[:] = 0.0
+        fy[:] = 0.0
+        tq[:] = 0.0
+        for q in range(bi.size):
+            i = bi[q]
+            j = bj[q]
+            dx = x[i] - x[j]
+            dy = y[i] - y[j]
+            r = np.sqrt(dx * dx + dy * dy)
+            nx = dx / r
+            ny = dy / r
+            rvx = vx[i] - vx[j]
+            rvy = vy[i] - vy[j]
+            v_n = rvx * nx + rvy * ny
+            v_t = -rvx * ny + rvy * nx - (rad[i] * w[i] + rad[j] * w[j])
+            s = xi[q] + v_t * dt
+            xi[q] = s
+            fn = law.k_n * (L0[q] - r) - law.eta_n_bond * v_n
+            ft = -law.k_t * s - law.eta_t_bond * v_t
+            f_x = fn * nx - ft * ny
+            f_y = fn * ny + ft * nx
+            fx[i] += f_x
+            fy[i] += f_y
+            fx[j] -= f_x
+            fy[j] -= f_y
+            tq[i] -= rad[i] * ft
+            tq[j] -= rad[j] * ft
+
+
+@njit(cache=True)
+def _floor_kick_drift(k, x, y, vx, vy, w, fx, fy, tq, inv_m, inv_inertia, dt):
+    """``k`` passes of a plain kick and drift over structure-of-arrays state."""
+    for _ in range(k):
+        for i in range(x.size):
+            vx[i] += dt * inv_m[i] * fx[i]
+            vy[i] += dt * inv_m[i] * fy[i]
+            w[i] += dt * inv_inertia[i] * tq[i]
+            x[i] += dt * vx[i]
+            y[i] += dt * vy[i]
+
+
+def floor_breakdown(sim):
+    """ns per disc per step of the plainest loops over ``sim``'s work (one thread, on
+    copies): ``{"bond loop": ns, "kick-drift": ns}``, the intact bonds in
+    ``_floor_bond_loop`` and every disc in ``_floor_kick_drift``. A floor for the pair
+    forces and the integration as numba compiles a loop on this machine, not a roofline:
+    the engine does more (contacts, eq. 1, bookkeeping, a deterministic parallel layout)."""
+    s, n = sim.discs, sim.discs.n
+    bi, bj, L0 = sim.pairs.bonds()
+    x, y, vx, vy, w = (np.array(a) for a in (s.x, s.y, s.vx, s.vy, s.w))
+    fx, fy, tq, xi = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(bi.size)
+    law, dt = sim.kernel_law, sim.dt
+    bonds = _seconds_per_call(lambda k: _floor_bond_loop(k, x, y, vx, vy, w, sim.rad, bi, bj,
+                                                         L0, xi, fx, fy, tq, law, dt))
+    fx[:] = 0.0
+    fy[:] = 0.0
+    tq[:] = 0.0
+    kick = _seconds_per_call(lambda k: _floor_kick_drift(k, x, y, vx, vy, w, fx, fy, tq,
+                                                         sim.inv_m, sim.inv_inertia, dt))
+    return {"bond loop": 1e9 * bonds / n, "kick-drift": 1e9 * kick / n}
+
+
 def core_limits():
     """This core's memory bandwidth [B/s] and peak flop rate [flop/s], one thread each
     (``crush.roofline``), and the line that reports them."""
@@ -302,6 +375,10 @@ def print_breakdown(title, sim, parts, limits, whole_ns=None):
     if whole_ns is not None:
         total += f"; whole step in the timed run {whole_ns:.2f} ns/disc"
     print(total, flush=True)
+    floor = floor_breakdown(sim)
+    print(f"  {'floor:':<16}{floor['bond loop']:8.2f} ns/disc for its intact bonds in the "
+          f"plainest loop (SoA, bond springs and dashpots only), {floor['kick-drift']:.2f} "
+          f"ns/disc for a plain kick-drift", flush=True)
 
 
 def _whole_ns(rates, threads):
