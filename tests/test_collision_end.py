@@ -106,19 +106,19 @@ def test_debris_and_never_bonded_discs_are_not_the_bodies():
     # A: 0-1 bonded, 2 debris (bonded to nothing now), 3 never bonded; B: 4-5-6 bonded
     body = [0, 0, 0, 0, 1, 1, 1]
     discs = Discs.make(x, y, np.ones(7), body=np.array(body, np.int32))
-    bonds = (np.array([0, 4, 5]), np.array([1, 5, 6]), np.array([1.0, 1.0, 1.0]))
-    sim = Simulation(discs, ContactLaw(), 0.01, bonds=bonds)
-    labels, _ = label_fragments(n=7, bi=bonds[0], bj=bonds[1])
+    bi, bj, rest = np.array([0, 4, 5]), np.array([1, 5, 6]), np.array([1.0, 1.0, 1.0])
+    sim = Simulation(discs, ContactLaw(), 0.01, bonds=(bi, bj, rest))
+    labels, _ = label_fragments(n=7, bi=bi, bj=bj)
     group = largest_fragment_groups(labels, discs.m, discs.body)
     np.testing.assert_array_equal(group, [0, 0, -1, -1, 1, 1, 1])
     st = elastic_state(sim, group)
     assert st["contacts_between_bodies"] == 1  # disc 2 on disc 4 (disc 3 is out of reach)
     assert st["contacts_between_groups"] == 0
     discs.x[3], discs.y[3] = 3.8, 0.95  # the never-bonded disc on B: still no body contact
-    sim2 = Simulation(discs, ContactLaw(), 0.01, bonds=bonds)
+    sim2 = Simulation(discs, ContactLaw(), 0.01, bonds=(bi, bj, rest))
     st2 = elastic_state(sim2, group)
     assert st2["contacts_between_bodies"] == 2 and st2["contacts_between_groups"] == 0
     discs.x[2] = 10.0  # the debris flies off and A's fragment reaches B
     discs.x[0], discs.x[1] = 1.85, 2.85
-    sim3 = Simulation(discs, ContactLaw(), 0.01, bonds=bonds)
+    sim3 = Simulation(discs, ContactLaw(), 0.01, bonds=(bi, bj, rest))
     assert elastic_state(sim3, group)["contacts_between_groups"] == 1
