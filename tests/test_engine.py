@@ -378,3 +378,28 @@ def test_rigid_rotation_does_not_strain_bonds():
     assert sim.breaks.n == 0
     assert worst[0] < 0.1 * ContactLaw().F0_t / ContactLaw().k_t
     assert abs(worst[1] - worst[0]) < 1e-6, worst
+
+
+def test_state_is_held_once_in_the_kernels_rows():
+    """x, y, vx, vy, w are views of the discs' ``kin`` rows, which the kernels step: after a
+    run they are the run's state (no copy to fall behind), and writing one writes the row."""
+    from crush.kernels.state import KIN_VX, KIN_W, KIN_X
+
+    discs = Discs.make([0.0, 1.19], [0.0, 0.1], [1.0, 1.4], vx=[1e-3, -2e-3], w=[0.0, 1e-3])
+    sim = Simulation(discs, ContactLaw(), dt=DT)
+    sim.run(30)
+    assert np.shares_memory(discs.x, discs.kin) and np.shares_memory(discs.w, discs.kin)
+    assert np.shares_memory(sim.kernel_state().discs.kin, discs.kin)
+    np.testing.assert_array_equal(discs.vx, discs.kin[:, KIN_VX])
+    discs.x = [5.0, 7.0]
+    np.testing.assert_array_equal(discs.kin[:, KIN_X], [5.0, 7.0])
+    discs.w[1] = 0.25
+    assert discs.kin[1, KIN_W] == 0.25
+
+
+@pytest.mark.parametrize("bad", [{"y": [0.0]}, {"vx": [0.0, 0.0, 0.0]}, {"d": 1.0},
+                                 {"body": [[0, 1]]}])
+def test_discs_of_mismatched_lengths_are_refused(bad):
+    args = {"x": [0.0, 2.0], "y": [0.0, 0.0], "d": [1.0, 1.0], **bad}
+    with pytest.raises(ValueError, match="one value per disc"):
+        Discs.make(**args)

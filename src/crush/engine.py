@@ -41,6 +41,12 @@ class Discs:
 
     def __init__(self, x, y, vx, vy, w, d, m, inertia, body):
         x = np.asarray(x, dtype=np.float64)
+        given = {"y": y, "vx": vx, "vy": vy, "w": w, "d": d, "m": m, "inertia": inertia,
+                 "body": body}
+        for name, value in given.items():
+            if np.shape(value) != x.shape or x.ndim != 1:
+                raise ValueError(f"Discs: {name} has shape {np.shape(value)}, x has "
+                                 f"{x.shape}; every per-disc array must be one value per disc")
         self.kin = np.zeros((x.size, KIN_COLUMNS))
         self.x, self.y, self.vx, self.vy, self.w = x, y, vx, vy, w
         self.d = np.array(d, dtype=np.float64)
