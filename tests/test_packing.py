@@ -119,3 +119,12 @@ def test_unrelaxable_packing_is_an_error():
     """A packing that cannot reach the tolerance raises, never returns a bad packing."""
     with pytest.raises(P.PackingError):
         P.relax(P.place(200, 0, phi=0.89), max_steps=500)
+
+
+def test_relaxation_of_coincident_discs_fails_clearly():
+    """Two discs at the same point have no direction to be pushed apart: the relaxation
+    says so instead of stepping NaNs until it runs out of steps."""
+    x, y = np.array([0.0, 0.0, 2.0]), np.zeros(3)
+    with pytest.raises(P.PackingError, match="non-finite forces"):
+        P.fire_relax(x, y, np.full(3, 0.5), P.circular_wall(0.0, 0.0, 5.0, 1.0), tol=1e-6,
+                     max_steps=1000)

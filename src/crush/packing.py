@@ -162,9 +162,9 @@ def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, params=FireParams(), pr
         gather_forces(discs, pairs.group())
         if not periodic:
             wall_forces(discs, box)
-        if not np.isfinite(discs.fx).all():
-            raise PackingError("non-finite forces in the relaxation (coincident discs?)")
         if it % 50 == 0:
+            if not np.isfinite(discs.fx).all():
+                raise PackingError("non-finite forces in the relaxation (coincident discs?)")
             worst = _largest_overlap(pairs, state.x, state.y, rad, box, pair_box)
             if progress is not None and it % 5000 == 0:
                 progress(it, worst)
