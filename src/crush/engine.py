@@ -36,7 +36,8 @@ class Discs:
     to one writes the column); ``d`` diameter [d]; ``m`` mass [m]; ``inertia`` moment of
     inertia [m d^2]; ``body`` the crushable particle each disc was built into (int). The
     other ``kin`` columns (the velocity predicted for the dashpots, the rim speed r w) are
-    the engine's: ``kernels.integrate.start_kinematics`` fills them from the state.
+    the engine's: ``Simulation`` fills them from the state
+    (``kernels.integrate.start_kinematics``).
     """
 
     def __init__(self, x, y, vx, vy, w, d, m, inertia, body):
@@ -53,7 +54,6 @@ class Discs:
         self.m = np.array(m, dtype=np.float64)
         self.inertia = np.array(inertia, dtype=np.float64)
         self.body = np.array(body, dtype=np.int32)
-        start_kinematics(self.kin, 0.5 * self.d)
 
     @classmethod
     def make(cls, x, y, d, vx=None, vy=None, w=None, body=None, m=None):
@@ -344,9 +344,6 @@ class Simulation:
         self.rad = 0.5 * discs.d
         self.inv_m = 1.0 / discs.m
         self.inv_inertia = 1.0 / discs.inertia
-        self.overlap_limit = float(overlap_limit)
-        self.speed_limit = 0.05 / self.dt if speed_limit is None else float(speed_limit)
-        self.half_skin = 0.5 * skin
         self.t = 0.0
         self.steps = 0
         self.kernel_law = law.kernel_law()
@@ -361,8 +358,9 @@ class Simulation:
         self.kernel_discs = ks.Discs(kin=discs.kin, fx=self.fx, fy=self.fy, tq=self.tq,
                                      inv_m=self.inv_m, inv_inertia=self.inv_inertia,
                                      rad=self.rad)
-        self.limits = ks.Limits(half_skin=self.half_skin, speed_limit=self.speed_limit,
-                                overlap_limit=self.overlap_limit)
+        self.limits = ks.Limits(
+            half_skin=0.5 * skin, overlap_limit=float(overlap_limit),
+            speed_limit=0.05 / self.dt if speed_limit is None else float(speed_limit))
         self.tallies = ks.Tallies(virial=self.virial, ledger=self.ledger)
         self.pairs = PairList(skin, self.box)
         self.pairs.build(discs.x, discs.y, self.rad)
@@ -400,13 +398,15 @@ class Simulation:
         if status == st.DEEP_OVERLAP:
             worst = self.max_overlap()
             raise BlowUpError(f"t = {self.t:.6g}: overlap {worst:.4g} d exceeds the limit "
-                              f"{self.overlap_limit} d (time step too long or speeds too high)")
+                              f"{self.limits.overlap_limit} d (time step too long or speeds "
+                              "too high)")
         if status == st.BAD_STATE:
             s = self.discs
             bad = ~np.isfinite(s.x + s.y + s.vx + s.vy + s.w)
-            fast = np.hypot(s.vx, s.vy) > self.speed_limit
+            fast = np.hypot(s.vx, s.vy) > self.limits.speed_limit
             raise BlowUpError(f"t = {self.t:.6g}: {bad.sum()} disc(s) with non-finite state, "
-                              f"{fast.sum()} faster than {self.speed_limit:.4g} d/time unit")
+                              f"{fast.sum()} faster than {self.limits.speed_limit:.4g} d/time "
+                              "unit")
 
     def max_overlap(self):
         """Largest overlap of any listed pair (bonded or not) now [d]."""

@@ -97,15 +97,7 @@ def min_image(dx, dy, box):
     must be added to v_i - v_j [d sqrt(k_n/m)] because j's nearest image lies across a
     sheared boundary (zero unless kind 2).
     """
-    if box[KIND] != LEES_EDWARDS:
-        return dx, dy, 0.0
-    lx = box[LX]
-    ly = box[LY]
-    shift = np.floor(dy / ly + 0.5)
-    dx -= shift * box[OFFSET]
-    dy -= shift * ly
-    dx -= np.floor(dx / lx + 0.5) * lx
-    return dx, dy, -shift * box[JUMP]
+    return min_image_le(dx, dy, image_of(box))
 
 
 def min_image_array(dx, dy, box):
