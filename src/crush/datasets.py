@@ -233,7 +233,6 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
                                                end_reason)
     undefined = {"comment": note} if note else {}
     n_bond = np.array(series["n_bond"])
-    bt, bij, bcrit = sim.breaks.records()
     ledger = np.array(series["ledger"]).reshape(time.size, len(LEDGER))
     body_mass = np.bincount(discs.body, weights=discs.m)
     kinetic_com = 0.5 * np.sum(body_mass * np.sum(com_v**2, axis=2), axis=1)
@@ -296,13 +295,7 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
         **_snapshot_variables(snaps, discs.n),
         "bonds_lost": variable(("snapshot", "disc"), _frames(snaps, 4, discs.n), "1",
                                "bonds of the disc broken since the start"),
-        "break_time": variable("broken", bt.copy(), "sqrt(m/k_n)", "time the bond broke"),
-        "break_i": variable("broken", bij[:, 0].copy(), "1", "first disc of the broken bond"),
-        "break_j": variable("broken", bij[:, 1].copy(), "1", "second disc of the broken bond"),
-        "break_normal": variable("broken", bcrit[:, 0].copy(), "1",
-                                 "normal term -F_n/F0_n of eq. 1 at breaking"),
-        "break_tangential": variable("broken", bcrit[:, 1].copy(), "1",
-                                     "tangential term |F_t|/F0_t of eq. 1 at breaking"),
+        **break_log_variables(sim),
         # scalars
         "N": variable((), n_per_body, "1", "constituent discs per crushable particle"),
         "V": variable((), V, "d sqrt(k_n/m)", "relative speed of the centres of mass at the start"),
@@ -377,6 +370,22 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
     return xr.Dataset(data, attrs={"title": "crush: two-body collision of crushable particles"})
 
 
+def break_log_variables(sim):
+    """The engine's break log as variables along ``broken``: every bond broken so far, in
+    the order it broke (within a step, in pair order), its time, discs and the two terms
+    of eq. 1 at breaking."""
+    bt, bij, bcrit = sim.breaks.records()
+    return {
+        "break_time": variable("broken", bt.copy(), "sqrt(m/k_n)", "time the bond broke"),
+        "break_i": variable("broken", bij[:, 0].copy(), "1", "first disc of the broken bond"),
+        "break_j": variable("broken", bij[:, 1].copy(), "1", "second disc of the broken bond"),
+        "break_normal": variable("broken", bcrit[:, 0].copy(), "1",
+                                 "normal term -F_n/F0_n of eq. 1 at breaking"),
+        "break_tangential": variable("broken", bcrit[:, 1].copy(), "1",
+                                     "tangential term |F_t|/F0_t of eq. 1 at breaking"),
+    }
+
+
 def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None, schedule=None):
     """Dataset of a shear run (``crush.shear.run_shear``): the time series of ``observe``,
     the snapshots, the fragment sizes at the end, the run's control (``barostat``: None
@@ -424,6 +433,7 @@ def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None, s
         "snapshot_strain": variable("snapshot", np.array([x[0] for x in snaps]), "1",
                                     "strain of the snapshot"),
         **_snapshot_variables(snaps, s.n),
+        **break_log_variables(sim),
         "L": variable((), side, "d", "side L_x of the box (and its height at the start)"),
         "gamma_dot": variable((), rate, "sqrt(k_n/m)", "shear rate (after the ramp, if any)"),
         "ramp_time": variable((), 0.0 if schedule is None else schedule.ramp_steps * sim.dt,

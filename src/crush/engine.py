@@ -456,7 +456,7 @@ class Simulation:
         s = self.discs
         done = 0
         while done < n_steps:
-            k, status = st.advance(n_steps - done, self.t, self.kernel_state(), self.dt)
+            k, status = st.advance(n_steps - done, self.steps, self.kernel_state(), self.dt)
             done += k
             self.steps += k
             self.t = self.steps * self.dt

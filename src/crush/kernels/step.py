@@ -52,8 +52,8 @@ def evaluate_forces(t, engine, dt, hist_dt):
 
 
 @njit(cache=True)
-def advance(n, t0, engine, dt):
-    """Run up to ``n`` steps of ``dt`` [sqrt(m/k_n)] from time ``t0`` on ``engine``
+def advance(n, step0, engine, dt):
+    """Run up to ``n`` steps of ``dt`` [sqrt(m/k_n)] from step ``step0`` on ``engine``
     (``state.Engine``, which ``crush.engine.Simulation.kernel_state`` builds). Returns
     ``(steps_completed, status)``.
 
@@ -62,7 +62,9 @@ def advance(n, t0, engine, dt):
     On ``REBUILD`` the positions of step ``steps_completed + 1`` are drifted but its forces
     are not computed: rebuild the list, then finish the step (``evaluate_forces``, then
     ``integrate.gather_kick_drift`` without the next drift). On ``BAD_STATE`` the state is
-    left as drifted; on ``DEEP_OVERLAP`` the step is complete.
+    left as drifted; on ``DEEP_OVERLAP`` the step is complete. The time of step k is
+    ``k dt`` (as ``Simulation.t``), never ``t0 + s dt``: a break's time must not depend on
+    where a run of steps began (a list rebuild or a restart splits it elsewhere).
     """
     if n <= 0:
         return 0, OK
@@ -77,7 +79,7 @@ def advance(n, t0, engine, dt):
             return s, BAD_STATE
         if n_moved > 0:
             return s, REBUILD
-        n_deep = evaluate_forces(t0 + (s + 1) * dt, engine, dt, dt)
+        n_deep = evaluate_forces((step0 + s + 1) * dt, engine, dt, dt)
         more = s + 1 < n and n_deep == 0
         if more:
             advance_offset(box, dt)

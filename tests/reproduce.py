@@ -1,0 +1,76 @@
+"""The two real workloads of the reproducibility tests (tests/test_reproducibility.py), run
+in the test process or, as ``python tests/reproduce.py CASES OUT``, in a fresh one whose
+thread count comes from ``NUMBA_NUM_THREADS``.
+
+* collision: two factory particles of N = 500 (seeds 21 and 22) head-on at V = 0.02
+  d sqrt(k_n/m) to t = 2 D/V: 1466 of 1775 bonds survive, and one ulp of one disc's
+  position changes which bonds break;
+* shear: eight factory particles of N = 160 pressed to phi_M = 0.82, sheared at
+  10^-2.5 to strain 2 (15 811 steps, snapshots at strains 0, 1, 2): 2214 bonds -> 667,
+  and one ulp changes that count.
+"""
+
+import pickle
+import sys
+
+import numpy as np
+
+COLLISION = dict(V=0.02, b=0.0, D_over_V=2.0)
+SHEAR = dict(rate=10**-2.5, strain_end=2.0, sample_strain=0.01,
+             snapshot_strains=(0.0, 1.0, 2.0))
+
+
+def collision_case():
+    from crush.packing import bonded_particle
+
+    return [bonded_particle(500, seed)[:2] for seed in (21, 22)]
+
+
+def shear_case():
+    from crush import shear
+    from crush.packing import bonded_particle
+
+    particles = [bonded_particle(160, 100 + k)[:2] for k in range(8)]
+    return shear.setup(particles, 0.82, seed=1, settle_time=200.0)
+
+
+def run_collision(case, nudge=False):
+    """The collision dataset; ``nudge``: disc 0's x one ulp larger."""
+    import dataclasses
+
+    from crush.collision import run_collision as run
+
+    (pa, ba), (pb, bb) = case
+    if nudge:
+        x = pa.x.copy()
+        x[0] = np.nextafter(x[0], np.inf)
+        pa = dataclasses.replace(pa, x=x)
+    return run(pa, ba, pb, bb, COLLISION["V"], COLLISION["b"],
+               t_max=COLLISION["D_over_V"] * pa.D / COLLISION["V"])
+
+
+def run_shear(case, nudge=False, **kw):
+    """The shear run's dataset; ``nudge``: disc 0's x one ulp larger."""
+    from crush import shear
+
+    discs, bonds, springs, side, _ = case
+    discs = discs.copy()
+    if nudge:
+        discs.x[0] = np.nextafter(discs.x[0], np.inf)
+    return shear.run_shear(discs, bonds, side, springs=springs, **{**SHEAR, **kw})
+
+
+def main(cases_path, out_path):
+    import numba
+
+    with open(cases_path, "rb") as fh:
+        cases = pickle.load(fh)
+    out = {"threads": numba.get_num_threads(),
+           "collision": run_collision(cases["collision"]),
+           "shear": run_shear(cases["shear"])}
+    with open(out_path, "wb") as fh:
+        pickle.dump(out, fh)
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
