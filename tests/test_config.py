@@ -117,6 +117,17 @@ BAD_CONFIGS = [
     ({"fig5": {"sample": 2}}, "fig5.sample"),
     ({"fig5": {"strains": [0.0, 0.25]}}, "fig5.strains"),
     ({"fig6": {"rates_log10": [-2.5, -4.0]}}, "fig6.rates_log10"),
+    # NaN and infinity pass every range of the schema; no key takes one
+    ({"packing": {"u": float("inf")}}, "packing.u"),
+    ({"packing": {"phi": float("nan")}}, "packing.phi"),
+    ({"collision": {"gap": float("inf")}}, "collision.gap"),
+    ({"collision": {"sample_dt": float("nan")}}, "collision.sample_dt"),
+    ({"collision": {"V": [0.01, float("nan")]}}, "collision.V[1]"),
+    ({"shear": {"phi_start": float("nan")}}, "shear.phi_start"),
+    ({"shear": {"strain_end": "inf"}}, "shear.strain_end"),  # a string, converted first
+    ({"physics": {"F0_t": float("-inf")}}, "physics.F0_t"),
+    ({"samples": 2.5}, "samples"),  # not a whole number
+    ({"threshold_n": {"N": [200.5]}}, "threshold_n.N[0]"),
 ]
 
 
@@ -136,3 +147,46 @@ def test_bad_config_names_its_key(override, key):
     with pytest.raises(C.ConfigError, match="invalid configuration") as err:
         C.check(merged(default(), override))
     assert key in str(err.value)
+
+
+def test_whole_number_floats_are_integers():
+    """``samples: 2.0`` is 2 (a range and file names need an int; N200.0 would be a
+    file name of its own)."""
+    cfg = merged(default(), {"samples": 2.0, "threshold_n": {"N": [200.0]},
+                             "shear": {"M": 20.0}})
+    C.check(cfg)
+    assert cfg["samples"] == 2 and type(cfg["samples"]) is int
+    assert cfg["threshold_n"]["N"] == [200] and type(cfg["threshold_n"]["N"][0]) is int
+    assert type(cfg["shear"]["M"]) is int
+
+
+def test_size_beyond_the_job_graph_is_refused():
+    """A million samples is refused at once, by the job count, not after hours of
+    building a job graph."""
+    cfg = merged(default(), {"samples": 1_000_000})
+    with pytest.raises(C.ConfigError, match=r"about \d+ jobs, more than 20000"):
+        C.check(cfg)
+    assert C.job_estimate(C.check(default())) < C.MAX_JOBS
+
+
+@pytest.mark.parametrize("override", [{"packing": {"N": 10**9}},
+                                      {"shear": {"N": [10**8], "M": 20}},
+                                      {"threshold_n": {"N": [10**9]}}])
+def test_size_beyond_the_memory_is_refused(override, monkeypatch):
+    monkeypatch.delenv(C.MEMORY_ENV, raising=False)
+    cfg = merged(default(), override)
+    with pytest.raises(C.ConfigError, match="the largest job simulates"):
+        C.check(cfg)
+
+
+def test_job_memory_from_the_environment(monkeypatch):
+    """Where jobs run on bigger nodes than the machine that checks: the limit is set."""
+    n = 10**6  # 2 x 10^6 discs: about 8 GB
+    monkeypatch.setenv(C.MEMORY_ENV, "4")
+    with pytest.raises(C.ConfigError, match="more than the 4 GB"):
+        C.check(merged(default(), {"packing": {"N": n}}))
+    monkeypatch.setenv(C.MEMORY_ENV, "64")
+    C.check(merged(default(), {"packing": {"N": n}}))
+    monkeypatch.setenv(C.MEMORY_ENV, "lots")
+    with pytest.raises(C.ConfigError, match=C.MEMORY_ENV):
+        C.check(default())

@@ -287,6 +287,22 @@ def test_bad_config_stops_before_any_job(clean, tmp_path):
     assert not (clean / "results").exists()
 
 
+@pytest.mark.parametrize("text, keys", [
+    ("packing: {u: .inf}\nshear: {phi_start: .nan}\n", ["packing.u", "shear.phi_start"]),
+    ("samples: 1000000\n", ["jobs, more than"]),  # a job graph of hours
+    ("packing: {N: 1000000000}\n", ["the largest job simulates"]),
+], ids=["nan-inf", "jobs", "memory"])
+def test_nonfinite_and_oversized_configs_stop_at_once(clean, tmp_path, text, keys):
+    path = tmp_path / "override.yaml"
+    path.write_text(text)
+    out = snakemake(clean, "-n", "--configfile", "config/config.yaml", path, timeout=120)
+    assert out.returncode != 0 and "invalid configuration" in out.stdout, out.stdout
+    for key in keys:
+        assert key in out.stdout, out.stdout
+    assert "Job stats" not in out.stdout
+    assert not (clean / "results").exists()
+
+
 def test_numbers_written_without_a_dot_are_numbers(clean):
     """YAML 1.1 reads 6e-3 as a string, --config hands nested values over as strings: the
     workflow reads both as the numbers the schema asks for."""

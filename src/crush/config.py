@@ -5,6 +5,8 @@ call it directly.
 """
 
 import copy
+import math
+import os
 from pathlib import Path
 
 import jsonschema
@@ -14,6 +16,24 @@ from .params import ContactLaw, check_time_step
 
 #: the schema: every key's type, range, default and meaning
 SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+#: the most jobs a configuration may ask for. Snakemake builds the whole job graph, and
+#: checks every output, before the first job starts, in a time that grows faster than the
+#: number of jobs: a dry run of the default grid took 8 s for about 1 100 jobs and 190 s
+#: (0.5 GB) for about 11 000 on a 2-core machine; the paper-scale campaign has under 2 000.
+MAX_JOBS = 20_000
+#: memory of one engine job: the interpreter with NumPy, xarray and Numba's compiled
+#: kernels [bytes] ...
+JOB_BASE_BYTES = 300e6
+#: ... plus this much per disc it simulates [bytes]: measured 2.0 kB per disc (peak
+#: resident memory of a collision of two 20 000-disc particles with three snapshots, less
+#: the interpreter's), doubled for longer series and more snapshots
+BYTES_PER_DISC = 4096
+#: environment variable that sets the memory one job may use [GB] where the jobs run on
+#: other machines (a cluster's nodes) than the one that checks the configuration; by
+#: default the physical memory of this machine
+MEMORY_ENV = "CRUSH_JOB_MEMORY_GB"
 
 
 class ConfigError(ValueError):
@@ -53,7 +73,9 @@ def coerce_numbers(node, schema):
     """Strings where the schema asks for a number, integer or boolean, converted.
 
     YAML 1.1 reads ``5e-3`` (no dot) as a string, and ``--config key='{a: 1.0}'`` hands
-    nested values over as strings; both are meant as numbers.
+    nested values over as strings; both are meant as numbers. A whole-number float where
+    the schema asks for an integer (``samples: 2.0``) becomes that integer; any other float
+    there stays, for the schema to refuse.
     """
     kind = schema.get("type")
     if kind == "object" and isinstance(node, dict):
@@ -64,6 +86,8 @@ def coerce_numbers(node, schema):
         return node
     if kind == "array" and isinstance(node, list):
         return [coerce_numbers(item, schema.get("items", {})) for item in node]
+    if kind == "integer" and isinstance(node, float) and node.is_integer():
+        return int(node)  # 2.0 for an integer key is 2 (range(), file names)
     if isinstance(node, str):
         text = node.strip()
         try:
@@ -76,6 +100,19 @@ def coerce_numbers(node, schema):
         if kind == "boolean" and text.lower() in ("true", "false"):
             return text.lower() == "true"
     return node
+
+
+def nonfinite_errors(node, path=()):
+    """One line for every number of the configuration that is NaN or infinite: no key of
+    the model takes one (a NaN passes every range check of the schema, and an infinite
+    bond factor bonds every pair)."""
+    if isinstance(node, dict):
+        return [e for k, v in node.items() for e in nonfinite_errors(v, (*path, k))]
+    if isinstance(node, list):
+        return [e for k, v in enumerate(node) for e in nonfinite_errors(v, (*path, k))]
+    if isinstance(node, float) and not math.isfinite(node):
+        return [f"config key {config_key(path)!r} = {node}: must be a finite number"]
+    return []
 
 
 def schema_errors(config, schema):
@@ -122,7 +159,7 @@ def check(config, schema_path=SCHEMA):
     defaults filled in); raise ``ConfigError`` naming every bad key."""
     schema = load_schema(schema_path)
     coerce_numbers(config, schema)
-    errors = schema_errors(config, schema)
+    errors = nonfinite_errors(config) + schema_errors(config, schema)
     if errors:
         raise ConfigError(
             "invalid configuration (workflow/schemas/config.schema.yaml):\n  "
@@ -170,6 +207,7 @@ def check(config, schema_path=SCHEMA):
             "comes from the collision grid; list only the other sizes"
         )
     errors += shear_config_errors(config, law)
+    errors += size_errors(config)
     if errors:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))
     return config
@@ -236,4 +274,74 @@ def shear_config_errors(config, law):
             f"config key 'fig6.rates_log10': {missing} not in shear.rates_log10 = "
             f"{sh['rates_log10']}"
         )
+    return errors
+
+
+def job_estimate(config):
+    """About how many jobs the configuration's targets ask for, every target together:
+    three per packing (place, relax, bond), one per collision, shear setup and run, the
+    tables and figures not counted."""
+    samples, tn, conv, sens, sh = (config["samples"], config["threshold_n"],
+                                   config["convergence"], config["sensitivity"],
+                                   config["shear"])
+    coll = config["collision"]
+    n_variants = len(sens["variants"])
+    packings = (2 * samples + len(tn["N"]) * 2 * tn["samples"] + 2 * conv["samples"]
+                + 2 * sens["samples"] * n_variants)
+    grains = (len(sh["N"]) * sh["M"] * sh["samples"]
+              + sh["M"] * sens["shear_samples"] * n_variants)
+    collisions = (len(coll["V"]) * len(coll["b"]) * samples
+                  * (2 if config["criterion_ablation"] else 1)
+                  + len(tn["N"]) * len(coll["V"]) * tn["samples"]
+                  + len(conv["dt"]) * len(conv["V"]) * conv["samples"]
+                  + n_variants * len(sens["V"]) * sens["samples"])
+    shear = (len(sh["N"]) * sh["samples"] * (1 + len(sh["controls"]) * len(sh["rates_log10"]))
+             + n_variants * sens["shear_samples"] * (1 + len(sens["rates_log10"])))
+    return 3 * packings + grains + collisions + shear
+
+
+def largest_job_discs(config):
+    """Discs in the largest engine job of the configuration: a collision of two particles
+    or a shear box of M particles."""
+    tn, conv, sens, sh = (config["threshold_n"], config["convergence"],
+                          config["sensitivity"], config["shear"])
+    return max(2 * config["packing"]["N"], 2 * max(tn["N"], default=0), 2 * conv["N"],
+               2 * sens["N"], sh["M"] * max(sh["N"]), sh["M"] * sens["shear_N"])
+
+
+def job_memory_limit():
+    """Memory one job may use [bytes]: ``$CRUSH_JOB_MEMORY_GB`` if set, else this machine's
+    physical memory."""
+    text = os.environ.get(MEMORY_ENV)
+    if text is not None:
+        try:
+            gb = float(text)
+        except ValueError:
+            gb = math.nan
+        if not (math.isfinite(gb) and gb > 0):
+            raise ConfigError(f"environment variable {MEMORY_ENV} = {text!r}: must be a "
+                              "positive number of gigabytes")
+        return gb * 1e9
+    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def size_errors(config):
+    """The configuration's size against what the workflow and the machine can hold: the
+    number of jobs (``MAX_JOBS``) and the memory of the largest engine job
+    (``JOB_BASE_BYTES + BYTES_PER_DISC`` per disc) against ``job_memory_limit``."""
+    errors = []
+    jobs = job_estimate(config)
+    if jobs > MAX_JOBS:
+        errors.append(
+            f"the configuration asks for about {jobs} jobs, more than {MAX_JOBS} (Snakemake "
+            "builds the whole job graph before the first job, in a time that grows faster "
+            "than the number of jobs): fewer samples (samples, threshold_n.samples, "
+            "convergence.samples, sensitivity.samples, shear.samples) or a smaller grid")
+    discs = largest_job_discs(config)
+    need, limit = JOB_BASE_BYTES + BYTES_PER_DISC * discs, job_memory_limit()
+    if need > limit:
+        errors.append(
+            f"the largest job simulates {discs} discs and needs about {need / 1e9:.3g} GB, "
+            f"more than the {limit / 1e9:.3g} GB a job may use (this machine's memory, or "
+            f"${MEMORY_ENV}): smaller packing.N, threshold_n.N, shear.M or shear.N")
     return errors
