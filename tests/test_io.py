@@ -146,3 +146,151 @@ def test_integers_beyond_int32_are_refused(tmp_path):
     ds = xr.Dataset({"n": ((), np.int64(2**40), {"units": "1", "long_name": "a large count"})})
     with pytest.raises(ValueError, match="outside int32"):
         io.write_dataset(ds, tmp_path / "big.nc", CONFIG, seed=1, step="test")
+
+
+# -- damaged files ------------------------------------------------------------------------
+def test_truncated_netcdf_is_refused_by_name(tmp_path):
+    path = tmp_path / "bond.nc"
+    io.write_dataset(_dataset(), path, {"packing": {"N": 50}}, 0, "test")
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    with pytest.raises(io.DamagedFileError, match="bond.nc.*damaged or truncated"):
+        io.read_dataset(path)
+    with pytest.raises(FileNotFoundError, match="nope.nc"):
+        io.read_dataset(tmp_path / "nope.nc")
+
+
+def _dead_pid():
+    """A process id that is not running (that of a child that has exited)."""
+    import subprocess
+    import sys
+
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    child.wait()
+    return child.pid
+
+
+def test_a_killed_writers_temporary_is_removed_by_the_next_write(tmp_path):
+    """Writes go through a temporary named after the writer's process; one left by a
+    process that no longer runs (killed during a write) is removed by the next writer,
+    one of a running process is left alone."""
+    path = tmp_path / "x.nc"
+    stale = tmp_path / f".x.nc.{_dead_pid()}.abc123.tmp"
+    live = tmp_path / f".x.nc.{os.getppid()}.def456.tmp"
+    stale.write_bytes(b"")
+    live.write_bytes(b"")
+    io.write_dataset(_dataset(), path, {"packing": {"N": 50}}, 0, "test")
+    assert not stale.exists() and live.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([path.name, live.name])
+
+
+STATE = {"sim": {"t": 12.5, "x": np.arange(5.0)}, "series": [{"t": 0.0}]}
+
+
+def test_checkpoint_round_trip_and_format(tmp_path):
+    """The documented format: a header line with the payload's SHA-256 and length, then
+    the pickle; a checkpoint of another run is not used."""
+    import hashlib
+
+    path = tmp_path / "run.ckpt"
+    io.write_checkpoint(path, STATE, {"run": 1})
+    raw = path.read_bytes()
+    header, payload = raw.split(b"\n", 1)
+    magic, digest, size = header.rsplit(b" ", 2)
+    assert magic == io.CHECKPOINT_MAGIC
+    assert digest == b"sha256=" + hashlib.sha256(payload).hexdigest().encode()
+    assert size == b"bytes=%d" % len(payload)
+    state, why = io.read_checkpoint(path, {"run": 1})
+    assert state["sim"]["t"] == 12.5 and np.array_equal(state["sim"]["x"], np.arange(5.0))
+    assert why.startswith("resuming from")
+    assert io.read_checkpoint(path, {"run": 2})[0] is None
+    assert [p.name for p in tmp_path.iterdir()] == ["run.ckpt"]  # no temporary left
+
+
+@pytest.mark.parametrize("damage", ["truncate", "flip", "empty", "old pickle"])
+def test_damaged_checkpoint_is_set_aside_never_resumed(tmp_path, damage):
+    """Truncated, one bit flipped, empty, or in the format before the header: never
+    resumed; moved to <path>.damaged with a warning, and the run starts from the start."""
+    import pickle
+
+    path = tmp_path / "run.ckpt"
+    io.write_checkpoint(path, STATE, {"run": 1})
+    raw = bytearray(path.read_bytes())
+    if damage == "truncate":
+        raw = raw[:-7]
+    elif damage == "flip":
+        raw[-20] ^= 0x04
+    elif damage == "empty":
+        raw = b""
+    else:
+        raw = pickle.dumps({"key": {"run": 1}, "state": STATE})
+    path.write_bytes(bytes(raw))
+    state, why = io.read_checkpoint(path, {"run": 1})
+    assert state is None
+    assert why.startswith("warning:") and "damaged" in why and "run.ckpt" in why
+    assert not path.exists() and (tmp_path / "run.ckpt.damaged").exists()
+
+
+# -- input files checked on read ----------------------------------------------------------
+def _bond_file(tmp_path, edit=None):
+    """A bonded particle of four discs written to bond.nc, ``edit(ds)`` applied first."""
+    from crush.datasets import bonded_dataset
+    from crush.packing import Packing
+
+    p = Packing(np.array([0.0, 1.0, 0.0, 1.0]), np.array([0.0, 0.0, 1.0, 1.0]),
+                np.ones(4), 3.0)
+    ds = bonded_dataset(p, np.array([0, 0, 1]), np.array([1, 2, 3]), np.ones(3), 5e-3, 0.0)
+    if edit is not None:
+        edit(ds)
+    path = tmp_path / "bond.nc"
+    io.write_dataset(ds, path, {"packing": {"N": 4}}, 0, "test")
+    return io.read_dataset(path)
+
+
+def _set(name, index, value):
+    def edit(ds):
+        v = ds[name].values.copy()
+        v[index] = value
+        ds[name] = ds[name].copy(data=v)
+    return edit
+
+
+@pytest.mark.parametrize("edit, reader, match", [
+    (_set("x", 2, np.nan), "packing", "x are not finite"),
+    (_set("diameter", 0, 0.0), "packing", "diameter are not finite and > 0"),
+    (_set("bond_L0", 1, np.nan), "bonds", "bond_L0 are not finite and > 0"),
+    (_set("bond_L0", 0, -1.0), "bonds", "bond_L0"),
+    (_set("bond_j", 2, 4), "bonds", "outside the 4 discs"),
+    (_set("bond_i", 0, -1), "bonds", "outside the 4 discs"),
+    (_set("bond_j", 0, 0), "bonds", "joining a disc to itself"),
+], ids=["nan-x", "zero-d", "nan-L0", "negative-L0", "j-out", "i-negative", "self-bond"])
+def test_bad_values_in_a_bond_file_are_refused_by_name(tmp_path, edit, reader, match):
+    from crush.datasets import read_bonds, read_packing
+
+    ds = _bond_file(tmp_path, edit)
+    read = read_packing if reader == "packing" else read_bonds
+    with pytest.raises(io.DamagedFileError, match=match) as err:
+        read(ds)
+    assert "bond.nc" in str(err.value)
+
+
+def test_a_good_bond_file_reads(tmp_path):
+    from crush.datasets import read_bonds, read_packing
+
+    ds = _bond_file(tmp_path)
+    p, (bi, bj, rest) = read_packing(ds), read_bonds(ds)
+    assert p.n == 4 and list(bi) == [0, 0, 1] and list(bj) == [1, 2, 3] and list(rest) == [1] * 3
+
+
+def test_engine_refuses_a_state_it_cannot_start_from():
+    """NaN positions indexed the cell grid out of bounds (a segfault); bad bonds too."""
+    from crush.engine import Discs, Simulation
+
+    discs = Discs.make([0.0, 0.9, np.nan], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0])
+    with pytest.raises(ValueError, match="x not finite.*disc 2"):
+        Simulation(discs)
+    good = Discs.make([0.0, 0.9], [0.0, 0.0], [1.0, 1.0])
+    with pytest.raises(ValueError, match="rest lengths"):
+        Simulation(good, bonds=([0], [1], [np.nan]))
+    with pytest.raises(ValueError, match="two different discs"):
+        Simulation(good, bonds=([0], [5], [1.0]))

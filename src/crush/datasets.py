@@ -9,6 +9,7 @@ import numpy as np
 import xarray as xr
 
 from .engine import LEDGER
+from .io import DamagedFileError
 from .kernels.fragments import label_fragments
 from .kernels.geometry import LY
 from .observables import (
@@ -114,16 +115,56 @@ def bonded_dataset(p: Packing, bi, bj, rest, u, max_overlap, rest_length="create
     return ds
 
 
+def _source(ds):
+    """The file a dataset was read from, for messages."""
+    return ds.encoding.get("source", "the dataset")
+
+
+def _values(ds, name, kind="float", positive=False):
+    """``ds[name]`` as an array, refused with the file and variable named if it is
+    missing, not finite, or (``positive``) not > 0; ``kind`` "int" for indices."""
+    if name not in ds:
+        raise DamagedFileError(f"{_source(ds)}: no variable {name!r}")
+    v = ds[name].values
+    if kind == "int":
+        if v.dtype.kind not in "iu":
+            raise DamagedFileError(f"{_source(ds)}: {name} holds {v.dtype}, not indices")
+        return v.astype(np.int64)
+    v = v.astype(np.float64)
+    bad = ~np.isfinite(v) | ((v <= 0) if positive else False)
+    if np.any(bad):
+        first = int(np.flatnonzero(bad)[0]) if v.ndim else 0
+        raise DamagedFileError(
+            f"{_source(ds)}: {int(bad.sum())} value(s) of {name} are "
+            f"{'not finite and > 0' if positive else 'not finite'} (the first: "
+            f"{name}[{first}] = {v.flat[first]})")
+    return v.copy()
+
+
+def _pairs(ds, names, n):
+    """Index pairs ``names`` = (i, j) checked to lie in [0, n) and to join two discs."""
+    i, j = (_values(ds, k, "int") for k in names)
+    bad = (i < 0) | (i >= n) | (j < 0) | (j >= n) | (i == j)
+    if np.any(bad):
+        k = int(np.flatnonzero(bad)[0])
+        raise DamagedFileError(
+            f"{_source(ds)}: {int(bad.sum())} pair(s) {names[0]}, {names[1]} outside the "
+            f"{n} discs or joining a disc to itself (the first: [{k}] = {i[k]}, {j[k]})")
+    return i, j
+
+
 def read_packing(ds):
-    """Packing from a dataset written by ``packing_dataset`` or ``bonded_dataset``."""
-    return Packing(ds["x"].values.copy(), ds["y"].values.copy(),
-                   ds["diameter"].values.copy(), float(ds["D"]))
+    """Packing from a dataset written by ``packing_dataset`` or ``bonded_dataset``; the
+    positions, diameters and D checked (finite, sizes > 0), the file named if not."""
+    return Packing(_values(ds, "x"), _values(ds, "y"), _values(ds, "diameter", positive=True),
+                   float(_values(ds, "D", positive=True)))
 
 
 def read_bonds(ds):
-    """Bonds ``(i, j, L0)`` of a bonded-particle dataset."""
-    return (ds["bond_i"].values.astype(np.int64), ds["bond_j"].values.astype(np.int64),
-            ds["bond_L0"].values.astype(np.float64))
+    """Bonds ``(i, j, L0)`` of a bonded-particle dataset, checked: indices of its discs,
+    rest lengths finite and > 0."""
+    bi, bj = _pairs(ds, ("bond_i", "bond_j"), ds.sizes["disc"])
+    return bi, bj, _values(ds, "bond_L0", positive=True)
 
 
 def shear_setup_dataset(discs, bonds, springs, side, info):
@@ -199,14 +240,18 @@ def _settle_variables(trace):
 
 
 def read_shear_setup(ds):
-    """``(discs, bonds, springs, side)`` of a shear setup dataset; the discs at rest."""
+    """``(discs, bonds, springs, side)`` of a shear setup dataset; the discs at rest. Every
+    array checked as in ``read_packing`` and ``read_bonds``, the file named if bad."""
     from .engine import Discs
 
-    discs = Discs.make(ds["x"].values.copy(), ds["y"].values.copy(),
-                       ds["diameter"].values.copy(), body=ds["body"].values.astype(np.int32))
-    springs = (ds["spring_i"].values.astype(np.int64), ds["spring_j"].values.astype(np.int64),
-               ds["spring_xi"].values.astype(np.float64))
-    return discs, read_bonds(ds), springs, float(ds["L"])
+    body = _values(ds, "body", "int")
+    if np.any(body < 0):
+        raise DamagedFileError(f"{_source(ds)}: negative particle indices in body")
+    discs = Discs.make(_values(ds, "x"), _values(ds, "y"), _values(ds, "diameter", positive=True),
+                       body=body.astype(np.int32))
+    si, sj = _pairs(ds, ("spring_i", "spring_j"), discs.n)
+    return discs, read_bonds(ds), (si, sj, _values(ds, "spring_xi")), float(
+        _values(ds, "L", positive=True))
 
 
 def read_shear_particle(ds):

@@ -207,11 +207,18 @@ class PairList:
         """Make the pairs (bi, bj) intact bonds with rest lengths ``rest`` [d]; they join
         the bond graph."""
         bi, bj = np.asarray(bi, np.int64), np.asarray(bj, np.int64)
+        rest = np.asarray(rest, np.float64)
+        n = self.graph_ptr.size - 1
+        if not bi.shape == bj.shape == rest.shape:
+            raise ValueError(f"bond arrays of shapes {bi.shape}, {bj.shape}, {rest.shape}")
+        if np.any((bi < 0) | (bi >= n) | (bj < 0) | (bj >= n) | (bi == bj)):
+            raise ValueError(f"bonds must join two different discs of the {n}")
+        if not np.all(np.isfinite(rest) & (rest > 0)):
+            raise ValueError("bond rest lengths must be finite and > 0")
         lo, hi = np.minimum(bi, bj), np.maximum(bi, bj)
         gi, gj = self.graph()
         self.set_graph(np.concatenate([gi, lo]), np.concatenate([gj, hi]))
-        missing = st.mark_bonds(self.row_ptr, self.pair_j, lo, hi,
-                                np.asarray(rest, np.float64), self.bond, self.L0)
+        missing = st.mark_bonds(self.row_ptr, self.pair_j, lo, hi, rest, self.bond, self.L0)
         if missing:
             raise ValueError(f"{missing} bond(s) join discs farther apart than the "
                              f"neighbour cutoff d_ij + {self.skin} d")
@@ -317,6 +324,19 @@ class BreakLog:
         return self.t[:k], self.ij[:k], self.crit[:k]
 
 
+def _check_discs(discs):
+    """Refuse a state the kernels cannot start from (a NaN position would index the cell
+    grid out of bounds): every position, velocity and spin finite, every size > 0."""
+    for name in ("x", "y", "vx", "vy", "w", "d", "m"):
+        v = getattr(discs, name)
+        bad = ~np.isfinite(v) if name not in ("d", "m") else ~(np.isfinite(v) & (v > 0))
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            raise ValueError(f"{int(bad.sum())} disc(s) with {name} "
+                             f"{'not finite' if name not in ('d', 'm') else 'not finite and > 0'}"
+                             f" (the first: disc {k}, {name} = {v[k]})")
+
+
 class Simulation:
     """Velocity-Verlet DEM of discs with contacts and breakable bonds.
 
@@ -337,6 +357,7 @@ class Simulation:
                  overlap_limit=0.1, speed_limit=None, springs=None, restart=None):
         if not dt > 0:
             raise ValueError(f"time step dt must be > 0, got {dt}")
+        _check_discs(discs)
         self.discs = discs
         self.law = law
         self.dt = float(dt)

@@ -267,8 +267,7 @@ def write_dataset(
     out.attrs = {**attrs, **kept}
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
+    tmp = _atomic_temp(path)
     try:
         out.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=_encoding(out))
         umask = os.umask(0)
@@ -282,9 +281,18 @@ def write_dataset(
 
 
 def read_dataset(path: str | os.PathLike) -> xr.Dataset:
-    """Read a NetCDF file fully into memory and close it (so it can be replaced)."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
+    """Read a NetCDF file fully into memory and close it (so it can be replaced). A file
+    that is not there raises FileNotFoundError; one that cannot be read (truncated,
+    damaged, not NetCDF) DamagedFileError naming it."""
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"no such file: {path}")
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            return ds.load()
+    except (OSError, RuntimeError, ValueError) as err:
+        raise DamagedFileError(
+            f"cannot read {path} ({err}): the file is damaged or truncated; delete it and "
+            "run the rule that makes it again") from None
 
 
 def write_table(frame: pd.DataFrame, path, units_path, units: Mapping, missing: str = "") -> None:
@@ -303,22 +311,106 @@ def file_sha256(path: str | os.PathLike) -> str:
         return hashlib.sha256(fh.read()).hexdigest()
 
 
+#: first bytes of a checkpoint file; the format (``write_checkpoint``) has this version
+CHECKPOINT_MAGIC = b"crush-checkpoint 1"
+
+
+class DamagedFileError(ValueError):
+    """An input file cannot be read or holds values a run cannot start from; the message
+    names the file."""
+
+
+def _atomic_temp(path: Path) -> str:
+    """A temporary file next to ``path``, unique to this writer (its process id in the
+    name): removes first the temporaries of ``path`` left by writers that no longer run
+    (a process killed during a write leaves its temporary behind)."""
+    for old in path.parent.glob(f".{path.name}.*.tmp"):
+        try:
+            pid = int(old.name[len(path.name) + 2:].split(".")[0])
+        except ValueError:
+            continue
+        if pid != os.getpid() and not _alive(pid):
+            old.unlink(missing_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.{os.getpid()}.",
+                               suffix=".tmp")
+    os.close(fd)
+    return tmp
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 def write_checkpoint(path, state, key):
-    """Save a ``run_shear`` checkpoint atomically (a temporary file, then ``os.replace``);
-    ``key`` identifies the run (inputs and parameters) it belongs to."""
-    tmp = f"{path}.tmp"
-    with open(tmp, "wb") as fh:
-        pickle.dump({"key": key, "state": state}, fh, protocol=pickle.HIGHEST_PROTOCOL)
-    os.replace(tmp, path)
+    """Save a ``run_shear`` checkpoint atomically (a temporary file unique to this
+    writer, then ``os.replace``); ``key`` identifies the run (inputs and parameters) it
+    belongs to.
+
+    Format: one ASCII line ``crush-checkpoint 1 sha256=<hex> bytes=<n>``, then ``n`` bytes
+    of a pickle (protocol 5) of ``{"key": key, "state": state}`` whose SHA-256 is ``hex``.
+    """
+    path = Path(path)
+    payload = pickle.dumps({"key": key, "state": state}, protocol=pickle.HIGHEST_PROTOCOL)
+    header = (CHECKPOINT_MAGIC + f" sha256={hashlib.sha256(payload).hexdigest()} "
+              f"bytes={len(payload)}\n".encode())
+    tmp = _atomic_temp(path)
+    try:
+        with open(tmp, "wb") as fh:
+            fh.write(header)
+            fh.write(payload)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _checkpoint_payload(path):
+    """The checkpoint's pickled dict, or raise DamagedFileError saying what is wrong."""
+    with open(path, "rb") as fh:
+        header = fh.readline(200)
+        payload = fh.read()
+    fields = header.rstrip(b"\n").split(b" ")
+    if not header.startswith(CHECKPOINT_MAGIC + b" ") or len(fields) != 4:
+        raise DamagedFileError("not a crush checkpoint (no header line "
+                               f"{CHECKPOINT_MAGIC.decode()!r})")
+    try:
+        digest = fields[2].removeprefix(b"sha256=").decode()
+        size = int(fields[3].removeprefix(b"bytes="))
+    except ValueError:
+        raise DamagedFileError(f"unreadable header {header[:80]!r}") from None
+    if len(payload) != size:
+        raise DamagedFileError(f"{len(payload)} bytes after the header, {size} written "
+                               "(truncated or appended to)")
+    if hashlib.sha256(payload).hexdigest() != digest:
+        raise DamagedFileError("its SHA-256 does not match the one written (changed on disk)")
+    saved = pickle.loads(payload)
+    if not isinstance(saved, dict) or "key" not in saved or "state" not in saved:
+        raise DamagedFileError("no run key and state in it")
+    return saved
 
 
 def read_checkpoint(path, key):
-    """The state saved at ``path`` if there is one for the run ``key``, else None (with
-    the reason as the second value)."""
+    """The state saved at ``path`` if there is one for the run ``key``, else None, with
+    the reason as the second value. A damaged checkpoint (wrong header, length or
+    checksum) is moved aside to ``<path>.damaged`` and not used: the run starts from the
+    beginning, and the reason (starting ``warning:``) says so."""
     if not os.path.exists(path):
         return None, "no checkpoint"
-    with open(path, "rb") as fh:
-        saved = pickle.load(fh)
-    if saved.get("key") != key:
+    try:
+        saved = _checkpoint_payload(path)
+    except (DamagedFileError, pickle.UnpicklingError, EOFError, OSError) as err:
+        aside = f"{path}.damaged"
+        os.replace(path, aside)
+        return None, (f"warning: checkpoint {path} is damaged ({err}); moved to {aside}, "
+                      "the run starts from the beginning")
+    if saved["key"] != key:
         return None, f"checkpoint {path} is from another run (inputs or parameters changed)"
     return saved["state"], f"resuming from {path} at t = {saved['state']['sim']['t']:.6g}"
