@@ -1,11 +1,16 @@
 """``python -m crush bench`` at a tiny size: both workloads, the breakdown and the roofline
-lines are printed; the breakdown leaves the simulation it measures as it was."""
+lines are printed; the breakdown leaves the simulation it measures as it was; a cached
+packing or shear setup is used only if it holds what its name says."""
 
 import re
 import subprocess
 import sys
 
 import numpy as np
+import pytest
+import xarray as xr
+
+from crush import bench
 
 TINY = ["--sizes", "200", "--steps", "50", "--threads", "1", "--no-lammps",
         "--shear-M", "8", "--shear-N", "200"]
@@ -59,3 +64,89 @@ def test_breakdown_leaves_the_simulation_as_it_was(triangular_patch, bonds_withi
         np.testing.assert_array_equal(after[0][key], value, err_msg=key)
     for name in ("x", "y", "vx", "vy", "w"):
         np.testing.assert_array_equal(getattr(after[1], name), getattr(before[1], name))
+
+
+def _fake_packing(n, seed):
+    """A bench packing file's content for N discs without the factory's relaxation: the
+    placement and a few made-up bonds (the cache check reads what identifies the file)."""
+    from crush import packing as P
+    from crush.datasets import bonded_dataset
+
+    placed = P.place(n, seed, bench.BENCH_PHI)
+    bi, bj = np.arange(0, n - 1, 2), np.arange(1, n, 2)
+    return placed, bonded_dataset(placed, bi, bj, np.ones(bi.size), bench.BENCH_U, 0.0)
+
+
+@pytest.fixture
+def fast_factory(monkeypatch):
+    """The factory's relaxation replaced by the identity (the placement is the packing)
+    and counted: ``calls`` lists the N of each packing made."""
+    from crush import packing as P
+
+    calls = []
+
+    def relax(placed, **kwargs):
+        calls.append(placed.n)
+        return placed, {"max_overlap": 0.0}
+
+    monkeypatch.setattr(P, "relax", relax)
+    return calls
+
+
+def test_bench_remakes_a_cached_packing_that_is_another(tmp_path, capsys, fast_factory):
+    """An N = 100 packing saved under the N = 200 name gave a row labelled 200: it is
+    reported, made again with 200 discs, and the file replaced; the remade file is then
+    used as it is. So is a file of another seed, and one that cannot be read."""
+    from crush.io import write_dataset
+
+    path = tmp_path / "bench_N200_seed0.nc"
+    _, ds = _fake_packing(100, 0)
+    write_dataset(ds, path, {"packing": {"N": 100, "phi": bench.BENCH_PHI, "u": bench.BENCH_U}},
+                  0, "test packing")
+    packing, bonds = bench.bench_packing(200, tmp_path)
+    out = capsys.readouterr().out
+    assert packing.n == 200 and fast_factory == [200]
+    assert f"# cache {path} holds another setup: N = 100 (wanted 200); made again" in out
+    with xr.open_dataset(path) as again:
+        assert again.sizes["disc"] == 200
+
+    packing, _ = bench.bench_packing(200, tmp_path)
+    assert packing.n == 200 and fast_factory == [200]  # from the cache this time
+    assert "made again" not in capsys.readouterr().out
+
+    other = tmp_path / "bench_N200_seed1.nc"
+    path.replace(other)  # seed 0's packing under seed 1's name
+    assert bench.bench_packing(200, tmp_path, seed=1)[0].n == 200 and len(fast_factory) == 2
+    assert "seed = 0 (wanted 1)" in capsys.readouterr().out
+
+    broken = tmp_path / "bench_N100_seed0.nc"
+    broken.write_bytes(b"not a NetCDF file")
+    assert bench.bench_packing(100, tmp_path)[0].n == 100 and fast_factory[-1] == 100
+    assert f"# cache {broken}: unreadable" in capsys.readouterr().out
+
+
+def test_bench_remakes_a_cached_shear_setup_that_is_another(tmp_path, capsys, monkeypatch):
+    """A shear setup of M = 4 particles under the M = 8 name is reported and not used: the
+    setup is made again (here stopped where it starts)."""
+    from crush import shear
+
+    m, n = 4, 100
+    ds = xr.Dataset({"body": ("disc", np.repeat(np.arange(m), n).astype(np.int32))})
+    ds.attrs.update({"seed": 0, "config.packing.N": n, "config.shear.M": m,
+                     "config.shear.phi_M": bench.SHEAR_PHI_M})
+    path = tmp_path / f"bench_shear_M8_N{n}_phi{bench.SHEAR_PHI_M}_seed0.nc"
+    ds.to_netcdf(path, engine="netcdf4")
+
+    class Remade(Exception):
+        pass
+
+    def setup(*args, **kwargs):
+        raise Remade
+
+    monkeypatch.setattr(bench, "bench_packing", lambda n, cache, seed=0: None)
+    monkeypatch.setattr(shear, "setup", setup)
+    with pytest.raises(Remade):
+        bench.bench_shear_setup(8, n, tmp_path)
+    out = capsys.readouterr().out
+    assert f"# cache {path} holds another setup: discs = {m * n} (wanted {8 * n})" in out
+    assert "M = 4 (wanted 8)" in out and "dt = None" in out

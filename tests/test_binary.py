@@ -19,7 +19,7 @@ SIZE_PAIRS = [(1.0, 1.0), (1.0, 1.4), (1.4, 1.4)]
 def test_head_on_restitution_matches_theory(d1, d2, phase):
     """Head-on e_n against exp(-pi eta / sqrt(4 m_eff k - eta^2)) at the production dt.
 
-    Tolerance 0.5 % (the issue's): the scheme's error is second order in dt and
+    Tolerance 0.5 %: the scheme's error is second order in dt and
     independent of where in a step the contact starts (``phase``); measured -0.27 %
     (small-small, the worst pair) at dt = 0.04. The contact duration is checked to 1 %.
     """
@@ -105,3 +105,69 @@ def test_lammps_at_long_step_is_less_accurate():
     ref, _ = B.collide_lammps(start, LAW, 0.04, n)
     assert abs(ours["e_n"] / e_theory - 1) < 5e-3
     assert ref["e_n"] / e_theory - 1 < -0.05
+
+
+@pytest.mark.parametrize("d1,d2", SIZE_PAIRS)
+def test_head_on_overlap_matches_the_engine_up_to_the_speed_limit(d1, d2):
+    """The largest overlap of a head-on run just below ``max_speed`` is the analytic one
+    (within 1 %, the scheme's error at the production dt) and stays below the engine's
+    blow-up overlap, so the run completes with the analytic e_n."""
+    from crush.engine import Discs, Simulation
+
+    dt = B.PRODUCTION_DT
+    V = 0.98 * B.max_speed(LAW, d1, d2, dt)
+    start = B.setup(d1, d2, V=V)
+    discs = Discs.make(start.x[:, 0], start.x[:, 1], start.d, vx=start.v[:, 0],
+                       vy=start.v[:, 1], m=start.m)
+    sim = Simulation(discs, LAW, dt, skin=0.3, overlap_limit=1.0, speed_limit=np.inf)
+    deepest = 0.0
+    for _ in range(B.run_steps(start, LAW, dt)):
+        sim.run(1)
+        deepest = max(deepest, sim.max_overlap())
+    assert deepest == pytest.approx(B.head_on_max_overlap(LAW, d1, d2, V), rel=1e-2)
+    assert deepest < B.OVERLAP_LIMIT
+    assert B.collide(start, LAW, dt)[0]["e_n"] == pytest.approx(
+        B.analytic_head_on(LAW, d1, d2)[0], rel=5e-3)
+
+
+def test_collide_refuses_a_speed_past_the_limit():
+    """V = 100 at dt = 0.04 moves a disc 4 d per step: the discs pass through each other
+    (a run reported e_n = 0.98). Refused by both engines' entry points, naming V and the
+    limit; the limit is the overlap's for the paper's discs, the step's for a long dt."""
+    limit = B.max_speed(LAW, 1.0, 1.0, B.PRODUCTION_DT)
+    assert limit == pytest.approx(B.OVERLAP_LIMIT / B.head_on_max_overlap(LAW, 1, 1, 1.0))
+    assert 0.30 < limit < 0.32
+    start = B.setup(V=100.0)
+    for run in (B.collide, B.collide_lammps):
+        with pytest.raises(ValueError, match=rf"V = 100 .* \(0, {limit:.4g}\]"):
+            run(start, LAW, B.PRODUCTION_DT)
+    soft = ContactLaw(k_n=1e-2, eta_n=0.1)  # same damping ratio, 10x deeper per speed
+    assert B.max_speed(soft, 1.0, 1.0, 0.04) == pytest.approx(0.1 * limit)
+    assert B.max_speed(LAW, 0.1, 0.1, 0.04) == pytest.approx(B.STEP_LIMIT / 0.04)
+
+
+def test_head_on_overlap_in_every_damping_regime():
+    """Under-, critically and overdamped contacts: the closed form against the largest
+    value of the exact solution on a fine grid, continuous across zeta = 1."""
+    for eta in (0.0, 0.5, np.sqrt(2.0) - 1e-6, np.sqrt(2.0), np.sqrt(2.0) + 1e-6, 3.0):
+        law = ContactLaw(eta_n=eta)
+        m_eff, k = 0.5, 1.0
+        t = np.linspace(0.0, 20.0, 400_001)
+        lam = np.roots([m_eff, eta, k]).astype(complex)
+        if abs(lam[0] - lam[1]) < 1e-6:
+            delta = t * np.exp(lam[0].real * t)
+        else:
+            delta = ((np.exp(lam[0] * t) - np.exp(lam[1] * t)) / (lam[0] - lam[1])).real
+        assert B.head_on_max_overlap(law, 1.0, 1.0, 1.0) == pytest.approx(delta.max(),
+                                                                        rel=1e-6), eta
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    (dict(d1=0.0), "disc diameter d1"), (dict(d2=-1.0), "disc diameter d2"),
+    (dict(d1=np.inf), "disc diameter d1"), (dict(V=0.0), "relative speed V"),
+    (dict(V=np.nan), "relative speed V"), (dict(b=1.0), "impact parameter"),
+    (dict(b=np.nan), "b must be finite"), (dict(w1=np.inf), "w1 must be finite"),
+    (dict(w2=np.nan), "w2 must be finite")])
+def test_setup_refuses_bad_input(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        B.setup(**kwargs)

@@ -1,9 +1,15 @@
-"""The command line a user runs first: pack and binary."""
+"""The command line a user runs first: pack, binary and bench. Every argument is
+range-checked and every output path checked before anything is computed: a bad one is an
+argparse error (exit status 2) naming it, and nothing is written."""
 
+import os
 import subprocess
 import sys
 
+import pytest
 import xarray as xr
+
+from crush import cli, cli_checks
 
 
 def _run(*args):
@@ -29,7 +35,145 @@ def test_pack_writes_a_self_describing_file(tmp_path):
 def test_pack_rejects_bad_input(tmp_path):
     res = _run("pack", "--n", "101", "--seed", "0", "-o", str(tmp_path / "x.nc"))
     assert res.returncode == 2
-    assert "N must be an even integer" in res.stderr
+    assert "argument --n: must be an even integer" in res.stderr
+    assert "Traceback" not in res.stderr and not (tmp_path / "x.nc").exists()
+
+
+@pytest.fixture
+def no_computation(monkeypatch):
+    """Any command that reaches its computation fails the test."""
+    from crush import binary, packing
+
+    def never(*args, **kwargs):
+        raise AssertionError("computed despite a bad argument")
+
+    monkeypatch.setattr(packing, "bonded_particle", never)
+    monkeypatch.setattr(binary, "setup", never)
+    monkeypatch.setattr(binary, "collide", never)
+    monkeypatch.setattr(cli, "cmd_bench", never)  # bound when main builds the parser
+
+
+def _refused(capsys, argv):
+    """Run ``crush argv`` in this process; it must stop with an argparse error (status
+    2). Returns the one-line message."""
+    with pytest.raises(SystemExit) as stop:
+        cli.main(argv)
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return err.strip().splitlines()[-1]
+
+
+def _pack(tmp_path, *args):
+    return ["pack", "--n", "100", "--seed", "0", "-o", str(tmp_path / "x.nc"), *args]
+
+
+TOO_MANY = str(cli_checks.max_threads() + 1)
+
+
+@pytest.mark.parametrize("option,value", [
+    ("--n", "101"), ("--n", "0"), ("--n", "-2"), ("--n", "1e2"), ("--seed", "-1"),
+    ("--phi", "0"), ("--phi", "0.9"), ("--phi", "1.2"), ("--phi", "nan"), ("--u", "0"),
+    ("--u", "-1e-3"), ("--u", "inf"), ("--threads", "0"), ("--threads", TOO_MANY)])
+def test_pack_refuses_an_out_of_range_argument(tmp_path, capsys, no_computation, option,
+                                               value):
+    message = _refused(capsys, _pack(tmp_path, option, value))
+    assert message.startswith(f"crush pack: error: argument {option}: ")
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_pack_threads_limit_is_named(tmp_path, capsys, no_computation):
+    message = _refused(capsys, _pack(tmp_path, "--threads", TOO_MANY))
+    assert "NUMBA_NUM_THREADS" in message and f"1 to {cli_checks.max_threads()}" in message
+
+
+def test_pack_checks_its_output_before_packing(tmp_path, capsys, no_computation, monkeypatch):
+    """An output under a file, a folder as output, a folder that is not writable: refused
+    before the factory runs; nothing is created."""
+    (tmp_path / "file").write_text("")
+    message = _refused(capsys, ["pack", "--n", "100", "--seed", "0", "-o",
+                                str(tmp_path / "file" / "sub" / "x.nc")])
+    assert message.startswith("crush pack: error: argument -o/--output: ")
+    assert "is not a folder" in message
+    message = _refused(capsys, ["pack", "--n", "100", "--seed", "0", "-o", str(tmp_path)])
+    assert "is a folder, not a file" in message
+
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    access = os.access
+    monkeypatch.setattr(cli_checks.os, "access",
+                        lambda p, mode: False if os.fspath(p) == str(locked) else access(p, mode))
+    message = _refused(capsys, ["pack", "--n", "100", "--seed", "0", "-o",
+                                str(locked / "new" / "x.nc")])
+    assert "not writable" in message and str(locked) in message
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "locked"]
+    assert not any(locked.iterdir())
+
+
+def test_an_output_folder_that_can_be_created_is_accepted(tmp_path):
+    """The writers create missing folders, so the check accepts them, creating nothing."""
+    out = tmp_path / "a" / "b" / "x.nc"
+    assert cli_checks.writable_output(str(out)) == str(out)
+    assert cli_checks.writable_dir(str(tmp_path / "c")) == str(tmp_path / "c")
+    assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("option,value", [
+    ("--d1", "0"), ("--d2", "-1"), ("--d1", "inf"), ("--V", "0"), ("--V", "-0.01"),
+    ("--V", "nan"), ("--V", "100"), ("--b", "1.0"), ("--b", "-1.2"), ("--b", "nan"),
+    ("--angle", "90"), ("--angle", "-90"), ("--angle", "nan"), ("--w1", "inf"),
+    ("--w2", "nan"), ("--mu", "-0.1"), ("--mu", "inf"), ("--dt", "0"), ("--dt", "nan"),
+    ("--dt", "0.5")])
+def test_binary_refuses_an_out_of_range_argument(capsys, no_computation, option, value):
+    message = _refused(capsys, ["binary", option, value])
+    assert message.startswith(f"crush binary: error: argument {option}: ")
+
+
+def test_binary_refuses_a_speed_past_the_blow_up_limit(capsys, no_computation):
+    """V = 100: the discs would pass through each other in a step or two (a run printed
+    e_n = 0.98). The limit, crush.binary.max_speed, is named with its value; a larger
+    disc pair presses deeper, so its limit is lower."""
+    from crush import binary
+    from crush.params import PRODUCTION_DT, ContactLaw
+
+    limit = binary.max_speed(ContactLaw(), 1.0, 1.0, PRODUCTION_DT)
+    message = _refused(capsys, ["binary", "--V", "100"])
+    assert "argument --V:" in message and f"{limit:.4g}" in message
+    assert "crush.binary.max_speed" in message
+    big = binary.max_speed(ContactLaw(), 1.4, 1.4, PRODUCTION_DT)
+    assert big < 0.9 * limit
+    message = _refused(capsys, ["binary", "--d1", "1.4", "--d2", "1.4", "--V",
+                                f"{1.01 * big}"])
+    assert f"{big:.4g}" in message
+
+
+def _bench(tmp_path, *args):
+    return ["bench", "--cache", str(tmp_path / "cache"), *args]
+
+
+@pytest.mark.parametrize("option,values", [
+    ("--steps", ["-5"]), ("--steps", ["0"]), ("--steps", ["2.5"]), ("--sizes", ["0"]),
+    ("--sizes", ["50"]), ("--sizes", ["200", "201"]), ("--threads", ["0"]),
+    ("--threads", ["1", TOO_MANY]), ("--shear-M", ["0"]), ("--shear-N", ["-200"]),
+    ("--shear-N", ["20"]), ("--shear-rate-log10", ["nan"]), ("--shear-rate-log10", ["inf"])])
+def test_bench_refuses_an_out_of_range_argument(tmp_path, capsys, no_computation, option,
+                                                values):
+    """--steps -5 printed a negative speed and --steps 0 divided by zero after a minute:
+    both are refused at once, and nothing is written to the cache."""
+    message = _refused(capsys, _bench(tmp_path, option, *values))
+    assert message.startswith(f"crush bench: error: argument {option}: ")
+    assert not (tmp_path / "cache").exists()
+
+
+def test_bench_checks_its_cache_folder_and_default_threads(tmp_path, capsys, no_computation,
+                                                           monkeypatch):
+    (tmp_path / "file").write_text("")
+    message = _refused(capsys, ["bench", "--cache", str(tmp_path / "file" / "cache")])
+    assert message.startswith("crush bench: error: argument --cache: ")
+    monkeypatch.setattr(cli_checks, "max_threads", lambda: 1)
+    message = _refused(capsys, _bench(tmp_path))  # the default --threads 1 2
+    assert message.startswith("crush bench: error: argument --threads: ")
+    assert not (tmp_path / "cache").exists()
 
 
 def test_binary_prints_restitution_and_matches_theory():

@@ -155,3 +155,61 @@ def test_pressure_control_needs_its_parameters():
                              barostat_time=10.0, barostat_modulus=0.0)
     with pytest.raises(SystemExit):
         main(["--pressure", "-1e-2"])
+
+
+@pytest.fixture
+def no_packing(monkeypatch):
+    """The run stops the test if it gets as far as building a packing."""
+    import crush.validate_shear as vs
+
+    def never(*args, **kwargs):
+        raise AssertionError("computed despite a bad argument")
+
+    monkeypatch.setattr(vs, "make_packing", never)
+
+
+def _refused(capsys, argv):
+    from crush.validate_shear import main
+
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    assert stop.value.code == 2
+    captured = capsys.readouterr()
+    assert "Traceback" not in captured.err and "command:" not in captured.out
+    return captured.err.strip().splitlines()[-1]
+
+
+TOO_MANY = str(numba.config.NUMBA_NUM_THREADS + 1)
+
+
+@pytest.mark.parametrize("option,values", [
+    ("--dt", ["0"]), ("--dt", ["-0.02"]), ("--dt", ["nan"]), ("--dt", ["0.1"]),
+    ("--rate", ["0"]), ("--rate", ["inf"]), ("--strain", ["0"]), ("--strain", ["nan"]),
+    ("--skip-strain", ["-0.1"]), ("--skip-strain", ["5"]), ("--sample-every", ["0"]),
+    ("--blocks", ["1"]), ("--tol", ["0"]), ("--tol", ["nan"]), ("--threads", ["0"]),
+    ("--threads", [TOO_MANY]), ("--n", ["0"]), ("--n", ["999"]), ("--phi", ["0"]),
+    ("--phi", ["1"]), ("--phi", ["nan"]), ("--seeds", ["1", "-2"]), ("--pressure", ["0"]),
+    ("--pressure", ["inf"]), ("--barostat-time", ["0"]), ("--barostat-modulus", ["-1e-2"]),
+    ("--barostat-modulus", ["nan"])])
+def test_every_argument_is_range_checked_before_the_run(capsys, no_packing, option, values):
+    """--dt 0, --rate 0 and --sample-every 0 divided by zero; each bad value is now an
+    argparse error naming its argument, before anything is printed or computed."""
+    message = _refused(capsys, [option, *values])
+    assert message.startswith(f"python -m crush.validate_shear: error: argument {option}: ")
+
+
+def test_dt_beyond_the_stable_limit_and_too_few_samples(capsys, no_packing):
+    message = _refused(capsys, ["--dt", "0.1"])
+    assert "stable limit" in message
+    message = _refused(capsys, ["--strain", "0.31"])  # 3 samples past strain 0.3
+    assert "argument --blocks: 10 blocks" in message and "the run has 3" in message
+
+
+def test_save_is_checked_before_the_engines_run(tmp_path, capsys, no_packing):
+    """An unwritable --save failed after both engines had run: now it is refused first."""
+    (tmp_path / "file").write_text("")
+    message = _refused(capsys, ["--save", str(tmp_path / "file" / "series.npz")])
+    assert message.startswith("python -m crush.validate_shear: error: argument --save: ")
+    (tmp_path / "series.npz").mkdir()  # np.savez would write series.npz for "series"
+    assert "is a folder" in _refused(capsys, ["--save", str(tmp_path / "series")])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "series.npz"]

@@ -22,7 +22,8 @@ a floor: the same intact bonds and discs in the plainest loops numba compiles
 (``floor_breakdown``).
 Run it on an otherwise idle machine: with two busy processes on two cores, OpenMP threads
 wait on each other and the two-thread figures collapse.
-Packings and shear setups are cached in ``--cache`` so a rerun only times.
+Packings and shear setups are cached in ``--cache`` so a rerun only times; a cached file
+is used only if what it holds is what its name says (``cached``), else it is made again.
 """
 
 import copy
@@ -37,6 +38,13 @@ from .kernels.integrate import gather_kick_drift
 from .kernels.step import evaluate_forces
 from .params import PRODUCTION_DT
 
+BENCH_PHI = 0.80  #: area fraction of the bench's particles (the factory's default)
+BENCH_U = 5e-3  #: bond factor of the bench's particles (the factory's default)
+#: smallest particle of the bench [discs] (sizes and the shear's N): the factory relaxes
+#: N = 100 in seconds, smaller particles take it minutes (N = 16 to 64: over 2 min, N = 64
+#: unfinished after 9) or fail (N = 2: FIRE does not converge); and a particle-steps
+#: figure is meant to time a particle, not a handful of discs
+BENCH_MIN_N = 100
 V_THERMAL = 1e-3  #: standard deviation of the initial velocity components [d sqrt(k_n/m)]
 REPEATS = 3  #: crush timings: best of this many consecutive runs of ``steps`` steps
 
@@ -51,21 +59,56 @@ BREAKDOWN_THREADS = 1  #: the breakdown's thread count (the roofline limits are 
 KERNEL_SECONDS = 0.05  #: breakdown: length of one timed batch of kernel calls [s]
 
 
+def cached(path, identity):
+    """The dataset cached at ``path`` if there is one and it is what ``identity`` says,
+    else None. ``identity``: ``{label: (read, wanted)}``, ``read(ds)`` the value the file
+    holds. A file that holds something else (copied under another name, or from another
+    version of the bench) or cannot be read is reported on stdout, never used."""
+    from .io import read_dataset
+
+    path = Path(path)
+    if not path.exists():
+        return None
+    try:
+        ds = read_dataset(path)
+        found = {label: read(ds) for label, (read, _) in identity.items()}
+    except (OSError, KeyError, ValueError) as err:
+        print(f"# cache {path}: unreadable ({err}); made again", flush=True)
+        return None
+    wrong = [f"{label} = {found[label]} (wanted {wanted})"
+             for label, (_, wanted) in identity.items()
+             if found[label] is None or not np.isclose(found[label], wanted, rtol=1e-12, atol=0)]
+    if wrong:
+        print(f"# cache {path} holds another setup: {', '.join(wrong)}; made again", flush=True)
+        return None
+    return ds
+
+
+def _attr(key):
+    """``read`` for ``cached``: the global attribute ``key`` (None when absent)."""
+    return lambda ds: ds.attrs.get(key)
+
+
 def bench_packing(n, cache, seed=0):
-    """The bonded particle of the workload, from the cache or made (and cached)."""
+    """The bonded particle of the workload, from the cache (if it holds N discs, this
+    seed, phi and u) or made (and cached)."""
     from . import packing as P
     from .datasets import bonded_dataset, read_bonds, read_packing
-    from .io import read_dataset, write_dataset
+    from .io import write_dataset
 
     path = Path(cache) / f"bench_N{n}_seed{seed}.nc"
-    if path.exists():
-        ds = read_dataset(path)
+    ds = cached(path, {"N": (lambda ds: ds.sizes.get("disc"), n),
+                       "seed": (_attr("seed"), seed),
+                       "phi": (_attr("config.packing.phi"), BENCH_PHI),
+                       "u": (lambda ds: float(ds["u"]), BENCH_U)})
+    if ds is not None:
         return read_packing(ds), read_bonds(ds)
     t0 = time.perf_counter()
-    relaxed, info = P.relax(P.place(n, seed))
-    bonds = P.detect_bonds(relaxed)
-    ds = bonded_dataset(relaxed, *bonds, 5e-3, info["max_overlap"])
-    write_dataset(ds, path, {"packing": {"N": n, "phi": 0.8, "u": 5e-3}}, seed, "bench packing")
+    relaxed, info = P.relax(P.place(n, seed, BENCH_PHI))
+    bonds = P.detect_bonds(relaxed, BENCH_U)
+    ds = bonded_dataset(relaxed, *bonds, BENCH_U, info["max_overlap"])
+    write_dataset(ds, path, {"packing": {"N": n, "phi": BENCH_PHI, "u": BENCH_U}}, seed,
+                  "bench packing")
     print(f"# packed N = {n} in {time.perf_counter() - t0:.1f} s "
           f"(N_bond/N = {float(ds.bonds_per_disc):.3f})", flush=True)
     return relaxed, bonds
@@ -114,14 +157,24 @@ def time_lammps(packing, bonds, steps, dt):
 def bench_shear_setup(m, n, cache, seed=0):
     """The shear workload's start, ``(discs, bonds, springs, side)``: M particles of N
     discs (seeds ``SHEAR_SEED_BASE + k``) packed by ``crush.shear.setup``, from the cache
-    or made (and cached)."""
+    or made (and cached). A cached setup is used if it holds M N discs in M particles
+    and its configuration is this one."""
     from . import shear
     from .datasets import read_shear_setup, shear_setup_dataset
-    from .io import read_dataset, write_dataset
+    from .io import write_dataset
 
     path = Path(cache) / f"bench_shear_M{m}_N{n}_phi{SHEAR_PHI_M}_seed{seed}.nc"
-    if path.exists():
-        return read_shear_setup(read_dataset(path))
+    ds = cached(path, {
+        "discs": (lambda ds: ds.sizes.get("disc"), m * n),
+        "particles": (lambda ds: np.unique(ds["body"].values).size, m),
+        "N": (_attr("config.packing.N"), n), "M": (_attr("config.shear.M"), m),
+        "seed": (_attr("seed"), seed), "phi_M": (_attr("config.shear.phi_M"), SHEAR_PHI_M),
+        "dt": (_attr("config.shear.dt"), PRODUCTION_DT),
+        "compress_speed": (_attr("config.shear.compress_speed"), SHEAR_COMPRESS_SPEED),
+        "settle_time": (_attr("config.shear.settle_time"), SHEAR_SETTLE_TIME),
+        "seed_base": (_attr("config.shear.seed_base"), SHEAR_SEED_BASE)})
+    if ds is not None:
+        return read_shear_setup(ds)
     particles = [bench_packing(n, cache, SHEAR_SEED_BASE + k) for k in range(m)]
     t0 = time.perf_counter()
     discs, bonds, springs, side, info = shear.setup(

@@ -14,11 +14,12 @@ contact, so they do not depend on which step the contact started or ended in:
 The same function serves our engine and LAMMPS (``crush.lammps_ref``).
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .engine import Discs, Simulation
+from .engine import OVERLAP_LIMIT, STEP_LIMIT, Discs, Simulation
 from .params import PRODUCTION_DT, ContactLaw, check_time_step, disc_mass
 
 
@@ -39,9 +40,64 @@ class BinarySetup:
     t_flight: float
 
 
+def head_on_max_overlap(law: ContactLaw, d1, d2, V):
+    """Largest overlap [d] of a head-on contact of discs ``d1``, ``d2`` [d] at relative
+    speed ``V`` [d sqrt(k_n/m)] under the linear spring-dashpot of ``law``, exactly:
+    ``m_eff delta'' = -k_n delta - eta_n delta'`` from ``delta = 0``, ``delta' = V`` gives
+    ``delta_max = (V / omega_0) exp(-zeta / s * atan(s / zeta))``, ``s = sqrt(1 - zeta^2)``,
+    with ``omega_0 = sqrt(k_n / m_eff)`` and ``zeta = eta_n / (2 sqrt(m_eff k_n))``
+    (overdamped, ``zeta > 1``: ``s = sqrt(zeta^2 - 1)`` and atanh for atan; critically
+    damped: ``exp(-1)``). Oblique contacts press less: their normal speed is lower."""
+    m = disc_mass([d1, d2])
+    m_eff = float(m[0] * m[1] / (m[0] + m[1]))
+    omega_0 = math.sqrt(law.k_n / m_eff)
+    zeta = law.eta_n / (2.0 * math.sqrt(m_eff * law.k_n))
+    if abs(zeta - 1.0) < 1e-9:
+        decay = -1.0
+    elif zeta < 1.0:
+        s = math.sqrt(1.0 - zeta * zeta)
+        decay = -zeta / s * math.atan2(s, zeta)
+    else:
+        s = math.sqrt(zeta * zeta - 1.0)
+        decay = -zeta / s * math.atanh(s / zeta)
+    return V / omega_0 * math.exp(decay)
+
+
+def max_speed(law: ContactLaw, d1, d2, dt):
+    """Largest relative speed [d sqrt(k_n/m)] at which a collision of discs ``d1``, ``d2``
+    [d] with time step ``dt`` [sqrt(m/k_n)] means anything; beyond it the discs pass
+    through each other and the observables describe a blow-up. The smaller of
+
+    * the speed whose head-on overlap (``head_on_max_overlap``, the deepest of any impact
+      angle) reaches the engine's blow-up overlap ``OVERLAP_LIMIT`` (0.1 d): with the
+      paper's law 0.310 for two discs of d = 1 (0.322 V sqrt(m/k_n) deep), 0.250 for
+      d = 1 and 1.4, 0.186 for two of d = 1.4;
+    * ``STEP_LIMIT / dt``: a disc moving more than 0.05 d per step (1.25 at the production
+      dt) crosses a contact in a few steps.
+    """
+    per_speed = head_on_max_overlap(law, d1, d2, 1.0)
+    return min(OVERLAP_LIMIT / per_speed, STEP_LIMIT / dt)
+
+
+def check_speed(V, law: ContactLaw, d1, d2, dt):
+    """Raise ``ValueError`` unless ``0 < V <= max_speed(law, d1, d2, dt)``."""
+    limit = max_speed(law, d1, d2, dt)
+    if not (np.isfinite(V) and 0 < V <= limit):
+        raise ValueError(f"relative speed V = {V:g} d sqrt(k_n/m) must lie in (0, {limit:.4g}] "
+                         f"for discs d = {d1:g}, {d2:g} at dt = {dt:g} "
+                         "(crush.binary.max_speed: beyond it the head-on overlap passes "
+                         f"{OVERLAP_LIMIT} d or a disc moves more than {STEP_LIMIT} d per step)")
+
+
 def setup(d1=1.0, d2=1.0, V=0.01, b=0.0, w1=0.0, w2=0.0, gap=None):
     """Place two discs a small ``gap`` [d] (along x) short of contact. ``b`` [d] must be
     below the contact distance (d1 + d2)/2."""
+    for name, value in (("d1", d1), ("d2", d2)):
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"disc diameter {name} must be finite and > 0, got {value}")
+    for name, value in (("b", b), ("w1", w1), ("w2", w2)):
+        if not np.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value}")
     d = np.array([d1, d2], dtype=np.float64)
     d_ij = 0.5 * (d1 + d2)
     if not (V > 0 and np.isfinite(V)):
@@ -109,14 +165,21 @@ def run_steps(start: BinarySetup, law: ContactLaw, dt):
     return int(np.ceil((start.t_flight + 2.0 * t_contact + 2.0) / dt))
 
 
+def _check_run(start: BinarySetup, law, dt):
+    """A stable ``dt`` and a relative speed within ``max_speed``."""
+    check_time_step(dt, law)
+    check_speed(float(np.linalg.norm(start.v[0] - start.v[1])), law, *start.d, dt)
+
+
 def collide(start: BinarySetup, law=ContactLaw(), dt=PRODUCTION_DT, n_steps=None):
     """Run the collision with crush's engine; return ``(observables, n_steps)``. ``dt``
-    must be below the engine's stable limit (``params.stable_dt_limit``)."""
-    check_time_step(dt, law)
+    must be below the engine's stable limit (``params.stable_dt_limit``), the speed within
+    ``max_speed``."""
+    _check_run(start, law, dt)
     n_steps = run_steps(start, law, dt) if n_steps is None else n_steps
     discs = Discs.make(start.x[:, 0], start.x[:, 1], start.d, vx=start.v[:, 0],
                        vy=start.v[:, 1], w=start.w, m=start.m)
-    sim = Simulation(discs, law, dt, skin=0.3, speed_limit=np.inf)
+    sim = Simulation(discs, law, dt, skin=0.3, overlap_limit=OVERLAP_LIMIT, speed_limit=np.inf)
     sim.run(n_steps)
     x = np.column_stack([discs.x, discs.y])
     v = np.column_stack([discs.vx, discs.vy])
@@ -127,6 +190,7 @@ def collide_lammps(start: BinarySetup, law=ContactLaw(), dt=PRODUCTION_DT, n_ste
     """The same collision in LAMMPS ``pair_style granular`` (same dt, same start)."""
     from .lammps_ref import run_binary
 
+    _check_run(start, law, dt)
     n_steps = run_steps(start, law, dt) if n_steps is None else n_steps
     out = run_binary(start.d, start.m, start.x, start.v, start.w, dt, n_steps,
                      k_n=law.k_n, eta_n=law.eta_n, k_t=law.k_t,
@@ -141,4 +205,4 @@ def analytic_head_on(law: ContactLaw, d1, d2):
 
 
 __all__ = ["setup", "collide", "collide_lammps", "observables", "analytic_head_on",
-           "PRODUCTION_DT"]
+           "head_on_max_overlap", "max_speed", "check_speed", "PRODUCTION_DT"]

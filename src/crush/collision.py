@@ -29,7 +29,7 @@ being taken; otherwise at ``t_max``
 import numpy as np
 
 from .datasets import collision_dataset
-from .engine import Discs, Simulation
+from .engine import OVERLAP_LIMIT, Discs, Simulation
 from .kernels.fragments import label_fragments
 from .observables import (
     T_MAX,
@@ -199,4 +199,4 @@ def overlap_limit(V):
     """Overlap [d] beyond which a collision at relative speed ``V`` [d sqrt(k_n/m)] is a
     blow-up: the engine's 0.1 d, or ``OVERLAP_PER_SPEED V`` d at speeds where the impact
     itself presses discs that deep (V > 0.04; unit m = k_n = 1)."""
-    return max(0.1, OVERLAP_PER_SPEED * V)
+    return max(OVERLAP_LIMIT, OVERLAP_PER_SPEED * V)

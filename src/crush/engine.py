@@ -324,6 +324,13 @@ class BreakLog:
         return self.t[:k], self.ij[:k], self.crit[:k]
 
 
+#: overlap [d] beyond which a run is a blow-up, unless the caller sets its own
+OVERLAP_LIMIT = 0.1
+#: largest displacement [d] of a disc in one step (a faster disc is a blow-up): the default
+#: speed limit is ``STEP_LIMIT / dt``
+STEP_LIMIT = 0.05
+
+
 def _check_discs(discs):
     """Refuse a state the kernels cannot start from (a NaN position would index the cell
     grid out of bounds): every position, velocity and spin finite, every size > 0."""
@@ -354,7 +361,7 @@ class Simulation:
     """
 
     def __init__(self, discs, law=ContactLaw(), dt=0.05, box=None, skin=0.3, bonds=None,
-                 overlap_limit=0.1, speed_limit=None, springs=None, restart=None):
+                 overlap_limit=OVERLAP_LIMIT, speed_limit=None, springs=None, restart=None):
         if not dt > 0:
             raise ValueError(f"time step dt must be > 0, got {dt}")
         _check_discs(discs)
@@ -381,7 +388,7 @@ class Simulation:
                                      rad=self.rad)
         self.limits = ks.Limits(
             half_skin=0.5 * skin, overlap_limit=float(overlap_limit),
-            speed_limit=0.05 / self.dt if speed_limit is None else float(speed_limit))
+            speed_limit=STEP_LIMIT / self.dt if speed_limit is None else float(speed_limit))
         self.tallies = ks.Tallies(virial=self.virial, ledger=self.ledger)
         self.pairs = PairList(skin, self.box)
         self.pairs.build(discs.x, discs.y, self.rad)

@@ -38,17 +38,19 @@ Runs the two engines one after the other, never at once.
 import argparse
 import sys
 import time
+from pathlib import Path
 
 import numba
 import numpy as np
 
 from . import lammps_ref
 from .barostat import Barostat
+from .cli_checks import even_int, finite_float, integer, output_file, thread_count
 from .engine import Discs, Simulation
 from .kernels.geometry import lees_edwards
 from .observables import block_mean, stress_tensor
 from .packing import OVERLAP_TOL, fire_relax, z_order
-from .params import D_SMALL, SIZE_RATIO, ContactLaw, disc_mass
+from .params import D_SMALL, SIZE_RATIO, ContactLaw, check_time_step, disc_mass
 
 
 def box_side(d, phi):
@@ -205,41 +207,102 @@ def _ensemble_rows(per_seed, which_a, which_b, keys=_KEYS):
     return out
 
 
-def main(argv=None):
+def npz_path(text):
+    """The file ``np.savez`` writes for ``text`` (it appends ``.npz`` where missing)."""
+    return text if text.endswith(".npz") else text + ".npz"
+
+
+def kept_samples(args):
+    """Steps of a run with ``args`` (rate, dt, strain, sample_every, skip_strain) and its
+    samples that the averages keep (those at strain >= skip_strain, as ``compare``
+    selects them; step 0 is a sample). Returns ``(n_steps, kept)``."""
+    steps = np.float64(args.strain) / (np.float64(args.rate) * args.dt)
+    if not np.isfinite(steps):
+        raise ValueError(f"strain / (rate dt) = {steps} steps")
+    n_steps = int(round(steps))
+    n_steps -= n_steps % args.sample_every
+    last = n_steps // args.sample_every  # samples k = 0..last at step k sample_every
+
+    def kept_at(k):
+        return args.rate * (k * args.sample_every * args.dt) >= args.skip_strain
+
+    first = min(last + 1, max(0, int(args.skip_strain / (args.rate * args.sample_every
+                                                          * args.dt)) - 1))
+    while first <= last and not kept_at(first):
+        first += 1
+    return n_steps, last + 1 - first
+
+
+def build_parser():
+    positive = finite_float(0.0)
     ap = argparse.ArgumentParser(prog="python -m crush.validate_shear", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--n", type=int, default=1000, help="number of discs (even)")
-    ap.add_argument("--phi", type=float, default=0.83, help="area fraction")
-    ap.add_argument("--seeds", type=int, nargs="+", default=[1],
-                    help="placement seeds; with several, the verdict uses the seed-to-seed "
-                    "errors of the means (independent packings)")
-    ap.add_argument("--rate", type=float, default=1e-2, help="shear rate gamma_dot")
-    ap.add_argument("--dt", type=float, default=0.02, help="time step (both engines)")
-    ap.add_argument("--strain", type=float, default=5.0, help="total strain")
-    ap.add_argument("--skip-strain", type=float, default=0.3,
-                    help="transient strain dropped from the averages")
-    ap.add_argument("--sample-every", type=int, default=20, help="steps between samples")
-    ap.add_argument("--blocks", type=int, default=10, help="blocks for the standard error")
-    ap.add_argument("--tol", type=float, default=3.0,
-                    help="agreement threshold in combined standard errors")
-    ap.add_argument("--threads", type=int, default=1,
-                    help="Numba threads for crush (default 1: serial like LAMMPS, and "
-                    "robust on a shared machine)")
+    ap.add_argument("--n", type=even_int(2), default=1000,
+                    help="number of discs (even: N/2 of each size)")
+    ap.add_argument("--phi", type=finite_float(0.0, 1.0), default=0.83,
+                    help="area fraction [1], in (0, 1)")
+    ap.add_argument("--seeds", type=integer(0), nargs="+", default=[1],
+                    help="placement seeds (>= 0); with several, the verdict uses the "
+                    "seed-to-seed errors of the means (independent packings)")
+    ap.add_argument("--rate", type=positive, default=1e-2,
+                    help="shear rate gamma_dot [sqrt(k_n/m)], > 0")
+    ap.add_argument("--dt", type=positive, default=0.02,
+                    help="time step [sqrt(m/k_n)] (both engines), below the stable limit "
+                    "(crush.params.stable_dt_limit)")
+    ap.add_argument("--strain", type=positive, default=5.0, help="total strain [1], > 0")
+    ap.add_argument("--skip-strain", type=finite_float(0.0, lo_open=False), default=0.3,
+                    help="transient strain dropped from the averages [1], >= 0 and below "
+                    "--strain")
+    ap.add_argument("--sample-every", type=integer(1), default=20,
+                    help="steps between samples (>= 1)")
+    ap.add_argument("--blocks", type=integer(2), default=10,
+                    help="blocks for the standard error (>= 2)")
+    ap.add_argument("--tol", type=positive, default=3.0,
+                    help="agreement threshold in combined standard errors, > 0")
+    ap.add_argument("--threads", type=thread_count, default=1,
+                    help="Numba threads for crush, 1 to NUMBA_NUM_THREADS (default 1: serial "
+                    "like LAMMPS, and robust on a shared machine)")
     ap.add_argument("--lammps-half-dt", action="store_true",
                     help="also run LAMMPS at dt/2 (its contact onset is first order in dt)")
-    ap.add_argument("--pressure", type=float, metavar="P_T",
-                    help="hold P_yy at P_T [k_n] (crush.barostat; in LAMMPS the same box "
+    ap.add_argument("--pressure", type=positive, metavar="P_T",
+                    help="hold P_yy at P_T [k_n], > 0 (crush.barostat; in LAMMPS the same box "
                     "rate applied by change_box) instead of the volume")
-    ap.add_argument("--barostat-time", type=float, default=50.0,
-                    help="barostat relaxation time tau_p [sqrt(m/k_n)]")
-    ap.add_argument("--barostat-modulus", type=float, default=1e-2,
-                    help="barostat stiffness scale K [k_n]")
-    ap.add_argument("--save", metavar="NPZ", help="write the stress time series here "
-                    "(first seed)")
+    ap.add_argument("--barostat-time", type=positive, default=50.0,
+                    help="barostat relaxation time tau_p [sqrt(m/k_n)], > 0")
+    ap.add_argument("--barostat-modulus", type=positive, default=1e-2,
+                    help="barostat stiffness scale K [k_n], > 0")
+    ap.add_argument("--save", metavar="NPZ", type=lambda text: output_file(npz_path(text)),
+                    help="write the stress time series here (first seed; .npz appended "
+                    "where missing, missing folders created)")
+    return ap
+
+
+def parse_args(argv=None):
+    """The arguments, each range-checked, and those that join others: a stable dt, the
+    transient within the run, enough samples for the blocks. A bad one is an argparse
+    error (exit status 2) naming it, before anything is computed."""
+    ap = build_parser()
     args = ap.parse_args(argv)
-    if args.pressure is not None and not (args.pressure > 0 and args.barostat_time > 0
-                                          and args.barostat_modulus > 0):
-        ap.error("--pressure, --barostat-time and --barostat-modulus must be > 0")
+    try:
+        check_time_step(args.dt, ContactLaw())
+    except ValueError as err:
+        ap.error(f"argument --dt: {err}")
+    if not args.skip_strain < args.strain:
+        ap.error(f"argument --skip-strain: must be below --strain = {args.strain:g}, "
+                 f"got {args.skip_strain:g}")
+    try:
+        n_steps, kept = kept_samples(args)
+    except ValueError as err:
+        ap.error(f"argument --rate: too slow for --dt and --strain: {err}")
+    if kept < args.blocks:
+        ap.error(f"argument --blocks: {args.blocks} blocks need as many samples at strain >= "
+                 f"{args.skip_strain:g}, the run has {kept} ({n_steps} steps, one sample "
+                 f"every {args.sample_every}): raise --strain or lower --sample-every")
+    return args
+
+
+def main(argv=None):
+    args = parse_args(argv)
     numba.set_num_threads(args.threads)
     keys = _KEYS + ((_KEY_LY,) if args.pressure is not None else ())
 
@@ -251,8 +314,7 @@ def main(argv=None):
 
     shown = sys.argv[1:] if argv is None else list(argv)
     print("command: python -m crush.validate_shear " + " ".join(shown))
-    n_steps = int(round(args.strain / (args.rate * args.dt)))
-    n_steps -= n_steps % args.sample_every
+    n_steps, _ = kept_samples(args)
     strain_end = args.rate * args.dt * n_steps
     law = ContactLaw()
     print(f"parameters: N = {args.n} (N/2 of d = 1 and 1.4, m = d^2, I = m d^2/8), "
@@ -330,6 +392,7 @@ def main(argv=None):
             if lm2 is not None:
                 series.update({f"lammps_half_dt_{k}": lm2[k]
                                for k in ("t", "p_xy", "p_xx", "p_yy")})
+            Path(args.save).parent.mkdir(parents=True, exist_ok=True)
             np.savez(args.save, L=L, rate=args.rate, dt=args.dt, seed=seed, **series)
 
     if len(args.seeds) > 1:
