@@ -11,6 +11,7 @@ thread count comes from ``NUMBA_NUM_THREADS``.
 """
 
 import pickle
+import re
 import sys
 
 import numpy as np
@@ -60,6 +61,24 @@ def run_shear(case, nudge=False, **kw):
     return shear.run_shear(discs, bonds, side, springs=springs, **{**SHEAR, **kw})
 
 
+PACKED_ARITHMETIC = re.compile(r"\bv(add|sub|mul|div|sqrt|min|max|f?n?m(add|sub)\d*)pd\b")
+
+
+def packed_arithmetic_of_pair_forces():
+    """The packed (SIMD) floating-point arithmetic instructions in the compiled force
+    kernel, by name and count; run where Numba compiles afresh (an empty
+    ``NUMBA_CACHE_DIR``: a kernel loaded from the cache has no assembly to inspect)."""
+    from collections import Counter
+
+    from crush.engine import Discs, Simulation
+    from crush.kernels import forces
+
+    discs = Discs.make([0.0, 0.95, 3.0], [0.0, 0.0, 0.0], [1.0, 1.0, 1.4])
+    Simulation(discs, bonds=([0], [1], [0.95])).run(2)
+    (asm,) = forces.pair_forces.inspect_asm().values()
+    return dict(Counter(m.group(0) for m in PACKED_ARITHMETIC.finditer(asm)))
+
+
 def main(cases_path, out_path):
     import numba
 
@@ -73,4 +92,7 @@ def main(cases_path, out_path):
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:])
+    if sys.argv[1] == "--packed":
+        print(packed_arithmetic_of_pair_forces())
+    else:
+        main(*sys.argv[1:])

@@ -95,6 +95,18 @@ def test_same_bits_on_any_thread_count(in_process, fresh_processes, workload):
             raise AssertionError(f"{ref_name} vs {name}: {err}") from None
 
 
+def test_force_kernel_is_not_vectorised(tmp_path):
+    """What makes the sums independent of threads and of the list's layout on any CPU:
+    the compiler does not vectorise the pair loops, so a contracted multiply-add is the
+    same for every pair (a vector body and a scalar remainder could contract differently,
+    and their split would follow the chunk). Compiled afresh for this machine's CPU."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    done = subprocess.run([sys.executable, str(HERE / "reproduce.py"), "--packed"], env=env,
+                          capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "{}", f"packed arithmetic in pair_forces: {done.stdout}"
+
+
 @pytest.mark.parametrize("control", ["volume", "pressure"])
 def test_resume_after_checkpoints_and_list_rebuilds_is_bitwise(cases, tmp_path, monkeypatch,
                                                                control):
