@@ -32,40 +32,34 @@ def _within(value, lo, hi, lo_open, hi_open):
     return hi is None or (value < hi if hi_open else value <= hi)
 
 
-def finite_float(lo=None, hi=None, lo_open=True, hi_open=True):
-    """argparse type: a finite float, above ``lo`` and below ``hi`` where given (strictly,
-    unless ``lo_open``/``hi_open`` is False)."""
+def _number(convert, noun, want, lo, hi, lo_open, hi_open):
+    """argparse type: ``convert(text)`` (``noun`` in the message when it fails), finite and
+    within the bounds (``want`` names what is accepted)."""
     bounds = _bounds(lo, hi, lo_open, hi_open)
 
     def parse(text):
         try:
-            value = float(text)
+            value = convert(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+            raise argparse.ArgumentTypeError(f"not {noun}: {text!r}") from None
         if not math.isfinite(value) or not _within(value, lo, hi, lo_open, hi_open):
-            want = "a finite number" + (f" {bounds}" if bounds else "")
-            raise argparse.ArgumentTypeError(f"must be {want}, got {text}")
+            raise argparse.ArgumentTypeError(
+                f"must be {want}" + (f" {bounds}" if bounds else "") + f", got {text}")
         return value
 
-    parse.__name__ = "finite_float"
+    parse.__name__ = convert.__name__
     return parse
+
+
+def finite_float(lo=None, hi=None, lo_open=True, hi_open=True):
+    """argparse type: a finite float, above ``lo`` and below ``hi`` where given (strictly,
+    unless ``lo_open``/``hi_open`` is False)."""
+    return _number(float, "a number", "a finite number", lo, hi, lo_open, hi_open)
 
 
 def integer(lo=None, hi=None):
     """argparse type: an integer within [``lo``, ``hi``] where given."""
-    bounds = _bounds(lo, hi, False, False)
-
-    def parse(text):
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-        if not _within(value, lo, hi, False, False):
-            raise argparse.ArgumentTypeError(f"must be an integer {bounds}, got {text}")
-        return value
-
-    parse.__name__ = "integer"
-    return parse
+    return _number(int, "an integer", "an integer", lo, hi, False, False)
 
 
 def even_int(lo=2, why="N/2 discs of each size"):
