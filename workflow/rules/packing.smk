@@ -1,5 +1,6 @@
 # The crushable-particle factory, one chain per packing seed: random placement, staged
-# inflation relaxed by FIRE inside the confining wall, bond detection.
+# inflation relaxed by FIRE inside the confining wall, bond detection. On a cluster a seed's
+# three jobs are submitted as one (group packing; a local run ignores groups).
 
 
 rule place:
@@ -9,6 +10,8 @@ rule place:
         "results/logs/place/seed{seed}.log",
     benchmark:
         "results/benchmarks/place/seed{seed}.tsv"
+    group:
+        "packing"
     conda:
         "../envs/crush.yaml"
     threads: 1
@@ -30,6 +33,8 @@ rule relax:
         "results/logs/relax/seed{seed}.log",
     benchmark:
         "results/benchmarks/relax/seed{seed}.tsv"
+    group:
+        "packing"
     conda:
         "../envs/crush.yaml"
     threads: 1
@@ -51,6 +56,8 @@ rule bond:
         "results/logs/bond/seed{seed}.log",
     benchmark:
         "results/benchmarks/bond/seed{seed}.tsv"
+    group:
+        "packing"
     conda:
         "../envs/crush.yaml"
     threads: 1
