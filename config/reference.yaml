@@ -1,12 +1,14 @@
-# The reference campaign: the largest subset of the paper's study that one 2-core machine
-# runs in about two hours of both cores (measured: 2.2 h of CPU per core, 16 139 s in all;
-# docs/reference/ holds its products and job times). Sized from the cost of one
-# job of each kind on the engine at ~1.4e7 particle-steps/s per thread with the observation:
-# a b = 0 collision of two N = 10^4 particles lasts to t_max (the bodies stay in contact),
-# 1 D/V, 6-20 min at V = 0.032 ... 0.004; the Fig. 1 case, to 150 d/V, 3 min; a shear run of
-# 20 particles of N = 500 to strain 10 costs 2 min at 10^-2.5, 10 min at 10^-3.5, 30 min at
-# 10^-4 and 100 min at 10^-4.5 on one thread (the critical path). Run it in pieces by
-# target, e.g.
+# The reference campaign: the paper's study at its own scale on the engine and analysis
+# of this code: collisions of two N = 10^4 particles at the three impact parameters of
+# Figs. 2-4 on eight speeds, two samples each; the threshold against N (500, 2000); the
+# time-step study; shear of 20 particles of N = 500 (three samples per rate at fixed
+# volume, one at the fixed normal stress the volume-controlled runs have over strain
+# 0.2-1) and of N = 1000 (one sample of each control) to strain 10 at the paper's three
+# rates, and Fig. 5's run at 10^-4. docs/reference/ holds its products, the job times
+# and the campaign's cost (docs/reference/README.md: ~60 h of one core on the machine it
+# ran on, most of it the shear runs at 10^-4.5 and the N = 10^4 collisions at the slow
+# speeds). Every job resumes or restarts by itself; run it in pieces by target over
+# several sittings, e.g.
 #   snakemake --cores 2 --configfile config/reference.yaml fig6
 # or all of it (everything but the movies):
 #   snakemake --cores 2 --configfile config/reference.yaml
@@ -32,9 +34,9 @@ samples: 2          # two pairs of N = 10^4 particles (the paper: 10)
 
 criterion_ablation: false
 
-collision:          # b = 0, densely around the paper's V_c ~ 1e-2
+collision:          # densely around the paper's V_c ~ 1e-2, the paper's three b
   V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
-  b: [0.0]
+  b: [0.0, 0.3, 0.6]
   dt: 0.04
   t_max_D_over_V: 1.0   # at N = 10^4 the bodies stick; their bonds have stopped breaking
                         # by ~0.6 D/V (99.6 % of the breaks of the Fig. 1 case happen
@@ -45,7 +47,8 @@ collision:          # b = 0, densely around the paper's V_c ~ 1e-2
   settle_tolerance: 0.02
   gap: 2.0
 
-fig1:               # the paper's Fig. 1 (off the b = 0 grid: a run of its own)
+fig1:               # the paper's Fig. 1 (sample 0 of the grid's V = 0.032, b = 0.6 run,
+                    # which runs on to the snapshot time)
   V: 3.2e-2
   b: 0.6
   sample: 0
@@ -59,20 +62,23 @@ movies:             # not in `all` here: each would repeat an N = 10^4 or a stra
 
 fig2:
   V: [0.004, 0.008, 0.012, 0.024, 0.032]
-  b: 0.0
+  b: [0.0, 0.3, 0.6]
 
 threshold_n:        # the threshold against N on the same speeds (N = 10^4 from the grid)
   N: [500, 2000]
   samples: 3
   b: 0.0
 
-shear:              # Figs. 5 and 6: 20 particles of N = 500 to strain 10, one sample
-  N: [500]
+shear:              # Figs. 5 and 6: 20 particles of N = 500 and 1000 to strain 10
+  N: [500, 1000]
   M: 20
-  samples: 1
+  samples: 1        # per (N, control, rate), but for N = 500 at fixed volume:
+  samples_by: [{N: 500, control: volume, samples: 3}]
   seed_base: 1000
-  pressure: 5.0e-5
+  pressure: 5.0e-5  # of the setups
   controls: [volume, pressure]
+  pressure_target: volume_runs   # P_yy of the volume-controlled runs over strain 0.2-1
+  pressure_window: [0.2, 1.0]
   rates_log10: [-2.5, -3.5, -4.5]
   strain_end: 10.0
   sample_strain: 0.01
@@ -94,7 +100,7 @@ fig5:               # the paper's Fig. 5 rate
   strains: [0.0, 10.0]
 
 fig6:
-  N: 500
+  N: [500, 1000]
   rates_log10: [-2.5, -3.5, -4.5]
   smooth_strain: 0.1
 

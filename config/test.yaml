@@ -58,6 +58,8 @@ shear:              # 4 particles of 160 discs (120 jams in the factory for some
   pressure: 5.0e-5
   phi_start: 0.7
   controls: [volume, pressure]
+  pressure_target: volume_runs   # the pressure runs hold the volume runs' P_yy
+  pressure_window: [0.01, 0.04]
   rates_log10: [-2.0, -2.5]
   strain_end: 0.05
   sample_strain: 0.005

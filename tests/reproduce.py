@@ -35,8 +35,9 @@ def shear_case():
     return shear.setup(particles, 0.82, seed=1, settle_time=200.0)
 
 
-def run_collision(case, nudge=False):
-    """The collision dataset; ``nudge``: disc 0's x one ulp larger."""
+def run_collision(case, nudge=False, **kw):
+    """The collision dataset; ``nudge``: disc 0's x one ulp larger; ``kw`` to
+    ``run_collision`` (checkpoints, restart)."""
     import dataclasses
 
     from crush.collision import run_collision as run
@@ -47,7 +48,7 @@ def run_collision(case, nudge=False):
         x[0] = np.nextafter(x[0], np.inf)
         pa = dataclasses.replace(pa, x=x)
     return run(pa, ba, pb, bb, COLLISION["V"], COLLISION["b"],
-               t_max=COLLISION["D_over_V"] * pa.D / COLLISION["V"])
+               t_max=COLLISION["D_over_V"] * pa.D / COLLISION["V"], **kw)
 
 
 def run_shear(case, nudge=False, **kw):

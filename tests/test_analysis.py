@@ -64,6 +64,34 @@ def test_shear_means_average_samples_then_smooth():
         A.shear_means([a, _run(strain * 2, a.shear_stress.values, a.k_mean.values)])
 
 
+def test_shear_means_error_is_the_scatter_of_the_smoothed_samples():
+    """The band of Fig. 6: at each strain the standard error over the samples of their
+    smoothed series, NaN for one sample; for mu a sample without a value leaves it."""
+    strain = np.arange(5) * 0.01
+    a = _run(strain, np.array([1.0, 2, 3, 4, 5]), np.arange(5.0))
+    b = _run(strain, np.array([3.0, 2, 1, 0, 1]), np.arange(5.0))
+    c = _run(strain, np.array([2.0, 2, 2, 2, 2]), np.arange(5.0))
+    m = A.shear_means([a, b, c], smooth_strain=0.02)
+    smooth = np.array([A.running_mean(ds.shear_stress.values, 3) for ds in (a, b, c)])
+    np.testing.assert_allclose(m.shear_stress_err, smooth.std(axis=0, ddof=1) / np.sqrt(3),
+                               atol=1e-15)
+    assert m.shear_stress_err[1] == pytest.approx(0.0, abs=1e-15)  # all three at 2
+    b["mu"].values[:] = np.nan
+    np.testing.assert_allclose(A.shear_means([a, b, c]).mu_err,
+                               np.abs(a.mu.values - c.mu.values) / 2, atol=1e-15)  # a, c
+    one = A.shear_means([a])
+    assert one.shear_stress_err.isna().all() and one.mu_err.isna().all()
+
+
+def test_runs_group_by_size_then_rate():
+    runs = [xr.Dataset({"N": ((), n)}, attrs={"rate_log10": lg})
+            for n, lg in ((1000, -2.5), (500, -3.5), (500, -2.5), (500, -3.5))]
+    groups = A.runs_by_size(runs)
+    assert list(groups) == [500, 1000]
+    assert {lg: len(r) for lg, r in groups[500].items()} == {-3.5: 2, -2.5: 1}
+    assert groups[500][-3.5] == [runs[1], runs[3]] and groups[1000][-2.5] == [runs[0]]
+
+
 def test_block_mean_error_of_independent_samples():
     """For uncorrelated samples the block error estimates sigma / sqrt(n)."""
     x = np.random.default_rng(3).normal(2.0, 1.0, 100_000)

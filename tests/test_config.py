@@ -66,7 +66,7 @@ def test_every_shear_key_says_who_uses_it():
     ``control``; the setup and the run get exactly their keys (a key the schema tags for
     a rule reaches that rule's params, and its change reruns it)."""
     props = C.load_schema()["properties"]["shear"]["properties"]
-    allowed = {"shear_setup", "shear_run", "grid", "control"}
+    allowed = {"shear_setup", "shear_run", "pressure_run", "grid", "control"}
     for key, sub in props.items():
         assert sub.get("x-used-by") and set(sub["x-used-by"]) <= allowed, key
     cfg = C.check(default())
@@ -77,6 +77,23 @@ def test_every_shear_key_says_who_uses_it():
         "pressure", "barostat_time", "barostat_modulus", "dt", "strain_end", "sample_strain",
         "snapshot_strains", "ramp_strain"}
     assert C.keys_used_by(cfg, "shear", "shear_run")["dt"] == cfg["shear"]["dt"]
+    assert set(C.keys_used_by(cfg, "shear", "pressure_run")) == {
+        "pressure_target", "pressure_window"}
+
+
+def test_samples_per_size_and_control():
+    """shear.samples_by changes the samples of one (N, control) only; the setups of an N
+    serve its largest control; fig6.N is one N or a list (strings converted)."""
+    cfg = C.check(merged(default(), {
+        "shear": {"N": [200, 400], "samples": 1,
+                  "samples_by": [{"N": 200, "control": "volume", "samples": 3},
+                                 {"N": 400, "control": "pressure", "samples": 0}]},
+        "fig6": {"N": ["200", "400"]}}))
+    sh = cfg["shear"]
+    assert [C.shear_samples(sh, n, c) for n in (200, 400) for c in ("volume", "pressure")] \
+        == [3, 1, 1, 0]
+    assert [C.shear_setup_samples(sh, n) for n in (200, 400)] == [3, 1]
+    assert C.sizes_of(cfg["fig6"]) == [200, 400] and C.sizes_of(cfg["fig5"]) == [200]
 
 
 #: (override merged into config/config.yaml, the key the error must name)
@@ -103,6 +120,8 @@ BAD_CONFIGS = [
     ({"fig1": {"sample": 3}}, "fig1.sample"),
     ({"fig2": {"V": [0.004, 0.07]}}, "fig2.V"),
     ({"fig2": {"b": 0.5}}, "fig2.b"),
+    ({"fig2": {"b": [0.0, 0.5]}}, "fig2.b"),
+    ({"fig2": {"b": [0.0, 1.2]}}, "fig2.b"),
     ({"shear": {"N": [99]}}, "shear.N[0]"),
     ({"shear": {"M": 1}}, "shear.M"),
     ({"shear": {"pressure": 0.0}}, "shear.pressure"),
@@ -117,6 +136,37 @@ BAD_CONFIGS = [
     ({"fig5": {"sample": 2}}, "fig5.sample"),
     ({"fig5": {"strains": [0.0, 0.25]}}, "fig5.strains"),
     ({"fig6": {"rates_log10": [-2.5, -4.0]}}, "fig6.rates_log10"),
+    ({"fig6": {"N": [200, 500]}}, "fig6.N"),
+    ({"fig6": {"N": [200, 200]}}, "fig6.N"),
+    ({"shear": {"samples_by": [{"N": 500, "control": "volume", "samples": 3}]}},
+     "shear.samples_by"),
+    ({"shear": {"samples_by": [{"N": 200, "control": "stress", "samples": 3}]}},
+     "shear.samples_by[0].control"),
+    ({"shear": {"samples_by": [{"N": 200, "control": "volume", "samples": -1}]}},
+     "shear.samples_by[0].samples"),
+    ({"shear": {"samples_by": [{"N": 200, "control": "volume"}]}}, "shear.samples_by[0]"),
+    ({"shear": {"samples_by": [{"N": 200, "control": "volume", "samples": 3},
+                               {"N": 200, "control": "volume", "samples": 1}]}},
+     "shear.samples_by"),
+    ({"shear": {"controls": ["volume"],
+                "samples_by": [{"N": 200, "control": "pressure", "samples": 1}]}},
+     "shear.samples_by"),
+    ({"shear": {"samples_by": [{"N": 200, "control": "volume", "samples": 0}]}},
+     "fig6.N"),  # Fig. 6 has no runs left at its N
+    ({"fig5": {"sample": 1}, "shear": {"samples_by": [{"N": 200, "control": "volume",
+                                                       "samples": 1}]}}, "fig5.sample"),
+    ({"shear": {"pressure_target": "runs"}}, "shear.pressure_target"),
+    ({"shear": {"pressure_window": [1.0, 0.2]}}, "shear.pressure_window"),
+    ({"shear": {"pressure_window": [0.2]}}, "shear.pressure_window"),
+    ({"shear": {"pressure_target": "volume_runs", "pressure_window": [0.2, 1.5]}},
+     "shear.pressure_window"),  # past strain_end
+    ({"shear": {"pressure_target": "volume_runs", "pressure_window": [0.2, 0.21]}},
+     "shear.pressure_window"),  # too few samples for a block mean
+    ({"shear": {"pressure_target": "volume_runs", "controls": ["pressure"]},
+      "fig5": {"control": "pressure"}}, "shear.pressure_target"),
+    ({"shear": {"pressure_target": "volume_runs",
+                "samples_by": [{"N": 200, "control": "volume", "samples": 0}]},
+      "fig6": {"N": 200}}, "shear.pressure_target"),
     # NaN and infinity pass every range of the schema; no key takes one
     ({"packing": {"u": float("inf")}}, "packing.u"),
     ({"packing": {"phi": float("nan")}}, "packing.phi"),

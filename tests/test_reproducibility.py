@@ -19,7 +19,7 @@ import pytest
 import reproduce
 import xarray as xr
 
-from crush import engine, shear
+from crush import engine, io
 from crush.barostat import Barostat
 
 HERE = Path(__file__).parent
@@ -132,7 +132,7 @@ def test_resume_after_checkpoints_and_list_rebuilds_is_bitwise(cases, tmp_path, 
     saved = []
 
     def checkpoint(state):
-        shear.write_checkpoint(path, state, key)
+        io.write_checkpoint(path, state, key)
         saved.append((state["sim"]["t"], len(builds)))
         if state["sim"]["t"] * reproduce.SHEAR["rate"] >= 0.5:
             raise KeyboardInterrupt
@@ -142,7 +142,7 @@ def test_resume_after_checkpoints_and_list_rebuilds_is_bitwise(cases, tmp_path, 
         reproduce.run_shear(cases["shear"], barostat=baro, checkpoint=checkpoint,
                             checkpoint_every_s=0.0)
     assert len(saved) >= 50 and saved[-1][1] > 2  # the list was rebuilt before the stop
-    state, why = shear.read_checkpoint(path, key)
+    state, why = io.read_checkpoint(path, key)
     assert state is not None, why
     t_resume = float(state["sim"]["t"])
     builds.clear()
@@ -153,3 +153,30 @@ def test_resume_after_checkpoints_and_list_rebuilds_is_bitwise(cases, tmp_path, 
     assert late.sum() > 50  # bonds broke after the resume
     assert int(whole.n_bond[-1]) == int(whole.n_bond[0]) - whole.break_time.size
     assert whole.sizes["snapshot"] == 3  # two of them after the resume
+
+
+def test_collision_resumed_from_a_checkpoint_is_bitwise(cases, in_process, tmp_path):
+    """The collision of the thread test checkpointed at every sample and stopped when
+    half of its bonds that break have broken, resumed from the checkpoint file: the whole
+    dataset (series, break log with times, snapshots, end) equals the run that never
+    stopped."""
+    whole = in_process[1]["collision"]
+    path = tmp_path / "collision.ckpt"
+    key = {"run": "collision"}
+    half = np.median(whole.break_time.values)
+
+    def checkpoint(state):
+        if state["sim"]["t"] >= half:
+            io.write_checkpoint(path, state, key)
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        reproduce.run_collision(cases["collision"], checkpoint=checkpoint,
+                                checkpoint_every_s=0.0)
+    state, why = io.read_checkpoint(path, key)
+    assert state is not None, why
+    t_resume = float(state["sim"]["t"])
+    resumed = reproduce.run_collision(cases["collision"], restart=state)
+    xr.testing.assert_identical(resumed, whole)
+    assert np.count_nonzero(whole.break_time.values > t_resume) > 100  # after the resume
+    assert np.count_nonzero(whole.break_time.values <= t_resume) > 100

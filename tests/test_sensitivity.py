@@ -88,6 +88,65 @@ def test_sample_error_is_the_scatter_when_samples_disagree():
     assert S.sample_mean([(1.0, 0.1), (1.0, 0.1)])[1] == pytest.approx(0.1 / np.sqrt(2))
 
 
+def test_flatness_table_per_size_control_and_rate():
+    """One row per (N, control, rate), fastest first: the flatness and the late stress
+    against the slowest rate's at the same N and control, errors over the samples; a
+    control with one sample has its block error only."""
+    tau = 1e-4 * (1 + 4 * np.exp(-STRAIN / 0.03))
+    runs = [_run(STRAIN, tau, noise=1e-6, seed=k) for k in range(3)]  # N = 200, volume
+    runs += [_run(STRAIN, 3 * tau, noise=1e-6, seed=3 + k, rate_log10=-2.0) for k in range(3)]
+    runs += [_run(STRAIN, tau * (1 - 0.5 * (STRAIN - 0.6) / 1.9), control="pressure"),
+             _run(STRAIN, tau, control="pressure", rate_log10=-2.0)]
+    big = _run(STRAIN, 2 * tau, noise=1e-6, seed=9)
+    big["N"] = 500
+    table = S.flatness_table(runs + [big])
+    assert list(table.columns) == list(S.FLATNESS_UNITS)
+    key = table.set_index(["N", "control", "rate_log10"])
+    assert list(key.index) == [(200, "pressure", -2.0), (200, "pressure", -3.0),
+                               (200, "volume", -2.0), (200, "volume", -3.0),
+                               (500, "volume", -3.0)]
+    vol = key.loc[(200, "volume", -3.0)]
+    assert vol.n_samples == 3 and abs(vol.flatness - 1) < 3 * vol.flatness_err + 1e-3
+    assert key.loc[(200, "volume", -2.0)].tau_late_over_slowest == pytest.approx(3, rel=0.01)
+    assert vol.tau_late_over_slowest == 1.0 and vol.mu_late == pytest.approx(1.0, rel=0.02)
+    falls = key.loc[(200, "pressure", -3.0)]
+    assert falls.flatness == pytest.approx(0.5, rel=0.02) and falls.n_samples == 1
+    assert key.loc[(200, "pressure", -2.0)].tau_late_over_slowest == \
+        pytest.approx(2.0, rel=0.02)  # flat against a stress that halved
+    assert key.loc[(500, "volume", -3.0)].tau_late == pytest.approx(2e-4, rel=0.01)
+    np.testing.assert_allclose(table.broken_fraction, 0.1)
+
+
+def test_matched_pressure_is_the_mean_p_yy_of_the_volume_runs_in_the_window():
+    """The pressure-controlled run's target: per volume-controlled run the mean P_yy over
+    the window (a start transient before it and a drift after it do not count), then the
+    mean over the runs with the error of their scatter."""
+    from crush.shear import matched_pressure
+
+    def run(level, seed):
+        ds = _run(STRAIN, 1e-4 + 0 * STRAIN, noise=0.0, seed=seed)
+        p = np.full(STRAIN.size, level)
+        p[STRAIN < 0.2] = 10 * level  # the start
+        p[STRAIN > 1.0] = 0.1 * level  # later
+        ds["P_yy"] = ("t", p + 1e-7 * np.random.default_rng(seed).normal(size=p.size))
+        return ds
+
+    runs = [run(2e-4, 0), run(3e-4, 1), run(4e-4, 2)]
+    P_yy, err = matched_pressure(runs, (0.2, 1.0))
+    assert P_yy == pytest.approx(3e-4, rel=1e-3)
+    assert err == pytest.approx(1e-4 / np.sqrt(3), rel=1e-2)  # the runs' scatter
+    with pytest.raises(ValueError, match="ends at strain"):
+        matched_pressure(runs, (0.2, 3.5))
+    with pytest.raises(ValueError, match="not volume-controlled"):
+        matched_pressure([_run(STRAIN, 0 * STRAIN, control="pressure")], (0.2, 1.0))
+    with pytest.raises(ValueError, match="P_yy > 0"):
+        matched_pressure([run(-1e-4, 3)], (0.2, 1.0))
+    with pytest.raises(ValueError, match="no volume-controlled runs"):
+        matched_pressure([], (0.2, 1.0))
+    with pytest.raises(ValueError, match="lo < hi"):
+        matched_pressure(runs, (1.0, 0.2))
+
+
 def test_runs_too_short_for_a_last_third_are_rejected():
     short = np.arange(0, 1.2, 0.005)
     with pytest.raises(ValueError, match="last third"):

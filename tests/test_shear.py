@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from crush import shear
+from crush import io, shear
 from crush.kernels.geometry import JUMP, OFFSET, lees_edwards, min_image_array
 from crush.packing import bonded_particle, particle_diameter
 
@@ -159,7 +159,7 @@ def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path, control, ram
     saved = []
 
     def checkpoint(state):
-        shear.write_checkpoint(path, state, key)
+        io.write_checkpoint(path, state, key)
         saved.append(state["sim"]["t"])
         if len(saved) == 3:
             raise KeyboardInterrupt
@@ -167,9 +167,9 @@ def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path, control, ram
     with pytest.raises(KeyboardInterrupt):
         shear.run_shear(discs, bonds, side, springs=springs, checkpoint=checkpoint,
                         checkpoint_every_s=0.0, **kw)
-    state, why = shear.read_checkpoint(path, key)
+    state, why = io.read_checkpoint(path, key)
     assert state is not None, why
-    assert shear.read_checkpoint(path, {"run": "other"})[0] is None
+    assert io.read_checkpoint(path, {"run": "other"})[0] is None
     resumed = shear.run_shear(None, None, side, restart=state, **kw)
     xr.testing.assert_identical(resumed, whole)
     assert len(saved) == 3 and whole.sizes["snapshot"] == 2

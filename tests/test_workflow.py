@@ -87,21 +87,37 @@ def label(x):
 
 def shear_jobs(cfg, target):
     """Jobs of the shear rules that ``target`` (fig5, fig6, fig6_pressure, shear_table,
-    all) needs: one setup per sample, one run per (N, control, rate, sample)."""
+    all) needs: one run per (N, control, rate, sample) with the samples of that N and
+    control, the volume-controlled runs a matched pressure-controlled run reads, one setup
+    per (N, sample) of those runs, M particles per setup."""
     sh, fig5, fig6 = cfg["shear"], cfg["fig5"], cfg["fig6"]
-    s, m = sh["samples"], sh["M"]
+    given = {(e["N"], e["control"]): e["samples"] for e in sh["samples_by"]}
+
+    def grid(sizes, controls, rates):
+        return {(n, c, r, k) for n in sizes for c in controls for r in rates
+                for k in range(given.get((n, c), sh["samples"]))}
+
+    fig5_run = {(fig5["N"], fig5["control"], fig5["rate_log10"], fig5["sample"])}
+    sizes6 = fig6["N"] if isinstance(fig6["N"], list) else [fig6["N"]]
     if target == "fig5":
-        return {"grain": m, "shear_setup": 1, "shear_run": 1, "fig5": 1}
-    if target in ("fig6", "fig6_pressure"):
-        return {"grain": m * s, "shear_setup": s, "shear_run": len(fig6["rates_log10"]) * s,
-                target: 1}
-    runs = {(n, c, r, k) for n in sh["N"] for c in sh["controls"] for r in sh["rates_log10"]
-            for k in range(s)}
-    runs.add((fig5["N"], fig5["control"], fig5["rate_log10"], fig5["sample"]))  # in the table
-    jobs = {"grain": m * s * len(sh["N"]), "shear_setup": s * len(sh["N"]),
-            "shear_run": len(runs), "shear_table": 1}
+        runs = fig5_run
+    elif target in ("fig6", "fig6_pressure"):
+        runs = grid(sizes6, ["volume" if target == "fig6" else "pressure"], fig6["rates_log10"])
+    else:
+        runs = grid(sh["N"], sh["controls"], sh["rates_log10"]) | fig5_run
+    if sh["pressure_target"] == "volume_runs":
+        runs |= {v for (n, c, r, _) in runs if c == "pressure"
+                 for v in grid([n], ["volume"], [r])}
+    setups = {(n, k) for (n, _, _, k) in runs}
+    jobs = {"grain": sh["M"] * len(setups), "shear_setup": len(setups),
+            "shear_run": len(runs)}
+    if target in ("fig5", "fig6", "fig6_pressure"):
+        return {**jobs, target: 1}
+    jobs["shear_table"] = 1
     if target == "all":
         jobs.update(fig5=1, fig6=1, fig6_pressure=1)
+        if sh["strain_end"] >= 1.5:  # the flatness table reads the last third past strain 1
+            jobs["shear_flatness"] = 1
     return jobs
 
 
@@ -122,7 +138,8 @@ def expected_jobs(cfg, target):
     if target == "fig1":  # one run: the packings of seeds 2s and 2s + 1
         return {"place": 2, "relax": 2, "bond": 2, "collide": 1, "fig1": 1}
     if target == "fig2":
-        return {**packings, "collide": len(cfg["fig2"]["V"]) * s, "fig2": 1}
+        b2 = cfg["fig2"]["b"] if isinstance(cfg["fig2"]["b"], list) else [cfg["fig2"]["b"]]
+        return {**packings, "collide": len(cfg["fig2"]["V"]) * len(b2) * s, "fig2": 1}
     if target == "fig3":
         return {**packings, "collide": grid, **tables, "fig3": 1}
     if target == "fig4":
@@ -175,6 +192,34 @@ def test_dry_run_jobs(clean, config_name, target):
     out = snakemake(clean, *args)
     assert out.returncode == 0, out.stdout
     assert job_counts(out.stdout) == expected_jobs(cfg, target)
+
+
+#: the shear section of config/test.yaml changed as the reference campaign changes it: more
+#: volume-controlled samples at one N, a second N, pressure runs matched to the volume runs
+MATCHED = {"shear": {"N": [160, 200], "samples_by": [{"N": 160, "control": "volume",
+                                                      "samples": 2}],
+                     "pressure_target": "volume_runs", "pressure_window": [0.01, 0.04]},
+           "fig6": {"N": [160, 200]}}
+
+
+@pytest.mark.parametrize("target", ["all", "fig6", "fig6_pressure", "shear_table"])
+def test_dry_run_jobs_with_samples_by_and_matched_pressure(clean, tmp_path, target):
+    """Samples per (N, control), Fig. 6 over two sizes, and pressure-controlled runs that
+    read every volume-controlled run of their N and rate (fig6_pressure alone plans those)."""
+    path = tmp_path / "matched.yaml"
+    path.write_text(yaml.safe_dump(MATCHED))
+    with open(ROOT / "config" / "test.yaml") as fh:
+        cfg = yaml.safe_load(fh)
+    for section, keys in MATCHED.items():
+        cfg[section].update(keys)
+    from crush.config import check
+
+    cfg = check(cfg)
+    out = snakemake(clean, "-n", target, "--configfile", "config/test.yaml", str(path))
+    assert out.returncode == 0, out.stdout
+    assert job_counts(out.stdout) == expected_jobs(cfg, target)
+    if target == "fig6_pressure":  # per rate: N = 160, 1 pressure on 2 volume runs;
+        assert job_counts(out.stdout)["shear_run"] == 2 * ((1 + 2) + (1 + 1))  # 200: 1 on 1
 
 
 def sensitivity_jobs(cfg):
@@ -239,16 +284,19 @@ def test_paper_config_dry_run(clean):
 
 
 def test_reference_config_dry_run(clean):
-    """The reference campaign plans the runs docs/reference/ reports: b = 0 collisions of
-    N = 10^4 on 8 speeds, two samples, and the Fig. 1 case off that grid, the same speeds
-    at N = 500 and 2000, shear of 20 particles of N = 500 to strain 10 at the three rates,
-    at fixed volume and at fixed normal stress, and Fig. 5's."""
+    """The reference campaign plans the paper's study at its scale (docs/reference/): the
+    collisions of N = 10^4 at the three b on 8 speeds, two samples, the Fig. 1 case among
+    them, the same speeds at N = 500 and 2000, shear of 20 particles to strain 10 at the
+    three rates, N = 500 with three samples at fixed volume and one at the matched normal
+    stress, N = 1000 with one of each, Fig. 5's run, and the flatness table."""
     cfg = load_config("reference.yaml")
     out = snakemake(clean, "-n", "--configfile", "config/reference.yaml")
     assert out.returncode == 0, out.stdout
     jobs = job_counts(out.stdout)
     assert jobs == expected_jobs(cfg, "all")
-    assert jobs["collide"] == 17 and jobs["collide_n"] == 48 and jobs["shear_run"] == 7
+    assert jobs["collide"] == 48 and jobs["collide_n"] == 48
+    assert jobs["shear_run"] == 3 * (3 + 1) + 3 * (1 + 1) + 1 and jobs["shear_setup"] == 4
+    assert jobs["shear_flatness"] == 1
     assert "movie_collision" not in jobs and "collide_other_reading" not in jobs
     assert cfg["packing"]["N"] == 10_000 and cfg["shear"]["strain_end"] == 10.0
 
@@ -481,6 +529,31 @@ def test_e2e_shear_run_provenance_and_series(e2e):
         assert np.all(np.diff(ds.n_bond.values) <= 0)  # bonds only break
 
 
+def test_e2e_pressure_run_holds_the_volume_runs_normal_stress(e2e):
+    """With shear.pressure_target volume_runs a pressure-controlled run holds the mean
+    P_yy of its volume-controlled partners over the window (not the setup's pressure),
+    records its error, and names them in its history."""
+    from crush.shear import matched_pressure
+
+    work, cfg, _, _ = e2e
+    sh = cfg["shear"]
+    assert sh["pressure_target"] == "volume_runs"
+    n, rate = sh["N"][0], sh["rates_log10"][0]
+    partners = [xr.load_dataset(shear_path(work, n, rate, k)) for k in range(sh["samples"])]
+    P_yy, err = matched_pressure(partners, sh["pressure_window"])
+    with xr.open_dataset(shear_path(work, n, rate, 0, "pressure"), engine="netcdf4") as ds:
+        assert float(ds.P_target) == P_yy != sh["pressure"]
+        assert float(ds.P_target_err) == err and ds.P_target_err.attrs["reduced_units"] == "k_n"
+        assert ds.attrs["config.shear.pressure"] == P_yy
+        assert list(np.atleast_1d(ds.attrs["config.shear.pressure_window"])) == \
+            sh["pressure_window"]
+        history = ds.attrs["history"].splitlines()
+        assert "shear_run:" in history[-2] and "shear_run:" in history[-1]
+    table = pd.read_csv(work / "results" / "tables" / "shear.csv")
+    volume = table[table.control == "volume"]
+    assert volume.P_target_err.isna().all() and volume.P_target.isna().all()
+
+
 def test_e2e_shear_run_resumes_after_interruption(e2e, tmp_path):
     """Kill a shear run (the whole Snakemake process group) once it has written a
     checkpoint; the same rule started again resumes there and writes the same series and
@@ -552,8 +625,9 @@ def test_e2e_tables(e2e):
                 for k in range(sh["samples"])} | {(fig5[0], "volume", *fig5[1:])})
     assert (shear["P_setup"] == sh["pressure"]).all() and (shear["M"] == sh["M"]).all()
     assert (abs(shear["P_settled"] / sh["pressure"] - 1) <= sh["settle_tolerance"]).all()
-    pressure = shear[shear["control"] == "pressure"]
-    assert (pressure["P_target"] == sh["pressure"]).all()
+    pressure = shear[shear["control"] == "pressure"]  # at the volume runs' P_yy (matched)
+    assert (pressure["P_target"] != sh["pressure"]).all() and (pressure["P_target"] > 0).all()
+    assert pressure["P_target_err"].notna().all()
     assert shear["pieces_strain"].to_numpy() == pytest.approx(sh["snapshot_strains"][-1], abs=1e-3)
     assert ((shear["largest_piece_min"] <= shear["largest_piece_median"])
             & (shear["largest_piece_median"] <= shear["largest_piece_max"])

@@ -550,7 +550,8 @@ THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "n_speeds": "1",
 SHEAR_UNITS = {"N": "1", "M": "1", "control": "1", "rate_log10": "1",
                "gamma_dot": "sqrt(k_n/m)", "sample": "1", "L": "d", "phi_M": "1",
                "P_setup": "k_n", "P_settled": "k_n", "kinetic_settled": "k_n d^2",
-               "settle_time": "sqrt(m/k_n)", "P_target": "k_n", "n_unbonded": "1",
+               "settle_time": "sqrt(m/k_n)", "P_target": "k_n", "P_target_err": "k_n",
+               "n_unbonded": "1",
                "k_bonded_start": "1", "k_bonded_end": "1", "L_y_end": "d", "phi_M_end": "1",
                "mu": "1", "mu_err": "1", "inertial": "1",
                "bonds_initial": "1", "n_bond_start": "1", "n_bond_end": "1",
@@ -573,7 +574,9 @@ def shear_row(ds: xr.Dataset):
     is read from the last snapshot (at strain
     ``pieces_strain``): the mass fraction of its largest piece (``largest_piece_*``: the
     least, the median and the most over the particles) and the number of particles whose
-    largest piece keeps at least ``WHOLE_FRACTION`` of their mass (``whole_particles``)."""
+    largest piece keeps at least ``WHOLE_FRACTION`` of their mass (``whole_particles``).
+    ``P_target_err`` is the error of a target matched to volume-controlled runs
+    (``crush.shear.matched_pressure``), NaN for a set target or volume control."""
     late = ds.strain.values >= 0.5 * float(ds.strain[-1])
     largest = largest_piece_by_body(ds.fragment.values[-1].astype(np.int64),
                                     disc_mass(ds.diameter.values), ds.body.values)
@@ -589,6 +592,7 @@ def shear_row(ds: xr.Dataset):
             "L": float(ds.L), "phi_M": float(ds.phi_M), "P_setup": float(ds.P_setup),
             "P_settled": float(ds.P_settled), "kinetic_settled": float(ds.kinetic_settled),
             "settle_time": float(ds.settle_time), "P_target": float(ds.P_target),
+            "P_target_err": float(ds.P_target_err) if "P_target_err" in ds else np.nan,
             "n_unbonded": int(ds.n_unbonded), "k_bonded_start": float(ds.k_bonded[0]),
             "k_bonded_end": float(ds.k_bonded[-1]), "L_y_end": L_y,
             "phi_M_end": float(ds.phi_M) * float(ds.L) / L_y,
@@ -618,6 +622,22 @@ def shear_table(paths):
                              ascending=[True, False, False, True]).reset_index(drop=True)
 
 
+def runs_by_rate(datasets):
+    """Shear runs grouped by rate: ``{log10 rate: [datasets]}`` in the order given."""
+    out = {}
+    for ds in datasets:
+        out.setdefault(float(ds.attrs["rate_log10"]), []).append(ds)
+    return out
+
+
+def runs_by_size(datasets):
+    """Shear runs grouped by N, then by rate: ``{N: {log10 rate: [datasets]}}``."""
+    sizes = {}
+    for ds in datasets:
+        sizes.setdefault(int(ds.N), []).append(ds)
+    return {n: runs_by_rate(runs) for n, runs in sorted(sizes.items())}
+
+
 def running_mean(x, width):
     """Centred running mean over ``width`` samples (odd; shrinking at the ends) of the
     finite samples in each window (NaN where a window holds none): a sample without a
@@ -639,8 +659,9 @@ def shear_means(runs, smooth_strain=0.0):
     P_yx)/2 (running mean over ``smooth_strain`` of strain, after the sample mean), the
     friction ratio mu and the inertial number I (both smoothed alike), the number mean
     fragment size over all fragments and over those of bonded discs, and the mass-weighted
-    one, with ``n_samples``. The runs share their sampling grid; a longer
-    run is cut to the shortest."""
+    one, with ``n_samples``; ``shear_stress_err`` and ``mu_err``, the standard errors of
+    the smoothed means over the samples (their scatter at each strain; NaN for one
+    sample). The runs share their sampling grid; a longer run is cut to the shortest."""
     n = min(ds.sizes["t"] for ds in runs)
     strain = runs[0].strain.values[:n]
     for ds in runs[1:]:
@@ -658,8 +679,21 @@ def shear_means(runs, smooth_strain=0.0):
 
     step = float(strain[1] - strain[0]) if n > 1 else 1.0
     width = round(smooth_strain / step) | 1
+
+    def error(name):
+        """Standard error over the samples of the smoothed series (NaN below two)."""
+        values = np.array([running_mean(ds[name].values[:n], width) for ds in runs])
+        ok = np.isfinite(values)
+        count = ok.sum(axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            m = np.where(ok, values, 0.0).sum(axis=0) / count
+            var = np.where(ok, (values - m) ** 2, 0.0).sum(axis=0) / (count - 1)
+            return np.where(count >= 2, np.sqrt(var / count), np.nan)
+
     tau = mean("shear_stress")
     return pd.DataFrame({"strain": strain, "shear_stress": running_mean(tau, width),
+                         "shear_stress_err": error("shear_stress"),
+                         "mu_err": error("mu"),
                          "shear_stress_raw": tau, "mu": running_mean(mean("mu"), width),
                          "inertial": running_mean(mean("inertial"), width),
                          "k_mean": mean("k_mean"), "k_bonded": mean("k_bonded"),

@@ -26,6 +26,8 @@ being taken; otherwise at ``t_max``
 (``t_max``). The window and the tolerance are chosen in docs/model.md.
 """
 
+import time
+
 import numpy as np
 
 from .datasets import collision_dataset
@@ -91,13 +93,18 @@ def assemble(pa: Packing, bonds_a, pb: Packing, bonds_b, V, b, gap=2.0):
 
 def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTION_DT, t_max=None,
                   sample_dt=1.0, snapshot_times=(), quiet=None, settle_tol=SETTLE_TOLERANCE,
-                  gap=2.0, progress=None):
+                  gap=2.0, progress=None, restart=None, checkpoint=None,
+                  checkpoint_every_s=600.0):
     """Collide A and B; return an ``xr.Dataset`` with the time series and scalars.
 
     ``t_max`` [sqrt(m/k_n)] (default 3 D/V), ``sample_dt`` [sqrt(m/k_n)] cadence of the time
     series, ``snapshot_times`` [sqrt(m/k_n)], ``quiet`` [sqrt(m/k_n)] the end window
     (default 0.1 D/V, at least 60), ``settle_tol`` [V] the tolerance on the relative normal
     velocity of a settled contact, ``progress``: a ``crush.progress.Progress`` or None.
+    ``checkpoint``: called with the run's state (a dict of plain arrays and lists) at a
+    sample every ``checkpoint_every_s`` seconds of wall time; ``restart``: such a state,
+    from which the run goes on and ends bitwise as if it had not stopped (the other
+    arguments must be the run's own: ``crush.io.run_checkpointed`` keys them).
     """
     discs, bonds = assemble(pa, bonds_a, pb, bonds_b, V, b, gap)
     big_d = 0.5 * (pa.D + pb.D)
@@ -109,20 +116,29 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
     snapshot_times = np.sort(np.asarray(snapshot_times, dtype=float))
     if np.any(snapshot_times > t_max) or np.any(snapshot_times < 0):
         raise ValueError(f"snapshot times must lie in [0, t_max = {t_max:.6g}]")
-    sim = Simulation(discs, law, dt, bonds=bonds, overlap_limit=overlap_limit(V))
-    n_disc = discs.n
-    bonds0 = np.bincount(bonds[0], minlength=n_disc) + np.bincount(bonds[1], minlength=n_disc)
-    e0 = discs.kinetic_energy() + sum(
-        v for k, v in elastic_state(sim).items() if k.endswith("energy"))
     every = max(1, int(round(sample_dt / dt)))
-    snap_steps = [int(round(t / dt)) for t in snapshot_times]
     max_steps = int(np.ceil(t_max / dt))
     window = int(np.ceil(quiet / (every * dt))) + 2  # samples that cover the end window
-
-    series = {k: [] for k in ("time", "n_bond", "contacts", "touching", "com_x", "com_v",
-                              "largest_x", "largest_v", "v_n", "kinetic", "bond_e",
-                              "contact_e", "ledger")}
-    snaps = []
+    if restart is None:
+        sim = Simulation(discs, law, dt, bonds=bonds, overlap_limit=overlap_limit(V))
+        bonds0 = (np.bincount(bonds[0], minlength=discs.n)
+                  + np.bincount(bonds[1], minlength=discs.n))
+        e0 = discs.kinetic_energy() + sum(
+            v for k, v in elastic_state(sim).items() if k.endswith("energy"))
+        series = {k: [] for k in ("time", "n_bond", "contacts", "touching", "com_x", "com_v",
+                                  "largest_x", "largest_v", "v_n", "kinetic", "bond_e",
+                                  "contact_e", "ledger")}
+        snaps, snap_steps = [], [int(round(t / dt)) for t in snapshot_times]
+        touched, since = False, 0
+    else:
+        discs = restart["discs"].copy()
+        sim = Simulation(discs, law, dt, bonds=restart["bonds"],
+                         overlap_limit=overlap_limit(V), restart=restart["sim"])
+        bonds0, e0 = restart["bonds0"].copy(), float(restart["e0"])
+        series = {k: list(v) for k, v in restart["series"].items()}
+        snaps, snap_steps = list(restart["snaps"]), list(restart["snap_steps"])
+        touched, since = bool(restart["touched"]), int(restart["since"])
+    n_disc = discs.n
     groups = {"n_broken": -1, "group": None}
 
     def largest_groups(n_broken):
@@ -159,8 +175,10 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         now = np.bincount(bi, minlength=n_disc) + np.bincount(bj, minlength=n_disc)
         snaps.append((sim.t, discs.x.copy(), discs.y.copy(), labels, bonds0 - now))
 
-    st = sample()
-    touched, end_reason = False, T_MAX
+    if restart is None:
+        sample()
+    end_reason = T_MAX
+    last_ck = time.perf_counter()
     while sim.steps < max_steps:
         while snap_steps and snap_steps[0] <= sim.steps:
             snap_steps.pop(0)
@@ -186,11 +204,19 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
             if reason:
                 end_reason = reason
                 break
+        if (checkpoint is not None and sim.steps < max_steps
+                and time.perf_counter() - last_ck >= checkpoint_every_s):
+            checkpoint({"sim": sim.checkpoint(), "discs": sim.discs.copy(),
+                        "bonds": sim.pairs.bonds(), "bonds0": bonds0.copy(), "e0": e0,
+                        "series": {k: list(v) for k, v in series.items()},
+                        "snaps": list(snaps), "snap_steps": list(snap_steps),
+                        "touched": touched, "since": since})
+            last_ck = time.perf_counter()
     while snap_steps and snap_steps[0] <= sim.steps:
         snap_steps.pop(0)
         snapshot()
     if progress is not None:
-        progress.done(sim.t, st["n_bond"])
+        progress.done(sim.t, series["n_bond"][-1])
     return collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, end_reason,
                              touched, quiet, settle_tol)
 

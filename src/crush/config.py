@@ -12,6 +12,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from .observables import BLOCKS
 from .params import ContactLaw, check_time_step
 
 #: the schema: every key's type, range, default and meaning
@@ -77,6 +78,9 @@ def coerce_numbers(node, schema):
     the schema asks for an integer (``samples: 2.0``) becomes that integer; any other float
     there stays, for the schema to refuse.
     """
+    for alternative in schema.get("anyOf", ()):  # one N or a list of them
+        if (alternative.get("type") == "array") == isinstance(node, list):
+            return coerce_numbers(node, alternative)
     kind = schema.get("type")
     if kind == "object" and isinstance(node, dict):
         props = schema.get("properties", {})
@@ -191,9 +195,10 @@ def check(config, schema_path=SCHEMA):
             f"config key 'fig2.V': {missing} not in collision.V = {coll['V']} "
             "(Fig. 2 plots runs of the collision grid)"
         )
-    if label(fig2["b"]) not in grid_b:
+    off = [b for b in fig2_impacts(fig2) if label(b) not in grid_b]
+    if off:
         errors.append(
-            f"config key 'fig2.b' = {fig2['b']:g} is not one of collision.b = {coll['b']}"
+            f"config key 'fig2.b' = {fig2['b']}: {off} not in collision.b = {coll['b']}"
         )
     tn = config["threshold_n"]
     if tn["N"] and label(tn["b"]) not in grid_b:
@@ -228,6 +233,73 @@ def time_step_errors(key, dt, law):
     return []
 
 
+def shear_samples(shear, N, control):
+    """Samples per rate of the shear runs of ``N`` discs per particle under ``control``:
+    the shear.samples_by entry of that pair, else shear.samples."""
+    for entry in shear["samples_by"]:
+        if entry["N"] == int(N) and entry["control"] == control:
+            return entry["samples"]
+    return shear["samples"]
+
+
+def shear_setup_samples(shear, N):
+    """Setups of ``N`` discs per particle the shear runs use: the most samples of any
+    control at that N."""
+    return max(shear_samples(shear, N, c) for c in shear["controls"])
+
+
+def fig2_impacts(fig2):
+    """The impact parameters of Fig. 2 as a list (fig2.b is one b or several) [D]."""
+    b = fig2["b"]
+    return list(b) if isinstance(b, list) else [b]
+
+
+def sizes_of(section):
+    """The N of a figure's section as a list (fig6.N is one N or several)."""
+    n = section["N"]
+    return list(n) if isinstance(n, list) else [n]
+
+
+def samples_by_errors(sh):
+    """The checks of shear.samples_by and shear.pressure_target."""
+    errors, seen = [], set()
+    for entry in sh["samples_by"]:
+        pair = (entry["N"], entry["control"])
+        if entry["N"] not in sh["N"]:
+            errors.append(f"config key 'shear.samples_by': N = {entry['N']} is not one of "
+                          f"shear.N = {sh['N']}")
+        if entry["control"] not in sh["controls"]:
+            errors.append(f"config key 'shear.samples_by': control {entry['control']!r} is "
+                          f"not one of shear.controls = {sh['controls']}")
+        if pair in seen:
+            errors.append(f"config key 'shear.samples_by': N = {entry['N']}, control "
+                          f"{entry['control']!r} given twice")
+        seen.add(pair)
+    lo, hi = sh["pressure_window"]
+    if not lo < hi:
+        errors.append(f"config key 'shear.pressure_window' = {sh['pressure_window']}: the "
+                      "window must run from a smaller to a larger strain")
+    if sh["pressure_target"] == "volume_runs" and "pressure" in sh["controls"]:
+        if hi - lo < BLOCKS * sh["sample_strain"]:
+            errors.append(f"config key 'shear.pressure_window' = {sh['pressure_window']}: "
+                          f"shorter than {BLOCKS} samples of the time series (shear."
+                          f"sample_strain = {sh['sample_strain']:g}), too few for the "
+                          "block mean's error")
+        if "volume" not in sh["controls"]:
+            errors.append("config key 'shear.pressure_target' = 'volume_runs' needs volume "
+                          f"in shear.controls = {sh['controls']}")
+        if hi > sh["strain_end"]:
+            errors.append(f"config key 'shear.pressure_window' = {sh['pressure_window']}: "
+                          f"ends past shear.strain_end = {sh['strain_end']:g} (the volume-"
+                          "controlled runs must cover it)")
+        for n in sh["N"]:
+            if (shear_samples(sh, n, "pressure") > 0 and "volume" in sh["controls"]
+                    and shear_samples(sh, n, "volume") == 0):
+                errors.append(f"config key 'shear.pressure_target' = 'volume_runs': N = {n} "
+                              "has pressure-controlled runs but no volume-controlled ones")
+    return errors
+
+
 def shear_config_errors(config, law):
     """The checks of the shear, fig5 and fig6 sections that the schema cannot express."""
     sh, fig5, fig6 = config["shear"], config["fig5"], config["fig6"]
@@ -249,14 +321,22 @@ def shear_config_errors(config, law):
             f"config key 'shear.sample_strain' = {sh['sample_strain']:g} exceeds "
             f"shear.strain_end = {sh['strain_end']:g}"
         )
+    errors += samples_by_errors(sh)
     for name, fig in (("fig5", fig5), ("fig6", fig6)):
-        if fig["N"] not in sh["N"]:
-            errors.append(f"config key '{name}.N' = {fig['N']} is not one of shear.N = {sh['N']}")
-    if fig5["sample"] >= sh["samples"]:
+        off = [n for n in sizes_of(fig) if n not in sh["N"]]
+        if off:
+            errors.append(f"config key '{name}.N' = {fig['N']}: {off} not in shear.N = "
+                          f"{sh['N']}")
+    n5 = shear_samples(sh, fig5["N"], fig5["control"])
+    if fig5["sample"] >= n5:
         errors.append(
-            f"config key 'fig5.sample' = {fig5['sample']}: shear samples run from 0 to "
-            f"shear.samples - 1 = {sh['samples'] - 1}"
+            f"config key 'fig5.sample' = {fig5['sample']}: the shear runs of N = {fig5['N']} "
+            f"under {fig5['control']} control have samples 0 to {n5 - 1}"
         )
+    for n in sizes_of(fig6):
+        if "volume" in sh["controls"] and shear_samples(sh, n, "volume") == 0:
+            errors.append(f"config key 'fig6.N': N = {n} has no volume-controlled shear runs "
+                          "(shear.samples_by)")
     missing = [g for g in fig5["strains"] if g not in sh["snapshot_strains"]]
     if missing:
         errors.append(
@@ -288,14 +368,15 @@ def job_estimate(config):
     n_variants = len(sens["variants"])
     packings = (2 * samples + len(tn["N"]) * 2 * tn["samples"] + 2 * conv["samples"]
                 + 2 * sens["samples"] * n_variants)
-    grains = (len(sh["N"]) * sh["M"] * sh["samples"]
-              + sh["M"] * sens["shear_samples"] * n_variants)
+    setups = sum(shear_setup_samples(sh, n) for n in sh["N"])
+    runs = sum(shear_samples(sh, n, c) for n in sh["N"] for c in sh["controls"])
+    grains = sh["M"] * setups + sh["M"] * sens["shear_samples"] * n_variants
     collisions = (len(coll["V"]) * len(coll["b"]) * samples
                   * (2 if config["criterion_ablation"] else 1)
                   + len(tn["N"]) * len(coll["V"]) * tn["samples"]
                   + len(conv["dt"]) * len(conv["V"]) * conv["samples"]
                   + n_variants * len(sens["V"]) * sens["samples"])
-    shear = (len(sh["N"]) * sh["samples"] * (1 + len(sh["controls"]) * len(sh["rates_log10"]))
+    shear = (setups + runs * len(sh["rates_log10"])
              + n_variants * sens["shear_samples"] * (1 + len(sens["rates_log10"])))
     return 3 * packings + grains + collisions + shear
 

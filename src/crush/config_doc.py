@@ -18,14 +18,21 @@ _BOUNDS = (("minimum", ">= {}"), ("exclusiveMinimum", "> {}"), ("maximum", "<= {
 
 def _kind(node):
     """Type of a schema node in words, with its item type for arrays."""
+    if "anyOf" in node:
+        return " or ".join(_kind(alternative) for alternative in node["anyOf"])
+    if "enum" in node and "type" not in node:
+        return "string"
     kind = node.get("type", "")
     if kind == "array" and "items" in node:
-        return f"list of {node['items'].get('type', '')}"
+        return f"list of {_kind(node['items'])}"
     return kind
 
 
 def _limits(node):
-    """The node's bounds in words (its own and its items')."""
+    """The node's bounds in words (its own and its items', or its alternatives')."""
+    if "anyOf" in node:
+        return " or ".join(f"({text})" if text else "any"
+                           for text in map(_limits, node["anyOf"]))
     parts = [fmt.format(node[key]) for key, fmt in _BOUNDS if key in node]
     items = node.get("items", {})
     parts += [fmt.format(items[key]) for key, fmt in _BOUNDS if key in items]

@@ -498,44 +498,69 @@ def fig5(ds, strains):
     return fig
 
 
-def fig6(runs_by_rate, smooth_strain):
+#: line styles of Fig. 6's sizes N, in increasing N
+SIZE_STYLES = ("-", "--", ":", "-.")
+
+
+def fig6(runs_by_size, smooth_strain):
     """Shear stress tau = -(P_xy + P_yx)/2 (P compression positive, so tau > 0 is the
     stress the material resists shear with) against the mean fragment size of the bonded
-    discs, mean over samples, one curve per rate, arrows along time; beside it the
-    friction ratio mu = tau / P and the inertial number I against strain.
-    ``runs_by_rate``: {log10 rate: [datasets]}, one control."""
+    discs, mean over samples, one curve per rate (colour) and N (line style), arrows
+    along time, a band of one standard error over the samples where there are two or
+    more; beside it the friction ratio mu = tau / P (with its band) and the inertial
+    number I against strain. ``runs_by_size``: {N: {log10 rate: [datasets]}}, one
+    control (``crush.analysis.runs_by_size``)."""
     fig, (ax, ax_mu, ax_i) = plt.subplots(1, 3, figsize=(14.0, 4.6),
                                           gridspec_kw={"width_ratios": [1.4, 1, 1]})
-    controls = {str(ds.control.values) for runs in runs_by_rate.values() for ds in runs}
-    n_unbonded = sorted({int(ds.n_unbonded) for runs in runs_by_rate.values() for ds in runs})
-    for n, (lg, runs) in enumerate(sorted(runs_by_rate.items(), reverse=True)):
-        m = shear_means(runs, smooth_strain)
-        colour = f"C{n}"
-        ax.plot(m.k_bonded, m.shear_stress, color=colour, lw=1.2,
-                label=f"gamma_dot* = 10^{lg:g} ({int(m.n_samples[0])} "
-                      f"sample{'s' if int(m.n_samples[0]) != 1 else ''}, to strain "
-                      f"{m.strain.iloc[-1]:.3g})")
-        ax.plot(m.k_bonded.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
-        for f in (0.2, 0.45, 0.7, 0.95):
-            i = int(f * (len(m) - 1))
-            j = min(i + max(1, len(m) // 50), len(m) - 1)
-            if j > i:
-                ax.annotate("", xy=(m.k_bonded.iloc[j], m.shear_stress.iloc[j]),
-                            xytext=(m.k_bonded.iloc[i], m.shear_stress.iloc[i]),
-                            arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2,
-                                           "mutation_scale": 16})
-        ax_mu.plot(m.strain, m.mu, color=colour, lw=1.0, label=f"10^{lg:g}")
-        ax_i.plot(m.strain, m.inertial, color=colour, lw=1.0, label=f"10^{lg:g}")
+    every = [ds for by_rate in runs_by_size.values() for runs in by_rate.values()
+             for ds in runs]
+    controls = {str(ds.control.values) for ds in every}
+    n_unbonded = sorted({int(ds.n_unbonded) for ds in every})
+    rates = sorted({lg for by_rate in runs_by_size.values() for lg in by_rate}, reverse=True)
+    if len(runs_by_size) > len(SIZE_STYLES):
+        raise ValueError(f"fig6: at most {len(SIZE_STYLES)} sizes N, got {sorted(runs_by_size)}")
+    for style, (N, by_rate) in zip(SIZE_STYLES, sorted(runs_by_size.items())):
+        for lg, runs in sorted(by_rate.items(), reverse=True):
+            m = shear_means(runs, smooth_strain)
+            colour = f"C{rates.index(lg)}"
+            n_s = int(m.n_samples[0])
+            size = f"N = {N}, " if len(runs_by_size) > 1 else ""
+            ax.plot(m.k_bonded, m.shear_stress, color=colour, ls=style, lw=1.2,
+                    label=f"{size}gamma_dot* = 10^{lg:g} ({n_s} sample"
+                          f"{'s' if n_s != 1 else ''}, to strain {m.strain.iloc[-1]:.3g})")
+            if n_s > 1:
+                ax.fill_between(m.k_bonded, m.shear_stress - m.shear_stress_err,
+                                m.shear_stress + m.shear_stress_err, color=colour,
+                                alpha=0.2, lw=0)
+                ax_mu.fill_between(m.strain, m.mu - m.mu_err, m.mu + m.mu_err,
+                                   color=colour, alpha=0.2, lw=0)
+            ax.plot(m.k_bonded.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
+            for f in (0.2, 0.45, 0.7, 0.95):
+                i = int(f * (len(m) - 1))
+                j = min(i + max(1, len(m) // 50), len(m) - 1)
+                if j > i:
+                    ax.annotate("", xy=(m.k_bonded.iloc[j], m.shear_stress.iloc[j]),
+                                xytext=(m.k_bonded.iloc[i], m.shear_stress.iloc[i]),
+                                arrowprops={"arrowstyle": "-|>", "color": colour,
+                                            "lw": 1.2, "mutation_scale": 16})
+            first = style == SIZE_STYLES[0]  # the rates' legend once, from the first N
+            ax_mu.plot(m.strain, m.mu, color=colour, ls=style, lw=1.0,
+                       label=f"10^{lg:g}" if first else None)
+            ax_i.plot(m.strain, m.inertial, color=colour, ls=style, lw=1.0)
     plain_log_axis(ax)
     ax.set_xlabel("mean fragment size of the bonded discs <k> [discs]")
     ax.set_ylabel("shear stress tau* = -(P_xy + P_yx)/2 [k_n]")
-    ax.set_title(f"{' / '.join(sorted(controls))} control; dots: strain 0, arrows: time\n"
+    ax.set_title(f"{' / '.join(sorted(controls))} control; dots: strain 0, arrows: time, "
+                 "bands: +-1 standard error over samples\n"
                  f"({', '.join(map(str, n_unbonded))} never-bonded discs left out of <k>)",
                  fontsize=9)
     ax.legend(fontsize=8)
     ax_mu.set_xlabel("strain gamma_dot t [1]")
     ax_mu.set_ylabel("friction ratio mu = tau / P [1]")
-    ax_mu.set_title("mu against strain", fontsize=9)
+    styles = {"-": "solid", "--": "dashed", ":": "dotted", "-.": "dash-dot"}
+    key = ", ".join(f"{styles[st]} N = {n}" for st, n in zip(SIZE_STYLES, sorted(runs_by_size)))
+    ax_mu.set_title("mu against strain" + (f" ({key})" if len(runs_by_size) > 1 else ""),
+                    fontsize=9)
     ax_mu.legend(fontsize=8, title="gamma_dot*", title_fontsize=8)
     ax_i.set_yscale("log")
     ax_i.set_xlabel("strain gamma_dot t [1]")

@@ -414,3 +414,44 @@ def read_checkpoint(path, key):
     if saved["key"] != key:
         return None, f"checkpoint {path} is from another run (inputs or parameters changed)"
     return saved["state"], f"resuming from {path} at t = {saved['state']['sim']['t']:.6g}"
+
+
+def checkpoint_path(output):
+    """Where the job writing ``output`` (``results/<path>.nc``) keeps its checkpoint:
+    ``results/checkpoints/<path>.ckpt``, beside no output (Snakemake removes a failed
+    job's outputs, not this)."""
+    rel = Path(output)
+    if rel.parts[:1] != ("results",):
+        raise ValueError(f"checkpoint_path: {output} is not under results/")
+    return str(Path("results", "checkpoints", *rel.parts[1:]).with_suffix(".ckpt"))
+
+
+def checkpoint_key(inputs, **params):
+    """What a checkpoint must match to be resumed: the SHA-256 of each input file (in
+    order), the run's parameters, and the code version (``git_commit``)."""
+    return {"inputs_sha256": [file_sha256(path) for path in inputs], **params,
+            "code": git_commit()}
+
+
+def run_checkpointed(run, path, key, every_s, log=print, **args):
+    """``run(**args)`` (``crush.shear.run_shear`` or ``crush.collision.run_collision``)
+    with its state saved to ``path`` every ``every_s`` seconds of wall time, resumed from
+    ``path`` if a checkpoint of the run ``key`` is there (a damaged one is set aside and
+    the run starts again). Returns ``(dataset, resumed)``; the caller removes the
+    checkpoint (``discard_checkpoint``) once the dataset is written."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    state, why = read_checkpoint(path, key)
+    log(why)
+
+    def save(st):
+        write_checkpoint(path, st, key)
+        log(f"checkpoint at t = {st['sim']['t']:.6g} -> {path}")
+
+    ds = run(**args, restart=state, checkpoint=save, checkpoint_every_s=every_s)
+    return ds, state is not None
+
+
+def discard_checkpoint(path):
+    """Remove the checkpoint at ``path``, if any (its run has written its output)."""
+    if os.path.exists(path):
+        os.remove(path)

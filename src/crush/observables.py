@@ -261,3 +261,18 @@ def block_mean(x, blocks=BLOCKS):
     parts = np.array_split(x, blocks)
     means = np.array([p.mean() for p in parts if p.size])
     return float(x.mean()), float(means.std(ddof=1) / np.sqrt(means.size))
+
+
+def window_mean(ds, name, lo, hi):
+    """Block mean and error of ``ds[name]`` over lo <= strain <= hi."""
+    s = ds.strain.values
+    return block_mean(ds[name].values[(s >= lo) & (s <= hi)])
+
+
+def sample_mean(pairs):
+    """Mean of (value, error) pairs over independent samples, with the error of the mean
+    of the per-sample means: their own errors combined, or their scatter if larger."""
+    v, e = np.array(pairs, dtype=np.float64).T
+    own = np.sqrt(np.sum(e**2)) / v.size
+    scatter = np.std(v, ddof=1) / np.sqrt(v.size) if v.size > 1 else 0.0
+    return float(v.mean()), float(max(own, scatter))

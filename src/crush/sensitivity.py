@@ -26,9 +26,9 @@ import copy
 import numpy as np
 import pandas as pd
 
-from .analysis import collision_table, threshold
+from .analysis import collision_table, runs_by_rate, threshold
 from .config import ConfigError, check
-from .observables import block_mean
+from .observables import sample_mean, window_mean
 
 #: the sections a variant may change (and its shear control), and the experiments each
 #: change reaches
@@ -86,52 +86,53 @@ def describe(overrides):
     return "; ".join(parts) or "-"
 
 
-def window_mean(ds, name, lo, hi):
-    """Block mean and error of ``ds[name]`` over lo <= strain <= hi."""
-    s = ds.strain.values
-    return block_mean(ds[name].values[(s >= lo) & (s <= hi)])
-
-
-def sample_mean(pairs):
-    """Mean of (value, error) pairs over independent samples, with the error of the mean
-    of the per-sample means: their own errors combined, or their scatter if larger."""
-    v, e = np.array(pairs, dtype=np.float64).T
-    own = np.sqrt(np.sum(e**2)) / v.size
-    scatter = np.std(v, ddof=1) / np.sqrt(v.size) if v.size > 1 else 0.0
-    return float(v.mean()), float(max(own, scatter))
-
-
 def ratio(a, b):
     """a/b of two (value, error) pairs, errors propagated to first order."""
     r = a[0] / b[0]
     return r, abs(r) * float(np.hypot(a[1] / a[0], b[1] / b[0]))
 
 
+#: shortest strain of runs with a flatness: their last third lies past the early window
+MIN_FLATNESS_STRAIN = 1.5 * EARLY_STRAIN[1]
+
+
+def stress_windows(runs_by_rate):
+    """The shear stress of one set of shear runs ``{log10 rate: [datasets]}`` in the
+    early window (``EARLY_STRAIN``) and over the last third of the strain that every run
+    reaches, per rate: ``(strain_end, {log10 rate: {tau_early, tau_late, flatness,
+    P_late, P_yy_late}})``, each a (value, error) pair over the samples
+    (``observables.sample_mean``); the flatness is tau_late / tau_early."""
+    strain_end = min(float(ds.strain[-1]) for runs in runs_by_rate.values() for ds in runs)
+    if strain_end < MIN_FLATNESS_STRAIN:
+        raise ValueError(f"the shear runs end at strain {strain_end:g}: the flatness needs "
+                         f"a last third beyond strain {EARLY_STRAIN[1]:g}")
+    late = (2.0 * strain_end / 3.0, strain_end)
+    out = {}
+    for lg, runs in sorted(runs_by_rate.items()):
+        def mean(name, window):
+            return sample_mean([window_mean(ds, name, *window) for ds in runs])
+
+        early, tau = mean("shear_stress", EARLY_STRAIN), mean("shear_stress", late)
+        out[lg] = {"tau_early": early, "tau_late": tau, "flatness": ratio(tau, early),
+                   "P_late": mean("P", late), "P_yy_late": mean("P_yy", late)}
+    return strain_end, out
+
+
 def shear_summary(runs_by_rate):
     """Flatness per rate, rate spread and the slowest rate's breakage (module docstring)
     of one variant's shear runs ``{log10 rate: [datasets]}``."""
-    rates = sorted(runs_by_rate)
-    strain_end = min(float(ds.strain[-1]) for runs in runs_by_rate.values() for ds in runs)
-    late = (2.0 * strain_end / 3.0, strain_end)
-    if strain_end < EARLY_STRAIN[1] * 1.5:
-        raise ValueError(f"the shear runs end at strain {strain_end:g}: the flatness needs "
-                         f"a last third beyond strain {EARLY_STRAIN[1]:g}")
+    strain_end, per = stress_windows(runs_by_rate)
     out = {"strain_end": strain_end}
-    taus = {}
-    for lg in rates:
-        runs = runs_by_rate[lg]
-        early = sample_mean([window_mean(ds, "shear_stress", *EARLY_STRAIN) for ds in runs])
-        tau = sample_mean([window_mean(ds, "shear_stress", *late) for ds in runs])
-        taus[lg] = tau
-        out[lg] = ratio(tau, early)
+    for lg, w in per.items():
+        out[lg] = w["flatness"]
+    rates = sorted(per)
     slow, fast = rates[0], rates[-1]
-    out["rate_spread"] = ratio(taus[fast], taus[slow])
-    out["tau_late_fast"], out["tau_late_slow"] = taus[fast][0], taus[slow][0]
-    P_slow = sample_mean([window_mean(ds, "P", *late) for ds in runs_by_rate[slow]])
-    out["mu_late_slow"] = taus[slow][0] / P_slow[0]  # of the means (a sample's P can be ~0)
+    out["rate_spread"] = ratio(per[fast]["tau_late"], per[slow]["tau_late"])
+    out["tau_late_fast"], out["tau_late_slow"] = per[fast]["tau_late"][0], per[slow]["tau_late"][0]
+    # mu of the means (a sample's P can be ~0)
+    out["mu_late_slow"] = per[slow]["tau_late"][0] / per[slow]["P_late"][0]
     for name, lg in (("fast", fast), ("slow", slow)):  # the controlled stress, held or not
-        out[f"P_yy_late_{name}"] = sample_mean(
-            [window_mean(ds, "P_yy", *late) for ds in runs_by_rate[lg]])[0]
+        out[f"P_yy_late_{name}"] = per[lg]["P_yy_late"][0]
     out["broken_fraction_slow"] = float(np.mean(
         [1.0 - float(ds.n_bond[-1]) / float(ds.n_bond[0]) for ds in runs_by_rate[slow]]))
     out["n_samples"] = min(len(runs) for runs in runs_by_rate.values())
@@ -139,6 +140,46 @@ def shear_summary(runs_by_rate):
     out["N"] = int(runs_by_rate[slow][0].N)
     out["fast"], out["slow"] = fast, slow
     return out
+
+
+#: units of the flatness table's columns
+FLATNESS_UNITS = {"N": "1", "control": "1", "rate_log10": "1", "n_samples": "1",
+                  "strain_end": "1", "tau_early": "k_n", "tau_early_err": "k_n",
+                  "tau_late": "k_n", "tau_late_err": "k_n", "flatness": "1",
+                  "flatness_err": "1", "tau_late_over_slowest": "1",
+                  "tau_late_over_slowest_err": "1", "P_late": "k_n", "P_late_err": "k_n",
+                  "mu_late": "1", "broken_fraction": "1"}
+
+
+def flatness_table(runs):
+    """Fig. 6's finding with its error, one row per (N, control, rate) of the shear runs
+    ``runs`` (datasets): the shear stress early (strain 0.2-1) and over the last third,
+    their ratio (the flatness: 1 for the paper's flat stress), the late stress over that
+    of the slowest rate at the same N and control (1: rate independent), P and mu = tau/P
+    of the late means, and the mean broken fraction at the end; errors over the samples
+    (``observables.sample_mean``: their scatter, or their own block errors if larger)."""
+    groups = {}
+    for ds in runs:
+        groups.setdefault((int(ds.N), str(ds.control.values)), []).append(ds)
+    rows = []
+    for (n, control), group in sorted(groups.items()):
+        by_rate = runs_by_rate(group)
+        strain_end, per = stress_windows(by_rate)
+        slowest = per[min(per)]["tau_late"]
+        for lg in sorted(per, reverse=True):
+            w = per[lg]
+            spread = ratio(w["tau_late"], slowest)
+            rows.append({
+                "N": n, "control": control, "rate_log10": lg, "n_samples": len(by_rate[lg]),
+                "strain_end": strain_end, "tau_early": w["tau_early"][0],
+                "tau_early_err": w["tau_early"][1], "tau_late": w["tau_late"][0],
+                "tau_late_err": w["tau_late"][1], "flatness": w["flatness"][0],
+                "flatness_err": w["flatness"][1], "tau_late_over_slowest": spread[0],
+                "tau_late_over_slowest_err": spread[1], "P_late": w["P_late"][0],
+                "P_late_err": w["P_late"][1], "mu_late": w["tau_late"][0] / w["P_late"][0],
+                "broken_fraction": float(np.mean(
+                    [1.0 - float(ds.n_bond[-1]) / float(ds.n_bond[0]) for ds in by_rate[lg]]))})
+    return pd.DataFrame(rows, columns=list(FLATNESS_UNITS))
 
 
 def variant_row(name, overrides, collision_paths, shear_runs, u):

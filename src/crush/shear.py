@@ -28,7 +28,6 @@ fragment sizes (number mean over all fragments and over those of bonded discs,
 mass-weighted); snapshots at given strains; the fragment size distribution at the end.
 """
 
-import os
 import time
 
 import numpy as np
@@ -36,10 +35,15 @@ import numpy as np
 from .barostat import Barostat, FragmentLabels, accelerate_profile, measured_pressure, rescale_box
 from .datasets import shear_dataset
 from .engine import Discs, Simulation
-from .io import file_sha256, git_commit, read_checkpoint, write_checkpoint
 from .kernels.fragments import label_fragments
 from .kernels.geometry import LX, LY, lees_edwards
-from .observables import fragment_stats, profile_kinetic_energy, stress_tensor
+from .observables import (
+    fragment_stats,
+    profile_kinetic_energy,
+    sample_mean,
+    stress_tensor,
+    window_mean,
+)
 from .packing import PackingError, fire_relax
 from .params import PRODUCTION_DT, ContactLaw
 
@@ -501,31 +505,31 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     return shear_dataset(sim, series, snaps, side, rate, n_unbonded, barostat, schedule)
 
 
-def checkpoint_key(setup_path, physics, run):
-    """What a checkpoint of a run must match to be resumed: the setup file's SHA-256, the
-    physics and run parameters, and the code version."""
-    return {"setup_sha256": file_sha256(setup_path), "physics": physics, "run": run,
-            "code": git_commit()}
-
-
-def run_checkpointed(path, key, every_s, log=print, **run):
-    """``run_shear(**run)`` with its state saved to ``path`` every ``every_s`` seconds of
-    wall time, resumed from ``path`` if a checkpoint of the run ``key`` is there. Returns
-    ``(dataset, resumed)``; the caller removes the checkpoint (``discard_checkpoint``)
-    once the dataset is written."""
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    state, why = read_checkpoint(path, key)
-    log(why)
-
-    def checkpoint(st):
-        write_checkpoint(path, st, key)
-        log(f"checkpoint at t = {st['sim']['t']:.6g} -> {path}")
-
-    ds = run_shear(**run, restart=state, checkpoint=checkpoint, checkpoint_every_s=every_s)
-    return ds, state is not None
-
-
-def discard_checkpoint(path):
-    """Remove the checkpoint at ``path``, if any (its run has written its output)."""
-    if os.path.exists(path):
-        os.remove(path)
+def matched_pressure(volume_runs, window):
+    """The normal stress P_yy [k_n] that a pressure-controlled run holds to be compared with
+    volume-controlled runs at the same N and rate: per run the block mean of its P_yy
+    over the strain ``window`` (lo, hi), then the mean over the runs (independent
+    samples). Returns ``(P_yy, error)``; the error is that of ``observables.sample_mean``.
+    Holding the stress the volume-controlled runs have once the start's transient is
+    over, the two controls differ in what the box may do, not in how hard the particles
+    are pressed."""
+    lo, hi = (float(x) for x in window)
+    if not 0.0 <= lo < hi:
+        raise ValueError(f"matched_pressure: window {window} is not 0 <= lo < hi")
+    if not volume_runs:
+        raise ValueError("matched_pressure: no volume-controlled runs to match")
+    pairs = []
+    for ds in volume_runs:
+        name = ds.encoding.get("source", "a run")
+        if str(ds.control.values) != "volume":
+            raise ValueError(f"matched_pressure: {name} is {ds.control.values}-controlled, "
+                             "not volume-controlled")
+        if float(ds.strain[-1]) < hi:
+            raise ValueError(f"matched_pressure: {name} ends at strain "
+                             f"{float(ds.strain[-1]):g}, before the window's end {hi:g}")
+        pairs.append(window_mean(ds, "P_yy", lo, hi))
+    P_yy, err = sample_mean(pairs)
+    if not P_yy > 0:
+        raise ValueError(f"matched_pressure: the volume-controlled runs have P_yy = {P_yy:g} "
+                         f"k_n over strain {lo:g}-{hi:g}; a pressure control needs P_yy > 0")
+    return P_yy, err

@@ -14,7 +14,7 @@ use rule collide as collide_other_reading with:
     params:
         physics=OTHER_READING,
         packing=PACKING,
-        collision={k: v for k, v in COLLISION.items() if k not in ("V", "b")},
+        collision=COLLISION_RUN_KEYS,
         run=run_params_no_snapshots,
 
 

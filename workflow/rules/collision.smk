@@ -20,7 +20,7 @@ rule collide:
     params:
         physics=PHYSICS,
         packing=PACKING,
-        collision={k: v for k, v in COLLISION.items() if k not in ("V", "b")},
+        collision=COLLISION_RUN_KEYS,
         run=run_params,
     script:
         "../scripts/collide.py"

@@ -7,9 +7,18 @@ import re
 
 from snakemake.exceptions import WorkflowError
 
-from crush.config import ConfigError, check, keys_used_by, label, rate_label
+from crush.config import (
+    ConfigError,
+    check,
+    fig2_impacts,
+    keys_used_by,
+    label,
+    rate_label,
+    shear_samples,
+    sizes_of,
+)
 from crush.packing import particle_diameter
-from crush.sensitivity import experiments, variant_config
+from crush.sensitivity import MIN_FLATNESS_STRAIN, experiments, variant_config
 
 try:
     check(config)
@@ -60,8 +69,14 @@ RATE_OF = {
     rate_label(x): x
     for x in SHEAR["rates_log10"] + [FIG5["rate_log10"]] + SENSITIVITY["rates_log10"]
 }
-SHEAR_SAMPLES = list(range(SHEAR["samples"]))
 SHEAR_RUN_KEYS = keys_used_by(config, "shear", "shear_run")
+PRESSURE_RUN_KEYS = keys_used_by(config, "shear", "pressure_run")
+# the flatness table needs runs whose last third lies past strain 1
+FLATNESS_IN_ALL = SHEAR["strain_end"] >= MIN_FLATNESS_STRAIN
+# the collision section as the runs' params: not the grid, not the checkpoint interval
+COLLISION_RUN_KEYS = {
+    k: v for k, v in COLLISION.items() if k not in ("V", "b", "checkpoint_minutes")
+}
 # the other reading of eq. 1 for the criterion ablation (rules/ablation.smk)
 OTHER_READING = {**PHYSICS, "spring_only": not PHYSICS["spring_only"]}
 
@@ -204,7 +219,7 @@ def convergence_runs():
 def convergence_collision(wildcards):
     """The collision section with the run's own time step and the study's longest run."""
     return {
-        **{k: v for k, v in COLLISION.items() if k not in ("V", "b")},
+        **COLLISION_RUN_KEYS,
         "dt": DT_OF[wildcards.dt],
         "t_max_D_over_V": CONVERGENCE["t_max_D_over_V"],
     }
@@ -235,8 +250,10 @@ def shear_setup_inputs(wildcards):
 
 def shear_run_params(wildcards):
     """What identifies one shear run: gamma_dot* [sqrt(k_n/m)] and its log10, the sample,
-    what the box holds (volume or pressure) and the run keys of the shear section."""
+    what the box holds (volume or pressure) and the run keys of the shear section (with
+    those of the pressure control for a pressure-controlled run)."""
     lg = RATE_OF[wildcards.rate]
+    pressure = PRESSURE_RUN_KEYS if wildcards.control == "pressure" else {}
     return {
         "gamma_dot": 10.0**lg,
         "rate_log10": lg,
@@ -244,7 +261,17 @@ def shear_run_params(wildcards):
         "N": int(wildcards.N),
         "control": wildcards.control,
         **SHEAR_RUN_KEYS,
+        **pressure,
     }
+
+
+def matched_volume_runs(wildcards):
+    """The volume-controlled runs whose P_yy a pressure-controlled run holds
+    (shear.pressure_target volume_runs): every sample at the same N and rate; none for a
+    volume-controlled run or a target of shear.pressure."""
+    if wildcards.control != "pressure" or SHEAR["pressure_target"] != "volume_runs":
+        return []
+    return shear_runs([wildcards.N], [RATE_OF[wildcards.rate]], ["volume"])
 
 
 def movie_shear_params(wildcards):
@@ -255,14 +282,20 @@ def movie_shear_params(wildcards):
 
 def shear_runs(sizes, rates, controls=None):
     """Shear run files for every (N, control, rate, sample) with N in ``sizes``, rates as
-    log10, controls those of the shear section unless given."""
-    return expand(
-        rules.shear_run.output.run,
-        N=sizes,
-        control=SHEAR["controls"] if controls is None else controls,
-        rate=[rate_label(x) for x in rates],
-        sample=SHEAR_SAMPLES,
-    )
+    log10, controls those of the shear section unless given, the samples of each N and
+    control (``crush.config.shear_samples``)."""
+    return [
+        path
+        for n in sizes
+        for control in (SHEAR["controls"] if controls is None else controls)
+        for path in expand(
+            rules.shear_run.output.run,
+            N=n,
+            control=control,
+            rate=[rate_label(x) for x in rates],
+            sample=range(shear_samples(SHEAR, n, control)),
+        )
+    ]
 
 
 def fig5_run(pattern=None):
@@ -304,16 +337,25 @@ def sens_shear_setup_inputs(wildcards):
 
 def sens_shear_params(wildcards):
     """``shear_run_params`` of a sensitivity run: the variant's shear keys and control,
-    to sensitivity.strain_end."""
+    to sensitivity.strain_end; under pressure control at the variant's shear.pressure
+    (the study's runs have no volume-controlled partners to match)."""
     lg = RATE_OF[wildcards.rate]
     end = SENSITIVITY["strain_end"]
+    cfg, control = VARIANT[wildcards.variant], VARIANT_CONTROL[wildcards.variant]
+    pressure = {}
+    if control == "pressure":
+        pressure = {
+            **keys_used_by(cfg, "shear", "pressure_run"),
+            "pressure_target": "setup",
+        }
     return {
         "gamma_dot": 10.0**lg,
         "rate_log10": lg,
         "sample": int(wildcards.sample),
         "N": int(wildcards.N),
-        "control": VARIANT_CONTROL[wildcards.variant],
-        **keys_used_by(VARIANT[wildcards.variant], "shear", "shear_run"),
+        "control": control,
+        **keys_used_by(cfg, "shear", "shear_run"),
+        **pressure,
         "strain_end": end,
         "snapshot_strains": [0.0, end],
     }

@@ -13,7 +13,7 @@ use rule collide as movie_collision_run with:
     params:
         physics=PHYSICS,
         packing=PACKING,
-        collision={k: v for k, v in COLLISION.items() if k not in ("V", "b")},
+        collision=COLLISION_RUN_KEYS,
         run=movie_collision_params,
 
 

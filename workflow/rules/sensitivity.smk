@@ -35,7 +35,7 @@ use rule collide as sens_collide with:
         collision=lambda w: {
             k: v
             for k, v in VARIANT[w.variant]["collision"].items()
-            if k not in ("V", "b")
+            if k not in ("V", "b", "checkpoint_minutes")
         },
         run=run_params_no_snapshots,
 
@@ -58,6 +58,7 @@ use rule shear_setup as sens_shear_setup with:
 use rule shear_run as sens_shear_run with:
     input:
         setup=rules.sens_shear_setup.output.setup,
+        volume_runs=[],
     output:
         run="results/sensitivity/{variant}/shear/runs/N{N}/rate{rate}_s{sample}.nc",
     log:

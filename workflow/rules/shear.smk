@@ -55,6 +55,7 @@ rule shear_setup:
 rule shear_run:
     input:
         setup=rules.shear_setup.output.setup,
+        volume_runs=matched_volume_runs,
     output:
         run="results/shear/runs/N{N}/{control}/rate{rate}_s{sample}.nc",
     log:
@@ -89,6 +90,29 @@ rule shear_table:
         units="results/tables/shear.units.csv",
     log:
         "results/logs/shear_table.log",
+    conda:
+        "../envs/crush.yaml"
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/table.py"
+
+
+# Fig. 6's finding with its error: the flatness and rate dependence of the shear stress per
+# (N, control, rate), over the samples (runs to at least MIN_FLATNESS_STRAIN)
+rule shear_flatness:
+    input:
+        runs=shear_runs(SHEAR["N"], SHEAR["rates_log10"]),
+    output:
+        table=report(
+            "results/tables/shear_flatness.csv",
+            caption="../report/shear_flatness.rst",
+            category="Tables",
+        ),
+        units="results/tables/shear_flatness.units.csv",
+    log:
+        "results/logs/shear_flatness.log",
     conda:
         "../envs/crush.yaml"
     resources:

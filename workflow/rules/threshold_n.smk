@@ -27,7 +27,7 @@ use rule collide as collide_n with:
     params:
         physics=PHYSICS,
         packing=grain_packing,
-        collision={k: v for k, v in COLLISION.items() if k not in ("V", "b")},
+        collision=COLLISION_RUN_KEYS,
         run=run_params_no_snapshots,
 
 

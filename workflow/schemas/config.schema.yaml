@@ -267,6 +267,14 @@ properties:
         minimum: 0
         default: 2.0
         description: initial gap between the particles' rims along x [d]
+      checkpoint_minutes:
+        type: number
+        exclusiveMinimum: 0
+        default: 10.0
+        description: >
+          wall time between checkpoints of a collision run [min] (run control, not a
+          param of the runs: changing it reruns nothing); an interrupted run resumes from
+          its last checkpoint and ends bitwise as if it had not stopped
   fig1:
     description: >
       Fig. 1, snapshots of one collision run at t = 0 and t = t_snapshot_d_over_V d/V; that
@@ -346,11 +354,19 @@ properties:
         default: [0.004, 0.008, 0.012, 0.02, 0.032]
         description: speeds to plot [d sqrt(k_n/m)], each one of collision.V
       b:
-        type: number
-        minimum: 0
-        exclusiveMaximum: 1
+        anyOf:
+          - type: number
+            minimum: 0
+            exclusiveMaximum: 1
+          - type: array
+            minItems: 1
+            uniqueItems: true
+            items:
+              type: number
+              minimum: 0
+              exclusiveMaximum: 1
         default: 0.0
-        description: impact parameter [D], one of collision.b
+        description: impact parameter [D], one of collision.b or a list of them (one panel per b)
   shear:
     description: >
       Many crushable particles under simple shear with Lees-Edwards boundaries (paper
@@ -386,8 +402,10 @@ properties:
         minimum: 1
         default: 2
         description: >
-          independent samples per (N, rate); sample s is built from the particles of
-          seeds seed_base + s M ... seed_base + s M + M - 1 and placed with seed s
+          independent samples per (N, control, rate) unless shear.samples_by says
+          otherwise; sample s is built from the particles of seeds seed_base + s M ...
+          seed_base + s M + M - 1 and placed with seed s (the volume-controlled and the
+          pressure-controlled run of a sample start from the same setup)
       seed_base:
         x-used-by: [grid]
         type: integer
@@ -423,8 +441,56 @@ properties:
           enum: [volume, pressure]
         default: [volume, pressure]
         description: >
-          what a run holds: the box of the setup (volume) or the normal stress P_yy at
-          shear.pressure, the box height following it (pressure); one run per control
+          what a run holds: the box of the setup (volume) or the normal stress P_yy
+          (pressure; at shear.pressure or as shear.pressure_target says), the box height
+          following it; one run per control
+      samples_by:
+        x-used-by: [grid]
+        type: array
+        default: []
+        items:
+          type: object
+          additionalProperties: false
+          required: [N, control, samples]
+          properties:
+            N:
+              type: integer
+            control:
+              enum: [volume, pressure]
+            samples:
+              type: integer
+              minimum: 0
+        description: >
+          samples per rate of one (N, control) where they differ from shear.samples, e.g.
+          `[{N: 500, control: volume, samples: 3}, {N: 1000, control: pressure, samples:
+          1}]` (0 leaves that N and control out); N one of shear.N, control one of
+          shear.controls, each pair at most once. A setup is made for every sample that
+          a run of its N uses
+      pressure_target:
+        x-used-by: [pressure_run]
+        enum: [setup, volume_runs]
+        default: setup
+        description: >
+          the normal stress P_yy a pressure-controlled run holds: shear.pressure, the
+          setup's (setup), or that of the volume-controlled runs at the same N and rate,
+          their mean over the strain window shear.pressure_window (volume_runs: every such
+          run is an input of the pressure-controlled one, which starts once they end; the
+          two controls then differ in what the box may do, not in how hard the particles
+          are pressed; needs volume in shear.controls and shear.strain_end at or past the
+          window's end)
+      pressure_window:
+        x-used-by: [pressure_run]
+        type: array
+        minItems: 2
+        maxItems: 2
+        items:
+          type: number
+          minimum: 0
+        default: [0.2, 1.0]
+        description: >
+          strain window [1] over which pressure_target volume_runs averages the
+          volume-controlled runs' P_yy: after the start's transient, before the stress has had
+          time to drift (the early window of the sensitivity study's flatness)
       barostat_time:
         x-used-by: [shear_setup, shear_run]
         type: number
@@ -677,9 +743,17 @@ properties:
     default: {}
     properties:
       N:
-        type: integer
+        anyOf:
+          - type: integer
+          - type: array
+            minItems: 1
+            uniqueItems: true
+            items:
+              type: integer
         default: 200
-        description: constituents per particle, one of shear.N
+        description: >
+          constituents per particle, one of shear.N or a list of them (one line style
+          per N)
       rates_log10:
         type: array
         minItems: 1

@@ -1,5 +1,9 @@
-"""Rule collide: one two-body collision (crush.collision.run_collision) of the bonded
-particles A (seed 2s) and B (seed 2s + 1) at speed V and impact parameter b."""
+"""Rule collide (and the rules that use it: collide_n, collide_dt, sens_collide, ...): one
+two-body collision (crush.collision.run_collision) of the bonded particles A (seed 2s) and
+B (seed 2s + 1) at speed V and impact parameter b, checkpointed every
+collision.checkpoint_minutes of wall time to results/checkpoints/ (the output's path
+there); a run started again after an interruption resumes there and ends bitwise as if
+it had not stopped. The checkpoint is removed once the output is written."""
 
 import sys
 
@@ -11,7 +15,14 @@ import numba  # noqa: E402
 
 from crush.collision import run_collision  # noqa: E402
 from crush.datasets import read_bonds, read_packing  # noqa: E402
-from crush.io import read_dataset, write_dataset  # noqa: E402
+from crush.io import (  # noqa: E402
+    checkpoint_key,
+    checkpoint_path,
+    discard_checkpoint,
+    read_dataset,
+    run_checkpointed,
+    write_dataset,
+)
 from crush.params import ContactLaw  # noqa: E402
 from crush.progress import Progress  # noqa: E402
 
@@ -34,16 +45,23 @@ print(f"collide: N = {pa.n}, V = {V:g}, b = {b:g} D, sample {s} (seeds {run['see
 
 progress = Progress(t_max, coll["dt"], label=f"V={V:g} b={b:g} s={s}", stream=sys.stderr,
                     every_s=30.0)
-ds = run_collision(pa, read_bonds(a), pb, read_bonds(b_ds), V, b, law=law, dt=coll["dt"],
-                   t_max=t_max, sample_dt=coll["sample_dt"], snapshot_times=snapshot_times,
-                   quiet=quiet, settle_tol=coll["settle_tolerance"], gap=coll["gap"],
-                   progress=progress)
+checkpoint = checkpoint_path(snakemake.output.run)
+minutes = snakemake.config["collision"]["checkpoint_minutes"]  # not a param: no effect on results
+ds, resumed = run_checkpointed(
+    run_collision, checkpoint,
+    checkpoint_key([snakemake.input.a, snakemake.input.b], physics=params.physics,
+                   packing=params.packing, collision=coll, run=run),
+    60.0 * minutes, pa=pa, bonds_a=read_bonds(a), pb=pb, bonds_b=read_bonds(b_ds), V=V, b=b,
+    law=law, dt=coll["dt"], t_max=t_max, sample_dt=coll["sample_dt"],
+    snapshot_times=snapshot_times, quiet=quiet, settle_tol=coll["settle_tolerance"],
+    gap=coll["gap"], progress=progress)
 ds.attrs.update(sample=s, seed_a=run["seed_a"], seed_b=run["seed_b"])
 config = {"physics": params.physics, "packing": params.packing,
           "collision": {**coll, "V": V, "b": b, "sample": s}}
 write_dataset(ds, snakemake.output.run, config, run["seed_a"],
               f"collide: V = {V:g}, b = {b:g} D, sample {s} (A: seed {run['seed_a']}, "
-              f"B: seed {run['seed_b']})",
+              f"B: seed {run['seed_b']})" + (" (resumed from a checkpoint)" if resumed else ""),
               parents=[snakemake.input.a, snakemake.input.b])
+discard_checkpoint(checkpoint)
 print(f"broken fraction {float(ds.broken_fraction):.4f}, e = {float(ds.e):.4g}, "
       f"e~ = {float(ds.e_tilde):.4g}, ended: {ds.end_reason.item()} at t = {float(ds.t[-1]):.6g}")

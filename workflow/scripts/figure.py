@@ -9,20 +9,17 @@ start(snakemake)
 import pandas as pd  # noqa: E402
 
 from crush import figures  # noqa: E402
-from crush.analysis import mass_exponents  # noqa: E402
+from crush.analysis import mass_exponents, runs_by_size  # noqa: E402
 from crush.io import read_dataset  # noqa: E402
 from crush.params import ContactLaw  # noqa: E402
 
 inp, params = snakemake.input, snakemake.params
 
 
-def runs_by_rate(paths):
-    """The shear runs grouped by their rate, as Fig. 6 takes them."""
-    out = {}
-    for path in paths:
-        ds = read_dataset(path)
-        out.setdefault(float(ds.attrs["rate_log10"]), []).append(ds)
-    return out
+def shear_runs():
+    """The input's shear runs grouped by N and rate, as Fig. 6 takes them."""
+    return runs_by_size(read_dataset(path) for path in inp.runs)
+
 
 
 #: rule -> how it draws its figure from the rule's inputs and params
@@ -35,8 +32,8 @@ DRAW = {
     "threshold": lambda: figures.threshold_figure(pd.read_csv(inp.table),
                                                   pd.read_csv(inp.thresholds)),
     "fig5": lambda: figures.fig5(read_dataset(inp.run), params.strains),
-    "fig6": lambda: figures.fig6(runs_by_rate(inp.runs), params.smooth_strain),
-    "fig6_pressure": lambda: figures.fig6(runs_by_rate(inp.runs), params.smooth_strain),
+    "fig6": lambda: figures.fig6(shear_runs(), params.smooth_strain),
+    "fig6_pressure": lambda: figures.fig6(shear_runs(), params.smooth_strain),
     "fig_fragments": lambda: figures.fig_fragments(
         pd.read_csv(inp.table), pd.read_csv(inp.thresholds),
         mass_exponents([read_dataset(path) for path in inp.runs], pd.read_csv(inp.thresholds))),

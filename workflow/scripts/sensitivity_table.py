@@ -7,20 +7,17 @@ from crush.script import start
 start(snakemake)
 
 from crush import sensitivity  # noqa: E402
+from crush.analysis import runs_by_rate  # noqa: E402
 from crush.io import read_dataset, write_table  # noqa: E402
 
 inp, params = snakemake.input, snakemake.params
 rows = []
 for k, (name, changes) in enumerate(params.variants.items()):
     collisions = list(inp.get(f"collision_{k}", []))
-    runs_by_rate = {}
-    for path in inp.get(f"shear_{k}", []):
-        ds = read_dataset(path)
-        runs_by_rate.setdefault(float(ds.attrs["rate_log10"]), []).append(ds)
-    print(f"{name}: {len(collisions)} collisions, {sum(map(len, runs_by_rate.values()))} "
+    by_rate = runs_by_rate(read_dataset(path) for path in inp.get(f"shear_{k}", []))
+    print(f"{name}: {len(collisions)} collisions, {sum(map(len, by_rate.values()))} "
           f"shear runs ({sensitivity.describe(changes)})")
-    rows.append(sensitivity.variant_row(name, changes, collisions, runs_by_rate,
-                                        params.u[name]))
+    rows.append(sensitivity.variant_row(name, changes, collisions, by_rate, params.u[name]))
 table = sensitivity.sensitivity_table(rows)
 write_table(table, snakemake.output.table, snakemake.output.units, sensitivity.UNITS, "-")
 print(table.to_string())

@@ -1,7 +1,9 @@
 """Rule shear_run: one Lees-Edwards shear run of a setup at gamma_dot (crush.shear.run_shear),
 checkpointed every shear.checkpoint_minutes of wall time to params.checkpoint; a run
 started again after an interruption resumes there and ends bitwise as if it had not
-stopped. The checkpoint is removed once the output is written."""
+stopped. The checkpoint is removed once the output is written. A pressure-controlled run
+with shear.pressure_target volume_runs holds the P_yy of its volume-controlled partners
+(input volume_runs; crush.shear.matched_pressure) instead of shear.pressure."""
 
 import sys
 
@@ -13,8 +15,15 @@ import numba  # noqa: E402
 
 from crush import shear  # noqa: E402
 from crush.barostat import Barostat  # noqa: E402
-from crush.datasets import read_shear_particle, read_shear_setup  # noqa: E402
-from crush.io import config_from_attrs, read_dataset, write_dataset  # noqa: E402
+from crush.datasets import read_shear_particle, read_shear_setup, variable  # noqa: E402
+from crush.io import (  # noqa: E402
+    checkpoint_key,
+    config_from_attrs,
+    discard_checkpoint,
+    read_dataset,
+    run_checkpointed,
+    write_dataset,
+)
 from crush.params import ContactLaw  # noqa: E402
 from crush.progress import Progress  # noqa: E402
 
@@ -35,6 +44,14 @@ print(f"shear_run: N = {run['N']}, {run['control']} control, gamma_dot = "
 
 law = ContactLaw(**params.physics)
 barostat = None
+matched = None  # (P_yy, error) [k_n] of the volume-controlled runs this run is matched to
+if run["control"] == "pressure" and run["pressure_target"] == "volume_runs":
+    runs = [read_dataset(path) for path in snakemake.input.volume_runs]
+    P_yy, P_err = matched = shear.matched_pressure(runs, run["pressure_window"])
+    run = {**run, "pressure": P_yy}  # the run's key and its recorded config say so
+    print(f"P_yy target: {P_yy:.6g} +- {P_err:.2g} k_n, the mean over the {len(runs)} "
+          "volume-controlled runs at this N and rate of their P_yy over strain "
+          f"{run['pressure_window'][0]:g}-{run['pressure_window'][1]:g}")
 if run["control"] == "pressure":
     # the box height changes no faster than the shear
     barostat = Barostat.for_run(run["pressure"], run["barostat_time"], rate,
@@ -45,8 +62,10 @@ if run["control"] == "pressure":
 minutes = snakemake.config["shear"]["checkpoint_minutes"]  # not a param: no effect on results
 progress = Progress(t_end, run["dt"], label=f"rate=1e{run['rate_log10']:g} s={sample}",
                     stream=sys.stderr, every_s=30.0)
-ds, resumed = shear.run_checkpointed(
-    params.checkpoint, shear.checkpoint_key(snakemake.input.setup, params.physics, run),
+ds, resumed = run_checkpointed(
+    shear.run_shear, params.checkpoint,
+    checkpoint_key([snakemake.input.setup, *snakemake.input.volume_runs],
+                   physics=params.physics, run=run),
     60.0 * minutes, discs=discs, bonds=bonds, side=side, rate=rate,
     strain_end=run["strain_end"], law=law, dt=run["dt"],
     sample_strain=run["sample_strain"], snapshot_strains=run["snapshot_strains"],
@@ -56,14 +75,18 @@ for k in ("phi_M", "P_settled", "kinetic_settled", "settle_time", "bonds_initial
           "bonds_after_setup", "D_particle", "rho_particle"):
     ds[k] = setup[k]
 ds["P_setup"] = setup["P_target"]
+if matched is not None:
+    ds["P_target_err"] = variable(
+        (), matched[1], "k_n", "error of P_target, the mean P_yy of the volume-controlled "
+        f"runs over strain {run['pressure_window'][0]:g}-{run['pressure_window'][1]:g}")
 ds.attrs.update(sample=sample, rate_log10=run["rate_log10"])
 config = {"physics": params.physics, "packing": {"N": run["N"]},
           "shear": {**config_from_attrs(setup.attrs)["shear"], **run}}  # setup's, then run's
 write_dataset(ds, snakemake.output.run, config, sample,
               f"shear_run: gamma_dot = 10^{run['rate_log10']:g}, sample {sample}, to strain "
               f"{run['strain_end']:g}" + (" (resumed from a checkpoint)" if resumed else ""),
-              parents=[snakemake.input.setup])
-shear.discard_checkpoint(params.checkpoint)
+              parents=[snakemake.input.setup, *snakemake.input.volume_runs])
+discard_checkpoint(params.checkpoint)
 print(f"N_bond {int(ds.n_bond[0])} -> {int(ds.n_bond[-1])}, <k> {float(ds.k_mean[0]):.4g} -> "
       f"{float(ds.k_mean[-1]):.4g}, mean shear stress {float(ds.shear_stress[1:].mean()):.4g} "
       f"k_n, L_y {float(ds.L_y[0]):.5g} -> {float(ds.L_y[-1]):.5g} d")
