@@ -93,7 +93,7 @@ def test_samples_per_size_and_control():
     assert [C.shear_samples(sh, n, c) for n in (200, 400) for c in ("volume", "pressure")] \
         == [3, 1, 1, 0]
     assert [C.shear_setup_samples(sh, n) for n in (200, 400)] == [3, 1]
-    assert C.sizes_of(cfg["fig6"]) == [200, 400] and C.sizes_of(cfg["fig5"]) == [200]
+    assert C.as_list(cfg["fig6"]["N"]) == [200, 400] and C.as_list(cfg["fig5"]["N"]) == [200]
 
 
 #: (override merged into config/config.yaml, the key the error must name)

@@ -195,7 +195,7 @@ def check(config, schema_path=SCHEMA):
             f"config key 'fig2.V': {missing} not in collision.V = {coll['V']} "
             "(Fig. 2 plots runs of the collision grid)"
         )
-    off = [b for b in fig2_impacts(fig2) if label(b) not in grid_b]
+    off = [b for b in as_list(fig2["b"]) if label(b) not in grid_b]
     if off:
         errors.append(
             f"config key 'fig2.b' = {fig2['b']}: {off} not in collision.b = {coll['b']}"
@@ -248,16 +248,9 @@ def shear_setup_samples(shear, N):
     return max(shear_samples(shear, N, c) for c in shear["controls"])
 
 
-def fig2_impacts(fig2):
-    """The impact parameters of Fig. 2 as a list (fig2.b is one b or several) [D]."""
-    b = fig2["b"]
-    return list(b) if isinstance(b, list) else [b]
-
-
-def sizes_of(section):
-    """The N of a figure's section as a list (fig6.N is one N or several)."""
-    n = section["N"]
-    return list(n) if isinstance(n, list) else [n]
+def as_list(value):
+    """A key that takes one value or a list of them (fig2.b, fig6.N), as a list."""
+    return list(value) if isinstance(value, list) else [value]
 
 
 def samples_by_errors(sh):
@@ -323,7 +316,7 @@ def shear_config_errors(config, law):
         )
     errors += samples_by_errors(sh)
     for name, fig in (("fig5", fig5), ("fig6", fig6)):
-        off = [n for n in sizes_of(fig) if n not in sh["N"]]
+        off = [n for n in as_list(fig["N"]) if n not in sh["N"]]
         if off:
             errors.append(f"config key '{name}.N' = {fig['N']}: {off} not in shear.N = "
                           f"{sh['N']}")
@@ -333,7 +326,7 @@ def shear_config_errors(config, law):
             f"config key 'fig5.sample' = {fig5['sample']}: the shear runs of N = {fig5['N']} "
             f"under {fig5['control']} control have samples 0 to {n5 - 1}"
         )
-    for n in sizes_of(fig6):
+    for n in as_list(fig6["N"]):
         if "volume" in sh["controls"] and shear_samples(sh, n, "volume") == 0:
             errors.append(f"config key 'fig6.N': N = {n} has no volume-controlled shear runs "
                           "(shear.samples_by)")

@@ -9,13 +9,12 @@ from snakemake.exceptions import WorkflowError
 
 from crush.config import (
     ConfigError,
+    as_list,
     check,
-    fig2_impacts,
     keys_used_by,
     label,
     rate_label,
     shear_samples,
-    sizes_of,
 )
 from crush.packing import particle_diameter
 from crush.sensitivity import MIN_FLATNESS_STRAIN, experiments, variant_config

@@ -23,7 +23,7 @@ rule fig1:
 
 rule fig2:
     input:
-        runs=collision_runs(FIG2["V"], fig2_impacts(FIG2)),
+        runs=collision_runs(FIG2["V"], as_list(FIG2["b"])),
     output:
         png=report(
             "results/figures/fig2.png",
@@ -124,7 +124,7 @@ rule fig5:
 
 rule fig6:
     input:
-        runs=shear_runs(sizes_of(FIG6), FIG6["rates_log10"], ["volume"]),
+        runs=shear_runs(as_list(FIG6["N"]), FIG6["rates_log10"], ["volume"]),
     output:
         png=report(
             "results/figures/fig6.png",
@@ -146,7 +146,7 @@ rule fig6:
 # Fig. 6 for the runs that hold the normal stress instead of the volume
 use rule fig6 as fig6_pressure with:
     input:
-        runs=shear_runs(sizes_of(FIG6), FIG6["rates_log10"], ["pressure"]),
+        runs=shear_runs(as_list(FIG6["N"]), FIG6["rates_log10"], ["pressure"]),
     output:
         png=report(
             "results/figures/fig6_pressure.png",
