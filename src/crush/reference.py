@@ -22,10 +22,10 @@ import yaml
 from .config import check
 from .io import read_dataset, write_table
 
-TABLES = ("collisions", "threshold", "threshold_n", "threshold_n_runs", "shear", "convergence",
-          "convergence_threshold")
-FIGURES = ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "fig_fragments",
-           "fig_energy", "fig_vc_n")
+TABLES = ("collisions", "threshold", "threshold_n", "threshold_n_runs", "shear",
+          "shear_flatness", "convergence", "convergence_threshold")
+FIGURES = ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "fig6_pressure",
+           "fig_fragments", "fig_energy", "fig_vc_n")
 JOB_UNITS = {"rule": "-", "job": "-", "wall_s": "s", "cpu_s": "s", "max_rss_MB": "MB"}
 #: the time series of a collision that the reduced copy keeps
 SERIES = ("n_bond", "contacts_between_bodies", "contacts_between_largest", "v_n_largest",
