@@ -1,5 +1,6 @@
-"""The start of every workflow script (``workflow/scripts``): the job's thread count and its
-log. It imports nothing heavy, so that it can run before numba is imported."""
+"""The start of every workflow script (``workflow/scripts``): the job's thread count, its
+log, and a log line whenever Numba compiles a kernel. It runs before anything else imports
+numba (which reads its thread count once, at import)."""
 
 import os
 import sys
@@ -12,3 +13,6 @@ def start(snakemake, mode="w"):
     os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)
     os.environ.setdefault("MPLBACKEND", "Agg")  # figures are files, never windows
     sys.stdout = sys.stderr = open(snakemake.log[0], mode, buffering=1)
+    from .progress import report_compilation  # numba is imported here, after its threads
+
+    report_compilation(sys.stderr)

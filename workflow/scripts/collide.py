@@ -44,7 +44,7 @@ print(f"collide: N = {pa.n}, V = {V:g}, b = {b:g} D, sample {s} (seeds {run['see
       f"numba threads {numba.get_num_threads()}")
 
 progress = Progress(t_max, coll["dt"], label=f"V={V:g} b={b:g} s={s}", stream=sys.stderr,
-                    every_s=30.0)
+                    every_s=30.0, may_end_early=True)  # it ends once settled or separated
 checkpoint = checkpoint_path(snakemake.output.run)
 minutes = snakemake.config["collision"]["checkpoint_minutes"]  # not a param: no effect on results
 ds, resumed = run_checkpointed(

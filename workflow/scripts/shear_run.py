@@ -61,7 +61,8 @@ if run["control"] == "pressure":
           f"{barostat.every} steps")
 minutes = snakemake.config["shear"]["checkpoint_minutes"]  # not a param: no effect on results
 progress = Progress(t_end, run["dt"], label=f"rate=1e{run['rate_log10']:g} s={sample}",
-                    stream=sys.stderr, every_s=30.0)
+                    stream=sys.stderr, every_s=30.0,
+                    measure=("strain", "", lambda t: schedule.strain(round(t / run["dt"]))))
 ds, resumed = run_checkpointed(
     shear.run_shear, params.checkpoint,
     checkpoint_key([snakemake.input.setup, *snakemake.input.volume_runs],
