@@ -100,8 +100,9 @@ def stress_windows(runs_by_rate):
     """The shear stress of one set of shear runs ``{log10 rate: [datasets]}`` in the
     early window (``EARLY_STRAIN``) and over the last third of the strain that every run
     reaches, per rate: ``(strain_end, {log10 rate: {tau_early, tau_late, flatness,
-    P_late, P_yy_late}})``, each a (value, error) pair over the samples
-    (``observables.sample_mean``); the flatness is tau_late / tau_early."""
+    P_late, P_yy_late, broken_fraction}})``, each a (value, error) pair over the samples
+    (``observables.sample_mean``; the broken fraction at the end, a plain mean); the
+    flatness is tau_late / tau_early."""
     strain_end = min(float(ds.strain[-1]) for runs in runs_by_rate.values() for ds in runs)
     if strain_end < MIN_FLATNESS_STRAIN:
         raise ValueError(f"the shear runs end at strain {strain_end:g}: the flatness needs "
@@ -114,7 +115,9 @@ def stress_windows(runs_by_rate):
 
         early, tau = mean("shear_stress", EARLY_STRAIN), mean("shear_stress", late)
         out[lg] = {"tau_early": early, "tau_late": tau, "flatness": ratio(tau, early),
-                   "P_late": mean("P", late), "P_yy_late": mean("P_yy", late)}
+                   "P_late": mean("P", late), "P_yy_late": mean("P_yy", late),
+                   "broken_fraction": float(np.mean(
+                       [1.0 - float(ds.n_bond[-1]) / float(ds.n_bond[0]) for ds in runs]))}
     return strain_end, out
 
 
@@ -133,8 +136,7 @@ def shear_summary(runs_by_rate):
     out["mu_late_slow"] = per[slow]["tau_late"][0] / per[slow]["P_late"][0]
     for name, lg in (("fast", fast), ("slow", slow)):  # the controlled stress, held or not
         out[f"P_yy_late_{name}"] = per[lg]["P_yy_late"][0]
-    out["broken_fraction_slow"] = float(np.mean(
-        [1.0 - float(ds.n_bond[-1]) / float(ds.n_bond[0]) for ds in runs_by_rate[slow]]))
+    out["broken_fraction_slow"] = per[slow]["broken_fraction"]
     out["n_samples"] = min(len(runs) for runs in runs_by_rate.values())
     out["control"] = str(runs_by_rate[slow][0].control.values)
     out["N"] = int(runs_by_rate[slow][0].N)
@@ -177,8 +179,7 @@ def flatness_table(runs):
                 "flatness_err": w["flatness"][1], "tau_late_over_slowest": spread[0],
                 "tau_late_over_slowest_err": spread[1], "P_late": w["P_late"][0],
                 "P_late_err": w["P_late"][1], "mu_late": w["tau_late"][0] / w["P_late"][0],
-                "broken_fraction": float(np.mean(
-                    [1.0 - float(ds.n_bond[-1]) / float(ds.n_bond[0]) for ds in by_rate[lg]]))})
+                "broken_fraction": w["broken_fraction"]})
     return pd.DataFrame(rows, columns=list(FLATNESS_UNITS))
 
 
