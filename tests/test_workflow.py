@@ -647,6 +647,44 @@ def test_e2e_tables(e2e):
         assert (units["units"] != "").all(), units
 
 
+def test_e2e_store_grows_over_sittings_and_redraws_what_the_workflow_draws(e2e, tmp_path):
+    """The reference store (crush.reference) filled in two sittings, the first with half of
+    the runs: after the second it holds the workflow's own per-run tables row for row and
+    its threshold table (mass exponent included, from the reduced series); the first
+    sitting's rows stay when a later sitting has not made them again; Fig. 6's data from
+    the shear series are the runs' own."""
+    from crush.analysis import shear_means
+    from crush.reference import collect
+
+    work, cfg, _, _ = e2e
+    res, out = work / "results", tmp_path / "store"
+    first = tmp_path / "first"
+    shutil.copytree(res, first, ignore=shutil.ignore_patterns("*_b0.6_*", "pressure"))
+    collect(first, out, cfg)
+    half = pd.read_csv(out / "collisions.csv")
+    assert set(half["b"]) == {0.0} and len(half) == len(grid(cfg)) // 2
+    assert set(pd.read_csv(out / "shear.csv")["control"]) == {"volume"}
+    _, missing = collect(res, out, cfg)
+    tables = res / "tables"
+    for name in ("collisions", "shear"):
+        store, own = pd.read_csv(out / f"{name}.csv"), pd.read_csv(tables / f"{name}.csv")
+        key = ["N", "b", "V", "sample"] if name == "collisions" else [
+            "N", "control", "rate_log10", "sample"]
+        pd.testing.assert_frame_equal(store.sort_values(key).reset_index(drop=True),
+                                      own.sort_values(key).reset_index(drop=True))
+    pd.testing.assert_frame_equal(pd.read_csv(out / "threshold.csv"),
+                                  pd.read_csv(tables / "threshold.csv"))
+    assert (out / "fig2.png").exists() and (out / "fig6_pressure.png").exists()
+    assert "shear_flatness.csv" in missing  # these runs end before the flatness's window
+    collect(first, out, cfg)  # an earlier sitting's results again: nothing is lost
+    assert len(pd.read_csv(out / "collisions.csv")) == len(grid(cfg))
+    run = res / "shear" / "runs" / "N160" / "pressure" / "rate1e-2_s0.nc"
+    series = out / "series" / "shear" / "N160" / "pressure" / run.name
+    with xr.open_dataset(run) as whole, xr.open_dataset(series) as kept:
+        assert "diameter" not in kept and kept.sizes["t"] == whole.sizes["t"]
+        pd.testing.assert_frame_equal(shear_means([kept], 0.01), shear_means([whole], 0.01))
+
+
 def test_e2e_second_run_has_nothing_to_do(e2e):
     work, _, _, _ = e2e
     out = snakemake(work, "-n", "--configfile", "config/test.yaml")

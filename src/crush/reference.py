@@ -1,13 +1,25 @@
-"""Collect a run's products for the repository: ``python -m crush.reference RESULTS OUT``
-copies the tables (CSV with their ``.units.csv``) and figures (PNG) that the run made from
-``RESULTS`` (a workflow's ``results/``) into ``OUT`` (e.g. ``docs/reference/``) and writes
-``OUT/job_times.csv`` (with ``job_times.units.csv``): the wall and CPU time of every job
-from Snakemake's benchmark files, merged with the jobs ``OUT`` already lists (a job run
-again replaces its row). It also writes, for every collision run of the grid, its time
-series at a reduced cadence (``OUT/series/``: ``series_dataset``), some 40 kB each,
-so that the numbers a page reads off a run's course can be checked without the run.
-Products the run has not made yet are listed, not invented; running it again after more of
-the campaign has finished updates ``OUT``.
+"""The reference campaign's store: ``python -m crush.reference RESULTS OUT`` adds what one
+sitting of the campaign finished (a workflow's ``RESULTS``, e.g. ``results/``) to ``OUT``
+(e.g. ``docs/reference/``), where it is committed, and redraws every table and figure of
+``OUT`` from all that ``OUT`` then holds. The campaign is larger than a sitting and a
+sitting keeps nothing but what is committed, so ``OUT`` is made to grow:
+
+- one row per finished run, computed from its NetCDF file by the analysis of this code
+  (``RUN_TABLES``: the collisions of the grid, of the threshold against N, the shear
+  runs); a run finished again replaces its row, the others stay. A table whose columns
+  differ from this analysis' is replaced, not mixed with new rows;
+- each run's series: a collision's at a reduced cadence (``series_dataset``, some 40 kB,
+  with its fragment-mass bins), a shear run's every sample without the per-disc
+  variables (``shear_series_dataset``, some 100 kB), under ``OUT/series/``;
+- the tables the workflow makes of a whole study in one piece (``WHOLE_TABLES``) and the
+  figures of one run (``RUN_FIGURES``), copied when the sitting made them;
+- ``OUT/job_times.csv``: every job's wall and CPU time from Snakemake's benchmark files,
+  merged with the jobs already listed.
+
+Then ``rebuild`` recomputes the thresholds, the flatness table and the figures from the
+store alone, so that each names every run finished so far; ``--reanalyse`` does only that
+(for an analysis that changed while the runs did not). Products with no runs yet are
+listed, not invented.
 """
 
 import argparse
@@ -19,21 +31,26 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .config import check
+from .config import as_list, check
 from .io import read_dataset, write_table
 
-TABLES = ("collisions", "threshold", "threshold_n", "threshold_n_runs", "shear",
-          "shear_flatness", "convergence", "convergence_threshold")
-FIGURES = ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "fig6_pressure",
-           "fig_fragments", "fig_energy", "fig_vc_n")
+#: the store's per-run tables and the columns that name a run in each
+RUN_TABLES = {"collisions": ("N", "b", "V", "sample"),
+              "threshold_n_runs": ("N", "b", "V", "sample"),
+              "shear": ("N", "control", "rate_log10", "sample")}
+#: tables the workflow makes of a whole study in one piece (the time-step study)
+WHOLE_TABLES = ("convergence", "convergence_threshold")
+#: figures of a single run
+RUN_FIGURES = ("fig1", "fig5")
 JOB_UNITS = {"rule": "-", "job": "-", "wall_s": "s", "cpu_s": "s", "max_rss_MB": "MB"}
 #: the time series of a collision that the reduced copy keeps
 SERIES = ("n_bond", "contacts_between_bodies", "contacts_between_largest", "v_n_largest",
           "largest_com_x", "largest_com_y", "largest_com_vx", "largest_com_vy",
           "kinetic_energy", "bond_energy", "contact_energy", "energy_error")
-#: the scalars it keeps
+#: the scalars it keeps, and the fragment-mass bins of its end (the exponent tau)
 SERIES_SCALARS = ("N", "V", "b", "D", "dt", "V_n", "e", "e_tilde", "t_contact_start",
-                  "t_contact_end", "end_reason", "end_window", "broken_fraction")
+                  "t_contact_end", "end_reason", "end_window", "broken_fraction",
+                  "mass_bin_lower", "mass_bin_upper", "fragments_in_bin")
 #: samples a reduced series keeps at most (plus the last)
 SERIES_SAMPLES = 250
 
@@ -55,8 +72,8 @@ def job_times(results):
 def series_dataset(ds, samples=SERIES_SAMPLES):
     """A collision run's time series at a reduced cadence: every k-th sample (k such that
     at most ``samples`` remain) and the last one (the end of the run), the variables of
-    ``SERIES`` with their attributes, the scalars of ``SERIES_SCALARS``, every broken
-    bond's time, and the run's provenance attributes plus the cadence kept."""
+    ``SERIES`` with their attributes, the scalars and mass bins of ``SERIES_SCALARS``,
+    every broken bond's time, and the run's provenance attributes plus the cadence kept."""
     n = ds.sizes["t"]
     every = max(1, int(np.ceil(n / samples)))
     keep = np.unique(np.append(np.arange(0, n, every), n - 1))
@@ -67,145 +84,225 @@ def series_dataset(ds, samples=SERIES_SAMPLES):
     out["break_time"] = ds["break_time"]
     out.encoding = {}
     out.attrs = {**ds.attrs, "reduced_cadence": f"every {every} samples of the run and its "
-                 "last; scalars and break times complete"}
+                 "last; scalars, mass bins and break times complete"}
     return out
+
+
+def shear_series_dataset(ds):
+    """A shear run without its per-disc variables: every sample of its series (dimension
+    ``t``), its scalars and its provenance attributes. What Fig. 6 and the flatness table
+    read; the row of ``shear.csv`` (which reads the last snapshot's pieces) is made from the
+    whole run."""
+    keep = [name for name, var in ds.data_vars.items() if set(var.dims) <= {"t"}]
+    out = ds[keep]
+    out.encoding = {}
+    out.attrs = {**ds.attrs, "reduced_cadence": "every sample; per-disc variables and "
+                 "snapshots left out"}
+    return out
+
+
+def write_series(ds, path):
+    """Write a reduced copy ``ds`` to ``path``, as classic NetCDF (64-bit offsets): for a
+    few hundred samples HDF5's own overhead would outweigh the data."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(path, engine="netcdf4", format="NETCDF3_64BIT")
+
+
+def merge_rows(old, new, key):
+    """The rows of ``new`` and those of ``old`` (None: none) that ``new`` does not replace,
+    sorted by ``key`` (the columns naming a run). Returns ``(table, dropped)``: ``dropped``
+    counts the rows of ``old`` left out because its columns are not ``new``'s (another
+    analysis: its rows are not mixed with these)."""
+    if old is None or old.empty:
+        return new.reset_index(drop=True), 0
+    if list(old.columns) != list(new.columns):
+        return new.reset_index(drop=True), len(old)
+    ids = set(map(tuple, new[list(key)].astype(str).to_numpy()))
+    kept = old[[tuple(r) not in ids for r in old[list(key)].astype(str).to_numpy()]]
+    both = pd.concat([kept, new], ignore_index=True)
+    return both.sort_values(list(key)).reset_index(drop=True), 0
 
 
 def job_rows(results, out):
     """``job_times(results)`` merged with the rows of ``out/job_times.csv``: a job both
     list takes the new row."""
-    new = job_times(results)
     old_path = Path(out) / "job_times.csv"
-    if not old_path.exists():
-        return new
-    old = pd.read_csv(old_path)
-    key = set(zip(new["rule"], new["job"]))
-    old = old[[(r, j) not in key for r, j in zip(old["rule"], old["job"])]]
-    both = pd.concat([old, new], ignore_index=True)
-    return both.sort_values(["rule", "job"]).reset_index(drop=True)[list(JOB_UNITS)]
+    old = pd.read_csv(old_path) if old_path.exists() else None
+    return merge_rows(old, job_times(results), ("rule", "job"))[0]
 
 
-def collect(results, out):
-    """Copy the products of ``results`` into ``out``; returns ``(copied, missing)`` names."""
+def _runs(results):
+    """The finished runs of a sitting, by store table: ``{table: [paths]}``."""
+    results = Path(results)
+    return {"collisions": sorted((results / "collision").glob("*.nc")),
+            "threshold_n_runs": sorted((results / "threshold_n").glob("N*/*.nc")),
+            "shear": sorted((results / "shear" / "runs").glob("N*/*/*.nc"))}
+
+
+def _series_path(out, table, path):
+    """Where the store keeps a run's series: ``series/<name>`` for the grid,
+    ``series/threshold_n/N<N>/<name>``, ``series/shear/N<N>/<control>/<name>``."""
+    series = Path(out) / "series"
+    if table == "collisions":
+        return series / path.name
+    if table == "threshold_n_runs":
+        return series / "threshold_n" / path.parent.name / path.name
+    return series / "shear" / path.parent.parent.name / path.parent.name / path.name
+
+
+def collect(results, out, config):
+    """Add the finished products of ``results`` to the store ``out`` (module docstring) and
+    redraw ``out`` from it (``rebuild``). Returns ``(written, missing)`` names."""
+    from . import analysis as A
+
     results, out = Path(results), Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    copied, missing = [], []
-    for name in TABLES:
-        src = results / "tables" / f"{name}.csv"
-        if not src.exists():
-            missing.append(f"tables/{name}.csv")
+    written = []
+    make = {"collisions": (A.collision_table, A.UNITS, series_dataset),
+            "threshold_n_runs": (A.collision_table, A.UNITS, series_dataset),
+            "shear": (A.shear_table, A.SHEAR_UNITS, shear_series_dataset)}
+    for table, paths in _runs(results).items():
+        if not paths:
             continue
-        shutil.copyfile(src, out / src.name)
-        copied.append(src.name)
-        units = src.with_name(f"{name}.units.csv")
-        if units.exists():
-            shutil.copyfile(units, out / units.name)
-    for name in FIGURES:
+        rows, units, reduce = make[table]
+        target = out / f"{table}.csv"
+        old = pd.read_csv(target) if target.exists() else None
+        merged, dropped = merge_rows(old, rows(paths), RUN_TABLES[table])
+        if dropped:
+            print(f"{target}: {dropped} rows of another analysis replaced")
+        write_table(merged, target, out / f"{table}.units.csv", units, "-")
+        written.append(target.name)
+        for path in paths:
+            dest = _series_path(out, table, path)
+            write_series(reduce(read_dataset(path)), dest)
+            written.append(str(dest.relative_to(out)))
+    for name in WHOLE_TABLES:
+        src = results / "tables" / f"{name}.csv"
+        if src.exists():
+            for part in (src, src.with_name(f"{name}.units.csv")):
+                shutil.copyfile(part, out / part.name)
+            written.append(src.name)
+    for name in RUN_FIGURES:
         src = results / "figures" / f"{name}.png"
         if src.exists():
             shutil.copyfile(src, out / src.name)
-            copied.append(src.name)
-        else:
-            missing.append(f"figures/{name}.png")
+            written.append(src.name)
     write_table(job_rows(results, out), out / "job_times.csv", out / "job_times.units.csv",
                 JOB_UNITS)
-    copied.append("job_times.csv")
-    runs = sorted((results / "collision").glob("*.nc"))
-    if runs:
-        (out / "series").mkdir(exist_ok=True)
-    for path in runs:
-        write_series(read_dataset(path), out / "series" / path.name)
-        copied.append(f"series/{path.name}")
-    return copied, missing
+    written.append("job_times.csv")
+    drawn, missing = rebuild(out, config)
+    return written + drawn, missing
 
 
-def write_series(ds, path):
-    """Write ``series_dataset(ds)`` to ``path``, as classic NetCDF (64-bit offsets): for a
-    few hundred samples HDF5's own overhead would outweigh the data."""
-    series_dataset(ds).to_netcdf(path, engine="netcdf4", format="NETCDF3_64BIT")
+def _store_series(out, pattern):
+    return [read_dataset(p) for p in sorted((Path(out) / "series").glob(pattern))]
 
 
-def reanalyse(out, config, threshold_n_runs=None):
-    """Recompute the page's threshold tables and the figures drawn from tables alone from
-    the per-run tables in ``out`` (for an analysis that changed while the runs did not):
-    ``threshold.csv`` from ``collisions.csv``; ``threshold_n.csv`` from the b = 0 rows of
-    ``collisions.csv`` and ``threshold_n_runs`` (collision NetCDF files of the other sizes,
-    whose rows replace those of ``threshold_n_runs.csv``); ``fig3``, ``threshold``,
-    ``fig_vc_n``, ``fig_energy`` and ``fig_fragments`` (without the pooled mass
-    distribution, which needs the runs), and ``fig4`` from the threshold_n runs where they
-    carry the end of each collision; and those runs' series at a reduced cadence
-    (``OUT/series/threshold_n/N<N>/``). ``config``: the campaign's config, checked
-    (``crush.config.check``). Returns the names written."""
+def rebuild(out, config):
+    """Recompute, from the store ``out`` alone, the tables derived from its runs and the
+    figures: ``threshold.csv`` (V_c, V_f per b from ``collisions.csv``, the mass exponent
+    from the grid's series), ``threshold_n.csv`` and ``threshold_n_runs.csv`` (the b of
+    ``threshold_n`` at the grid's N with the stored runs of the other sizes),
+    ``shear_flatness.csv`` (from the shear series that reach
+    ``sensitivity.MIN_FLATNESS_STRAIN``), Figs. 2, 3, 4, 6 (both controls), the threshold,
+    fragment, energy and V_c(N) figures. ``config``: the campaign's, checked
+    (``crush.config.check``). Returns ``(written, missing)`` names."""
     import matplotlib
 
     matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     from . import analysis as A
     from . import figures as F
+    from .params import ContactLaw
+    from .sensitivity import FLATNESS_UNITS, MIN_FLATNESS_STRAIN, flatness_table
+
     out, cfg = Path(out), config
     u = cfg["packing"]["u"]
-    grid = pd.read_csv(out / "collisions.csv")
-    thresholds = A.threshold(grid, u)
-    thresholds[["tau", "tau_err", "tau_runs"]] = np.nan, np.nan, 0
-    write_table(thresholds, out / "threshold.csv", out / "threshold.units.csv",
-                A.THRESHOLD_UNITS)
-    if threshold_n_runs:
-        others = A.collision_table(threshold_n_runs)
-        for path in map(Path, threshold_n_runs):  # their series: OUT/series/threshold_n/N../
-            folder = out / "series" / "threshold_n" / path.parent.name
-            folder.mkdir(parents=True, exist_ok=True)
-            write_series(read_dataset(path), folder / path.name)
-    else:
-        others = pd.read_csv(out / "threshold_n_runs.csv")
+    e_n = ContactLaw(**cfg["physics"]).restitution(1.0, 1.0)
+    tables, figures, missing = [], {}, []
+    grid = pd.read_csv(out / "collisions.csv") if (out / "collisions.csv").exists() else None
+    if grid is not None:
+        series = _store_series(out, "*.nc")
+        binned = [ds for ds in series if "fragments_in_bin" in ds]  # older copies: no bins
+        thresholds = A.add_mass_exponents(A.threshold(grid, u), binned)
+        write_table(thresholds, out / "threshold.csv", out / "threshold.units.csv",
+                    A.THRESHOLD_UNITS)
+        tables.append("threshold.csv")
+        speeds, bs = set(as_list(cfg["fig2"]["V"])), set(as_list(cfg["fig2"]["b"]))
+        fig2_runs = [ds for ds in series if float(ds.V) in speeds and float(ds.b) in bs]
+        figures.update({
+            "fig3": lambda: F.fig3(grid, thresholds),
+            "threshold": lambda: F.threshold_figure(grid, thresholds),
+            "fig_energy": lambda: F.fig_energy(grid, u, cfg["physics"]["k_n"]),
+            "fig_fragments": lambda: F.fig_fragments(grid, thresholds,
+                                                     A.mass_exponents(binned, thresholds))})
+        if fig2_runs:
+            figures["fig2"] = lambda: F.fig2(fig2_runs)
+        if "end_reason" in grid:  # runs analysed with the end rule
+            figures["fig4"] = lambda: F.fig4(grid, e_n)
+    others_path = out / "threshold_n_runs.csv"
+    if grid is not None and others_path.exists():
+        others = pd.read_csv(others_path)
         others = others[others["N"] != int(grid["N"].iloc[0])]
-    b = cfg["threshold_n"]["b"]
-    runs = pd.concat([grid[np.isclose(grid["b"], b)], others], ignore_index=True)
-    per_n = A.threshold_n(runs, u, b)
-    write_table(per_n, out / "threshold_n.csv", out / "threshold_n.units.csv",
-                A.THRESHOLD_UNITS, "-")
-    write_table(runs, out / "threshold_n_runs.csv", out / "threshold_n_runs.units.csv",
-                A.UNITS, "-")
-    figures = {"fig3": lambda: F.fig3(grid, thresholds),
-               "threshold": lambda: F.threshold_figure(grid, thresholds),
-               "fig_vc_n": lambda: F.fig_vc_n(runs, per_n),
-               "fig_energy": lambda: F.fig_energy(grid, u, cfg["physics"]["k_n"]),
-               "fig_fragments": lambda: F.fig_fragments(grid, thresholds, {})}
-    if "end_reason" in others:  # runs made under the end rule: Fig. 4 at their sizes
-        from .params import ContactLaw
-
-        e_n = ContactLaw(**cfg["physics"]).restitution(1.0, 1.0)
-        figures["fig4"] = lambda: F.fig4(others, e_n)
-    for name, draw in figures.items():
-        fig = draw()
+        b = cfg["threshold_n"]["b"]
+        runs = pd.concat([grid[np.isclose(grid["b"], b)], others], ignore_index=True)
+        per_n = A.threshold_n(runs, u, b)
+        write_table(per_n, out / "threshold_n.csv", out / "threshold_n.units.csv",
+                    A.THRESHOLD_UNITS, "-")
+        write_table(runs, others_path, out / "threshold_n_runs.units.csv", A.UNITS, "-")
+        tables += ["threshold_n.csv", "threshold_n_runs.csv"]
+        figures["fig_vc_n"] = lambda: F.fig_vc_n(runs, per_n)
+        if "fig4" not in figures and "end_reason" in others:
+            figures["fig4"] = lambda: F.fig4(others, e_n)
+    sizes, rates = set(as_list(cfg["fig6"]["N"])), set(as_list(cfg["fig6"]["rates_log10"]))
+    shear = [ds for ds in _store_series(out, "shear/N*/*/*.nc")
+             if int(ds.N) in sizes and float(ds.attrs["rate_log10"]) in rates]
+    smooth = cfg["fig6"]["smooth_strain"]
+    for name, control in (("fig6", "volume"), ("fig6_pressure", "pressure")):
+        held = [ds for ds in shear if str(ds.control.values) == control]
+        if held:
+            figures[name] = lambda held=held: F.fig6(A.runs_by_size(held), smooth)
+    long_runs = [ds for ds in shear if float(ds.strain[-1]) >= MIN_FLATNESS_STRAIN]
+    if long_runs:
+        write_table(flatness_table(long_runs), out / "shear_flatness.csv",
+                    out / "shear_flatness.units.csv", FLATNESS_UNITS)
+        tables.append("shear_flatness.csv")
+    else:
+        missing.append("shear_flatness.csv")
+    for name in ("fig2", "fig3", "fig4", "threshold", "fig6", "fig6_pressure",
+                 "fig_fragments", "fig_energy", "fig_vc_n"):
+        if name not in figures:
+            missing.append(f"{name}.png")
+            continue
+        fig = figures[name]()
         fig.savefig(out / f"{name}.png", dpi=150)
-    return ["threshold.csv", "threshold_n.csv", "threshold_n_runs.csv",
-            *(f"{name}.png" for name in figures)]
+        plt.close(fig)
+        tables.append(f"{name}.png")
+    return tables, missing
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m crush.reference", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("results", help="the workflow's results/ folder")
-    ap.add_argument("out", help="where the products go (e.g. docs/reference)")
+    ap.add_argument("results", help="the workflow's results/ folder of one sitting")
+    ap.add_argument("out", help="the store (e.g. docs/reference)")
     ap.add_argument("--reanalyse", action="store_true",
-                    help="recompute the threshold tables and the figures drawn from tables "
-                         "from the per-run tables already in OUT (collisions.csv, "
-                         "threshold_n_runs.csv), taking the threshold_n runs under "
-                         "RESULTS/threshold_n/ where there are any; copy nothing else")
+                    help="only redraw OUT's derived tables and figures from what it holds "
+                         "(RESULTS is not read)")
     ap.add_argument("--config", default="config/reference.yaml",
-                    help="the campaign's config for --reanalyse (default %(default)s)")
+                    help="the campaign's config (default %(default)s)")
     args = ap.parse_args(argv)
+    cfg = yaml.safe_load(Path(args.config).read_text())
+    check(cfg)
     if args.reanalyse:
-        cfg = yaml.safe_load(Path(args.config).read_text())
-        check(cfg)
-        runs = sorted((Path(args.results) / "threshold_n").glob("N*/*.nc"))
-        written = reanalyse(args.out, cfg, [str(p) for p in runs] or None)
-        print(f"rewrote {len(written)}: {', '.join(written)}")
-        return 0
-    if not (Path(args.results) / "benchmarks").is_dir():
-        ap.error(f"{args.results} has no benchmarks/: not a workflow's results folder")
-    copied, missing = collect(args.results, args.out)
-    print(f"copied {len(copied)}: {', '.join(copied)}")
-    print(f"not made yet ({len(missing)}): {', '.join(missing) or 'none'}")
+        written, missing = rebuild(args.out, cfg)
+    else:
+        if not (Path(args.results) / "benchmarks").is_dir():
+            ap.error(f"{args.results} has no benchmarks/: not a workflow's results folder")
+        written, missing = collect(args.results, args.out, cfg)
+    print(f"wrote {len(written)}: {', '.join(written)}")
+    print(f"no runs for ({len(missing)}): {', '.join(missing) or 'none'}")
     return 0
 
 
