@@ -6,7 +6,8 @@
 #                                       fig_vc_n, ablation, movie_collision, movie_shear,
 #                                       convergence, sensitivity, all)
 #   snakemake --report results/report.html
-# Rules by stage in workflow/rules/, helpers and config validation in common.smk.
+# Rules by stage in workflow/rules/; helpers and config validation in common.smk, studies.smk,
+# variants.smk and resources.smk.
 
 from snakemake.utils import min_version
 
@@ -20,6 +21,9 @@ report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/studies.smk"
+include: "workflow/rules/variants.smk"
+include: "workflow/rules/resources.smk"
 include: "workflow/rules/packing.smk"
 include: "workflow/rules/collision.smk"
 include: "workflow/rules/shear.smk"

@@ -1,4 +1,4 @@
-"""The SLURM profile (profiles/slurm, README "On a SLURM cluster"): a dry run of the README's
+"""The SLURM profile (profiles/slurm, docs/workflow.md "On a SLURM cluster"): a dry run of its
 command for config/test.yaml, which needs snakemake-executor-plugin-slurm (environment.txt)
 but no cluster. It checks what the jobs would ask for: the threads the profile sets, capped
 by its max-threads, and the packing chain of each seed grouped into one job. The profile
@@ -52,7 +52,7 @@ def workdir(tmp_path_factory):
 
 
 def dry_run(cwd, *extra):
-    """The README's command for config/test.yaml as a dry run. A dry run caps every job's
+    """The command of docs/workflow.md for config/test.yaml as a dry run. A dry run caps every job's
     threads at --cores (1 by default), a cluster run does not: many cores here, so that the
     threads listed are those sbatch would be asked for."""
     env = {**os.environ, "PATH": f"{cwd / 'no-slurm'}{os.pathsep}{os.environ['PATH']}"}
@@ -122,7 +122,7 @@ def test_dry_run_groups_and_threads(workdir):
 
 
 def test_dry_run_more_threads_on_bigger_nodes(workdir):
-    """README: on nodes of 8 cores or more, --max-threads 8."""
+    """docs/workflow.md: on nodes of 8 cores or more, --max-threads 8."""
     listed = jobs(dry_run(workdir, "--max-threads", "8"))
     threads = {}
     for _, rule, _, t in listed:

@@ -180,7 +180,7 @@ def fire_relax(x, y, rad, box, tol, max_steps, skin=0.3, params=FireParams(), pr
 #: bond count of the result depends on the protocol (a packing at phi = 0.80 is below
 #: jamming, and N_bond counts near-contacts left when the overlaps vanish): at N = 10^4,
 #: 5 coarse stages from 50 % give N_bond/N = 1.66, a single stage 1.60, this schedule
-#: 1.74, which also varies least with N (README, "N_bond/N").
+#: 1.74, which also varies least with N (docs/model.md, "N_bond/N").
 INFLATION_STAGES = tuple(np.round(np.linspace(0.8, 1.0, 21), 6))
 
 

@@ -191,7 +191,7 @@ VERDICT = ("p_xy", "p")
 
 def ensemble(per_seed, key, which):
     """Mean over seeds of the per-seed means and its standard error (seed-to-seed
-    standard deviation / sqrt(n_seeds)): independent packings, so no correlation issue."""
+    standard deviation / sqrt(n_seeds)): independent packings, so independent errors."""
     a = np.array([r[key][which][0] for r in per_seed])
     return float(a.mean()), float(a.std(ddof=1) / np.sqrt(a.size))
 
