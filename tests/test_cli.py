@@ -206,3 +206,82 @@ def test_binary_head_on_prints_n_a_for_the_undefined_ratio():
     res = _run("binary")
     assert res.returncode == 0, res.stderr
     assert "tangential ratio = n/a" in res.stdout and "nan" not in res.stdout
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["collide", "missing_a.nc", "missing_b.nc", "--V", "0.01", "-o", "x.nc"],
+     "argument A: missing_a.nc does not exist"),
+    (["shear", "missing.nc", "--rate-log10", "-3", "-o", "x.nc"],
+     "argument setup: missing.nc does not exist")])
+def test_collide_and_shear_refuse_a_missing_input(capsys, argv, message):
+    assert message in _refused(capsys, argv)
+
+
+def test_collide_refuses_bad_numbers(tmp_path, capsys):
+    a = tmp_path / "a.nc"
+    a.write_bytes(b"")
+    base = ["collide", str(a), str(a), "-o", str(tmp_path / "c.nc")]
+    assert "argument --V" in _refused(capsys, [*base, "--V", "-0.01"])
+    assert "argument --b" in _refused(capsys, [*base, "--V", "0.01", "--b", "1.0"])
+    assert "argument --dt" in _refused(capsys, [*base, "--V", "0.01", "--dt", "2.0"])
+    assert not (tmp_path / "c.nc").exists()
+
+
+def test_help_gives_defaults_and_no_markup():
+    for command in ("collide", "shear", "pack", "reference", "validate-shear", "config-doc"):
+        res = _run(command, "--help")
+        assert res.returncode == 0, res.stderr
+        assert "``" not in res.stdout and f"crush {command}" in res.stdout
+    res = _run("collide", "--help")
+    assert "(default: 0.04)" in res.stdout and "(default: None)" not in res.stdout
+    from crush import __version__
+
+    assert _run("--version").stdout.strip() == f"crush {__version__}"
+
+
+def test_the_wheel_installs_and_collides_outside_the_checkout(tmp_path):
+    """``pip wheel .`` installed into a fresh venv outside the checkout (its dependencies
+    taken from this environment): the schema comes with it, ``crush`` is a command, and a
+    collision runs through the command line from a folder with no checkout in it."""
+    import sysconfig
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    wheels = tmp_path / "wheels"
+    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-w",
+                            str(wheels), str(root)],
+                           capture_output=True, text=True, timeout=600)
+    assert build.returncode == 0, build.stdout + build.stderr
+    wheel = next(wheels.glob("crush-*.whl"))
+    venv = tmp_path / "fresh"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=300)
+    pip = subprocess.run([venv / "bin" / "pip", "install", "--no-deps", "--no-index",
+                          str(wheel)], capture_output=True, text=True, timeout=600)
+    assert pip.returncode == 0, pip.stdout + pip.stderr
+    site = next((venv / "lib").glob("python*/site-packages"))
+    # the dependencies: this environment's packages, a path only (its .pth files, the
+    # editable install of the checkout among them, are not read)
+    (site / "deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    work = tmp_path / "elsewhere"
+    work.mkdir()
+    env = {**os.environ, "PYTHONPATH": "", "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+
+    def crush(*args):
+        res = subprocess.run([venv / "bin" / "crush", *args], capture_output=True, text=True,
+                             cwd=work, env=env, timeout=900)
+        assert res.returncode == 0, res.stdout + res.stderr
+        return res.stdout
+
+    where = subprocess.run([venv / "bin" / "python", "-c", "import crush, crush.config; "
+                            "print(crush.__file__); print(crush.config.SCHEMA.is_file())"],
+                           capture_output=True, text=True, cwd=work, env=env, timeout=300)
+    assert where.stdout.split() == [str(site / "crush" / "__init__.py"), "True"], where
+    assert "--V V" in crush("collide", "--help")
+    for seed in (0, 1):
+        crush("pack", "--n", "100", "--seed", str(seed), "-o", f"p{seed}.nc")
+    out = crush("collide", "p0.nc", "p1.nc", "--V", "0.03", "--b", "0.3",
+                "--t-max-D-over-V", "1.0", "-o", "run.nc")
+    assert "broken fraction" in out
+    with xr.open_dataset(work / "run.nc") as ds:
+        assert float(ds.V) == 0.03 and float(ds.b) == 0.3
+        assert "crush 0.1.0" in ds.attrs["source"]

@@ -685,6 +685,36 @@ def test_e2e_store_grows_over_sittings_and_redraws_what_the_workflow_draws(e2e, 
         pd.testing.assert_frame_equal(shear_means([kept], 0.01), shear_means([whole], 0.01))
 
 
+def test_e2e_command_line_runs_are_the_workflows(e2e, tmp_path):
+    """``crush collide`` on the workflow's particles and ``crush shear`` on its setup, with
+    the test configuration's values, give the workflow's runs: the same data, bit for bit
+    (only the provenance differs)."""
+    work, cfg, _, _ = e2e
+    res = work / "results"
+    col, sh = cfg["collision"], cfg["shear"]
+
+    def crush(*args):
+        out = subprocess.run([sys.executable, "-m", "crush", *map(str, args)],
+                             capture_output=True, text=True, timeout=900)
+        assert out.returncode == 0, out.stdout + out.stderr
+        return out.stdout
+
+    crush("collide", res / "bond" / "seed0.nc", res / "bond" / "seed1.nc", "--V", "0.01",
+          "--b", "0", "--dt", col["dt"], "--t-max-D-over-V", col["t_max_D_over_V"],
+          "--sample-dt", col["sample_dt"], "--quiet-D-over-V", col["quiet_D_over_V"],
+          "--quiet-min", col["quiet_min"], "--settle-tolerance", col["settle_tolerance"],
+          "--gap", col["gap"], "-o", tmp_path / "collision.nc")
+    crush("shear", res / "shear" / "setup" / "N160_s0.nc", "--rate-log10", "-2",
+          "--strain", sh["strain_end"], "--sample-strain", sh["sample_strain"],
+          "--snapshot-strains", *sh["snapshot_strains"], "--dt", sh["dt"],
+          "-o", tmp_path / "shear.nc")
+    for mine, theirs in (("collision.nc", res / "collision" / "V0.01_b0_s0.nc"),
+                         ("shear.nc", res / "shear" / "runs" / "N160" / "volume" /
+                          "rate1e-2_s0.nc")):
+        with xr.open_dataset(tmp_path / mine) as a, xr.open_dataset(theirs) as b:
+            xr.testing.assert_equal(a, b)
+
+
 def test_e2e_second_run_has_nothing_to_do(e2e):
     work, _, _, _ = e2e
     out = snakemake(work, "-n", "--configfile", "config/test.yaml")

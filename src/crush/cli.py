@@ -1,4 +1,7 @@
-"""Command line: ``python -m crush {pack,binary,bench} ...``."""
+"""The crush command line: make a crushable particle, collide two discs or two
+particles, shear a setup of many particles, time the engine, check the sheared stress
+against LAMMPS, collect a campaign's products, and write the configuration's page.
+`crush COMMAND --help` gives each command's arguments with their units and defaults."""
 
 import argparse
 import sys
@@ -6,8 +9,10 @@ import sys
 import numpy as np
 
 from .cli_checks import (
+    DefaultsHelp,
     even_int,
     finite_float,
+    input_file,
     non_negative_int,
     output_dir,
     output_file,
@@ -112,24 +117,130 @@ def check_bench(args):
             raise ValueError(f"argument --threads: {err}") from None
 
 
+def schema_default(section, key):
+    """The configuration schema's default of ``section.key``: the workflow's and the
+    command line's defaults are one."""
+    from .config import load_schema
+
+    return load_schema()["properties"][section]["properties"][key]["default"]
+
+
+def cmd_collide(args):
+    from .collision import run_collision, run_times
+    from .datasets import read_bonds, read_packing
+    from .io import read_dataset, write_dataset
+    from .params import ContactLaw
+    from .progress import Progress
+
+    _threads(args.threads)
+    a, b = read_dataset(args.particle_a), read_dataset(args.particle_b)
+    pa, pb = read_packing(a), read_packing(b)
+    t_max, quiet, snaps = run_times(0.5 * (pa.D + pb.D), args.V, args.t_max_D_over_V,
+                                    args.quiet_D_over_V, args.quiet_min,
+                                    args.snapshots_d_over_V)
+    progress = Progress(t_max, args.dt, label=f"V={args.V:g} b={args.b:g}", stream=sys.stderr,
+                        every_s=30.0, may_end_early=True)
+    ds = run_collision(pa, read_bonds(a), pb, read_bonds(b), args.V, args.b, law=ContactLaw(),
+                       dt=args.dt, t_max=t_max, sample_dt=args.sample_dt,
+                       snapshot_times=snaps, quiet=quiet, settle_tol=args.settle_tolerance,
+                       gap=args.gap, progress=progress)
+    config = {"collision": {"V": args.V, "b": args.b, "dt": args.dt,
+                            "t_max_D_over_V": args.t_max_D_over_V, "sample_dt": args.sample_dt,
+                            "quiet_D_over_V": args.quiet_D_over_V, "quiet_min": args.quiet_min,
+                            "settle_tolerance": args.settle_tolerance, "gap": args.gap}}
+    write_dataset(ds, args.output, config, None,
+                  f"crush collide {args.particle_a} {args.particle_b}: V = {args.V:g}, "
+                  f"b = {args.b:g} D", parents=[args.particle_a, args.particle_b])
+    print(f"N = {pa.n} + {pb.n} discs, V = {args.V:g} d sqrt(k_n/m), b = {args.b:g} D")
+    print(f"broken fraction = {float(ds.broken_fraction):.4f}, e = {float(ds.e):.4g}, "
+          f"e~ = {float(ds.e_tilde):.4g}, ended: {ds.end_reason.item()} at t = "
+          f"{float(ds.t[-1]):.6g} sqrt(m/k_n)")
+    print(f"written: {args.output}")
+
+
+def cmd_shear(args):
+    from . import shear
+    from .barostat import Barostat
+    from .datasets import read_shear_particle, read_shear_setup
+    from .io import read_dataset, write_dataset
+    from .params import ContactLaw
+    from .progress import Progress
+
+    _threads(args.threads)
+    setup = read_dataset(args.setup)
+    discs, bonds, springs, side = read_shear_setup(setup)
+    rate = 10.0 ** args.rate_log10
+    barostat = None
+    if args.control == "pressure":
+        target = float(setup.P_target) if args.pressure is None else args.pressure
+        barostat = Barostat.for_run(target, args.barostat_time, rate, args.barostat_modulus,
+                                    args.dt)
+    schedule = shear.RateSchedule.for_run(rate, args.dt, 0.0)
+    t_end = schedule.steps_to(args.strain) * args.dt
+    progress = Progress(t_end, args.dt, label=f"rate=1e{args.rate_log10:g}", stream=sys.stderr,
+                        every_s=30.0,
+                        measure=("strain", "", lambda t: schedule.strain(round(t / args.dt))))
+    ds = shear.run_shear(discs, bonds, side, rate, args.strain, law=ContactLaw(), dt=args.dt,
+                         sample_strain=args.sample_strain,
+                         snapshot_strains=args.snapshot_strains, springs=springs,
+                         barostat=barostat, particle=read_shear_particle(setup),
+                         progress=progress)
+    shear.carry_setup(ds, setup)
+    ds.attrs.update(sample=0, rate_log10=args.rate_log10)
+    config = {"shear": {"rate_log10": args.rate_log10, "strain_end": args.strain,
+                        "control": args.control, "dt": args.dt,
+                        "sample_strain": args.sample_strain}}
+    write_dataset(ds, args.output, config, None,
+                  f"crush shear {args.setup}: gamma_dot = 10^{args.rate_log10:g}, "
+                  f"{args.control} control, to strain {args.strain:g}", parents=[args.setup])
+    late = ds.strain.values >= 0.5 * float(ds.strain[-1])
+    print(f"{int(ds.n_particles)} particles, gamma_dot = {rate:.4g} sqrt(k_n/m), "
+          f"{args.control} control, strain {float(ds.strain[-1]):.4g}")
+    print(f"shear stress (second half) = {float(ds.shear_stress[late].mean()):.4g} k_n, "
+          f"P = {float(ds.P[late].mean()):.4g} k_n, bonds {int(ds.n_bond[0])} -> "
+          f"{int(ds.n_bond[-1])}")
+    print(f"written: {args.output}")
+
+
+def check_positive_dt(args):
+    """The time step against the contact law's stable limit."""
+    from .params import ContactLaw, check_time_step
+
+    try:
+        check_time_step(args.dt, ContactLaw())
+    except ValueError as err:
+        raise ValueError(f"argument --dt: {err}") from None
+
+
+#: commands with a parser of their own: name -> (module, help)
+DELEGATED = {
+    "validate-shear": ("validate_shear", "sheared stress of unbonded discs against LAMMPS"),
+    "reference": ("reference", "add a campaign sitting's products to docs/reference"),
+    "config-doc": ("config_doc", "print the configuration keys' page (config/README.md)"),
+}
+
+
 def build_parser():
+    from . import __version__
     from .bench import BENCH_MIN_N
     from .binary import PRODUCTION_DT
 
     parser = argparse.ArgumentParser(prog="crush", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser.add_argument("--version", action="version", version=f"crush {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    formatter = DefaultsHelp
 
-    p = sub.add_parser("pack", help="make a bonded crushable particle (NetCDF)")
+    p = sub.add_parser("pack", help="make a bonded crushable particle (NetCDF)",
+                       formatter_class=formatter)
     p.add_argument("--n", type=even_int(2), required=True,
                    help="number of constituent discs N (even: N/2 of each size)")
     p.add_argument("--seed", type=non_negative_int, required=True,
                    help="random seed of the placement (>= 0)")
     p.add_argument("--phi", type=finite_float(0.0, PACK_PHI_MAX), default=0.80,
                    help=f"area fraction of the discs in the particle's circle [1], in (0, "
-                   f"{PACK_PHI_MAX:g}) (default 0.80)")
+                   f"{PACK_PHI_MAX:g})")
     p.add_argument("--u", type=finite_float(0.0), default=5e-3,
-                   help="bond factor u [1]: bonds join discs within (1 + u) d_ij, > 0 "
-                   "(default 5e-3)")
+                   help="bond factor u [1]: bonds join discs within (1 + u) d_ij, > 0")
     p.add_argument("--threads", type=thread_count, default=None,
                    help="numba threads, 1 to NUMBA_NUM_THREADS")
     p.add_argument("--verbose", action="store_true", help="report the relaxation")
@@ -137,7 +248,8 @@ def build_parser():
                    help="output NetCDF file (missing folders are created)")
     p.set_defaults(func=cmd_pack, check=None)
 
-    p = sub.add_parser("binary", help="collide two discs and print the restitution")
+    p = sub.add_parser("binary", help="collide two discs and print the restitution",
+                       formatter_class=formatter)
     p.add_argument("--d1", type=finite_float(0.0), default=1.0,
                    help="diameter of disc 0 [d], > 0")
     p.add_argument("--d2", type=finite_float(0.0), default=1.0,
@@ -163,9 +275,9 @@ def build_parser():
     p.set_defaults(func=cmd_binary, check=check_binary)
 
     p = sub.add_parser("bench", help="engine speed on the bonded and shear workloads, "
-                       "per-kernel breakdown, against LAMMPS")
+                       "per-kernel breakdown, against LAMMPS", formatter_class=formatter)
     p.add_argument("--workload", choices=["bonded", "shear", "both"], default="both",
-                   help="which workloads to time (default both)")
+                   help="which workloads to time")
     p.add_argument("--sizes", type=even_int(BENCH_MIN_N, "the bench's smallest particle"),
                    nargs="+", default=[5000, 20000, 80000],
                    help=f"numbers of discs of the bonded workload (even, >= {BENCH_MIN_N})")
@@ -176,22 +288,91 @@ def build_parser():
     p.add_argument("--no-lammps", action="store_true", help="skip the LAMMPS reference")
     p.add_argument("--breakdown", action=argparse.BooleanOptionalAction, default=True,
                    help="per-kernel ns per disc per step against the core's bandwidth and "
-                   "peak (default on)")
+                   "peak")
     p.add_argument("--shear-M", type=positive_int, default=20,
                    help="shear: crushable particles M (>= 1)")
     p.add_argument("--shear-N", type=even_int(BENCH_MIN_N, "the bench's smallest particle"),
                    default=200, help=f"shear: discs per particle N (even, >= {BENCH_MIN_N})")
     p.add_argument("--shear-rate-log10", type=finite_float(), default=-3.5,
-                   help="shear: log10 of the shear rate [sqrt(k_n/m)] (default -3.5)")
+                   help="shear: log10 of the shear rate [sqrt(k_n/m)]")
     p.add_argument("--cache", type=output_dir, default="results/bench",
                    help="folder for the packings and shear setups (created if missing)")
     p.set_defaults(func=cmd_bench, check=check_bench)
+
+    p = sub.add_parser("collide", help="collide two crushable particles (NetCDF)",
+                       formatter_class=formatter)
+    p.add_argument("particle_a", metavar="A", type=input_file,
+                   help="particle A: a NetCDF file of `crush pack` or of the workflow's "
+                   "bond rule")
+    p.add_argument("particle_b", metavar="B", type=input_file, help="particle B, likewise")
+    p.add_argument("--V", type=finite_float(0.0), required=True,
+                   help="relative speed V [d sqrt(k_n/m)], > 0")
+    p.add_argument("--b", type=finite_float(0.0, 1.0, lo_open=False), default=0.0,
+                   help="impact parameter b [D], in [0, 1)")
+    p.add_argument("--dt", type=finite_float(0.0), default=schema_default("collision", "dt"),
+                   help="time step [sqrt(m/k_n)], below the stable limit")
+    for key, what in (("t_max_D_over_V", "longest run [D/V]"),
+                      ("sample_dt", "sampling interval [sqrt(m/k_n)]"),
+                      ("quiet_D_over_V", "end window [D/V]"),
+                      ("quiet_min", "shortest end window [sqrt(m/k_n)]"),
+                      ("settle_tolerance", "settled: relative speed below this share of V"),
+                      ("gap", "initial surface gap [d]")):
+        p.add_argument("--" + key.replace("_", "-"), dest=key, type=finite_float(0.0),
+                       default=schema_default("collision", key), help=what + ", > 0")
+    p.add_argument("--snapshots-d-over-V", dest="snapshots_d_over_V", type=finite_float(
+        0.0, lo_open=False), nargs="*", default=[], help="snapshot times [d/V], >= 0")
+    p.add_argument("--threads", type=thread_count, default=None,
+                   help="numba threads, 1 to NUMBA_NUM_THREADS")
+    p.add_argument("-o", "--output", type=output_file, required=True,
+                   help="output NetCDF file (missing folders are created)")
+    p.set_defaults(func=cmd_collide, check=check_positive_dt)
+
+    p = sub.add_parser("shear", help="shear a setup of many particles (NetCDF)",
+                       formatter_class=formatter)
+    p.add_argument("setup", type=input_file,
+                   help="a NetCDF file of the workflow's shear_setup rule")
+    p.add_argument("--rate-log10", type=finite_float(), required=True,
+                   help="log10 of the shear rate gamma_dot [sqrt(k_n/m)]")
+    p.add_argument("--strain", type=finite_float(0.0),
+                   default=schema_default("shear", "strain_end"), help="final strain, > 0")
+    p.add_argument("--control", choices=["volume", "pressure"], default="volume",
+                   help="fixed volume, or fixed normal stress P_yy")
+    p.add_argument("--pressure", type=finite_float(0.0), default=None,
+                   help="target P_yy [k_n] under pressure control (default: the setup's)")
+    p.add_argument("--dt", type=finite_float(0.0), default=schema_default("shear", "dt"),
+                   help="time step [sqrt(m/k_n)], below the stable limit")
+    p.add_argument("--sample-strain", type=finite_float(0.0),
+                   default=schema_default("shear", "sample_strain"),
+                   help="strain between samples, > 0")
+    p.add_argument("--snapshot-strains", type=finite_float(0.0, lo_open=False), nargs="*",
+                   default=schema_default("shear", "snapshot_strains"),
+                   help="strains of the snapshots, >= 0")
+    for key, what in (("barostat_time", "barostat relaxation time tau_p [sqrt(m/k_n)]"),
+                      ("barostat_modulus", "barostat modulus K [k_n]")):
+        p.add_argument("--" + key.replace("_", "-"), dest=key, type=finite_float(0.0),
+                       default=schema_default("shear", key), help=what + ", > 0")
+    p.add_argument("--threads", type=thread_count, default=None,
+                   help="numba threads, 1 to NUMBA_NUM_THREADS")
+    p.add_argument("-o", "--output", type=output_file, required=True,
+                   help="output NetCDF file (missing folders are created)")
+    p.set_defaults(func=cmd_shear, check=check_positive_dt)
+
+    for name, (_, what) in DELEGATED.items():
+        p = sub.add_parser(name, help=what + f" (crush {name} --help)", add_help=False)
+        p.add_argument("args", nargs=argparse.REMAINDER)
+        p.set_defaults(func=None, check=None)
     for command in sub.choices.values():
         command.set_defaults(command_parser=command)
     return parser
 
 
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in DELEGATED:  # its own parser, its own --help
+        from importlib import import_module
+
+        module = import_module(f".{DELEGATED[argv[0]][0]}", __package__)
+        return module.main(argv[1:], prog=f"crush {argv[0]}") or 0
     args = build_parser().parse_args(argv)
     if args.check is not None:
         try:

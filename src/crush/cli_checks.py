@@ -133,6 +133,16 @@ def writable_output(path):
     return path
 
 
+def readable_input(path):
+    """Raise ``ValueError`` unless ``path`` is a readable file. Returns ``path``."""
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"{path} is not a file" if p.exists() else f"{path} does not exist")
+    if not os.access(p, os.R_OK):
+        raise ValueError(f"{path} is not readable")
+    return path
+
+
 def _as_type(check, name):
     def parse(text):
         try:
@@ -144,6 +154,21 @@ def _as_type(check, name):
     return parse
 
 
-#: argparse types: ``writable_output`` and ``writable_dir`` at parse time
+#: argparse types: ``writable_output``, ``writable_dir`` and ``readable_input`` at parse time
 output_file = _as_type(writable_output, "output_file")
+input_file = _as_type(readable_input, "input_file")
 output_dir = _as_type(writable_dir, "output_dir")
+
+
+def plain(text):
+    """A docstring as help text: without reStructuredText's double backquotes."""
+    return text.replace("``", "")
+
+
+class DefaultsHelp(argparse.ArgumentDefaultsHelpFormatter):
+    """Help that gives each argument's default, where it has one."""
+
+    def _get_help_string(self, action):
+        if action.required or action.default in (None, [], False, argparse.SUPPRESS):
+            return action.help
+        return super()._get_help_string(action)

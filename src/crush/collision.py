@@ -91,6 +91,16 @@ def assemble(pa: Packing, bonds_a, pb: Packing, bonds_b, V, b, gap=2.0):
     return discs, (bi, bj, np.concatenate([bonds_a[2], bonds_b[2]]))
 
 
+def run_times(D, V, t_max_D_over_V, quiet_D_over_V, quiet_min, snapshots_d_over_V=()):
+    """The times [sqrt(m/k_n)] of a collision of particles of mean diameter ``D`` [d] at
+    ``V`` [d sqrt(k_n/m)] from the configuration's units (t = x D/V, or x d/V with d = 1 for
+    the snapshots): ``(t_max, quiet, snapshot_times)``; t_max reaches the last snapshot, the
+    end window ``quiet`` is at least ``quiet_min``."""
+    snapshot_times = [x / V for x in snapshots_d_over_V]
+    t_max = max([t_max_D_over_V * D / V, *snapshot_times])
+    return t_max, max(quiet_D_over_V * D / V, quiet_min), snapshot_times
+
+
 def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTION_DT, t_max=None,
                   sample_dt=1.0, snapshot_times=(), quiet=None, settle_tol=SETTLE_TOLERANCE,
                   gap=2.0, progress=None, restart=None, checkpoint=None,

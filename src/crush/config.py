@@ -16,7 +16,7 @@ from .observables import BLOCKS
 from .params import ContactLaw, check_time_step
 
 #: the schema: every key's type, range, default and meaning
-SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+SCHEMA = Path(__file__).with_name("config.schema.yaml")
 
 
 #: the most jobs a configuration may ask for. Snakemake builds the whole job graph, and

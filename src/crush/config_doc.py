@@ -75,5 +75,14 @@ def markdown(schema_path=SCHEMA):
     return "\n".join(lines).rstrip() + "\n"
 
 
-if __name__ == "__main__":
+def main(argv=None, prog="python -m crush.config_doc"):
+    import argparse
+
+    argparse.ArgumentParser(prog=prog, description="Print the configuration keys' page "
+                            "(config/README.md) from the schema.").parse_args(argv)
     sys.stdout.write(markdown())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -31,6 +31,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from .cli_checks import plain
 from .config import as_list, check
 from .io import read_dataset, write_table
 
@@ -282,8 +283,8 @@ def rebuild(out, config):
     return tables, missing
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python -m crush.reference", description=__doc__,
+def main(argv=None, prog="python -m crush.reference"):
+    ap = argparse.ArgumentParser(prog=prog, description=plain(__doc__),
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results", help="the workflow's results/ folder of one sitting")
     ap.add_argument("out", help="the store (e.g. docs/reference)")

@@ -417,6 +417,20 @@ def sample_every(sample_strain, rate, dt):
     return max(1, int(round(sample_strain / rate / dt)))
 
 
+#: the setup's scalars a shear run's dataset carries (``carry_setup``)
+SETUP_SCALARS = ("phi_M", "P_settled", "kinetic_settled", "settle_time", "bonds_initial",
+                 "bonds_after_setup", "D_particle", "rho_particle")
+
+
+def carry_setup(ds, setup):
+    """``ds`` (a run of ``run_shear``) with the scalars of the ``setup`` dataset it started
+    from (``SETUP_SCALARS``) and the setup's target pressure as ``P_setup`` [k_n]."""
+    for k in SETUP_SCALARS:
+        ds[k] = setup[k]
+    ds["P_setup"] = setup["P_target"]
+    return ds
+
+
 def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCTION_DT,
               sample_strain=0.01, snapshot_strains=(), springs=None, barostat=None,
               particle=None, ramp_strain=0.0, restart=None, checkpoint=None,

@@ -45,7 +45,7 @@ import numpy as np
 
 from . import lammps_ref
 from .barostat import Barostat
-from .cli_checks import even_int, finite_float, integer, output_file, thread_count
+from .cli_checks import even_int, finite_float, integer, output_file, plain, thread_count
 from .engine import Discs, Simulation
 from .kernels.geometry import lees_edwards
 from .observables import block_mean, stress_tensor
@@ -233,9 +233,9 @@ def kept_samples(args):
     return n_steps, last + 1 - first
 
 
-def build_parser():
+def build_parser(prog="python -m crush.validate_shear"):
     positive = finite_float(0.0)
-    ap = argparse.ArgumentParser(prog="python -m crush.validate_shear", description=__doc__,
+    ap = argparse.ArgumentParser(prog=prog, description=plain(__doc__),
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=even_int(2), default=1000,
                     help="number of discs (even: N/2 of each size)")
@@ -277,11 +277,11 @@ def build_parser():
     return ap
 
 
-def parse_args(argv=None):
+def parse_args(argv=None, prog="python -m crush.validate_shear"):
     """The arguments, each range-checked, and those that join others: a stable dt, the
     transient within the run, enough samples for the blocks. A bad one is an argparse
     error (exit status 2) naming it, before anything is computed."""
-    ap = build_parser()
+    ap = build_parser(prog)
     args = ap.parse_args(argv)
     try:
         check_time_step(args.dt, ContactLaw())
@@ -301,8 +301,8 @@ def parse_args(argv=None):
     return args
 
 
-def main(argv=None):
-    args = parse_args(argv)
+def main(argv=None, prog="python -m crush.validate_shear"):
+    args = parse_args(argv, prog)
     numba.set_num_threads(args.threads)
     keys = _KEYS + ((_KEY_LY,) if args.pressure is not None else ())
 
@@ -313,7 +313,7 @@ def main(argv=None):
                                 args.barostat_modulus, args.dt)
 
     shown = sys.argv[1:] if argv is None else list(argv)
-    print("command: python -m crush.validate_shear " + " ".join(shown))
+    print(f"command: {prog} " + " ".join(shown))
     n_steps, _ = kept_samples(args)
     strain_end = args.rate * args.dt * n_steps
     law = ContactLaw()

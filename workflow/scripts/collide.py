@@ -13,7 +13,7 @@ start(snakemake)
 
 import numba  # noqa: E402
 
-from crush.collision import run_collision  # noqa: E402
+from crush.collision import run_collision, run_times  # noqa: E402
 from crush.datasets import read_bonds, read_packing  # noqa: E402
 from crush.io import (  # noqa: E402
     checkpoint_key,
@@ -34,10 +34,8 @@ law = ContactLaw(**params.physics)
 a, b_ds = read_dataset(snakemake.input.a), read_dataset(snakemake.input.b)
 pa, pb = read_packing(a), read_packing(b_ds)
 D = 0.5 * (pa.D + pb.D)
-# times [sqrt(m/k_n)] from the config's units: t = x d/V (d = 1), t = x D/V
-snapshot_times = [x / V for x in run["snapshots_d_over_V"]]
-t_max = max([coll["t_max_D_over_V"] * D / V, *snapshot_times])
-quiet = max(coll["quiet_D_over_V"] * D / V, coll["quiet_min"])
+t_max, quiet, snapshot_times = run_times(D, V, coll["t_max_D_over_V"], coll["quiet_D_over_V"],
+                                         coll["quiet_min"], run["snapshots_d_over_V"])
 print(f"collide: N = {pa.n}, V = {V:g}, b = {b:g} D, sample {s} (seeds {run['seed_a']}, "
       f"{run['seed_b']}), D = {D:.4g} d, dt = {coll['dt']:g}, t_max = {t_max:.6g}, "
       f"end window = {quiet:.4g}, snapshots at {snapshot_times}; threads {snakemake.threads}, "

@@ -72,10 +72,7 @@ ds, resumed = run_checkpointed(
     sample_strain=run["sample_strain"], snapshot_strains=run["snapshot_strains"],
     springs=springs, barostat=barostat, particle=read_shear_particle(setup),
     ramp_strain=run["ramp_strain"], progress=progress)
-for k in ("phi_M", "P_settled", "kinetic_settled", "settle_time", "bonds_initial",
-          "bonds_after_setup", "D_particle", "rho_particle"):
-    ds[k] = setup[k]
-ds["P_setup"] = setup["P_target"]
+shear.carry_setup(ds, setup)
 if matched is not None:
     ds["P_target_err"] = variable(
         (), matched[1], "k_n", "error of P_target, the mean P_yy of the volume-controlled "
