@@ -294,3 +294,36 @@ def test_engine_refuses_a_state_it_cannot_start_from():
         Simulation(good, bonds=([0], [1], [np.nan]))
     with pytest.raises(ValueError, match="two different discs"):
         Simulation(good, bonds=([0], [5], [1.0]))
+
+
+def test_collision_files_combine_and_plot_in_reduced_units(tmp_path):
+    """Two collision files of different lengths, one with snapshots and one without, combine
+    with ``xr.concat`` (every dimension has a coordinate to align on); ``open_dataset``
+    labels a plot in the model's units while the file keeps CF's units = "1"."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from crush import packing as P
+    from crush.collision import run_collision
+
+    particles = []
+    for seed in (0, 1):
+        relaxed, _ = P.relax(P.place(100, seed))
+        particles.append((relaxed, P.detect_bonds(relaxed)))
+    paths = []
+    for V, snaps in ((0.02, ()), (0.04, (0.0, 100.0))):
+        ds = run_collision(*particles[0], *particles[1], V, 0.0, t_max=600.0, sample_dt=1.0,
+                           snapshot_times=snaps)
+        paths.append(io.write_dataset(ds, tmp_path / f"V{V}.nc", {}, 0, "test"))
+    runs = [io.read_dataset(p) for p in paths]
+    assert runs[0].sizes["snapshot"] == 0 and runs[1].sizes["snapshot"] == 2
+    both = xr.concat(runs, dim="run", join="outer")
+    assert both.sizes["run"] == 2 and both.sizes["snapshot"] == 2
+    assert both.sel(run=1).V.item() == 0.04
+    assert runs[1].disc.attrs["units"] == "1" and runs[1].disc.dtype.kind == "i"
+    assert runs[0].kinetic_energy.attrs["units"] == "1"  # CF in the file
+    shown = io.open_dataset(paths[0])
+    assert shown.kinetic_energy.attrs["units"] == "k_n d^2"
+    lines = shown.kinetic_energy.plot()
+    assert "[k_n d^2]" in lines[0].axes.get_ylabel()
+    assert "[sqrt(m/k_n)]" in lines[0].axes.get_xlabel()

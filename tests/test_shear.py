@@ -256,3 +256,17 @@ def test_higher_rate_breaks_more(system):
     for ds in (fast, slow):
         assert ds.P_xy.attrs["reduced_units"] == "k_n" and np.all(np.isfinite(ds.P_xy))
         assert float(ds.P_xy[1:].mean()) < 0  # compression-positive convention: P_xy < 0
+
+
+def test_shear_series_plot_against_strain(system, tmp_path):
+    """Strain is a coordinate of a shear run's series, in memory and in its file."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    discs, bonds, springs, side, _ = system
+    ds = shear.run_shear(discs, bonds, side, 10**-2.5, 0.02, springs=springs)
+    assert "strain" in ds.coords and ds.strain.dims == ("t",)
+    path = io.write_dataset(ds, tmp_path / "run.nc", {}, 0, "test")
+    lines = io.open_dataset(path).P_xy.plot(x="strain")
+    assert "strain" in lines[0].axes.get_xlabel()
+    assert "[k_n]" in lines[0].axes.get_ylabel()

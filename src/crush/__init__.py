@@ -33,6 +33,7 @@ API = {
     "Barostat": ("barostat", "Barostat"),
     "Simulation": ("engine", "Simulation"),
     "read_dataset": ("io", "read_dataset"),
+    "open_dataset": ("io", "open_dataset"),
     "write_dataset": ("io", "write_dataset"),
     "collision_table": ("analysis", "collision_table"),
     "shear_table": ("analysis", "shear_table"),

@@ -23,7 +23,7 @@ from .packing import Packing, bonds_per_disc_by_layer
 
 #: the reduced units a variable can be measured in (``docs/model.md``, Units)
 REDUCED_UNITS = ("1", "d", "D", "sqrt(m/k_n)", "sqrt(k_n/m)", "d sqrt(k_n/m)", "k_n",
-                 "k_n d", "k_n d^2", "m/d^2")
+                 "k_n d", "k_n d^2", "m", "m/d^2")
 
 
 def variable(dims, data, units, long_name, **extra):
@@ -299,22 +299,22 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
         "contacts_between_largest": variable("t", touching, "1",
                                              "touching disc pairs with one disc from each "
                                              "body's largest fragment"),
-        "largest_com_x": variable(("t", "body"), largest_x[:, :, 0], "d",
+        "largest_com_x": variable(("t", "body_id"), largest_x[:, :, 0], "d",
                                   "centre of mass x of the body's largest fragment"),
-        "largest_com_y": variable(("t", "body"), largest_x[:, :, 1], "d",
+        "largest_com_y": variable(("t", "body_id"), largest_x[:, :, 1], "d",
                                   "centre of mass y of the body's largest fragment"),
-        "largest_com_vx": variable(("t", "body"), largest_v[:, :, 0], "d sqrt(k_n/m)",
+        "largest_com_vx": variable(("t", "body_id"), largest_v[:, :, 0], "d sqrt(k_n/m)",
                                    "centre-of-mass velocity x of the body's largest fragment"),
-        "largest_com_vy": variable(("t", "body"), largest_v[:, :, 1], "d sqrt(k_n/m)",
+        "largest_com_vy": variable(("t", "body_id"), largest_v[:, :, 1], "d sqrt(k_n/m)",
                                    "centre-of-mass velocity y of the body's largest fragment"),
         "v_n_largest": variable("t", np.array(series["v_n"]), "d sqrt(k_n/m)",
                                 "relative velocity of the largest fragments' centres of mass "
                                 "along the line from B's to A's, V.n (> 0 apart)"),
-        "com_x": variable(("t", "body"), com_x[:, :, 0], "d", "centre of mass x of the body"),
-        "com_y": variable(("t", "body"), com_x[:, :, 1], "d", "centre of mass y of the body"),
-        "com_vx": variable(("t", "body"), com_v[:, :, 0], "d sqrt(k_n/m)",
+        "com_x": variable(("t", "body_id"), com_x[:, :, 0], "d", "centre of mass x of the body"),
+        "com_y": variable(("t", "body_id"), com_x[:, :, 1], "d", "centre of mass y of the body"),
+        "com_vx": variable(("t", "body_id"), com_v[:, :, 0], "d sqrt(k_n/m)",
                            "centre-of-mass velocity x of the body"),
-        "com_vy": variable(("t", "body"), com_v[:, :, 1], "d sqrt(k_n/m)",
+        "com_vy": variable(("t", "body_id"), com_v[:, :, 1], "d sqrt(k_n/m)",
                            "centre-of-mass velocity y of the body"),
         "kinetic_energy": variable("t", kinetic, "k_n d^2",
                                    "kinetic energy, translational and rotational"),
@@ -381,11 +381,11 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
         "energy_closing_error": variable((), error[-1] / e0, "1",
                                          "initial energy less the sum of the channels at "
                                          "the end, over the initial energy"),
-        "fragment_mass": variable("fragment", f_mass, "1", "fragment mass at the end [m]"),
-        "fragment_size": variable("fragment", f_size, "1", "discs in the fragment"),
-        "fragment_body": variable("fragment", f_body.astype(np.int32), "1",
+        "fragment_mass": variable("fragment_id", f_mass, "m", "fragment mass at the end"),
+        "fragment_size": variable("fragment_id", f_size, "1", "discs in the fragment"),
+        "fragment_body": variable("fragment_id", f_body.astype(np.int32), "1",
                                   "body the fragment comes from (0 = A, 1 = B)"),
-        "fragment_is_largest": variable("fragment", f_largest.astype(np.int32), "1",
+        "fragment_is_largest": variable("fragment_id", f_largest.astype(np.int32), "1",
                                         "1 for the largest fragment of its body"),
         "mass_bin_lower": variable("mass_bin", edges[:-1], "1",
                                    "lower edge of the fragment-mass bin [m]"),
@@ -499,4 +499,5 @@ def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None, s
         "barostat_time": variable((), np.nan if barostat is None else barostat.tau,
                                   "sqrt(m/k_n)", "relaxation time tau_p of the barostat"),
     }
-    return xr.Dataset(data, attrs={"title": "crush: crushable particles under shear"})
+    ds = xr.Dataset(data, attrs={"title": "crush: crushable particles under shear"})
+    return ds.set_coords("strain")  # series plot against it: ds.P_xy.plot(x="strain")

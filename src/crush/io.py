@@ -228,6 +228,34 @@ def _encoding(ds: xr.Dataset) -> dict:
     return encoding
 
 
+def with_index_coordinates(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` with an integer coordinate 0, 1, ... (``units = "1"``) on every dimension
+    that has none (disc, snapshot, broken, fragment, ...): files of different runs then
+    align on them, so ``xr.concat`` and ``xr.open_mfdataset`` combine them (a shorter
+    dimension padded with NaN), and ``.sel(disc=k)`` works."""
+    index = {dim: _index_coordinate(np.arange(ds.sizes[dim], dtype=np.int64), dim)
+             for dim in ds.dims if dim not in ds.coords}
+    return ds.assign_coords(index) if index else ds
+
+
+def _index_coordinate(values, dim):
+    """The index coordinate of ``dim`` as an ``xr.Variable`` with CF attributes."""
+    return xr.Variable(dim, values, {"units": "1", "reduced_units": "1",
+                                     "long_name": f"index along {dim}"})
+
+
+def open_dataset(path: str | os.PathLike) -> xr.Dataset:
+    """``read_dataset``, with every variable's ``units`` set to its reduced unit (the
+    file's ``reduced_units``; the file itself keeps CF's ``units = "1"``), so that xarray's
+    plots label their axes in the model's units: ``open_dataset(p).kinetic_energy.plot()``
+    reads "[k_n d^2]". The dataset read is for looking at, not for writing back."""
+    ds = read_dataset(path)
+    for var in ds.variables.values():
+        if "reduced_units" in var.attrs:
+            var.attrs["units"] = var.attrs["reduced_units"]
+    return ds
+
+
 def write_dataset(
     ds: xr.Dataset,
     path: str | os.PathLike,
@@ -263,7 +291,7 @@ def write_dataset(
     kept = {
         k: v for k, v in ds.attrs.items() if k not in attrs and not k.startswith(CONFIG_PREFIX)
     }
-    out = ds.copy(deep=False)
+    out = with_index_coordinates(ds.copy(deep=False))
     out.attrs = {**attrs, **kept}
 
     path.parent.mkdir(parents=True, exist_ok=True)
