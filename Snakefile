@@ -34,10 +34,13 @@ include: "workflow/rules/movies.smk"
 include: "workflow/rules/threshold_n.smk"
 include: "workflow/rules/convergence.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/export.smk"
 
 
 localrules:
     all,
+    export_xyz,
+    export_vtk,
     collision_table,
     threshold_table,
     shear_table,

@@ -327,3 +327,54 @@ def test_collision_files_combine_and_plot_in_reduced_units(tmp_path):
     lines = shown.kinetic_energy.plot()
     assert "[k_n d^2]" in lines[0].axes.get_ylabel()
     assert "[sqrt(m/k_n)]" in lines[0].axes.get_xlabel()
+
+
+def test_export_is_read_back_by_the_viewers_libraries(tmp_path):
+    """``crush export`` of a collision with bonds breaking: the extended XYZ file read by
+    ase.io (what OVITO reads) and the VTK files read by meshio (what ParaView reads) hold
+    every disc's position, velocity, radius, spin, body and fragment at each snapshot (VTK
+    exactly, XYZ to its 8 decimals), and the intact bonds of each snapshot as lines (fewer
+    after the impact)."""
+    import subprocess
+    import sys
+
+    import ase.io
+    import meshio
+
+    from crush import packing as P
+    from crush.collision import run_collision
+
+    particles = []
+    for seed in (0, 1):
+        relaxed, _ = P.relax(P.place(100, seed))
+        particles.append((relaxed, P.detect_bonds(relaxed)))
+    ds = run_collision(*particles[0], *particles[1], 0.05, 0.3, t_max=400.0,
+                       snapshot_times=(0.0, 400.0))
+    run = io.write_dataset(ds, tmp_path / "run.nc", {}, 0, "test")
+    back = io.read_dataset(run)
+    n_bonds = back.snap_n_bond.values
+    assert n_bonds[1] < n_bonds[0]  # bonds broke between the snapshots
+    for fmt in ("xyz", "vtk"):
+        res = subprocess.run([sys.executable, "-m", "crush", "export", str(run), "--format",
+                              fmt, "-o", str(tmp_path / f"out.{fmt}")], capture_output=True,
+                             text=True, timeout=600)
+        assert res.returncode == 0, res.stderr
+    images = ase.io.read(tmp_path / "out.xyz", index=":", format="extxyz")
+    assert len(images) == 2
+    for k, atoms in enumerate(images):
+        # extended XYZ as ase writes it: 8 decimals (1e-8 d), plenty for a viewer
+        np.testing.assert_allclose(atoms.positions[:, 0], back.snap_x.values[k], atol=1e-8)
+        np.testing.assert_allclose(atoms.get_velocities()[:, 1], back.snap_vy.values[k],
+                                   rtol=1e-6, atol=1e-8)
+        np.testing.assert_allclose(atoms.arrays["radius"], 0.5 * back.diameter.values,
+                                   atol=1e-8)
+        np.testing.assert_array_equal(atoms.arrays["fragment"], back.fragment.values[k])
+        np.testing.assert_array_equal(atoms.arrays["body"], back.body.values)
+        mesh = meshio.read(tmp_path / f"out_{k}.vtu")
+        np.testing.assert_array_equal(mesh.points[:, 1], back.snap_y.values[k])
+        np.testing.assert_array_equal(mesh.point_data["spin"], back.snap_w.values[k])
+        lines = mesh.cells_dict["line"]
+        assert len(lines) == n_bonds[k]
+        first = int(n_bonds[:k].sum())
+        np.testing.assert_array_equal(lines[:, 0], back.snap_bond_i.values[first:first
+                                                                         + n_bonds[k]])

@@ -715,6 +715,32 @@ def test_e2e_command_line_runs_are_the_workflows(e2e, tmp_path):
             xr.testing.assert_equal(a, b)
 
 
+def test_e2e_export_rules_write_what_the_viewers_read(e2e):
+    """The export rules on the Fig. 1 run (two snapshots) and on a shear run: one extended
+    XYZ file (ase.io reads a frame per snapshot; a shear frame has the box) and a VTK file
+    per snapshot (meshio reads its discs and bonds)."""
+    import ase.io
+    import meshio
+
+    work, cfg, _, _ = e2e
+    fig1 = f"collision/V{cfg['fig1']['V']:g}_b{cfg['fig1']['b']:g}_s{cfg['fig1']['sample']}"
+    sheared = "shear/runs/N160/volume/rate1e-2_s0"
+    targets = [f"results/export/{fig1}.xyz", f"results/export/{fig1}_vtk",
+               f"results/export/{sheared}.xyz"]
+    out = snakemake(work, *targets, "--cores", "2", "--configfile", "config/test.yaml")
+    assert out.returncode == 0, out.stdout
+    with xr.open_dataset(work / "results" / f"{fig1}.nc") as run:
+        n, snaps = run.sizes["disc"], run.sizes["snapshot"]
+        bonds = run.snap_n_bond.values
+    images = ase.io.read(work / targets[0], index=":")
+    assert len(images) == snaps == 2 and len(images[0]) == n
+    for k in range(snaps):
+        mesh = meshio.read(work / targets[1] / f"snapshot_{k}.vtu")
+        assert len(mesh.points) == n and len(mesh.cells_dict["line"]) == bonds[k]
+    frames = ase.io.read(work / targets[2], index=":")
+    assert frames[0].pbc[:2].all() and frames[0].cell[0, 0] > 0
+
+
 def test_e2e_second_run_has_nothing_to_do(e2e):
     work, _, _, _ = e2e
     out = snakemake(work, "-n", "--configfile", "config/test.yaml")

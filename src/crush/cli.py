@@ -1,5 +1,6 @@
 """The crush command line: make a crushable particle, collide two discs or two
-particles, shear a setup of many particles, time the engine, check the sheared stress
+particles, shear a setup of many particles, export snapshots for particle viewers, time
+the engine, check the sheared stress
 against LAMMPS, collect a campaign's products, and write the configuration's page.
 `crush COMMAND --help` gives each command's arguments with their units and defaults."""
 
@@ -202,6 +203,14 @@ def cmd_shear(args):
     print(f"written: {args.output}")
 
 
+def cmd_export(args):
+    from .export import export
+    from .io import read_dataset
+
+    written = export(read_dataset(args.run), args.output, args.format)
+    print(f"{len(written)} file(s): {', '.join(map(str, written))}")
+
+
 def check_positive_dt(args):
     """The time step against the contact law's stable limit."""
     from .params import ContactLaw, check_time_step
@@ -356,6 +365,17 @@ def build_parser():
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
     p.set_defaults(func=cmd_shear, check=check_positive_dt)
+
+    p = sub.add_parser("export", help="a run's snapshots for OVITO (extended XYZ) or "
+                       "ParaView (VTK)", formatter_class=formatter)
+    p.add_argument("run", type=input_file, help="a collision or shear run (NetCDF) with "
+                   "snapshots")
+    p.add_argument("--format", choices=["xyz", "vtk"], default="xyz",
+                   help="xyz: one extended XYZ file, a frame per snapshot; vtk: "
+                   "OUTPUT_<k>.vtu per snapshot, bonds as lines")
+    p.add_argument("-o", "--output", type=output_file, required=True,
+                   help="output file (vtk: the stem of the files)")
+    p.set_defaults(func=cmd_export, check=None)
 
     for name, (_, what) in DELEGATED.items():
         p = sub.add_parser(name, help=what + f" (crush {name} --help)", add_help=False)

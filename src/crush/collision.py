@@ -30,7 +30,7 @@ import time
 
 import numpy as np
 
-from .datasets import collision_dataset
+from .datasets import collision_dataset, snapshot_state
 from .engine import OVERLAP_LIMIT, Discs, Simulation
 from .kernels.fragments import label_fragments
 from .observables import (
@@ -183,7 +183,8 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         bi, bj, _ = sim.pairs.bonds()
         labels, _ = label_fragments(n_disc, bi, bj)
         now = np.bincount(bi, minlength=n_disc) + np.bincount(bj, minlength=n_disc)
-        snaps.append((sim.t, discs.x.copy(), discs.y.copy(), labels, bonds0 - now))
+        snaps.append((sim.t, discs.x.copy(), discs.y.copy(), labels, bonds0 - now,
+                      *snapshot_state(sim, bi, bj)))
 
     if restart is None:
         sample()

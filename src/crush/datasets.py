@@ -61,12 +61,39 @@ def _frames(snaps, k, n):
     return np.array([snap[k] for snap in snaps]).reshape(len(snaps), n)
 
 
+def snapshot_state(sim, bi, bj):
+    """The last fields of a snapshot tuple: the intact bonds ``bi, bj`` and copies of the
+    discs' velocities and spins."""
+    d = sim.discs
+    return (np.asarray(bi, np.int64).copy(), np.asarray(bj, np.int64).copy(), d.vx.copy(),
+            d.vy.copy(), d.w.copy())
+
+
 def _snapshot_variables(snaps, n):
-    """Positions and fragment labels of the snapshots ``(clock, x, y, labels, ...)`` of a
-    run of ``n`` discs."""
+    """Positions, velocities, spins, fragment labels and intact bonds of the snapshots
+    ``(clock, x, y, labels, ..., bi, bj, vx, vy, w)`` of a run of ``n`` discs (the last
+    five from ``snapshot_state``). The bonds of all snapshots lie along ``snapshot_bond``,
+    snapshot after snapshot, ``snap_n_bond`` of them each."""
     dims = ("snapshot", "disc")
+    bonds = [np.asarray(snap[-5], np.int64) for snap in snaps]
+    flat = (np.concatenate(bonds) if bonds else np.zeros(0, np.int64),
+            np.concatenate([np.asarray(snap[-4], np.int64) for snap in snaps])
+            if snaps else np.zeros(0, np.int64))
     return {"snap_x": variable(dims, _frames(snaps, 1, n), "d", "disc centre x"),
             "snap_y": variable(dims, _frames(snaps, 2, n), "d", "disc centre y"),
+            "snap_vx": variable(dims, _frames(snaps, -3, n), "d sqrt(k_n/m)",
+                                "disc velocity x (lab frame; under shear the streaming "
+                                "profile included)"),
+            "snap_vy": variable(dims, _frames(snaps, -2, n), "d sqrt(k_n/m)",
+                                "disc velocity y"),
+            "snap_w": variable(dims, _frames(snaps, -1, n), "sqrt(k_n/m)",
+                               "disc spin (angular velocity, counter-clockwise positive)"),
+            "snap_n_bond": variable("snapshot", np.array([b.size for b in bonds], np.int64),
+                                    "1", "intact bonds of the snapshot (along snapshot_bond)"),
+            "snap_bond_i": variable("snapshot_bond", flat[0], "1",
+                                    "first disc of an intact bond, snapshot after snapshot"),
+            "snap_bond_j": variable("snapshot_bond", flat[1], "1",
+                                    "second disc of an intact bond"),
             "fragment": variable(dims, _frames(snaps, 3, n), "1",
                                  "fragment label (connected component of intact bonds)")}
 

@@ -33,7 +33,7 @@ import time
 import numpy as np
 
 from .barostat import Barostat, FragmentLabels, accelerate_profile, measured_pressure, rescale_box
-from .datasets import shear_dataset
+from .datasets import shear_dataset, snapshot_state
 from .engine import Discs, Simulation
 from .kernels.fragments import label_fragments
 from .kernels.geometry import LX, LY, lees_edwards
@@ -408,7 +408,8 @@ def observe(sim, rate, particle=None, n_unbonded=0, strain=None):
 def _snapshot(sim, strain):
     bi, bj, _ = sim.pairs.bonds()
     labels, _ = label_fragments(sim.discs.n, bi, bj)
-    return (strain, sim.discs.x.copy(), sim.discs.y.copy(), labels)
+    return (strain, sim.discs.x.copy(), sim.discs.y.copy(), labels,
+            *snapshot_state(sim, bi, bj))
 
 
 def sample_every(sample_strain, rate, dt):
