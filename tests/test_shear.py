@@ -270,3 +270,35 @@ def test_shear_series_plot_against_strain(system, tmp_path):
     lines = io.open_dataset(path).P_xy.plot(x="strain")
     assert "strain" in lines[0].axes.get_xlabel()
     assert "[k_n]" in lines[0].axes.get_ylabel()
+
+
+@pytest.mark.parametrize("control", ["volume", "pressure"])
+def test_a_run_extended_from_its_end_state_is_one_long_run(system, tmp_path, control):
+    """A run to strain 0.045 (its end off the sampling grid), its end state written to a
+    checkpoint file and read back, extended to 0.09 with a snapshot past the first end:
+    bitwise the run made to 0.09 at once, with bonds breaking in the extension."""
+    from crush.barostat import Barostat
+
+    discs, bonds, springs, side, _ = system
+
+    def baro():
+        return None if control == "volume" else Barostat(5e-5, 10.0, 10**-2.5, 1e-2, 5)
+
+    kw = dict(rate=10**-2.5, sample_strain=0.01)
+    long = shear.run_shear(discs, bonds, side, springs=springs, strain_end=0.09,
+                           snapshot_strains=(0.0, 0.03, 0.07), barostat=baro(), **kw)
+    ends = []
+    short = shear.run_shear(discs, bonds, side, springs=springs, strain_end=0.045,
+                            snapshot_strains=(0.0, 0.03), barostat=baro(), at_end=ends.append,
+                            **kw)
+    assert short.sizes["t"] == 6  # samples at 0, 0.01, ..., 0.04 and the end at 0.045
+    path = tmp_path / "end.ckpt"
+    io.write_checkpoint(path, ends[0], {"run": "short"})
+    state, why = io.read_checkpoint(path, {"run": "short"})
+    assert state is not None, why
+    extended = shear.run_shear(None, None, side, strain_end=0.09, restart=state,
+                               snapshot_strains=(0.0, 0.03, 0.07), barostat=baro(), **kw)
+    xr.testing.assert_identical(extended, long)
+    assert int(long.n_bond[-1]) < int(short.n_bond[-1])
+    with pytest.raises(ValueError, match="past strain_end"):
+        shear.run_shear(None, None, side, strain_end=0.02, restart=ends[0], **kw)

@@ -688,7 +688,8 @@ def test_e2e_store_grows_over_sittings_and_redraws_what_the_workflow_draws(e2e, 
 def test_e2e_command_line_runs_are_the_workflows(e2e, tmp_path):
     """``crush collide`` on the workflow's particles and ``crush shear`` on its setup, with
     the test configuration's values, give the workflow's runs: the same data, bit for bit
-    (only the provenance differs)."""
+    (only the provenance differs); a run extended with ``crush shear --restart`` from the
+    end state the workflow keeps is the run made to the larger strain at once."""
     work, cfg, _, _ = e2e
     res = work / "results"
     col, sh = cfg["collision"], cfg["shear"]
@@ -713,6 +714,23 @@ def test_e2e_command_line_runs_are_the_workflows(e2e, tmp_path):
                           "rate1e-2_s0.nc")):
         with xr.open_dataset(tmp_path / mine) as a, xr.open_dataset(theirs) as b:
             xr.testing.assert_equal(a, b)
+    # the workflow's run extended from its end state to twice its strain is the run made
+    # to that strain at once (its end, at strain 0.05, lies off the sampling grid)
+    longer = ["--strain", 2 * sh["strain_end"], "--sample-strain", sh["sample_strain"],
+              "--snapshot-strains", *sh["snapshot_strains"], "--dt", sh["dt"]]
+    setup = res / "shear" / "setup" / "N160_s0.nc"
+    end = res / "shear" / "ends" / "N160" / "volume" / "rate1e-2_s0.ckpt"
+    crush("shear", setup, "--rate-log10", "-2", *longer, "-o", tmp_path / "long.nc")
+    crush("shear", setup, "--rate-log10", "-2", *longer, "--restart", end,
+          "-o", tmp_path / "extended.nc")
+    with xr.open_dataset(tmp_path / "long.nc") as a, \
+            xr.open_dataset(tmp_path / "extended.nc") as b:
+        xr.testing.assert_equal(a, b)
+        assert float(b.strain[-1]) >= 2 * sh["strain_end"]
+    bad = subprocess.run([sys.executable, "-m", "crush", "shear", str(setup), "--rate-log10",
+                          "-2.5", "--restart", str(end), "-o", str(tmp_path / "x.nc")],
+                         capture_output=True, text=True, timeout=900)
+    assert bad.returncode == 2 and "argument --restart" in bad.stderr
 
 
 def test_e2e_export_rules_write_what_the_viewers_read(e2e):

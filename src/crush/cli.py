@@ -163,7 +163,7 @@ def cmd_shear(args):
     from . import shear
     from .barostat import Barostat
     from .datasets import read_shear_particle, read_shear_setup
-    from .io import read_dataset, write_dataset
+    from .io import read_checkpoint, read_dataset, write_checkpoint, write_dataset
     from .params import ContactLaw
     from .progress import Progress
 
@@ -176,16 +176,27 @@ def cmd_shear(args):
         target = float(setup.P_target) if args.pressure is None else args.pressure
         barostat = Barostat.for_run(target, args.barostat_time, rate, args.barostat_modulus,
                                     args.dt)
+    law = ContactLaw()
+    key = shear.extension_key(law, args.rate_log10, args.dt, args.sample_strain, barostat)
+    restart = None
+    if args.restart is not None:
+        restart, why = read_checkpoint(args.restart, key)
+        if restart is None:
+            raise ValueError(f"argument --restart: {why} (the rate, dt, sample strain, "
+                             "control and pressure must be the run's)")
     schedule = shear.RateSchedule.for_run(rate, args.dt, 0.0)
     t_end = schedule.steps_to(args.strain) * args.dt
     progress = Progress(t_end, args.dt, label=f"rate=1e{args.rate_log10:g}", stream=sys.stderr,
                         every_s=30.0,
                         measure=("strain", "", lambda t: schedule.strain(round(t / args.dt))))
-    ds = shear.run_shear(discs, bonds, side, rate, args.strain, law=ContactLaw(), dt=args.dt,
+    ends = []
+    ds = shear.run_shear(discs, bonds, side, rate, args.strain, law=law, dt=args.dt,
                          sample_strain=args.sample_strain,
                          snapshot_strains=args.snapshot_strains, springs=springs,
                          barostat=barostat, particle=read_shear_particle(setup),
-                         progress=progress)
+                         progress=progress, restart=restart, at_end=ends.append)
+    if args.keep_end is not None:
+        write_checkpoint(args.keep_end, ends[0], key)
     shear.carry_setup(ds, setup)
     ds.attrs.update(sample=0, rate_log10=args.rate_log10)
     config = {"shear": {"rate_log10": args.rate_log10, "strain_end": args.strain,
@@ -193,7 +204,9 @@ def cmd_shear(args):
                         "sample_strain": args.sample_strain}}
     write_dataset(ds, args.output, config, None,
                   f"crush shear {args.setup}: gamma_dot = 10^{args.rate_log10:g}, "
-                  f"{args.control} control, to strain {args.strain:g}", parents=[args.setup])
+                  f"{args.control} control, to strain {args.strain:g}"
+                  + (f" (extended from {args.restart})" if args.restart else ""),
+                  parents=[args.setup])
     late = ds.strain.values >= 0.5 * float(ds.strain[-1])
     print(f"{int(ds.n_particles)} particles, gamma_dot = {rate:.4g} sqrt(k_n/m), "
           f"{args.control} control, strain {float(ds.strain[-1]):.4g}")
@@ -364,6 +377,13 @@ def build_parser():
                    help="numba threads, 1 to NUMBA_NUM_THREADS")
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
+    p.add_argument("--restart", type=input_file, default=None,
+                   help="extend the run whose end state this file holds (the workflow's "
+                   "results/shear/ends/..., or --keep-end) to --strain, bitwise as one run "
+                   "made to it at once; the other arguments must be that run's")
+    p.add_argument("--keep-end", type=output_file, default=None,
+                   help="write the run's end state here (the checkpoint format), to extend "
+                   "it later with --restart")
     p.set_defaults(func=cmd_shear, check=check_positive_dt)
 
     p = sub.add_parser("export", help="a run's snapshots for OVITO (extended XYZ) or "

@@ -432,10 +432,25 @@ def carry_setup(ds, setup):
     return ds
 
 
+def extension_key(law, rate_log10, dt, sample_strain, barostat=None, ramp_strain=0.0):
+    """What a run's end state is tied to, so that only a run of the same law, rate, time
+    step, sampling, control and start extends it (``run_shear``'s ``at_end``; the strain
+    and the snapshots may differ)."""
+    from dataclasses import asdict
+
+    held = None if barostat is None else {"P_target": float(barostat.P_target),
+                                          "tau": float(barostat.tau),
+                                          "modulus": float(barostat.modulus),
+                                          "every": int(barostat.every)}
+    return {"law": asdict(law), "rate_log10": float(rate_log10), "dt": float(dt),
+            "sample_strain": float(sample_strain), "barostat": held,
+            "ramp_strain": float(ramp_strain)}
+
+
 def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCTION_DT,
               sample_strain=0.01, snapshot_strains=(), springs=None, barostat=None,
               particle=None, ramp_strain=0.0, restart=None, checkpoint=None,
-              checkpoint_every_s=600.0, progress=None):
+              checkpoint_every_s=600.0, progress=None, at_end=None):
     """Shear at ``rate`` [sqrt(k_n/m)] to ``strain_end``; returns an ``xr.Dataset``.
 
     Volume control without ``barostat``; with one (``crush.barostat.Barostat``, component
@@ -451,7 +466,12 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     ``checkpoint``, from which the run continues bitwise as if it had never stopped.
     ``checkpoint(state)`` is called after the first sample at least
     ``checkpoint_every_s`` seconds of wall time after the last one (0: after every
-    sample). ``progress(t, n_bond)``: a ``crush.progress.Progress``.
+    sample). ``progress(t, n_bond)``: a ``crush.progress.Progress``. ``at_end(state)``:
+    called with the state at the run's end, in the checkpoint's form; given as ``restart``
+    to a run with a larger ``strain_end`` (the other arguments the same, snapshot strains
+    past the first end added as wished), it extends the run to the bits of one run made to
+    that strain at once (a last sample off the sampling grid, taken because the first run
+    ended there, is dropped).
     """
     if not rate > 0:
         raise ValueError(f"shear rate must be > 0, got {rate}")
@@ -471,12 +491,18 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
         sim = start_simulation(discs, bonds, side, schedule.rate_at(0), law, dt, springs)
         series, snaps, snap_done = [], [], -1
     else:
+        if restart["sim"]["steps"] > total:
+            raise ValueError(f"the restart state lies at strain "
+                             f"{schedule.strain(restart['sim']['steps']):g}, past strain_end "
+                             f"= {strain_end:g}")
         discs = restart["discs"].copy()
         sim = Simulation(discs, law, dt, box=restart["sim"]["box"], bonds=restart["bonds"],
                          restart=restart["sim"])
         series, snaps = [dict(row) for row in restart["series"]], list(restart["snaps"])
         snap_done = restart["snap_done"]
         snap_steps = [k for k in snap_steps if k > snap_done]
+        if sim.steps % every and sim.steps < total:  # the end sample of a shorter run
+            series.pop()
     n_unbonded = int(np.count_nonzero(~ever_bonded(sim)))
     ramp_labels = FragmentLabels()
 
@@ -484,6 +510,12 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
         n = sim.steps
         return observe(sim, schedule.rate_at(max(n - 1, 0)), particle, n_unbonded,
                        schedule.strain(n))
+
+    def state():
+        """What a run continues from: ``restart`` takes it (checkpoints, the end)."""
+        return {"sim": sim.checkpoint(), "discs": sim.discs.copy(), "bonds": sim.pairs.bonds(),
+                "series": [dict(r) for r in series], "snaps": list(snaps),
+                "snap_done": snap_done}
 
     if restart is None:
         series.append(sample())
@@ -510,13 +542,12 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
                 progress(sim.t, series[-1]["n_bond"])
             if (checkpoint is not None and sim.steps < total
                     and time.perf_counter() - last_ck >= checkpoint_every_s):
-                checkpoint({"sim": sim.checkpoint(), "discs": sim.discs.copy(),
-                            "bonds": sim.pairs.bonds(), "series": [dict(r) for r in series],
-                            "snaps": list(snaps),
-                            "snap_done": snap_done})
+                checkpoint(state())
                 last_ck = time.perf_counter()
     if progress is not None:
         progress.done(sim.t, series[-1]["n_bond"])
+    if at_end is not None:
+        at_end(state())
     return shear_dataset(sim, series, snaps, side, rate, n_unbonded, barostat, schedule)
 
 

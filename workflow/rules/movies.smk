@@ -20,6 +20,7 @@ use rule collide as movie_collision_run with:
 use rule shear_run as movie_shear_run with:
     output:
         run="results/movies/shear_N{N}_{control}_rate{rate}_s{sample}.nc",
+        end="results/movies/shear_N{N}_{control}_rate{rate}_s{sample}.end.ckpt",
     log:
         "results/logs/movies/shear/N{N}_{control}_rate{rate}_s{sample}.log",
     benchmark:

@@ -61,6 +61,7 @@ use rule shear_run as sens_shear_run with:
         volume_runs=[],
     output:
         run="results/sensitivity/{variant}/shear/runs/N{N}/rate{rate}_s{sample}.nc",
+        end="results/sensitivity/{variant}/shear/ends/N{N}/rate{rate}_s{sample}.ckpt",
     log:
         "results/logs/sensitivity/{variant}/shear/runs/N{N}_rate{rate}_s{sample}.log",
     benchmark:

@@ -58,6 +58,7 @@ rule shear_run:
         volume_runs=matched_volume_runs,
     output:
         run="results/shear/runs/N{N}/{control}/rate{rate}_s{sample}.nc",
+        end="results/shear/ends/N{N}/{control}/rate{rate}_s{sample}.ckpt",
     log:
         "results/logs/shear/runs/N{N}_{control}_rate{rate}_s{sample}.log",
     benchmark:

@@ -1,7 +1,9 @@
 """Rule shear_run: one Lees-Edwards shear run of a setup at gamma_dot (crush.shear.run_shear),
 checkpointed every shear.checkpoint_minutes of wall time to params.checkpoint; a run
 started again after an interruption resumes there and ends bitwise as if it had not
-stopped. The checkpoint is removed once the output is written. A pressure-controlled run
+stopped. The checkpoint is removed once the output is written; the state at the end is
+kept (output end, the checkpoint format), from which `crush shear --restart` extends the
+run to a larger strain, bitwise as if it had been made to it at once. A pressure-controlled run
 with shear.pressure_target volume_runs holds the P_yy of its volume-controlled partners
 (input volume_runs; crush.shear.matched_pressure) instead of shear.pressure."""
 
@@ -22,6 +24,7 @@ from crush.io import (  # noqa: E402
     discard_checkpoint,
     read_dataset,
     run_checkpointed,
+    write_checkpoint,
     write_dataset,
 )
 from crush.params import ContactLaw  # noqa: E402
@@ -63,6 +66,7 @@ minutes = snakemake.config["shear"]["checkpoint_minutes"]  # not a param: no eff
 progress = Progress(t_end, run["dt"], label=f"rate=1e{run['rate_log10']:g} s={sample}",
                     stream=sys.stderr, every_s=30.0,
                     measure=("strain", "", lambda t: schedule.strain(round(t / run["dt"]))))
+ends = []  # the state at the run's end, kept to extend it (crush shear --restart)
 ds, resumed = run_checkpointed(
     shear.run_shear, params.checkpoint,
     checkpoint_key([snakemake.input.setup, *snakemake.input.volume_runs],
@@ -71,7 +75,9 @@ ds, resumed = run_checkpointed(
     strain_end=run["strain_end"], law=law, dt=run["dt"],
     sample_strain=run["sample_strain"], snapshot_strains=run["snapshot_strains"],
     springs=springs, barostat=barostat, particle=read_shear_particle(setup),
-    ramp_strain=run["ramp_strain"], progress=progress)
+    ramp_strain=run["ramp_strain"], progress=progress, at_end=ends.append)
+write_checkpoint(snakemake.output.end, ends[0], shear.extension_key(
+    law, run["rate_log10"], run["dt"], run["sample_strain"], barostat, run["ramp_strain"]))
 shear.carry_setup(ds, setup)
 if matched is not None:
     ds["P_target_err"] = variable(
