@@ -15,6 +15,25 @@ from .analysis import WHOLE_FRACTION, exponent_bins, seed_means, shear_means  # 
 from .observables import largest_piece_by_body  # noqa: E402
 from .params import disc_mass  # noqa: E402
 
+#: type sizes for a figure read at one column's width: nothing below 8 pt
+plt.rcParams.update({"font.size": 9, "legend.fontsize": 8, "axes.titlesize": 9,
+                     "axes.labelsize": 9, "figure.titlesize": 10})
+
+#: the paper's symbols in mathtext, one place for each
+SYM = {"V": r"$V^*$", "t": r"$t^*$", "Vn": r"$V_n^*$", "e": r"$e$", "et": r"$\tilde{e}$",
+       "Nbond": r"$N_\mathrm{bond}/N$",
+       "broken": r"$(N_\mathrm{bond}^\mathrm{ini} - N_\mathrm{bond}^\mathrm{fin})"
+                 r"/N_\mathrm{bond}^\mathrm{ini}$",
+       "tau": r"$\tau^* = -(P_{xy} + P_{yx})/2$", "mu": r"$\mu = \tau/P$",
+       "gd": r"$\dot\gamma^*$", "M2": r"$M_2$", "Vc": r"$V_c$", "Vf": r"$V_f$",
+       "time": r"$\sqrt{m/k_n}$", "k": r"$\langle k \rangle$"}
+
+
+def rate_text(lg):
+    """A shear rate as the figures write it: rate_text(-2.5) reads gamma_dot* = 10^-2.5."""
+    return rf"$\dot\gamma^* = 10^{{{lg:g}}}$"
+
+
 BODY_COLOURS = ("#6baed6", "#fdae6b")  # A, B: intact discs
 BROKEN_COLOURS = ("#08306b", "#a63603")  # A, B: discs that lost a bond
 
@@ -70,11 +89,11 @@ def fig1(ds):
                            np.array(BODY_COLOURS)[body][:, None])[:, 0]
         draw_discs(ax, ds["snap_x"].values[k], ds["snap_y"].values[k], d, list(colours))
         t = float(ds["snapshot_time"][k])
-        ax.set_title(f"({'ab'[k] if k < 2 else k}) t = {t:.0f} sqrt(m/k_n) = "
+        ax.set_title(f"({'ab'[k] if k < 2 else k}) t = {t:.0f} {SYM['time']} = "
                      f"{t * float(ds.V):.0f} d/V")
         ax.set_xlabel("x [d]")
         ax.set_ylabel("y [d]")
-    fig.suptitle(f"N = {int(ds.N)}, V* = {float(ds.V):.3g}, b = {float(ds.b):.2g} D; "
+    fig.suptitle(f"N = {int(ds.N)}, {SYM['V']} = {float(ds.V):.3g}, b = {float(ds.b):.2g} D; "
                  "light: intact, dark: lost a bond (blue A, orange B)")
     fig.tight_layout()
     return fig
@@ -99,11 +118,11 @@ def fig2(datasets):
             curves = [np.interp(grid, r.t.values, r.n_bond.values / (2 * int(r.N)))
                       for r in runs]
             ax.plot(grid, np.mean(curves, axis=0), color=cmap(k / max(1, len(speeds) - 1)),
-                    label=f"V* = {v:.3g}")
-        ax.set_xlabel("t*")
+                    label=f"{SYM['V']} = {v:.3g}")
+        ax.set_xlabel(f"{SYM['t']} [{SYM['time']}]")
         ax.set_title(f"b = {b:.2g} D ({len(runs)} samples)")
-        ax.legend(fontsize=7)
-    axes[0][0].set_ylabel("N_bond / N")
+        ax.legend()
+    axes[0][0].set_ylabel(SYM["Nbond"])
     fig.tight_layout()
     return fig
 
@@ -113,10 +132,10 @@ def vc_text(row):
     there is none (no break, or too few speeds)."""
     if np.isfinite(row["V_c"]):
         edge = " (search edge)" if row.get("V_c_at_edge", 0) else ""
-        return f"V_c = {row['V_c']:.3g} +- {np.nan_to_num(row['V_c_err']):.2g}{edge}"
+        return f"{SYM['Vc']} = {row['V_c']:.3g} ± {np.nan_to_num(row['V_c_err']):.2g}{edge}"
     if np.isfinite(row.get("break_p", np.nan)):
         return f"no break (p = {row['break_p']:.2g})"
-    return "V_c not fitted (too few speeds)"
+    return f"{SYM['Vc']} not fitted (too few speeds)"
 
 
 def fig3(table, thresholds):
@@ -139,9 +158,9 @@ def fig3(table, thresholds):
     else:
         ax.plot([], [], " ", label=f"b = {vc['b']:.2g} D: {vc_text(vc)}")
     plain_log_axis(ax)
-    ax.set_xlabel("V*")
-    ax.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
-    ax.legend(fontsize=7)
+    ax.set_xlabel(SYM["V"])
+    ax.set_ylabel(SYM["broken"])
+    ax.legend()
     fig.tight_layout()
     return fig
 
@@ -170,11 +189,11 @@ def fig3_criterion(table, thresholds):
     ax.axvline(est, ls="--", color="k", lw=0.8, label=f"energy estimate {est:.3g}")
     plain_log_axis(ax)
     ax.set_ylim(bottom=0.0)
-    ax.set_xlabel("V*")
-    ax.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
+    ax.set_xlabel(SYM["V"])
+    ax.set_ylabel(SYM["broken"])
     ax.set_title("eq. 1 on the total forces (solid) or the spring forces (dashed)",
                  fontsize=9)
-    ax.legend(fontsize=6.5)
+    ax.legend()
     fig.tight_layout()
     return fig
 
@@ -193,7 +212,7 @@ def fig_vc_n(table, thresholds):
         ax_a.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_se"],
                       marker="o", ms=4, capsize=3, color=c,
                       label=f"N = {n}: {vc_text(row)}, steepest slope "
-                            f"{row['max_local_slope']:.2g} +- "
+                            f"{row['max_local_slope']:.2g} ± "
                             f"{np.nan_to_num(row['max_local_slope_err']):.2g}")
         if np.isfinite(row["V_c"]):
             ax_a.axvline(row["V_c"], color=c, lw=0.8, ls=":")
@@ -201,18 +220,18 @@ def fig_vc_n(table, thresholds):
     ax_a.axvline(float(est.mean()), ls="--", color="k", label=f"energy estimate "
                  f"{float(est.mean()):.3g}")
     plain_log_axis(ax_a)
-    ax_a.set_xlabel("V*")
-    ax_a.set_ylabel("(N_bond^ini - N_bond^fin) / N_bond^ini")
+    ax_a.set_xlabel(SYM["V"])
+    ax_a.set_ylabel(SYM["broken"])
     ax_a.set_title(f"(a) broken fraction, b = {float(table['b'].iloc[0]):.2g} D", fontsize=9)
-    ax_a.legend(fontsize=6.5)
+    ax_a.legend()
     ax_b.errorbar(thresholds["N"], thresholds["V_c"], yerr=thresholds["V_c_err"].fillna(0),
-                  marker="o", capsize=3, label="V_c (broken fraction)")
+                  marker="o", capsize=3, label=f"{SYM['Vc']} (broken fraction)")
     ax_b.errorbar(thresholds["N"], thresholds["V_f"], yerr=thresholds["V_f_err"].fillna(0),
-                  marker="s", capsize=3, label="V_f (peak of M2)")
+                  marker="s", capsize=3, label=f"{SYM['Vf']} (peak of {SYM['M2']})")
     bound = thresholds[thresholds["V_f_kind"] == "above"]
     if len(bound):
         ax_b.plot(bound["N"], bound["V_f_bound"], ls="none", marker="^", color="C1",
-                  label="V_f > top speed (M2 still grows)")
+                  label=f"{SYM['Vf']} > top speed ({SYM['M2']} still grows)")
     ax_b.plot(thresholds["N"], est, "k--", label="energy estimate u sqrt(4 N_bond/N), M ~ N m")
     ax_b.plot(thresholds["N"], thresholds["V_c_energy_estimate_real_mass"], "k:",
               label="energy estimate, real mass")
@@ -225,7 +244,7 @@ def fig_vc_n(table, thresholds):
     ax_b.set_xlabel("N (constituent discs per particle)")
     ax_b.set_ylabel("speed [d sqrt(k_n/m)]")
     ax_b.set_title("(b) thresholds against N", fontsize=9)
-    ax_b.legend(fontsize=7)
+    ax_b.legend()
     fig.tight_layout()
     return fig
 
@@ -246,9 +265,11 @@ def fig4(table, e_n):
     fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.2))
     fig.text(0.5, 0.005, f"{len(table)} runs: {counts.get('separated', 0)} separated, "
              f"{counts.get('settled', 0)} settled, {counts.get('t_max', 0)} reached t_max "
-             "without ending (no e, e~; left out)", ha="center", va="bottom", fontsize=8)
+             f"without ending (no {SYM['e']}, {SYM['et']}; left out)", ha="center",
+             va="bottom", fontsize=8)
     several_n = table["N"].nunique() > 1
-    for name, ax, label in ((("e"), axes[0], "(a) e"), ("e_tilde", axes[1], "(b) e~")):
+    for name, ax, label in ((("e"), axes[0], f"(a) {SYM['e']}"),
+                             ("e_tilde", axes[1], f"(b) {SYM['et']}")):
         for k, ((n, b), grp) in enumerate(means.groupby(["N", "b"])):
             c = colours[k % len(colours)]
             ax.errorbar(grp["V_n"], grp[name], yerr=grp[name + "_se"], color=c, capsize=3,
@@ -261,13 +282,13 @@ def fig4(table, e_n):
         for reason, marker in END_MARKERS.items():
             ax.plot([], [], ls="none", marker=marker, color="0.3",
                     mfc="white" if reason == "settled" else "0.3", label=f"a run, {reason}")
-        ax.axhline(e_n, ls="--", color="k", label=f"e_n = {e_n:.3g}")
+        ax.axhline(e_n, ls="--", color="k", label=f"$e_n$ = {e_n:.3g}")
         ax.axhline(0.0, color="0.6", lw=0.5)
         plain_log_axis(ax)
-        ax.set_xlabel("V_n*")
+        ax.set_xlabel(SYM["Vn"])
         ax.set_ylabel(label[4:])
         ax.set_title(label)
-        ax.legend(fontsize=7)
+        ax.legend()
     fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))
     return fig
 
@@ -303,9 +324,9 @@ def threshold_figure(table, thresholds):
                label=f"paper, seen {float(thresholds['V_c_paper_seen'].iloc[0]):.2g}")
     plain_log_axis(ax)
     ax.set_yscale("log")
-    ax.set_xlabel("V*")
+    ax.set_xlabel(SYM["V"])
     ax.set_ylabel("broken fraction")
-    ax.legend(fontsize=7)
+    ax.legend()
     fig.tight_layout()
     return fig
 
@@ -332,7 +353,7 @@ def fig_fragments(table, thresholds, exponents):
                       ls="--", mfc="white", label=f"second, b = {b:.2g} D", **kw)
         row = thresholds[np.isclose(thresholds["b"], b)].iloc[0]
         ax_b.errorbar(grp["V"], grp["M2"], yerr=grp["M2_se"],
-                      label=f"b = {b:.2g} D: V_f {row['V_f_text']}, {vc_text(row)}",
+                      label=f"b = {b:.2g} D: {SYM['Vf']} {row['V_f_text']}, {vc_text(row)}",
                       **kw)
         if np.isfinite(row["V_f"]):
             ax_b.axvline(row["V_f"], color=c, lw=1.0)
@@ -349,28 +370,28 @@ def fig_fragments(table, thresholds, exponents):
                 ref = seen.loc[m_fit.index[0], "n"] * (m_fit / m_fit.iloc[0]) ** -tau
                 ax_d.plot(m_fit, ref, color=c,
                           label=f"b = {b:.2g} D, V* > {v_f:.2g} ({n_runs} runs): "
-                                f"tau = {tau:.2f} +- {tau_err:.2f}")
+                                rf"$\tau$ = {tau:.2f} ± {tau_err:.2f}")
     ax_b.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
     for ax, name in ((ax_a, "(a) mass fraction of the largest fragments"),
-                     (ax_b, "(b) M2 = sum (m_f/M)^2, largest left out"),
+                     (ax_b, r"(b) $M_2 = \sum (m_f/M)^2$, largest left out"),
                      (ax_c, "(c) shattering degree (mass in single discs)")):
         plain_log_axis(ax)
-        ax.set_xlabel("V*")
+        ax.set_xlabel(SYM["V"])
         ax.set_title(name, fontsize=9)
-        ax.legend(fontsize=6.5)
-    ax_b.legend(fontsize=6.5, loc="upper left")
+        ax.legend()
+    ax_b.legend(loc="upper left")
     ax_a.set_ylabel("m / M")
-    ax_b.set_ylabel("M2")
+    ax_b.set_ylabel(SYM["M2"])
     ax_c.set_ylabel("mass fraction")
     ax_d.set_xscale("log")
     ax_d.set_yscale("log")
     ax_d.set_xlabel("fragment mass m [m]")
     ax_d.set_ylabel("n(m) [fragments per body per m]")
-    ax_d.set_title("(d) fragment masses above V_f, largest left out", fontsize=9)
+    ax_d.set_title(f"(d) fragment masses above {SYM['Vf']}, largest left out")
     if ax_d.lines:
-        ax_d.legend(fontsize=6.5)
+        ax_d.legend()
     else:
-        ax_d.text(0.5, 0.5, "no run above V_f:\nV_f not resolved or only bounded",
+        ax_d.text(0.5, 0.5, f"no run above {SYM['Vf']}:\n{SYM['Vf']} not resolved or only bounded",
                   transform=ax_d.transAxes, ha="center", va="center", fontsize=9)
     fig.tight_layout()
     return fig
@@ -415,11 +436,11 @@ def fig_energy(table, u, k_n=1.0):
         ax.set_ylim(0.0, 1.0)
         ax.set_xlim(grp["V"].min(), grp["V"].max())
         plain_log_axis(ax)
-        ax.set_xlabel("V*")
+        ax.set_xlabel(SYM["V"])
         if k == 0:
             ax.set_ylabel("share of the initial energy at the end")
     handles, labels = fig.axes[0].get_legend_handles_labels()
-    fig.axes[-1].legend(handles[::-1], labels[::-1], fontsize=7, loc="upper left",
+    fig.axes[-1].legend(handles[::-1], labels[::-1], loc="upper left",
                         bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     ax = fig.add_subplot(grid[1, :])
     for k, b in enumerate(bs):
@@ -430,25 +451,25 @@ def fig_energy(table, u, k_n=1.0):
                     color=c, capsize=3, ms=4, label=f"released by broken bonds, b = {b:.2g} D")
         if k == 0:
             ax.plot(grp["V"], grp["energy_initial"], "k-", lw=1.0,
-                    label="initial kinetic energy E0")
+                    label=r"initial kinetic energy $E_0$")
     # n_bond_initial counts the bonds of both particles; the estimate is one particle's
     u_bonds = float(np.mean(energy_estimate(means["n_bond_initial"] / 2.0, u, k_n)))
     ax.axhline(u_bonds, ls="--", color="k",
-               label=f"U_bonds = k_n u^2 d^2 N_bond of one particle = {u_bonds:.3g} "
-                     f"(u = {u:g})")
+               label=rf"$U_\mathrm{{bonds}} = k_n u^2 d^2 N_\mathrm{{bond}}$ of one particle "
+                     f"= {u_bonds:.3g} (u = {u:g})")
     nb = float(np.mean(table["bonds_per_disc_initial"]))
     for mass, ls, name in ((1.0, "-.", "paper's M ~ N m"),
                            (MEAN_DISC_MASS, ":", f"real mass M = {MEAN_DISC_MASS:.2f} N m")):
         v_est = float(threshold_estimate(nb, u, mass))
         ax.axvline(v_est, ls=ls, color="0.3",
-                   label=f"E0 = U_bonds at V* = {v_est:.3g} ({name})")
+                   label=rf"$E_0 = U_\mathrm{{bonds}}$ at $V^*$ = {v_est:.3g} ({name})")
     plain_log_axis(ax)
     ax.set_yscale("log")
     low, high = ax.get_ylim()
     ax.set_ylim(low, high * (high / low) ** 0.6)  # head room for the legend above the data
-    ax.set_xlabel("V*")
-    ax.set_ylabel("energy [k_n d^2]")
-    ax.legend(fontsize=6.5, loc="upper left", ncol=2 if len(bs) > 1 else 1)
+    ax.set_xlabel(SYM["V"])
+    ax.set_ylabel(r"energy [$k_n d^2$]")
+    ax.legend(loc="upper left", ncol=2 if len(bs) > 1 else 1)
     fig.tight_layout()
     return fig
 
@@ -484,14 +505,14 @@ def fig5(ds, strains):
         ax.set_ylim(-0.09 * side, 1.09 * side)
         largest = largest_piece_by_body(labels, disc_mass(d), ds["body"].values)
         ax.set_title(f"({'abcdefgh'[n]}) strain {float(ds.snapshot_strain[k]):.3g}: "
-                     f"{sizes.size} fragments, <k> = {labels.size / sizes.size:.3g}\n"
+                     f"{sizes.size} fragments, {SYM['k']} = {labels.size / sizes.size:.3g}\n"
                      f"largest piece {largest.min():.2f}-{largest.max():.2f} of a particle's "
                      f"mass, {np.count_nonzero(largest >= WHOLE_FRACTION)} of {largest.size} "
                      "whole", fontsize=10)
         ax.set_xlabel("x [d]")
         ax.set_ylabel("y [d]")
     fig.suptitle(f"M = {int(ds.n_particles)} particles of N = {int(ds.N)}, "
-                 f"gamma_dot* = 10^{float(ds.attrs['rate_log10']):g}, phi_M = "
+                 f"{rate_text(float(ds.attrs['rate_log10']))}, $\\phi_M$ = "
                  f"{float(ds.phi_M):.3g}\ncolour: fragment (grey: lone discs); "
                  "arrows: shear direction", fontsize=10)
     fig.tight_layout()
@@ -526,7 +547,7 @@ def fig6(runs_by_size, smooth_strain):
             n_s = int(m.n_samples[0])
             size = f"N = {N}, " if len(runs_by_size) > 1 else ""
             ax.plot(m.k_bonded, m.shear_stress, color=colour, ls=style, lw=1.2,
-                    label=f"{size}gamma_dot* = 10^{lg:g} ({n_s} sample"
+                    label=f"{size}{rate_text(lg)} ({n_s} sample"
                           f"{'s' if n_s != 1 else ''}, to strain {m.strain.iloc[-1]:.3g})")
             if n_s > 1:
                 ax.fill_between(m.k_bonded, m.shear_stress - m.shear_stress_err,
@@ -545,27 +566,28 @@ def fig6(runs_by_size, smooth_strain):
                                             "lw": 1.2, "mutation_scale": 16})
             first = style == SIZE_STYLES[0]  # the rates' legend once, from the first N
             ax_mu.plot(m.strain, m.mu, color=colour, ls=style, lw=1.0,
-                       label=f"10^{lg:g}" if first else None)
+                       label=rf"$10^{{{lg:g}}}$" if first else None)
             ax_i.plot(m.strain, m.inertial, color=colour, ls=style, lw=1.0)
     plain_log_axis(ax)
-    ax.set_xlabel("mean fragment size of the bonded discs <k> [discs]")
-    ax.set_ylabel("shear stress tau* = -(P_xy + P_yx)/2 [k_n]")
+    ax.set_xlabel(f"mean fragment size of the bonded discs {SYM['k']} [discs]")
+    ax.set_ylabel(f"shear stress {SYM['tau']} [$k_n$]")
     ax.set_title(f"{' / '.join(sorted(controls))} control; dots: strain 0, arrows: time, "
-                 "bands: +-1 standard error over samples\n"
-                 f"({', '.join(map(str, n_unbonded))} never-bonded discs left out of <k>)",
+                 "bands: ±1 standard error over samples\n"
+                 f"({', '.join(map(str, n_unbonded))} never-bonded discs left out of "
+                 f"{SYM['k']})",
                  fontsize=9)
-    ax.legend(fontsize=8)
-    ax_mu.set_xlabel("strain gamma_dot t [1]")
-    ax_mu.set_ylabel("friction ratio mu = tau / P [1]")
+    ax.legend()
+    ax_mu.set_xlabel(r"strain $\dot\gamma t$ [1]")
+    ax_mu.set_ylabel(f"friction ratio {SYM['mu']} [1]")
     styles = {"-": "solid", "--": "dashed", ":": "dotted", "-.": "dash-dot"}
     key = ", ".join(f"{styles[st]} N = {n}" for st, n in zip(SIZE_STYLES, sorted(runs_by_size)))
-    ax_mu.set_title("mu against strain" + (f" ({key})" if len(runs_by_size) > 1 else ""),
+    ax_mu.set_title(r"$\mu$ against strain" + (f" ({key})" if len(runs_by_size) > 1 else ""),
                     fontsize=9)
-    ax_mu.legend(fontsize=8, title="gamma_dot*", title_fontsize=8)
+    ax_mu.legend(title=SYM["gd"])
     ax_i.set_yscale("log")
-    ax_i.set_xlabel("strain gamma_dot t [1]")
-    ax_i.set_ylabel("inertial number I = gamma_dot D sqrt(rho / P) [1]")
-    ax_i.set_title("I against strain (quasi-static below 1e-3)", fontsize=9)
+    ax_i.set_xlabel(r"strain $\dot\gamma t$ [1]")
+    ax_i.set_ylabel(r"inertial number $I = \dot\gamma D \sqrt{\rho/P}$ [1]")
+    ax_i.set_title(r"$I$ against strain (quasi-static below $10^{-3}$)")
     fig.tight_layout()
     return fig
 
