@@ -93,9 +93,20 @@ def fig1(ds):
                      f"{t * float(ds.V):.0f} d/V")
         ax.set_xlabel("x [d]")
         ax.set_ylabel("y [d]")
-    fig.suptitle(f"N = {int(ds.N)}, {SYM['V']} = {float(ds.V):.3g}, b = {float(ds.b):.2g} D; "
-                 "light: intact, dark: lost a bond (blue A, orange B)")
-    fig.tight_layout()
+    # one window for every panel (the snapshots' common bounds): panels of one height
+    pad = 0.6 * d.max()
+    x, y = ds["snap_x"].values, ds["snap_y"].values
+    for ax in axes[0]:
+        ax.set_xlim(x.min() - pad, x.max() + pad)
+        ax.set_ylim(y.min() - pad, y.max() + pad)
+    from matplotlib.patches import Patch
+
+    key = [Patch(color=c, label=f"{body}, {state}")
+           for body, intact, lost in zip("AB", BODY_COLOURS, BROKEN_COLOURS)
+           for c, state in ((intact, "intact"), (lost, "lost a bond"))]
+    fig.legend(handles=key, loc="lower center", ncol=4, frameon=False)
+    fig.suptitle(f"N = {int(ds.N)}, {SYM['V']} = {float(ds.V):.3g}, b = {float(ds.b):.2g} D")
+    fig.tight_layout(rect=(0.0, 0.07, 1.0, 1.0))
     return fig
 
 
