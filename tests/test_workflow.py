@@ -651,8 +651,9 @@ def test_e2e_store_grows_over_sittings_and_redraws_what_the_workflow_draws(e2e, 
     """The reference store (crush.reference) filled in two sittings, the first with half of
     the runs: after the second it holds the workflow's own per-run tables row for row and
     its threshold table (mass exponent included, from the reduced series); the first
-    sitting's rows stay when a later sitting has not made them again; Fig. 6's data from
-    the shear series are the runs' own."""
+    sitting's rows stay when a later sitting has not made them again; a table of an
+    earlier analysis moves to superseded/ with its figure; Fig. 6's data from the shear
+    series are the runs' own."""
     from crush.analysis import shear_means
     from crush.reference import collect
 
@@ -660,7 +661,13 @@ def test_e2e_store_grows_over_sittings_and_redraws_what_the_workflow_draws(e2e, 
     res, out = work / "results", tmp_path / "store"
     first = tmp_path / "first"
     shutil.copytree(res, first, ignore=shutil.ignore_patterns("*_b0.6_*", "pressure"))
+    out.mkdir()  # a store holding an earlier analysis' shear table and its Fig. 6
+    pd.DataFrame({"N": [160], "rate_log10": [-2.0], "sample": [0]}).to_csv(
+        out / "shear.csv", index=False)
+    (out / "fig6.png").write_bytes(b"an earlier Fig. 6")
     collect(first, out, cfg)
+    assert (out / "superseded" / "fig6.png").read_bytes() == b"an earlier Fig. 6"
+    assert list(pd.read_csv(out / "superseded" / "shear.csv")) == ["N", "rate_log10", "sample"]
     half = pd.read_csv(out / "collisions.csv")
     assert set(half["b"]) == {0.0} and len(half) == len(grid(cfg)) // 2
     assert set(pd.read_csv(out / "shear.csv")["control"]) == {"volume"}

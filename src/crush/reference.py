@@ -7,7 +7,8 @@ sitting keeps nothing but what is committed, so ``OUT`` is made to grow:
 - one row per finished run, computed from its NetCDF file by the analysis of this code
   (``RUN_TABLES``: the collisions of the grid, of the threshold against N, the shear
   runs); a run finished again replaces its row, the others stay. A table whose columns
-  differ from this analysis' is replaced, not mixed with new rows;
+  differ from this analysis' is replaced, not mixed with new rows: it moves, with the
+  figures drawn from it, to ``OUT/superseded/``;
 - each run's series: a collision's at a reduced cadence (``series_dataset``, some 40 kB,
   with its fragment-mass bins), a shear run's every sample without the per-disc
   variables (``shear_series_dataset``, some 100 kB), under ``OUT/series/``;
@@ -39,6 +40,12 @@ from .io import read_dataset, write_table
 RUN_TABLES = {"collisions": ("N", "b", "V", "sample"),
               "threshold_n_runs": ("N", "b", "V", "sample"),
               "shear": ("N", "control", "rate_log10", "sample")}
+#: the figures drawn from each per-run table: a table replaced by another analysis' takes
+#: them along to ``superseded/``
+DRAWN_FROM = {"collisions": ("fig2", "fig3", "fig4", "threshold", "fig_fragments",
+                             "fig_energy"),
+              "threshold_n_runs": ("fig_vc_n",),
+              "shear": ("fig6", "fig6_pressure")}
 #: tables the workflow makes of a whole study in one piece (the time-step study)
 WHOLE_TABLES = ("convergence", "convergence_threshold")
 #: figures of a single run
@@ -132,6 +139,21 @@ def job_rows(results, out):
     return merge_rows(old, job_times(results), ("rule", "job"))[0]
 
 
+def supersede(out, table):
+    """Move the per-run table ``table`` of ``out`` (with its units) and the figures drawn
+    from it (``DRAWN_FROM``) to ``out/superseded/``, where a page can still quote them.
+    Returns the names moved."""
+    out = Path(out)
+    (out / "superseded").mkdir(exist_ok=True)
+    moved = []
+    for name in (f"{table}.csv", f"{table}.units.csv",
+                 *(f"{fig}.png" for fig in DRAWN_FROM[table])):
+        if (out / name).exists():
+            shutil.move(out / name, out / "superseded" / name)
+            moved.append(f"superseded/{name}")
+    return moved
+
+
 def _runs(results):
     """The finished runs of a sitting, by store table: ``{table: [paths]}``."""
     results = Path(results)
@@ -170,7 +192,9 @@ def collect(results, out, config):
         old = pd.read_csv(target) if target.exists() else None
         merged, dropped = merge_rows(old, rows(paths), RUN_TABLES[table])
         if dropped:
-            print(f"{target}: {dropped} rows of another analysis replaced")
+            written += supersede(out, table)
+            print(f"{target}: {dropped} rows of another analysis replaced; the table and its "
+                  "figures kept in superseded/")
         write_table(merged, target, out / f"{table}.units.csv", units, "-")
         written.append(target.name)
         for path in paths:
