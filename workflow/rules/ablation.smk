@@ -27,6 +27,7 @@ rule criterion_table:
     output:
         table=report(
             "results/tables/criterion.csv",
+            labels={"table": "threshold under both readings of eq. 1"},
             caption="../report/criterion_table.rst",
             category="Tables",
         ),

@@ -7,6 +7,7 @@ rule collision_table:
     output:
         table=report(
             "results/tables/collisions.csv",
+            labels={"table": "collisions, a row per run"},
             caption="../report/collisions.rst",
             category="Tables",
         ),
@@ -29,6 +30,7 @@ rule threshold_table:
     output:
         table=report(
             "results/tables/threshold.csv",
+            labels={"table": "threshold per b"},
             caption="../report/threshold_table.rst",
             category="Tables",
         ),

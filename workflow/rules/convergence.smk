@@ -28,6 +28,7 @@ rule convergence_table:
     output:
         table=report(
             "results/tables/convergence.csv",
+            labels={"table": "time-step study"},
             caption="../report/convergence_table.rst",
             category="Tables",
         ),

@@ -37,6 +37,7 @@ rule movie_collision:
     output:
         gif=report(
             "results/movies/collision.gif",
+            labels={"movie": "movie of a collision"},
             caption="../report/movie_collision.rst",
             category="Movies",
         ),
@@ -56,6 +57,7 @@ rule movie_shear:
     output:
         gif=report(
             "results/movies/shear.gif",
+            labels={"movie": "movie of the shear"},
             caption="../report/movie_shear.rst",
             category="Movies",
         ),

@@ -81,6 +81,7 @@ rule sensitivity_table:
     output:
         table=report(
             "results/tables/sensitivity.csv",
+            labels={"table": "sensitivity to the silent choices"},
             caption="../report/sensitivity_table.rst",
             category="Tables",
         ),

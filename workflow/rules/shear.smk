@@ -85,6 +85,7 @@ rule shear_table:
     output:
         table=report(
             "results/tables/shear.csv",
+            labels={"table": "shear runs, a row per run"},
             caption="../report/shear_table.rst",
             category="Tables",
         ),
@@ -108,6 +109,7 @@ rule shear_flatness:
     output:
         table=report(
             "results/tables/shear_flatness.csv",
+            labels={"table": "flatness of the shear stress (Fig. 6)"},
             caption="../report/shear_flatness.rst",
             category="Tables",
         ),

@@ -38,6 +38,7 @@ rule threshold_n_table:
     output:
         table=report(
             "results/tables/threshold_n.csv",
+            labels={"table": "threshold against N"},
             caption="../report/threshold_n_table.rst",
             category="Tables",
         ),
