@@ -73,6 +73,10 @@ def test_merge_rows_replaces_a_run_made_again_and_never_mixes_analyses():
     merged, dropped = merge_rows(other, new, ("N", "V"))
     assert merged["V"].tolist() == [0.2, 0.3] and dropped == 2
     assert merge_rows(None, new, ("N", "V"))[0].equals(new)
+    more = new.assign(y=[7.0, 8.0])  # an analysis that added a column keeps the old rows
+    merged, dropped = merge_rows(old, more, ("N", "V"))
+    assert dropped == 0 and merged["V"].tolist() == [0.1, 0.2, 0.3]
+    assert np.isnan(merged["y"].iloc[0]) and merged["y"].tolist()[1:] == [7.0, 8.0]
 
 
 def test_rebuild_recomputes_the_committed_thresholds_from_the_store(tmp_path):

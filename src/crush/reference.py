@@ -7,8 +7,9 @@ sitting keeps nothing but what is committed, so ``OUT`` is made to grow:
 - one row per finished run, computed from its NetCDF file by the analysis of this code
   (``RUN_TABLES``: the collisions of the grid, of the threshold against N, the shear
   runs); a run finished again replaces its row, the others stay. A table whose columns
-  differ from this analysis' is replaced, not mixed with new rows: it moves, with the
-  figures drawn from it, to ``OUT/superseded/``;
+  differ from this analysis' (other than by columns added since: its rows get NaN there)
+  is replaced, not mixed with new rows: it moves, with the figures drawn from it, to
+  ``OUT/superseded/``;
 - each run's series: a collision's at a reduced cadence (``series_dataset``, some 40 kB,
   with its fragment-mass bins), a shear run's every sample without the per-disc
   variables (``shear_series_dataset``, some 100 kB), under ``OUT/series/``;
@@ -120,11 +121,14 @@ def merge_rows(old, new, key):
     """The rows of ``new`` and those of ``old`` (None: none) that ``new`` does not replace,
     sorted by ``key`` (the columns naming a run). Returns ``(table, dropped)``: ``dropped``
     counts the rows of ``old`` left out because its columns are not ``new``'s (another
-    analysis: its rows are not mixed with these)."""
+    analysis: its rows are not mixed with these). An analysis that only added columns
+    keeps the old rows, with NaN in the columns they were not analysed for."""
     if old is None or old.empty:
         return new.reset_index(drop=True), 0
-    if list(old.columns) != list(new.columns):
+    added = [c for c in new.columns if c not in old.columns]
+    if [c for c in new.columns if c not in added] != list(old.columns):
         return new.reset_index(drop=True), len(old)
+    old = old.reindex(columns=new.columns)
     ids = set(map(tuple, new[list(key)].astype(str).to_numpy()))
     kept = old[[tuple(r) not in ids for r in old[list(key)].astype(str).to_numpy()]]
     both = pd.concat([kept, new], ignore_index=True)
