@@ -75,10 +75,11 @@ def _snapshot_variables(snaps, n):
     five from ``snapshot_state``). The bonds of all snapshots lie along ``snapshot_bond``,
     snapshot after snapshot, ``snap_n_bond`` of them each."""
     dims = ("snapshot", "disc")
-    bonds = [np.asarray(snap[-5], np.int64) for snap in snaps]
-    flat = (np.concatenate(bonds) if bonds else np.zeros(0, np.int64),
-            np.concatenate([np.asarray(snap[-4], np.int64) for snap in snaps])
-            if snaps else np.zeros(0, np.int64))
+    def joined(k):  # field k of every snapshot, one after the other
+        return np.concatenate([np.asarray(snap[k], np.int64) for snap in snaps] or
+                              [np.zeros(0, np.int64)])
+
+    counts = np.array([np.size(snap[-5]) for snap in snaps], np.int64)
     return {"snap_x": variable(dims, _frames(snaps, 1, n), "d", "disc centre x"),
             "snap_y": variable(dims, _frames(snaps, 2, n), "d", "disc centre y"),
             "snap_vx": variable(dims, _frames(snaps, -3, n), "d sqrt(k_n/m)",
@@ -88,11 +89,11 @@ def _snapshot_variables(snaps, n):
                                 "disc velocity y"),
             "snap_w": variable(dims, _frames(snaps, -1, n), "sqrt(k_n/m)",
                                "disc spin (angular velocity, counter-clockwise positive)"),
-            "snap_n_bond": variable("snapshot", np.array([b.size for b in bonds], np.int64),
-                                    "1", "intact bonds of the snapshot (along snapshot_bond)"),
-            "snap_bond_i": variable("snapshot_bond", flat[0], "1",
+            "snap_n_bond": variable("snapshot", counts, "1",
+                                    "intact bonds of the snapshot (along snapshot_bond)"),
+            "snap_bond_i": variable("snapshot_bond", joined(-5), "1",
                                     "first disc of an intact bond, snapshot after snapshot"),
-            "snap_bond_j": variable("snapshot_bond", flat[1], "1",
+            "snap_bond_j": variable("snapshot_bond", joined(-4), "1",
                                     "second disc of an intact bond"),
             "fragment": variable(dims, _frames(snaps, 3, n), "1",
                                  "fragment label (connected component of intact bonds)")}
@@ -414,10 +415,10 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
                                   "body the fragment comes from (0 = A, 1 = B)"),
         "fragment_is_largest": variable("fragment_id", f_largest.astype(np.int32), "1",
                                         "1 for the largest fragment of its body"),
-        "mass_bin_lower": variable("mass_bin", edges[:-1], "1",
-                                   "lower edge of the fragment-mass bin [m]"),
-        "mass_bin_upper": variable("mass_bin", edges[1:], "1",
-                                   "upper edge of the fragment-mass bin [m]"),
+        "mass_bin_lower": variable("mass_bin", edges[:-1], "m",
+                                   "lower edge of the fragment-mass bin"),
+        "mass_bin_upper": variable("mass_bin", edges[1:], "m",
+                                   "upper edge of the fragment-mass bin"),
         "fragments_in_bin": variable("mass_bin", binned, "1",
                                      "fragments in the mass bin, each body's largest left "
                                      "out"),
