@@ -1,8 +1,8 @@
 """The crush command line: make a crushable particle, collide two discs or two
 particles, shear a setup of many particles, export snapshots for particle viewers, time
-the engine, check the sheared stress
-against LAMMPS, collect a campaign's products, and write the configuration's page.
-`crush COMMAND --help` gives each command's arguments with their units and defaults."""
+the engine, check the sheared stress against LAMMPS, collect a campaign's products, and
+write the configuration's page. `crush COMMAND --help` gives each command's arguments
+with their units and defaults."""
 
 import argparse
 import sys
