@@ -62,3 +62,49 @@ def test_largest_piece_of_each_body():
     largest = largest_piece_by_body(labels, m, body)
     b_mass = 5.0 + 9 * 2.0
     np.testing.assert_allclose(largest, [1.0, (5.0 + 3 * 2.0) / b_mass, 0.25])
+
+
+def test_break_modes_count_the_larger_term():
+    from crush.observables import break_modes
+
+    n, share = break_modes([1.2, 0.3, 0.5, 0.0], [0.1, 0.9, 0.5, 1.0])  # a tie counts tensile
+    assert n == 4 and share == 0.5
+    assert np.isnan(break_modes([], [])[1])
+    with pytest.raises(ValueError):
+        break_modes([1.0], [0.5, 0.5])
+
+
+def test_bursts_split_where_the_gap_exceeds_the_window():
+    from crush.observables import bursts
+
+    sizes, waits = bursts([5.0, 0.0, 0.5, 1.0, 9.0, 9.2], window=1.0)  # unsorted on purpose
+    assert sizes.tolist() == [3, 1, 2] and waits.tolist() == [4.0, 4.0]
+    assert bursts([3.0], 1.0)[0].tolist() == [1] and bursts([], 1.0)[0].size == 0
+    assert bursts([0.0, 1.0], 1.0)[0].tolist() == [2]  # a gap equal to the window joins
+    with pytest.raises(ValueError):
+        bursts([0.0], 0.0)
+
+
+def test_break_log_of_a_collision_is_the_bonds_it_lost():
+    """The break log of a collision of factory particles holds exactly the bonds the bond
+    count lost, each with eq. 1's terms summing to at least 1 (F0_n != F0_t, so a swapped
+    term would show), and the table's tension share is read from it."""
+    from crush import packing as P
+    from crush.analysis import collision_row
+    from crush.collision import run_collision
+    from crush.params import ContactLaw
+
+    law = ContactLaw(F0_n=5e-3, F0_t=7e-3, k_t=0.8)
+    particles = []
+    for seed in (0, 1):
+        relaxed, _ = P.relax(P.place(100, seed))
+        particles.append((relaxed, P.detect_bonds(relaxed)))
+    ds = run_collision(*particles[0], *particles[1], 0.04, 0.3, law=law, t_max=400.0)
+    lost = int(ds.n_bond_initial) - int(ds.n_bond_final)
+    assert lost > 20 and ds.sizes["broken"] == lost
+    total = ds.break_normal.values + ds.break_tangential.values
+    assert (total >= 1.0 - 1e-12).all()
+    pairs = set(zip(ds.break_i.values.tolist(), ds.break_j.values.tolist()))
+    assert len(pairs) == lost  # each bond breaks once
+    share = collision_row(ds)["tension_share"]
+    assert share == np.mean(ds.break_normal.values >= ds.break_tangential.values)

@@ -35,7 +35,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .observables import T_MAX, block_mean, largest_piece_by_body
+from .observables import T_MAX, block_mean, break_modes, largest_piece_by_body
 from .params import D_SMALL, SIZE_RATIO, disc_mass
 
 #: the mean constituent mass of the factory's particles [m]: half small discs (mass m),
@@ -74,12 +74,23 @@ UNITS = {"N": "1", "V": "d sqrt(k_n/m)", "b": "D", "dt": "sqrt(m/k_n)", "sample"
          "end_reason": "-", "end_window": "sqrt(m/k_n)",
          "energy_initial": "k_n d^2", "energy_final": "k_n d^2", "reached_t_max": "1",
          "touched": "1", "in_contact_at_end": "1",
-         **{k: "1" for k in FRAGMENTS + SHARES}, "energy_closing_error": "1"}
+         **{k: "1" for k in FRAGMENTS + SHARES}, "energy_closing_error": "1",
+         "tension_share": "1"}
+
+
+def tension_share(ds: xr.Dataset):
+    """The share of a run's broken bonds that broke mainly in tension
+    (``observables.break_modes``; NaN without a break log or without breaks)."""
+    if "break_normal" not in ds:
+        return float("nan")
+    return break_modes(ds.break_normal.values, ds.break_tangential.values)[1]
 
 
 def collision_row(ds: xr.Dataset):
-    """The scalars of one collision run as a dict (one table row)."""
+    """The scalars of one collision run as a dict (one table row), with the share of its
+    breaks that were mainly tensile (``tension_share``)."""
     row = {k: ds[k].item() for k in SCALARS}
+    row["tension_share"] = tension_share(ds)
     for k in ("sample", "seed_a", "seed_b"):
         if k in ds.attrs:
             row[k] = int(ds.attrs[k])
@@ -560,7 +571,7 @@ SHEAR_UNITS = {"N": "1", "M": "1", "control": "1", "rate_log10": "1",
                "shear_stress": "k_n", "shear_stress_err": "k_n", "P": "k_n",
                "P_err": "k_n", "pieces_strain": "1", "whole_particles": "1",
                "largest_piece_min": "1", "largest_piece_median": "1",
-               "largest_piece_max": "1"}
+               "largest_piece_max": "1", "tension_share": "1"}
 
 #: a sheared particle counts as whole while its largest piece keeps this share of its mass
 WHOLE_FRACTION = 0.9
@@ -608,7 +619,7 @@ def shear_row(ds: xr.Dataset):
             "whole_particles": int(np.count_nonzero(largest >= WHOLE_FRACTION)),
             "largest_piece_min": float(largest.min()),
             "largest_piece_median": float(np.median(largest)),
-            "largest_piece_max": float(largest.max())}
+            "largest_piece_max": float(largest.max()), "tension_share": tension_share(ds)}
 
 
 def shear_table(paths):

@@ -251,6 +251,35 @@ def restitution(time, touching, com_x, com_v, end_reason):
             float(time[k0]), float(time[-1]), "")
 
 
+def break_modes(normal, tangential):
+    """How the bonds of a break log broke (eq. 1, ``docs/model.md``): ``normal`` the tensile
+    term -F_n/F0_n and ``tangential`` the shear term |F_t|/F0_t of each break. Returns
+    ``(n_breaks, tension_share)``, the share of breaks whose tensile term is the larger
+    (NaN without breaks)."""
+    normal, tangential = np.asarray(normal, float), np.asarray(tangential, float)
+    if normal.shape != tangential.shape:
+        raise ValueError("break_modes: one tensile and one shear term per break")
+    n = normal.size
+    return n, float(np.count_nonzero(normal >= tangential)) / n if n else float("nan")
+
+
+def bursts(times, window):
+    """Breaks grouped into bursts: in time order, a burst goes on while the next break
+    follows the last within ``window`` (same units as ``times``). Returns ``(sizes,
+    waits)``: breaks per burst, and the time from each burst's last break to the next
+    burst's first."""
+    if not window > 0:
+        raise ValueError(f"bursts: window must be > 0, got {window}")
+    t = np.sort(np.asarray(times, float))
+    if t.size == 0:
+        return np.zeros(0, np.int64), np.zeros(0)
+    gaps = np.diff(t)
+    split = np.flatnonzero(gaps > window)  # a burst ends after these breaks
+    ends = np.append(split, t.size - 1)
+    sizes = np.diff(np.concatenate([[-1], ends]))
+    return sizes.astype(np.int64), gaps[split]
+
+
 def block_mean(x, blocks=BLOCKS):
     """Mean of a time series and its standard error from ``blocks`` block means (the
     samples are correlated; blocks much longer than the correlation time are not)."""
