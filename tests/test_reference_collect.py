@@ -77,6 +77,8 @@ def test_merge_rows_replaces_a_run_made_again_and_never_mixes_analyses():
     merged, dropped = merge_rows(old, more, ("N", "V"))
     assert dropped == 0 and merged["V"].tolist() == [0.1, 0.2, 0.3]
     assert np.isnan(merged["y"].iloc[0]) and merged["y"].tolist()[1:] == [7.0, 8.0]
+    keyed = more.assign(control=["volume", "volume"])  # a new column that names a run
+    assert merge_rows(old, keyed[["N", "control", "V", "x", "y"]], ("N", "control", "V"))[1] == 2
 
 
 def test_rebuild_recomputes_the_committed_thresholds_from_the_store(tmp_path):

@@ -121,12 +121,14 @@ def merge_rows(old, new, key):
     """The rows of ``new`` and those of ``old`` (None: none) that ``new`` does not replace,
     sorted by ``key`` (the columns naming a run). Returns ``(table, dropped)``: ``dropped``
     counts the rows of ``old`` left out because its columns are not ``new``'s (another
-    analysis: its rows are not mixed with these). An analysis that only added columns
-    keeps the old rows, with NaN in the columns they were not analysed for."""
+    analysis: its rows are not mixed with these). An analysis that only added columns, none
+    of them in ``key``, keeps the old rows, with NaN in the columns they were not analysed
+    for."""
     if old is None or old.empty:
         return new.reset_index(drop=True), 0
     added = [c for c in new.columns if c not in old.columns]
-    if [c for c in new.columns if c not in added] != list(old.columns):
+    if (any(c in added for c in key)  # an old table that cannot even name its runs
+            or [c for c in new.columns if c not in added] != list(old.columns)):
         return new.reset_index(drop=True), len(old)
     old = old.reindex(columns=new.columns)
     ids = set(map(tuple, new[list(key)].astype(str).to_numpy()))
