@@ -234,7 +234,9 @@ def fig_vc_n(table, thresholds):
     ax_a.set_xlabel(SYM["V"])
     ax_a.set_ylabel(SYM["broken"])
     ax_a.set_title(f"(a) broken fraction, b = {float(table['b'].iloc[0]):.2g} D", fontsize=9)
-    ax_a.legend()
+    lo, hi = ax_a.get_ylim()
+    ax_a.set_ylim(lo, hi + 0.45 * (hi - lo))  # room for the legend above the curves
+    ax_a.legend(loc="upper left")
     ax_b.errorbar(thresholds["N"], thresholds["V_c"], yerr=thresholds["V_c_err"].fillna(0),
                   marker="o", capsize=3, label=f"{SYM['Vc']} (broken fraction)")
     ax_b.errorbar(thresholds["N"], thresholds["V_f"], yerr=thresholds["V_f_err"].fillna(0),
@@ -243,7 +245,8 @@ def fig_vc_n(table, thresholds):
     if len(bound):
         ax_b.plot(bound["N"], bound["V_f_bound"], ls="none", marker="^", color="C1",
                   label=f"{SYM['Vf']} > top speed ({SYM['M2']} still grows)")
-    ax_b.plot(thresholds["N"], est, "k--", label="energy estimate u sqrt(4 N_bond/N), M ~ N m")
+    ax_b.plot(thresholds["N"], est, "k--",
+              label=r"energy estimate $u\sqrt{4 N_\mathrm{bond}/N}$, $M \sim N m$")
     ax_b.plot(thresholds["N"], thresholds["V_c_energy_estimate_real_mass"], "k:",
               label="energy estimate, real mass")
     ax_b.axhline(float(thresholds["V_c_paper_seen"].iloc[0]), color="0.5", ls="-.",
@@ -253,9 +256,11 @@ def fig_vc_n(table, thresholds):
     ax_b.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax_b.set_xticks(sorted(thresholds["N"].unique()))
     ax_b.set_xlabel("N (constituent discs per particle)")
-    ax_b.set_ylabel("speed [d sqrt(k_n/m)]")
+    ax_b.set_ylabel(r"speed [$d\sqrt{k_n/m}$]")
     ax_b.set_title("(b) thresholds against N", fontsize=9)
-    ax_b.legend()
+    lo, hi = ax_b.get_ylim()
+    ax_b.set_ylim(lo, hi + 0.5 * (hi - lo))
+    ax_b.legend(loc="upper left")
     fig.tight_layout()
     return fig
 
