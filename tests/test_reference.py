@@ -18,7 +18,8 @@ def table(name):
     return pd.read_csv(REF / f"{name}.csv")
 
 
-@pytest.mark.parametrize("path", sorted(REF.glob("*.csv")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted([*REF.glob("*.csv"), *REF.glob("superseded/*.csv")]),
+                         ids=lambda p: str(p.relative_to(REF)))
 def test_every_table_has_its_units(path):
     if path.name.endswith(".units.csv"):
         return
@@ -96,10 +97,12 @@ def test_job_times():
     assert "collide" in set(times["rule"])
 
 
-def test_shear_runs_reach_strain_10_at_every_rate():
-    """shear.csv holds Fig. 6's rates and Fig. 5's, each run to the configured strain, with
-    the columns the page reads (stress and its block error, the particles' largest pieces)."""
-    sh = table("shear")
+def test_earlier_shear_runs_the_page_quotes():
+    """superseded/shear.csv, the one-sample runs of the earlier setup that the page's Figs. 5
+    and 6 sections quote, holds Fig. 6's rates and Fig. 5's, each run to the configured
+    strain, with the columns the page reads (stress and its block error, the particles'
+    largest pieces)."""
+    sh = table("superseded/shear")
     rates = sorted(set(CONFIG["shear"]["rates_log10"]) | {CONFIG["fig5"]["rate_log10"]})
     assert sorted(sh["rate_log10"]) == rates
     assert sh["strain_end"].to_numpy() == pytest.approx(CONFIG["shear"]["strain_end"], abs=1e-3)
@@ -192,3 +195,40 @@ def test_sensitivity_page_quotes_the_slowest_rate():
                 f"{r.flatness_slow_err:.2f} | {r.broken_fraction_slow:.3f} | "
                 f"{r.P_yy_late_slow:.2e} | {r.rate_spread:.2f} +- {r.rate_spread_err:.2f} |")
         assert line in page, line
+
+
+def test_shear_store_holds_a_series_per_run():
+    """Every row of shear.csv has its series in series/shear/ (and no series lacks its row),
+    each run to the configured strain, its series ending where its row says."""
+    import xarray as xr
+
+    sh = table("shear")
+    paths = sorted((REF / "series" / "shear").glob("N*/*/*.nc"))
+    assert len(paths) == len(sh) > 0
+    for path in paths:
+        with xr.open_dataset(path) as ds:
+            row = sh[(sh["N"] == int(ds.N)) & (sh["control"] == str(ds.control.values))
+                     & (sh["rate_log10"] == float(ds.attrs["rate_log10"]))
+                     & (sh["sample"] == int(ds.attrs["sample"]))]
+            assert len(row) == 1, path
+            assert float(ds.strain[-1]) == pytest.approx(row["strain_end"].iloc[0])
+            assert float(ds.strain[-1]) == pytest.approx(CONFIG["shear"]["strain_end"],
+                                                         abs=1e-3)
+
+
+def flatness_rows(t):
+    """The page's rows for shear_flatness.csv, to the digits printed."""
+    return [f"| {r.N} | {r.control} | 10^{r.rate_log10:g} | {r.n_samples} | "
+            f"{r.tau_early:.2e} ± {r.tau_early_err:.1e} | {r.tau_late:.2e} ± "
+            f"{r.tau_late_err:.1e} | {r.flatness:.2f} ± {r.flatness_err:.2f} | "
+            f"{r.mu_late:.2f} | {r.broken_fraction:.3f} |" for r in t.itertuples()]
+
+
+def test_page_quotes_the_flatness_table():
+    """The page's table of the complete campaign's shear so far is shear_flatness.csv."""
+    page = (REF / "README.md").read_text()
+    rows = flatness_rows(table("shear_flatness"))
+    assert rows
+    for row in rows:
+        assert row in page, row
+
