@@ -224,7 +224,7 @@ def cmd_export(args):
     print(f"{len(written)} file(s): {', '.join(map(str, written))}")
 
 
-def check_positive_dt(args):
+def check_stable_dt(args):
     """The time step against the contact law's stable limit."""
     from .params import ContactLaw, check_time_step
 
@@ -347,7 +347,7 @@ def build_parser():
                    help="numba threads, 1 to NUMBA_NUM_THREADS")
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
-    p.set_defaults(func=cmd_collide, check=check_positive_dt)
+    p.set_defaults(func=cmd_collide, check=check_stable_dt)
 
     p = sub.add_parser("shear", help="shear a setup of many particles (NetCDF)",
                        formatter_class=formatter)
@@ -384,7 +384,7 @@ def build_parser():
     p.add_argument("--keep-end", type=output_file, default=None,
                    help="write the run's end state here (the checkpoint format), to extend "
                    "it later with --restart")
-    p.set_defaults(func=cmd_shear, check=check_positive_dt)
+    p.set_defaults(func=cmd_shear, check=check_stable_dt)
 
     p = sub.add_parser("export", help="a run's snapshots for OVITO (extended XYZ) or "
                        "ParaView (VTK)", formatter_class=formatter)
