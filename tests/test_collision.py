@@ -257,7 +257,7 @@ def test_fragments_match_brute_force_graph_search(seed):
 def test_overlap_limit_grows_with_the_impact_speed():
     """An impact at V presses discs by up to ~1.4 V d (0.10-0.11 d at V = 0.08): the
     collision's blow-up limit is the engine's 0.1 d up to V = 0.04 and 2.5 V above."""
-    from crush.collision import overlap_limit
+    from crush.engine import overlap_limit
 
     assert overlap_limit(0.004) == 0.1 and overlap_limit(0.04) == 0.1
     assert overlap_limit(0.08) == pytest.approx(0.2)

@@ -126,6 +126,30 @@ def test_start_moves_every_particle_rigidly_on_the_profile(system):
     assert np.all(np.abs(dx) < 2.0)  # bonded partners stay neighbours in the minimum image
 
 
+def test_blow_up_overlap_grows_with_the_speed_particles_meet_at(system):
+    """Particles whose centres lie D apart start at rate D relative to each other: the
+    run's blow-up overlap is the engine's for impacts at that speed (0.1 d while slow, 2.5
+    rate D above), with D the largest particle's area-equivalent diameter, the same at the
+    start and on a restart whose discs have moved."""
+    from crush.engine import OVERLAP_LIMIT, Discs, overlap_limit
+
+    two = Discs.make(np.zeros(5), np.arange(5.0), np.array([1.0, 1.2, 1.4, 1.0, 1.0]),
+                     body=np.array([0, 0, 0, 1, 1]))
+    assert shear.impact_speed(two, 0.01) == pytest.approx(0.01 * np.sqrt(1 + 1.44 + 1.96))
+    moved = two.copy()
+    moved.x[:] += np.arange(5.0) ** 2
+    assert shear.impact_speed(moved, 0.01) == shear.impact_speed(two, 0.01)
+    discs, bonds, springs, side, _ = system
+    D = np.sqrt(np.bincount(discs.body, weights=discs.d**2).max())
+    for rate in (1e-4, 0.2 / D):
+        sim = shear.start_simulation(discs, bonds, side, rate, springs=springs)
+        assert sim.limits.overlap_limit == overlap_limit(rate * D)
+    slow = shear.start_simulation(discs, bonds, side, 1e-4, springs=springs)
+    assert slow.limits.overlap_limit == OVERLAP_LIMIT
+    fast = shear.start_simulation(discs, bonds, side, 1e-4, springs=springs, impact_rate=0.2 / D)
+    assert fast.limits.overlap_limit == pytest.approx(0.5)
+
+
 def test_fragment_stats_by_hand():
     """Discs 0-1-2 bonded (masses 1, 1, 1.96), disc 3 alone (1.96): fragments of 3 and 1
     discs; <k> = 2, mass-weighted <k> = (3.96 * 3 + 1.96 * 1) / 5.92."""

@@ -31,7 +31,7 @@ import time
 import numpy as np
 
 from .datasets import collision_dataset, snapshot_state
-from .engine import OVERLAP_LIMIT, Discs, Simulation
+from .engine import Discs, Simulation, overlap_limit
 from .kernels.fragments import label_fragments
 from .observables import (
     T_MAX,
@@ -44,11 +44,6 @@ from .observables import (
 from .packing import Packing
 from .params import PRODUCTION_DT, ContactLaw, disc_mass
 
-#: overlap limit of a collision run, in units of V sqrt(m/k_n) [d]: two discs meeting
-#: head-on at V overlap by up to ~0.7 V sqrt(m/k_n), and the discs of a particle pressed
-#: by the impact by up to ~1.4 V sqrt(m/k_n) (measured at V = 0.08, N = 500, b = 0.3 D:
-#: 0.10-0.11 d); beyond 2.5 V the overlap is a blow-up, not an impact
-OVERLAP_PER_SPEED = 2.5
 #: tolerance [V] on the relative normal velocity of the largest fragments over the end
 #: window for a contact to count as settled: e of a settled run is then known to +-0.02,
 #: a tenth of the spread of e between samples at one speed
@@ -230,10 +225,3 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         progress.done(sim.t, series["n_bond"][-1])
     return collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, end_reason,
                              touched, quiet, settle_tol)
-
-
-def overlap_limit(V):
-    """Overlap [d] beyond which a collision at relative speed ``V`` [d sqrt(k_n/m)] is a
-    blow-up: the engine's 0.1 d, or ``OVERLAP_PER_SPEED V`` d at speeds where the impact
-    itself presses discs that deep (V > 0.04; unit m = k_n = 1)."""
-    return max(OVERLAP_LIMIT, OVERLAP_PER_SPEED * V)

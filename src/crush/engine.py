@@ -326,6 +326,20 @@ class BreakLog:
 
 #: overlap [d] beyond which a run is a blow-up, unless the caller sets its own
 OVERLAP_LIMIT = 0.1
+#: overlap limit of a run whose bodies meet at speed V, in units of V sqrt(m/k_n) [d]: two
+#: discs meeting head-on at V overlap by up to ~0.7 V sqrt(m/k_n), and the discs of a
+#: particle pressed by the impact by up to ~1.4 V sqrt(m/k_n) (measured in a collision at
+#: V = 0.08, N = 500, b = 0.3 D: 0.10-0.11 d); beyond 2.5 V the overlap is a blow-up
+OVERLAP_PER_SPEED = 2.5
+
+
+def overlap_limit(V):
+    """Overlap [d] beyond which a run whose bodies meet at relative speed ``V``
+    [d sqrt(k_n/m)] is a blow-up: ``OVERLAP_LIMIT``, or ``OVERLAP_PER_SPEED V`` d at speeds
+    where the impact itself presses discs that deep (V > 0.04; unit m = k_n = 1)."""
+    return max(OVERLAP_LIMIT, OVERLAP_PER_SPEED * V)
+
+
 #: largest displacement [d] of a disc in one step (a faster disc is a blow-up): the default
 #: speed limit is ``STEP_LIMIT / dt``
 STEP_LIMIT = 0.05

@@ -34,7 +34,7 @@ import numpy as np
 
 from .barostat import Barostat, FragmentLabels, accelerate_profile, measured_pressure, rescale_box
 from .datasets import shear_dataset, snapshot_state
-from .engine import Discs, Simulation
+from .engine import Discs, Simulation, overlap_limit
 from .kernels.fragments import label_fragments
 from .kernels.geometry import LX, LY, lees_edwards
 from .observables import (
@@ -360,15 +360,30 @@ def com_profile_velocities(discs, rate, side):
     discs.w[:] = 0.0
 
 
-def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_DT, springs=None):
+def impact_speed(discs, rate):
+    """The speed [d sqrt(k_n/m)] at which neighbouring particles meet in a shear at
+    ``rate`` [sqrt(k_n/m)]: ``rate D``, with D [d] the largest particle's area-equivalent
+    diameter sqrt(sum d_i^2) over its discs. The profile of the start sets particles whose
+    centres lie D apart moving at rate D relative to each other, and the flow keeps
+    bringing them together at such speeds; D depends on the discs' sizes and bodies
+    only, so a run and its restart have the same."""
+    return rate * float(np.sqrt(np.bincount(discs.body, weights=discs.d**2).max()))
+
+
+def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_DT, springs=None,
+                     impact_rate=None):
     """The ``Simulation`` of a shear run at its start: a copy of the setup's ``discs`` on
     the velocity profile (``com_profile_velocities``), its bonds and tangential springs,
     in the Lees-Edwards box of side ``side`` [d] with image offset 0 and jump
-    ``rate side``."""
+    ``rate side``. Its blow-up overlap is that of particles meeting at
+    ``impact_speed(discs, impact_rate)`` (``engine.overlap_limit``; ``impact_rate`` the
+    run's full rate, ``rate`` if None)."""
     discs = discs.copy()
     com_profile_velocities(discs, rate, side)
     box = lees_edwards(side, side, 0.0, rate * side)
-    return Simulation(discs, law, dt, box=box, bonds=bonds, springs=springs)
+    limit = overlap_limit(impact_speed(discs, rate if impact_rate is None else impact_rate))
+    return Simulation(discs, law, dt, box=box, bonds=bonds, springs=springs,
+                      overlap_limit=limit)
 
 
 def ever_bonded(sim):
@@ -488,7 +503,8 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     baro_every = barostat.every if barostat is not None else total
     snap_steps = sorted({min(total, schedule.steps_to(g, nearest=True)) for g in snapshot_strains})
     if restart is None:
-        sim = start_simulation(discs, bonds, side, schedule.rate_at(0), law, dt, springs)
+        sim = start_simulation(discs, bonds, side, schedule.rate_at(0), law, dt, springs,
+                               impact_rate=rate)
         series, snaps, snap_done = [], [], -1
     else:
         if restart["sim"]["steps"] > total:
@@ -497,6 +513,7 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
                              f"= {strain_end:g}")
         discs = restart["discs"].copy()
         sim = Simulation(discs, law, dt, box=restart["sim"]["box"], bonds=restart["bonds"],
+                         overlap_limit=overlap_limit(impact_speed(discs, rate)),
                          restart=restart["sim"])
         series, snaps = [dict(row) for row in restart["series"]], list(restart["snaps"])
         snap_done = restart["snap_done"]
