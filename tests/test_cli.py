@@ -285,3 +285,26 @@ def test_the_wheel_installs_and_collides_outside_the_checkout(tmp_path):
     with xr.open_dataset(work / "run.nc") as ds:
         assert float(ds.V) == 0.03 and float(ds.b) == 0.3
         assert "crush 0.1.0" in ds.attrs["source"]
+
+
+def test_a_collision_cut_at_t_max_is_extended_from_its_end_file(tmp_path):
+    """``crush collide --keep-end`` at t_max = 0.4 D/V, then ``--restart`` to 1 D/V: the
+    data of the run made to 1 D/V at once, bit for bit; another speed's run is refused."""
+    for seed in (0, 1):
+        assert _run("pack", "--n", "100", "--seed", str(seed), "-o",
+                    str(tmp_path / f"p{seed}.nc")).returncode == 0
+    base = ["collide", str(tmp_path / "p0.nc"), str(tmp_path / "p1.nc"), "--V", "0.06"]
+    end = tmp_path / "end.ckpt"
+    for args in (["--t-max-D-over-V", "0.4", "--keep-end", str(end), "-o", "short.nc"],
+                 ["--t-max-D-over-V", "1", "-o", "long.nc"],
+                 ["--t-max-D-over-V", "1", "--restart", str(end), "-o", "extended.nc"]):
+        res = _run(*base, *args[:-1], str(tmp_path / args[-1]))
+        assert res.returncode == 0, res.stderr
+    with xr.open_dataset(tmp_path / "long.nc") as a, \
+            xr.open_dataset(tmp_path / "extended.nc") as b, \
+            xr.open_dataset(tmp_path / "short.nc") as c:
+        assert c.end_reason.item() == "t_max" and c.sizes["t"] < a.sizes["t"]
+        xr.testing.assert_equal(a, b)
+        assert "extended from" in b.attrs["history"]
+    res = _run(*base[:-1], "0.05", "--restart", str(end), "-o", str(tmp_path / "x.nc"))
+    assert res.returncode == 2 and "argument --restart" in res.stderr

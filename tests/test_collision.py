@@ -272,3 +272,42 @@ def test_collision_records_fragments(runs):
         assert int(ds.fragments_in_bin.sum()) == int(ds.n_fragments) - 2
         assert 0.0 < float(ds.largest_fraction) <= 1.0
     assert float(runs[0.003, 0.0].largest_fraction) > float(runs[0.06, 0.0].largest_fraction)
+
+
+def test_a_collision_extended_from_its_end_state_is_one_long_run(particles, tmp_path):
+    """A run cut at t_max = 0.6 D/V + 0.37 (its end off the sampling grid, bonds still
+    breaking), its end state written to a file and read back, extended to 2 D/V with a
+    snapshot past the first end: bitwise the run made to 2 D/V at once. A run that ended by
+    its end rule has no end state to extend."""
+    import xarray as xr
+
+    from crush import io
+    from crush.observables import T_MAX
+
+    (pa, ba), (pb, bb) = particles
+    V, D = 0.06, pa.D
+    kw = dict(V=V, b=0.0, sample_dt=1.0)
+    long = run_collision(pa, ba, pb, bb, t_max=2.0 * D / V,
+                         snapshot_times=(0.5 * D / V, 1.5 * D / V), **kw)
+    short_ends = []
+    short = run_collision(pa, ba, pb, bb, t_max=0.6 * D / V + 0.37, at_end=short_ends.append,
+                          snapshot_times=(0.5 * D / V,), **kw)
+    assert short.end_reason.item() == T_MAX and float(short.t[-1]) % 1.0 > 0.3
+    path = tmp_path / "end.ckpt"
+    io.write_checkpoint(path, short_ends[0], {"run": "short"})
+    state, why = io.read_checkpoint(path, {"run": "short"})
+    assert state is not None, why
+    extended = run_collision(pa, ba, pb, bb, t_max=2.0 * D / V, restart=state,
+                             snapshot_times=(0.5 * D / V, 1.5 * D / V), **kw)
+    xr.testing.assert_identical(extended, long)
+    assert long.sizes["snapshot"] == 2
+    assert int(long.n_bond[-1]) < int(short.n_bond[-1])  # bonds broke in the extension
+    with pytest.raises(ValueError, match="past t_max"):
+        run_collision(pa, ba, pb, bb, t_max=0.3 * D / V, restart=state, **kw)
+    glancing = []
+    done = run_collision(pa, ba, pb, bb, t_max=3.0 * D / V, at_end=glancing.append,
+                         **{**kw, "b": 0.6})
+    assert done.end_reason.item() == "separated"  # before t_max: nothing to extend
+    with pytest.raises(ValueError, match="ended by its end rule"):
+        run_collision(pa, ba, pb, bb, t_max=6.0 * D / V, restart=glancing[0],
+                      **{**kw, "b": 0.6})

@@ -184,51 +184,99 @@ def test_a_killed_writers_temporary_is_removed_by_the_next_write(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted([path.name, live.name])
 
 
-STATE = {"sim": {"t": 12.5, "x": np.arange(5.0)}, "series": [{"t": 0.0}]}
+STATE = {"sim": {"t": 12.5, "x": np.arange(5.0) + 0.123456789, "steps": 7,
+                 "flags": np.array([True, False])},
+         "series": [{"t": 0.0, "n": 3, "P": np.float64(1e-4)},
+                    {"t": 1.0, "n": 2, "P": np.float64(2e-4)}],
+         "snaps": [(0.5, np.arange(3)), (1.5, np.arange(3) + 1)],
+         "stack": [np.ones(2), np.zeros(2)],
+         "label": "end", "nothing": None, "pair": (np.arange(2), np.arange(2.0))}
+
+
+def _same(a, b):
+    """Equal trees: the same types, keys and lengths, arrays of the same dtype and bits."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and list(a) == list(b)
+        for k in a:
+            _same(a[k], b[k])
+    elif isinstance(a, (list, tuple)):
+        assert type(a) is type(b) and len(a) == len(b)
+        for x, y in zip(a, b):
+            _same(x, y)
+    elif isinstance(a, np.ndarray):
+        assert b.dtype == a.dtype and b.shape == a.shape and b.tobytes() == a.tobytes()
+    else:
+        assert type(b) is type(a) and b == a
 
 
 def test_checkpoint_round_trip_and_format(tmp_path):
-    """The documented format: a header line with the payload's SHA-256 and length, then
-    the pickle; a checkpoint of another run is not used."""
-    import hashlib
+    """The documented format: a NetCDF-4 file a NetCDF reader opens, whose groups follow
+    the state, with the run key and a SHA-256 of its contents; the state comes back with
+    its types and bits; a checkpoint of another run is not used."""
+    import json
+
+    import netCDF4
+
+    from crush.engine import Discs
 
     path = tmp_path / "run.ckpt"
-    io.write_checkpoint(path, STATE, {"run": 1})
-    raw = path.read_bytes()
-    header, payload = raw.split(b"\n", 1)
-    magic, digest, size = header.rsplit(b" ", 2)
-    assert magic == io.CHECKPOINT_MAGIC
-    assert digest == b"sha256=" + hashlib.sha256(payload).hexdigest().encode()
-    assert size == b"bytes=%d" % len(payload)
-    state, why = io.read_checkpoint(path, {"run": 1})
-    assert state["sim"]["t"] == 12.5 and np.array_equal(state["sim"]["x"], np.arange(5.0))
+    discs = Discs.make(np.arange(3.0), np.zeros(3), np.array([1.0, 1.4, 1.0]), body=np.arange(3))
+    discs.vx[:] = [0.1, -0.2, 0.3]
+    io.write_checkpoint(path, {**STATE, "discs": discs}, {"run": 1, "rates": (1e-3,)})
+    with netCDF4.Dataset(path) as nc:
+        assert json.loads(nc.run_key) == {"run": 1, "rates": [1e-3]}
+        assert len(nc.sha256) == 64 and nc.crush_state_format == 1
+        np.testing.assert_array_equal(nc["sim"]["x"][:], STATE["sim"]["x"])
+        np.testing.assert_array_equal(nc["series"]["P"][:], [1e-4, 2e-4])
+        np.testing.assert_array_equal(nc["discs"]["vx"][:], [0.1, -0.2, 0.3])
+    state, why = io.read_checkpoint(path, {"run": 1, "rates": [1e-3]})
+    _same(STATE, {k: state[k] for k in STATE})
+    for field in ("x", "y", "vx", "vy", "w", "d", "m", "inertia", "body"):
+        _same(getattr(discs, field), getattr(state["discs"], field))
     assert why.startswith("resuming from")
     assert io.read_checkpoint(path, {"run": 2})[0] is None
     assert [p.name for p in tmp_path.iterdir()] == ["run.ckpt"]  # no temporary left
 
 
-@pytest.mark.parametrize("damage", ["truncate", "flip", "empty", "old pickle"])
+@pytest.mark.parametrize("damage", ["truncate", "flip", "edit", "empty", "pickle"])
 def test_damaged_checkpoint_is_set_aside_never_resumed(tmp_path, damage):
-    """Truncated, one bit flipped, empty, or in the format before the header: never
-    resumed; moved to <path>.damaged with a warning, and the run starts from the start."""
+    """Truncated, one bit of the data flipped, a value edited with a NetCDF tool, empty, or
+    a pickle of the format before: never resumed; moved to <path>.damaged with a warning,
+    and the run starts from the start."""
     import pickle
+
+    import netCDF4
 
     path = tmp_path / "run.ckpt"
     io.write_checkpoint(path, STATE, {"run": 1})
     raw = bytearray(path.read_bytes())
     if damage == "truncate":
-        raw = raw[:-7]
-    elif damage == "flip":
-        raw[-20] ^= 0x04
+        raw = raw[: len(raw) // 2]
+    elif damage == "flip":  # one bit of the positions, where they lie in the file
+        at = bytes(raw).index(STATE["sim"]["x"].tobytes())
+        raw[at + 3] ^= 0x04
     elif damage == "empty":
         raw = b""
-    else:
-        raw = pickle.dumps({"key": {"run": 1}, "state": STATE})
+    elif damage == "pickle":
+        raw = b"crush-checkpoint 1 sha256=0 bytes=0\n" + pickle.dumps(STATE)
     path.write_bytes(bytes(raw))
+    if damage == "edit":
+        with netCDF4.Dataset(path, "a") as nc:
+            nc["sim"]["x"][2] = 0.5
     state, why = io.read_checkpoint(path, {"run": 1})
     assert state is None
     assert why.startswith("warning:") and "damaged" in why and "run.ckpt" in why
     assert not path.exists() and (tmp_path / "run.ckpt.damaged").exists()
+
+
+def test_state_file_refuses_what_it_cannot_keep(tmp_path):
+    """A state it could not give back is an error at the write, not a surprise at the read."""
+    from crush.statefile import write_state
+
+    with pytest.raises(TypeError, match="set"):
+        write_state(tmp_path / "a.nc", {"bad": {1, 2}}, {})
+    with pytest.raises(TypeError, match="keys are non-empty strings"):
+        write_state(tmp_path / "b.nc", {"sim": {3: 1.0}}, {})
 
 
 # -- input files checked on read ----------------------------------------------------------

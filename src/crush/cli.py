@@ -127,9 +127,9 @@ def schema_default(section, key):
 
 
 def cmd_collide(args):
-    from .collision import run_collision, run_times
+    from .collision import extension_key, run_collision, run_times
     from .datasets import read_bonds, read_packing
-    from .io import read_dataset, write_dataset
+    from .io import read_checkpoint, read_dataset, write_checkpoint, write_dataset
     from .params import ContactLaw
     from .progress import Progress
 
@@ -139,19 +139,33 @@ def cmd_collide(args):
     t_max, quiet, snaps = run_times(0.5 * (pa.D + pb.D), args.V, args.t_max_D_over_V,
                                     args.quiet_D_over_V, args.quiet_min,
                                     args.snapshots_d_over_V)
+    law = ContactLaw()
+    key = extension_key(law, args.V, args.b, args.dt, args.sample_dt, quiet,
+                        args.settle_tolerance, args.gap, [args.particle_a, args.particle_b])
+    restart = None
+    if args.restart is not None:
+        restart, why = read_checkpoint(args.restart, key)
+        if restart is None:
+            raise ValueError(f"argument --restart: {why} (the particles, V, b, dt, sampling "
+                             "and end window must be the run's)")
     progress = Progress(t_max, args.dt, label=f"V={args.V:g} b={args.b:g}", stream=sys.stderr,
                         every_s=30.0, may_end_early=True)
-    ds = run_collision(pa, read_bonds(a), pb, read_bonds(b), args.V, args.b, law=ContactLaw(),
+    ends = []
+    ds = run_collision(pa, read_bonds(a), pb, read_bonds(b), args.V, args.b, law=law,
                        dt=args.dt, t_max=t_max, sample_dt=args.sample_dt,
                        snapshot_times=snaps, quiet=quiet, settle_tol=args.settle_tolerance,
-                       gap=args.gap, progress=progress)
+                       gap=args.gap, progress=progress, restart=restart, at_end=ends.append)
+    if args.keep_end is not None:
+        write_checkpoint(args.keep_end, ends[0], key)
     config = {"collision": {"V": args.V, "b": args.b, "dt": args.dt,
                             "t_max_D_over_V": args.t_max_D_over_V, "sample_dt": args.sample_dt,
                             "quiet_D_over_V": args.quiet_D_over_V, "quiet_min": args.quiet_min,
                             "settle_tolerance": args.settle_tolerance, "gap": args.gap}}
     write_dataset(ds, args.output, config, None,
                   f"crush collide {args.particle_a} {args.particle_b}: V = {args.V:g}, "
-                  f"b = {args.b:g} D", parents=[args.particle_a, args.particle_b])
+                  f"b = {args.b:g} D" + (f" (extended from {args.restart})" if args.restart
+                                         else ""),
+                  parents=[args.particle_a, args.particle_b])
     print(f"N = {pa.n} + {pb.n} discs, V = {args.V:g} d sqrt(k_n/m), b = {args.b:g} D")
     print(f"broken fraction = {float(ds.broken_fraction):.4f}, e = {float(ds.e):.4g}, "
           f"e~ = {float(ds.e_tilde):.4g}, ended: {ds.end_reason.item()} at t = "
@@ -347,6 +361,14 @@ def build_parser():
                    help="numba threads, 1 to NUMBA_NUM_THREADS")
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
+    p.add_argument("--restart", type=input_file, default=None,
+                   help="extend the run cut at its t_max whose end state this file holds "
+                   "(the workflow's results/collision/ends/..., or --keep-end) to a larger "
+                   "--t-max-D-over-V, bitwise as one run made to it at once; the other "
+                   "arguments must be that run's")
+    p.add_argument("--keep-end", type=output_file, default=None,
+                   help="write the run's end state here (the checkpoint format), to extend "
+                   "it later with --restart")
     p.set_defaults(func=cmd_collide, check=check_stable_dt)
 
     p = sub.add_parser("shear", help="shear a setup of many particles (NetCDF)",

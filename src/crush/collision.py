@@ -99,7 +99,7 @@ def run_times(D, V, t_max_D_over_V, quiet_D_over_V, quiet_min, snapshots_d_over_
 def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTION_DT, t_max=None,
                   sample_dt=1.0, snapshot_times=(), quiet=None, settle_tol=SETTLE_TOLERANCE,
                   gap=2.0, progress=None, restart=None, checkpoint=None,
-                  checkpoint_every_s=600.0):
+                  checkpoint_every_s=600.0, at_end=None):
     """Collide A and B; return an ``xr.Dataset`` with the time series and scalars.
 
     ``t_max`` [sqrt(m/k_n)] (default 3 D/V), ``sample_dt`` [sqrt(m/k_n)] cadence of the time
@@ -110,6 +110,11 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
     sample every ``checkpoint_every_s`` seconds of wall time; ``restart``: such a state,
     from which the run goes on and ends bitwise as if it had not stopped (the other
     arguments must be the run's own: ``crush.io.run_checkpointed`` keys them).
+    ``at_end(state)``: called with the state at the run's end, in the checkpoint's form;
+    given as ``restart`` to a run with a larger ``t_max`` (the other arguments the same), it
+    extends a run cut at its t_max to the bits of one run made to the larger t_max at once
+    (a last sample off the sampling grid, taken because the run ended there, is left out of
+    it). A run that ended by its end rule has nothing to extend: its end state is refused.
     """
     discs, bonds = assemble(pa, bonds_a, pb, bonds_b, V, b, gap)
     big_d = 0.5 * (pa.D + pb.D)
@@ -136,12 +141,22 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         snaps, snap_steps = [], [int(round(t / dt)) for t in snapshot_times]
         touched, since = False, 0
     else:
+        if restart.get("ended_by_rule", False):
+            raise ValueError(f"the restart state is the end of a run that ended by its end "
+                             f"rule at t = {restart['sim']['t']:.6g}: a longer t_max changes "
+                             "nothing")
+        if restart["sim"]["steps"] > max_steps:
+            raise ValueError(f"the restart state lies at t = {restart['sim']['t']:.6g}, past "
+                             f"t_max = {t_max:.6g}")
         discs = restart["discs"].copy()
         sim = Simulation(discs, law, dt, bonds=restart["bonds"],
                          overlap_limit=overlap_limit(V), restart=restart["sim"])
         bonds0, e0 = restart["bonds0"].copy(), float(restart["e0"])
         series = {k: list(v) for k, v in restart["series"].items()}
-        snaps, snap_steps = list(restart["snaps"]), list(restart["snap_steps"])
+        snaps = list(restart["snaps"])
+        snap_steps = sorted({*restart["snap_steps"],  # and those past a first end
+                             *(k for k in (int(round(t / dt)) for t in snapshot_times)
+                               if k > restart["sim"]["steps"])})
         touched, since = bool(restart["touched"]), int(restart["since"])
     n_disc = discs.n
     groups = {"n_broken": -1, "group": None}
@@ -181,9 +196,20 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         snaps.append((sim.t, discs.x.copy(), discs.y.copy(), labels, bonds0 - now,
                       *snapshot_state(sim, bi, bj)))
 
+    def state(trim=False, before=None, ended_by_rule=False):
+        """What a run continues from (checkpoints, the end): ``trim`` leaves out the last
+        sample, with ``before`` the contact bookkeeping ``(touched, since)`` before it."""
+        kept = {k: list(v[:-1] if trim else v) for k, v in series.items()}
+        seen, start = before if trim else (touched, since)
+        return {"sim": sim.checkpoint(), "discs": sim.discs.copy(),
+                "bonds": sim.pairs.bonds(), "bonds0": bonds0.copy(), "e0": e0,
+                "series": kept, "snaps": list(snaps), "snap_steps": list(snap_steps),
+                "touched": seen, "since": start, "ended_by_rule": ended_by_rule}
+
     if restart is None:
         sample()
     end_reason = T_MAX
+    off_grid, before = False, (touched, since)
     last_ck = time.perf_counter()
     while sim.steps < max_steps:
         while snap_steps and snap_steps[0] <= sim.steps:
@@ -196,6 +222,7 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         sim.run(target - sim.steps)
         if sim.steps % every and sim.steps != max_steps:
             continue  # stopped for a snapshot only
+        off_grid, before = sim.steps % every != 0, (touched, since)  # off: the end at t_max
         st = sample()
         if progress is not None:
             progress(sim.t, st["n_bond"])
@@ -212,16 +239,28 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
                 break
         if (checkpoint is not None and sim.steps < max_steps
                 and time.perf_counter() - last_ck >= checkpoint_every_s):
-            checkpoint({"sim": sim.checkpoint(), "discs": sim.discs.copy(),
-                        "bonds": sim.pairs.bonds(), "bonds0": bonds0.copy(), "e0": e0,
-                        "series": {k: list(v) for k, v in series.items()},
-                        "snaps": list(snaps), "snap_steps": list(snap_steps),
-                        "touched": touched, "since": since})
+            checkpoint(state())
             last_ck = time.perf_counter()
     while snap_steps and snap_steps[0] <= sim.steps:
         snap_steps.pop(0)
         snapshot()
     if progress is not None:
         progress.done(sim.t, series["n_bond"][-1])
+    if at_end is not None:  # snapshots are taken by then: a later one stays in snap_steps
+        at_end(state(trim=off_grid, before=before,
+                     ended_by_rule=end_reason != T_MAX and not off_grid))
     return collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, end_reason,
                              touched, quiet, settle_tol)
+
+
+def extension_key(law, V, b, dt, sample_dt, quiet, settle_tol, gap, inputs=()):
+    """What a collision's end state is tied to, so that only a run of the same particles
+    (``inputs``: their files, by SHA-256), law, speed, impact parameter, time step,
+    sampling and end rule extends it (``run_collision``'s ``at_end``; t_max may differ)."""
+    from dataclasses import asdict
+
+    from .io import file_sha256
+
+    return {"inputs_sha256": [file_sha256(path) for path in inputs], "law": asdict(law),
+            "V": float(V), "b": float(b), "dt": float(dt), "sample_dt": float(sample_dt),
+            "quiet": float(quiet), "settle_tol": float(settle_tol), "gap": float(gap)}

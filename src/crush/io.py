@@ -27,7 +27,6 @@ import datetime as _dt
 import functools
 import hashlib
 import os
-import pickle
 import subprocess
 import tempfile
 from collections.abc import Iterable, Mapping
@@ -39,6 +38,7 @@ import pandas as pd
 import xarray as xr
 
 from . import __version__
+from .statefile import StateFileError, key_json, read_state, write_state
 
 CONVENTIONS = "CF-1.8"
 TITLE = "crush: 2D DEM of crushable granular particles"
@@ -339,10 +339,6 @@ def file_sha256(path: str | os.PathLike) -> str:
         return hashlib.sha256(fh.read()).hexdigest()
 
 
-#: first bytes of a checkpoint file; the format (``write_checkpoint``) has this version
-CHECKPOINT_MAGIC = b"crush-checkpoint 1"
-
-
 class DamagedFileError(ValueError):
     """An input file cannot be read or holds values a run cannot start from; the message
     names the file."""
@@ -376,23 +372,19 @@ def _alive(pid: int) -> bool:
 
 
 def write_checkpoint(path, state, key):
-    """Save a ``run_shear`` checkpoint atomically (a temporary file unique to this
-    writer, then ``os.replace``); ``key`` identifies the run (inputs and parameters) it
-    belongs to.
+    """Save a run's state (a ``run_shear`` or ``run_collision`` checkpoint, or a run's end)
+    atomically: a temporary file unique to this writer, synced, then ``os.replace``.
+    ``key`` identifies the run (inputs and parameters) it belongs to.
 
-    Format: one ASCII line ``crush-checkpoint 1 sha256=<hex> bytes=<n>``, then ``n`` bytes
-    of a pickle (protocol 5) of ``{"key": key, "state": state}`` whose SHA-256 is ``hex``.
+    Format: a NetCDF-4 file whose groups follow the state's dicts and lists, with the run
+    key (JSON) and a SHA-256 of its contents in its global attributes
+    (``crush.statefile``); ``ncdump -h`` shows its layout.
     """
     path = Path(path)
-    payload = pickle.dumps({"key": key, "state": state}, protocol=pickle.HIGHEST_PROTOCOL)
-    header = (CHECKPOINT_MAGIC + f" sha256={hashlib.sha256(payload).hexdigest()} "
-              f"bytes={len(payload)}\n".encode())
     tmp = _atomic_temp(path)
     try:
-        with open(tmp, "wb") as fh:
-            fh.write(header)
-            fh.write(payload)
-            fh.flush()
+        write_state(tmp, state, key, about=f"crush run state, {path.name}")
+        with open(tmp, "rb") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
@@ -400,48 +392,23 @@ def write_checkpoint(path, state, key):
         raise
 
 
-def _checkpoint_payload(path):
-    """The checkpoint's pickled dict, or raise DamagedFileError saying what is wrong."""
-    with open(path, "rb") as fh:
-        header = fh.readline(200)
-        payload = fh.read()
-    fields = header.rstrip(b"\n").split(b" ")
-    if not header.startswith(CHECKPOINT_MAGIC + b" ") or len(fields) != 4:
-        raise DamagedFileError("not a crush checkpoint (no header line "
-                               f"{CHECKPOINT_MAGIC.decode()!r})")
-    try:
-        digest = fields[2].removeprefix(b"sha256=").decode()
-        size = int(fields[3].removeprefix(b"bytes="))
-    except ValueError:
-        raise DamagedFileError(f"unreadable header {header[:80]!r}") from None
-    if len(payload) != size:
-        raise DamagedFileError(f"{len(payload)} bytes after the header, {size} written "
-                               "(truncated or appended to)")
-    if hashlib.sha256(payload).hexdigest() != digest:
-        raise DamagedFileError("its SHA-256 does not match the one written (changed on disk)")
-    saved = pickle.loads(payload)
-    if not isinstance(saved, dict) or "key" not in saved or "state" not in saved:
-        raise DamagedFileError("no run key and state in it")
-    return saved
-
-
 def read_checkpoint(path, key):
     """The state saved at ``path`` if there is one for the run ``key``, else None, with
-    the reason as the second value. A damaged checkpoint (wrong header, length or
-    checksum) is moved aside to ``<path>.damaged`` and not used: the run starts from the
-    beginning, and the reason (starting ``warning:``) says so."""
+    the reason as the second value. A damaged checkpoint (not a state file, or its
+    checksum not matching) is moved aside to ``<path>.damaged`` and not used: the run
+    starts from the beginning, and the reason (starting ``warning:``) says so."""
     if not os.path.exists(path):
         return None, "no checkpoint"
     try:
-        saved = _checkpoint_payload(path)
-    except (DamagedFileError, pickle.UnpicklingError, EOFError, OSError) as err:
+        state, saved_key = read_state(path)
+    except (StateFileError, OSError) as err:
         aside = f"{path}.damaged"
         os.replace(path, aside)
         return None, (f"warning: checkpoint {path} is damaged ({err}); moved to {aside}, "
                       "the run starts from the beginning")
-    if saved["key"] != key:
+    if saved_key != key_json(key):
         return None, f"checkpoint {path} is from another run (inputs or parameters changed)"
-    return saved["state"], f"resuming from {path} at t = {saved['state']['sim']['t']:.6g}"
+    return state, f"resuming from {path} at t = {state['sim']['t']:.6g}"
 
 
 def checkpoint_path(output):

@@ -7,6 +7,7 @@
 use rule collide as collide_other_reading with:
     output:
         run="results/ablation/collision/V{V}_b{b}_s{sample}.nc",
+        end="results/ablation/collision/ends/V{V}_b{b}_s{sample}.ckpt",
     log:
         "results/logs/ablation/collide/V{V}_b{b}_s{sample}.log",
     benchmark:

@@ -7,6 +7,7 @@ rule collide:
         unpack(collide_inputs),
     output:
         run="results/collision/V{V}_b{b}_s{sample}.nc",
+        end="results/collision/ends/V{V}_b{b}_s{sample}.ckpt",
     log:
         "results/logs/collide/V{V}_b{b}_s{sample}.log",
     benchmark:

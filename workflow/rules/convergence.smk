@@ -8,6 +8,7 @@ use rule collide as collide_dt with:
         unpack(collide_n_inputs),
     output:
         run="results/convergence/N{N}/dt{dt}/V{V}_b{b}_s{sample}.nc",
+        end="results/convergence/N{N}/dt{dt}/ends/V{V}_b{b}_s{sample}.ckpt",
     log:
         "results/logs/convergence/N{N}_dt{dt}_V{V}_b{b}_s{sample}.log",
     benchmark:

@@ -6,6 +6,7 @@
 use rule collide as movie_collision_run with:
     output:
         run="results/movies/collision_V{V}_b{b}_s{sample}.nc",
+        end="results/movies/ends/collision_V{V}_b{b}_s{sample}.ckpt",
     log:
         "results/logs/movies/collide/V{V}_b{b}_s{sample}.log",
     benchmark:

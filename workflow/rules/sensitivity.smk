@@ -22,6 +22,7 @@ use rule collide as sens_collide with:
         unpack(sens_collide_inputs),
     output:
         run="results/sensitivity/{variant}/collision/V{V}_b{b}_s{sample}.nc",
+        end="results/sensitivity/{variant}/collision/ends/V{V}_b{b}_s{sample}.ckpt",
     log:
         "results/logs/sensitivity/{variant}/collide/V{V}_b{b}_s{sample}.log",
     benchmark:

@@ -17,6 +17,7 @@ use rule collide as collide_n with:
         unpack(collide_n_inputs),
     output:
         run="results/threshold_n/N{N}/V{V}_b{b}_s{sample}.nc",
+        end="results/threshold_n/N{N}/ends/V{V}_b{b}_s{sample}.ckpt",
     log:
         "results/logs/threshold_n/collide/N{N}_V{V}_b{b}_s{sample}.log",
     benchmark:

@@ -3,7 +3,9 @@ two-body collision (crush.collision.run_collision) of the bonded particles A (se
 B (seed 2s + 1) at speed V and impact parameter b, checkpointed every
 collision.checkpoint_minutes of wall time to results/checkpoints/ (the output's path
 there); a run started again after an interruption resumes there and ends bitwise as if
-it had not stopped. The checkpoint is removed once the output is written."""
+it had not stopped. The checkpoint is removed once the output is written; the state at the
+end is kept (output end, the checkpoint format), from which `crush collide --restart`
+extends a run cut at its t_max."""
 
 import sys
 
@@ -13,7 +15,7 @@ start(snakemake)
 
 import numba  # noqa: E402
 
-from crush.collision import run_collision, run_times  # noqa: E402
+from crush.collision import extension_key, run_collision, run_times  # noqa: E402
 from crush.datasets import read_bonds, read_packing  # noqa: E402
 from crush.io import (  # noqa: E402
     checkpoint_key,
@@ -21,6 +23,7 @@ from crush.io import (  # noqa: E402
     discard_checkpoint,
     read_dataset,
     run_checkpointed,
+    write_checkpoint,
     write_dataset,
 )
 from crush.params import ContactLaw  # noqa: E402
@@ -45,6 +48,7 @@ progress = Progress(t_max, coll["dt"], label=f"V={V:g} b={b:g} s={s}", stream=sy
                     every_s=30.0, may_end_early=True)  # it ends once settled or separated
 checkpoint = checkpoint_path(snakemake.output.run)
 minutes = snakemake.config["collision"]["checkpoint_minutes"]  # not a param: no effect on results
+ends = []  # the state at the run's end, kept to extend it (crush collide --restart)
 ds, resumed = run_checkpointed(
     run_collision, checkpoint,
     checkpoint_key([snakemake.input.a, snakemake.input.b], physics=params.physics,
@@ -52,7 +56,10 @@ ds, resumed = run_checkpointed(
     60.0 * minutes, pa=pa, bonds_a=read_bonds(a), pb=pb, bonds_b=read_bonds(b_ds), V=V, b=b,
     law=law, dt=coll["dt"], t_max=t_max, sample_dt=coll["sample_dt"],
     snapshot_times=snapshot_times, quiet=quiet, settle_tol=coll["settle_tolerance"],
-    gap=coll["gap"], progress=progress)
+    gap=coll["gap"], progress=progress, at_end=ends.append)
+write_checkpoint(snakemake.output.end, ends[0], extension_key(
+    law, V, b, coll["dt"], coll["sample_dt"], quiet, coll["settle_tolerance"], coll["gap"],
+    [snakemake.input.a, snakemake.input.b]))
 ds.attrs.update(sample=s, seed_a=run["seed_a"], seed_b=run["seed_b"])
 config = {"physics": params.physics, "packing": params.packing,
           "collision": {**coll, "V": V, "b": b, "sample": s}}
