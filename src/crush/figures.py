@@ -38,19 +38,25 @@ BODY_COLOURS = ("#6baed6", "#fdae6b")  # A, B: intact discs
 BROKEN_COLOURS = ("#08306b", "#a63603")  # A, B: discs that lost a bond
 
 
-#: tick values of a logarithmic axis, 1-2-5 in every decade
+#: tick values of a logarithmic axis, 1-2-5 in every decade, and the denser set for an
+#: axis of about one decade, where 1-2-5 leaves two or three ticks
 LOG_TICKS = [m * 10.0**e for e in range(-6, 5) for m in (1, 2, 5)]
+DENSE_LOG_TICKS = [m * 10.0**e for e in range(-6, 5) for m in (1, 1.5, 2, 3, 4, 6, 8)]
 
 
-def plain_log_axis(ax, axis="x"):
-    """Log scale on ``axis`` with plain labels at 1-2-5 ticks inside the data range and no
-    minor labels (matplotlib's minor labels overlap on a range of one or two decades)."""
+def plain_log_axis(ax, axis="x", min_ticks=4):
+    """Log scale on ``axis`` with plain labels at 1-2-5 ticks inside the data range (at
+    1-1.5-2-3-4-6-8 where 1-2-5 gives fewer than ``min_ticks``) and no minor labels
+    (matplotlib's minor labels overlap on a range of one or two decades)."""
     getattr(ax, f"set_{axis}scale")("log")
     lo, hi = getattr(ax, f"get_{axis}lim")()
     along = getattr(ax, f"{axis}axis")
     along.set_minor_formatter(matplotlib.ticker.NullFormatter())
     along.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
-    getattr(ax, f"set_{axis}ticks")([t for t in LOG_TICKS if lo <= t <= hi])
+    ticks = [t for t in LOG_TICKS if lo <= t <= hi]
+    if len(ticks) < min_ticks:
+        ticks = [t for t in DENSE_LOG_TICKS if lo <= t <= hi]
+    getattr(ax, f"set_{axis}ticks")(ticks)
     getattr(ax, f"set_{axis}lim")(lo, hi)
 
 
@@ -66,13 +72,59 @@ def draw_discs(ax, x, y, d, colours):
     ax.set_aspect("equal")
 
 
-def fragment_colours(labels, sizes):
+def touching_fragments(x, y, d, labels, slack=0.1):
+    """Pairs ``(a, b)``, a < b, of fragment labels whose discs touch in the picture: two
+    discs of different fragments closer than their mean diameter plus ``slack`` [d] (no
+    periodic images: what the eye sees side by side)."""
+    x, y, d = (np.asarray(v, dtype=float) for v in (x, y, d))
+    labels = np.asarray(labels)
+    cell = float(d.max()) + slack
+    cx, cy = np.floor(x / cell).astype(np.int64), np.floor(y / cell).astype(np.int64)
+    width = int(cy.max() - cy.min()) + 3
+    key = cx * width + (cy - cy.min())
+    order = np.argsort(key, kind="stable")
+    ordered = key[order]
+    pairs = []
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            target = key + dx * width + dy
+            lo = np.searchsorted(ordered, target, "left")
+            count = np.searchsorted(ordered, target, "right") - lo
+            i = np.repeat(np.arange(x.size), count)
+            start = np.repeat(lo, count)
+            step = np.arange(i.size) - np.repeat(np.cumsum(count) - count, count)
+            j = order[start + step]
+            near = (np.hypot(x[i] - x[j], y[i] - y[j]) < 0.5 * (d[i] + d[j]) + slack)
+            keep = near & (labels[i] < labels[j])
+            pairs.append(np.column_stack([labels[i][keep], labels[j][keep]]))
+    return np.unique(np.concatenate(pairs), axis=0)
+
+
+def fragment_colours(labels, sizes, x=None, y=None, d=None):
     """A colour per disc from its fragment label: lone discs (size 1) light grey, the
-    other fragments from the 18 non-grey colours of tab20 in a fixed shuffled order."""
+    other fragments from the 18 non-grey colours of tab20. Given the discs' positions
+    and diameters, touching fragments get different colours (greedy, largest fragment
+    first: of the colours none of its coloured neighbours has, the one given to the
+    fewest fragments so far, so that all 18 are used), else a fixed shuffled order by
+    label (a movie's frames keep their colours)."""
     palette = plt.get_cmap("tab20")(np.delete(np.arange(20), [14, 15]))
     palette = palette[np.random.default_rng(0).permutation(len(palette))]
-    colours = palette[labels % len(palette)]
-    colours[sizes[labels] == 1] = (0.82, 0.82, 0.82, 1.0)
+    index = np.asarray(labels) % len(palette)
+    if x is not None:
+        neighbours = {}
+        for a, b in touching_fragments(x, y, d, labels):
+            neighbours.setdefault(int(a), set()).add(int(b))
+            neighbours.setdefault(int(b), set()).add(int(a))
+        chosen, used = {}, np.zeros(len(palette), dtype=np.int64)
+        for f in np.argsort(-np.asarray(sizes), kind="stable"):
+            taken = {chosen[n] for n in neighbours.get(int(f), ()) if n in chosen}
+            free = [c for c in range(len(palette)) if c not in taken]
+            c = min(free, key=lambda c: used[c]) if free else int(f) % len(palette)
+            chosen[int(f)] = c
+            used[c] += 1
+        index = np.array([chosen[int(f)] for f in range(len(sizes))])[labels]
+    colours = palette[index]
+    colours[np.asarray(sizes)[labels] == 1] = (0.82, 0.82, 0.82, 1.0)
     return colours
 
 
@@ -510,8 +562,8 @@ def fig5(ds, strains):
         k = _snapshot_index(ds, strain)
         labels = ds["fragment"].values[k].astype(np.int64)
         sizes = np.bincount(labels)
-        draw_discs(ax, ds["snap_x"].values[k], ds["snap_y"].values[k], d,
-                   fragment_colours(labels, sizes))
+        x, y = ds["snap_x"].values[k], ds["snap_y"].values[k]
+        draw_discs(ax, x, y, d, fragment_colours(labels, sizes, x, y, d))
         ax.plot([0, side, side, 0, 0], [0, 0, side, side, 0], color="k", lw=0.8)
         for y, sign in ((side, 1.0), (0.0, -1.0)):
             ax.annotate("", xy=(0.5 * side + sign * 0.2 * side, y + sign * 0.04 * side),
@@ -529,14 +581,38 @@ def fig5(ds, strains):
         ax.set_ylabel("y [d]")
     fig.suptitle(f"M = {int(ds.n_particles)} particles of N = {int(ds.N)}, "
                  f"{rate_text(float(ds.attrs['rate_log10']))}, $\\phi_M$ = "
-                 f"{float(ds.phi_M):.3g}\ncolour: fragment (grey: lone discs); "
-                 "arrows: shear direction", fontsize=10)
+                 f"{float(ds.phi_M):.3g}\ncolour: fragment, touching ones told apart "
+                 "(grey: lone discs); arrows: shear direction", fontsize=10)
     fig.tight_layout()
     return fig
 
 
 #: line styles of Fig. 6's sizes N, in increasing N
 SIZE_STYLES = ("-", "--", ":", "-.")
+
+
+def arrow_points(x, y, count=4, gap=0.06):
+    """Where to draw ``count`` arrows along the curve ``(x, y)`` (both on log axes): pairs
+    ``(i, j)`` of sample indices, tail and head, at equal shares of the curve's length as
+    drawn (each axis scaled to the curve's own decades), a head left out if it lies within
+    ``gap`` of an earlier one (a curve that doubles back would pile them up)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    ok = np.flatnonzero((x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y))
+    if ok.size < 3:
+        return []
+    u, v = np.log10(x[ok]), np.log10(y[ok])
+    u = (u - u.min()) / max(np.ptp(u), 1e-12)
+    v = (v - v.min()) / max(np.ptp(v), 1e-12)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(u), np.diff(v)))])
+    heads, out = [], []
+    for f in (np.arange(count) + 0.5) / count:
+        i = min(int(np.searchsorted(s, f * s[-1])), ok.size - 2)
+        j = min(int(np.searchsorted(s, s[i] + 0.02 * s[-1])), ok.size - 1)
+        j = max(j, i + 1)
+        if all(np.hypot(u[j] - a, v[j] - b) >= gap for a, b in heads):
+            heads.append((u[j], v[j]))
+            out.append((int(ok[i]), int(ok[j])))
+    return out
 
 
 def fig6(runs_by_size, smooth_strain):
@@ -547,7 +623,7 @@ def fig6(runs_by_size, smooth_strain):
     more; beside it the friction ratio mu = tau / P (with its band) and the inertial
     number I against strain. ``runs_by_size``: {N: {log10 rate: [datasets]}}, one
     control (``crush.analysis.runs_by_size``)."""
-    fig, (ax, ax_mu, ax_i) = plt.subplots(1, 3, figsize=(14.0, 4.6),
+    fig, (ax, ax_mu, ax_i) = plt.subplots(1, 3, figsize=(14.0, 5.2), layout="constrained",
                                           gridspec_kw={"width_ratios": [1.4, 1, 1]})
     every = [ds for by_rate in runs_by_size.values() for runs in by_rate.values()
              for ds in runs]
@@ -572,19 +648,17 @@ def fig6(runs_by_size, smooth_strain):
                 ax_mu.fill_between(m.strain, m.mu - m.mu_err, m.mu + m.mu_err,
                                    color=colour, alpha=0.2, lw=0)
             ax.plot(m.k_bonded.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
-            for f in (0.2, 0.45, 0.7, 0.95):
-                i = int(f * (len(m) - 1))
-                j = min(i + max(1, len(m) // 50), len(m) - 1)
-                if j > i:
-                    ax.annotate("", xy=(m.k_bonded.iloc[j], m.shear_stress.iloc[j]),
-                                xytext=(m.k_bonded.iloc[i], m.shear_stress.iloc[i]),
-                                arrowprops={"arrowstyle": "-|>", "color": colour,
-                                            "lw": 1.2, "mutation_scale": 16})
+            for i, j in arrow_points(m.k_bonded, m.shear_stress):
+                ax.annotate("", xy=(m.k_bonded.iloc[j], m.shear_stress.iloc[j]),
+                            xytext=(m.k_bonded.iloc[i], m.shear_stress.iloc[i]),
+                            arrowprops={"arrowstyle": "-|>", "color": colour,
+                                        "lw": 1.2, "mutation_scale": 14})
             first = style == SIZE_STYLES[0]  # the rates' legend once, from the first N
             ax_mu.plot(m.strain, m.mu, color=colour, ls=style, lw=1.0,
                        label=rf"$10^{{{lg:g}}}$" if first else None)
             ax_i.plot(m.strain, m.inertial, color=colour, ls=style, lw=1.0)
     plain_log_axis(ax)
+    ax.set_yscale("log")  # the rates' stresses differ by decades
     ax.set_xlabel(f"mean fragment size of the bonded discs {SYM['k']} [discs]")
     ax.set_ylabel(f"shear stress {SYM['tau']} [$k_n$]")
     ax.set_title(f"{' / '.join(sorted(controls))} control; dots: strain 0, arrows: time, "
@@ -592,7 +666,8 @@ def fig6(runs_by_size, smooth_strain):
                  f"({', '.join(map(str, n_unbonded))} never-bonded discs left out of "
                  f"{SYM['k']})",
                  fontsize=9)
-    ax.legend()
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=8,
+              frameon=False)  # below the axes: over them it hides a curve
     ax_mu.set_xlabel(r"strain $\dot\gamma t$ [1]")
     ax_mu.set_ylabel(f"friction ratio {SYM['mu']} [1]")
     styles = {"-": "solid", "--": "dashed", ":": "dotted", "-.": "dash-dot"}
@@ -600,11 +675,10 @@ def fig6(runs_by_size, smooth_strain):
     ax_mu.set_title(r"$\mu$ against strain" + (f" ({key})" if len(runs_by_size) > 1 else ""),
                     fontsize=9)
     ax_mu.legend(title=SYM["gd"])
-    ax_i.set_yscale("log")
+    plain_log_axis(ax_i, "y")
     ax_i.set_xlabel(r"strain $\dot\gamma t$ [1]")
     ax_i.set_ylabel(r"inertial number $I = \dot\gamma D \sqrt{\rho/P}$ [1]")
     ax_i.set_title(r"$I$ against strain (quasi-static below $10^{-3}$)")
-    fig.tight_layout()
     return fig
 
 
