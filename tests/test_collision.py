@@ -153,7 +153,7 @@ def test_run_records_units_and_break_log(runs):
     for name, var in ds.variables.items():
         assert "units" in var.attrs and "long_name" in var.attrs, name
     n_broken = int(ds.n_bond_initial) - int(ds.n_bond_final)
-    assert ds.sizes["broken"] == n_broken
+    assert ds.sizes["break"] == n_broken
     crit = ds.break_normal.values + ds.break_tangential.values
     assert np.all(crit >= 1.0)
 

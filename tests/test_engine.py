@@ -57,8 +57,10 @@ def total_energy(sim):
 def state(sim):
     s = sim.discs
     t, ij, crit = sim.breaks.records()
+    pos, stretch = sim.breaks.sites()
     return {"x": s.x, "y": s.y, "vx": s.vx, "vy": s.vy, "w": s.w, "fx": sim.fx,
             "tq": sim.tq, "break_t": t, "break_ij": ij, "break_crit": crit,
+            "break_pos": pos, "break_stretch": stretch,
             "bonds_i": sim.pairs.bonds()[0], "bonds_j": sim.pairs.bonds()[1],
             "ledger": sim.ledger.copy(), "virial": sim.virial.copy()}
 

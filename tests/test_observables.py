@@ -101,10 +101,46 @@ def test_break_log_of_a_collision_is_the_bonds_it_lost():
         particles.append((relaxed, P.detect_bonds(relaxed)))
     ds = run_collision(*particles[0], *particles[1], 0.04, 0.3, law=law, t_max=400.0)
     lost = int(ds.n_bond_initial) - int(ds.n_bond_final)
-    assert lost > 20 and ds.sizes["broken"] == lost
+    assert lost > 20 and ds.sizes["break"] == lost
     total = ds.break_normal.values + ds.break_tangential.values
     assert (total >= 1.0 - 1e-12).all()
     pairs = set(zip(ds.break_i.values.tolist(), ds.break_j.values.tolist()))
     assert len(pairs) == lost  # each bond breaks once
     share = collision_row(ds)["tension_share"]
     assert share == np.mean(ds.break_normal.values >= ds.break_tangential.values)
+
+
+def test_break_catalogue_says_where_and_how_far_each_bond_was_pulled():
+    """With eq. 1 on the springs alone the normal term is k_n (|r| - L0) / F0_n exactly: the
+    catalogue's stretch gives it back, in a collision of factory particles (the particle
+    of the break is both discs'); and a lone bond pulled apart symmetrically breaks at its
+    midpoint, at a stretch of F0_n / k_n plus at most one step's growth."""
+    from crush import packing as P
+    from crush.collision import run_collision
+    from crush.engine import Discs, Simulation
+    from crush.params import ContactLaw
+
+    law = ContactLaw(F0_n=5e-3, F0_t=7e-3, k_t=0.8, k_n=1.3, spring_only=True)
+    particles = []
+    for seed in (0, 1):
+        relaxed, _ = P.relax(P.place(100, seed))
+        particles.append((relaxed, P.detect_bonds(relaxed)))
+    ds = run_collision(*particles[0], *particles[1], 0.04, 0.3, law=law, t_max=400.0)
+    assert ds.sizes["break"] > 20
+    pulled = ds.break_normal.values > 0
+    assert pulled.sum() > 10
+    np.testing.assert_allclose(ds.break_normal.values[pulled],
+                               1.3 * ds.break_stretch.values[pulled] / 5e-3, rtol=1e-9)
+    body = ds.body.values
+    i, j = ds.break_i.values, ds.break_j.values
+    assert (ds.break_body.values == body[i]).all() and (body[i] == body[j]).all()
+
+    v = 0.01  # each disc outward: the bond stretches by 2 v dt per step at first
+    pair = Discs.make(np.array([2.5, 3.5]), np.array([4.0, 4.0]), np.ones(2),
+                      vx=np.array([-v, v]), body=np.zeros(2, np.int64))
+    sim = Simulation(pair, law, 0.04, bonds=(np.array([0]), np.array([1]), np.array([1.0])))
+    sim.run(500)
+    (mid,), (stretch,) = sim.breaks.sites()
+    assert sim.breaks.n == 1
+    np.testing.assert_allclose(mid, [3.0, 4.0], atol=1e-12)
+    assert 5e-3 / 1.3 <= stretch < 5e-3 / 1.3 + 2 * v * 0.04

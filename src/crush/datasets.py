@@ -444,17 +444,26 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
 
 
 def break_log_variables(sim):
-    """The engine's break log as variables along ``broken``: every bond broken so far, in
-    the order it broke (within a step, in pair order), its time, discs and the two terms
-    of eq. 1 at breaking."""
+    """The catalogue of breaks: every bond broken so far as a row along ``break``, in the
+    order it broke (within a step, in pair order): its time, discs, the particle it
+    belonged to, where it broke, its stretch and the two terms of eq. 1 at breaking."""
     bt, bij, bcrit = sim.breaks.records()
+    pos, stretch = sim.breaks.sites()
     return {
-        "break_time": variable("broken", bt.copy(), "sqrt(m/k_n)", "time the bond broke"),
-        "break_i": variable("broken", bij[:, 0].copy(), "1", "first disc of the broken bond"),
-        "break_j": variable("broken", bij[:, 1].copy(), "1", "second disc of the broken bond"),
-        "break_normal": variable("broken", bcrit[:, 0].copy(), "1",
+        "break_time": variable("break", bt.copy(), "sqrt(m/k_n)", "time the bond broke"),
+        "break_i": variable("break", bij[:, 0].copy(), "1", "first disc of the broken bond"),
+        "break_j": variable("break", bij[:, 1].copy(), "1", "second disc of the broken bond"),
+        "break_body": variable("break", sim.discs.body[bij[:, 0]].astype(np.int64), "1",
+                               "the crushable particle the broken bond belonged to"),
+        "break_x": variable("break", pos[:, 0].copy(), "d",
+                            "x of the broken bond's midpoint at breaking (disc i's image)"),
+        "break_y": variable("break", pos[:, 1].copy(), "d",
+                            "y of the broken bond's midpoint at breaking (disc i's image)"),
+        "break_stretch": variable("break", stretch.copy(), "d",
+                                  "stretch |r_ij| - L0 of the bond at breaking (> 0: pulled)"),
+        "break_normal": variable("break", bcrit[:, 0].copy(), "1",
                                  "normal term -F_n/F0_n of eq. 1 at breaking"),
-        "break_tangential": variable("broken", bcrit[:, 1].copy(), "1",
+        "break_tangential": variable("break", bcrit[:, 1].copy(), "1",
                                      "tangential term |F_t|/F0_t of eq. 1 at breaking"),
     }
 

@@ -295,21 +295,27 @@ class PairList:
 
 @dataclass
 class BreakLog:
-    """Broken bonds in the order they broke: time [sqrt(m/k_n)], pair (i, j), and the two
-    terms of paper eq. 1, ``-F_n/F0_n`` and ``|F_t|/F0_t`` [1], at the moment of breaking."""
+    """Broken bonds in the order they broke: time [sqrt(m/k_n)], pair (i, j), the two
+    terms of paper eq. 1, ``-F_n/F0_n`` and ``|F_t|/F0_t`` [1], at the moment of breaking,
+    where (the pair's midpoint [d]) and at what stretch ``|r_ij| - L0`` [d]."""
 
     t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     ij: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.int64))
     crit: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    pos: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    stretch: np.ndarray = field(default_factory=lambda: np.zeros(0))
     count: np.ndarray = field(default_factory=lambda: np.zeros(1, np.int64))
 
     def reserve(self, capacity):
         k = int(self.count[0])
         if capacity <= self.t.size:
             return
-        t, ij, crit = np.zeros(capacity), np.zeros((capacity, 2), np.int64), np.zeros((capacity, 2))
-        t[:k], ij[:k], crit[:k] = self.t[:k], self.ij[:k], self.crit[:k]
-        self.t, self.ij, self.crit = t, ij, crit
+        grown = {"t": np.zeros(capacity), "ij": np.zeros((capacity, 2), np.int64),
+                 "crit": np.zeros((capacity, 2)), "pos": np.zeros((capacity, 2)),
+                 "stretch": np.zeros(capacity)}
+        for name, arr in grown.items():
+            arr[:k] = getattr(self, name)[:k]
+            setattr(self, name, arr)
 
     @property
     def n(self):
@@ -317,11 +323,17 @@ class BreakLog:
 
     def group(self):
         """The log as the kernels take it (``kernels.state.Breaks``)."""
-        return ks.Breaks(t=self.t, ij=self.ij, crit=self.crit, count=self.count)
+        return ks.Breaks(t=self.t, ij=self.ij, crit=self.crit, pos=self.pos,
+                         stretch=self.stretch, count=self.count)
 
     def records(self):
         k = self.n
         return self.t[:k], self.ij[:k], self.crit[:k]
+
+    def sites(self):
+        """Where each bond broke (midpoint [d], (n, 2)) and its stretch [d]."""
+        k = self.n
+        return self.pos[:k], self.stretch[:k]
 
 
 #: overlap [d] beyond which a run is a blow-up, unless the caller sets its own
@@ -476,7 +488,9 @@ class Simulation:
                 "box": self.box.copy(), "virial": self.virial.copy(),
                 "ledger": self.ledger.copy(),
                 "n_bonds_initial": self.n_bonds_initial,
-                "break_t": t.copy(), "break_ij": ij.copy(), "break_crit": crit.copy()}
+                "break_t": t.copy(), "break_ij": ij.copy(), "break_crit": crit.copy(),
+                "break_pos": self.breaks.sites()[0].copy(),
+                "break_stretch": self.breaks.sites()[1].copy()}
 
     def _restore(self, c):
         self.fx[:], self.fy[:], self.tq[:] = c["fx"], c["fy"], c["tq"]
@@ -491,6 +505,7 @@ class Simulation:
         self.breaks.reserve(max(k + self.pairs.n_intact(), 1))
         self.breaks.t[:k], self.breaks.ij[:k], self.breaks.crit[:k] = (
             c["break_t"], c["break_ij"], c["break_crit"])
+        self.breaks.pos[:k], self.breaks.stretch[:k] = c["break_pos"], c["break_stretch"]
         self.breaks.count[0] = k
 
     def run(self, n_steps):

@@ -69,6 +69,63 @@ def stress_tensor(sim, area, shear_rate=0.0, y_mid=0.0):
     return (kin + sim.virial.reshape(2, 2)) / area
 
 
+def disc_stresses(sim, ux, uy):
+    """Stress of every disc [k_n] (2D: force per length), shape (N, 2, 2), compression
+    positive like ``stress_tensor``, and each disc's bond load [1]:
+
+    ``P_i = (m_i u_i (x) u_i - sum_j b_ij (x) f_ij) / A_i``,   ``A_i = pi d_i^2 / 4``
+
+    with ``u_i = (ux, uy)`` the disc's velocity relative to the motion it takes part in
+    [d sqrt(k_n/m)] (the shear profile, or its body's centre of mass in a collision),
+    ``b_ij`` the branch vector to the contact point and ``f_ij`` the force on i of the
+    last force evaluation (``kernels.stress.disc_moments``, which also gives the load: the
+    largest eq. 1 sum over the disc's intact bonds, 1 at breaking). The area-weighted sum
+    over all discs is ``A_discs`` times the stress of the discs' material; over the
+    whole box, ``sum_i A_i P_i = A stress_tensor``."""
+    from .kernels.stress import disc_moments
+
+    state = sim.kernel_state()
+    moment = np.zeros((sim.discs.n, 4))
+    load = np.zeros(sim.discs.n)
+    disc_moments(state.discs, state.pairs, state.law, state.box, sim.dt, moment, load)
+    m = sim.discs.m
+    kin = np.stack([m * ux * ux, m * ux * uy, m * uy * ux, m * uy * uy], axis=1)
+    area = disc_area(sim.discs.d)
+    return ((kin - moment) / area[:, None]).reshape(-1, 2, 2), load
+
+
+def disc_area(d):
+    """Area of discs of diameter ``d`` [d^2]: pi d^2 / 4."""
+    return 0.25 * np.pi * np.asarray(d, dtype=float) ** 2
+
+
+def group_stresses(P, area, group, n_groups):
+    """Stress [k_n] of each group of discs (``group``: an int per disc in [0,
+    ``n_groups``), -1 for none), shape (n_groups, 2, 2): ``sum A_i P_i / sum A_i`` over
+    its discs (the Love-Weber average over the discs' area); NaN for an empty group."""
+    P = np.asarray(P, dtype=float).reshape(-1, 4)
+    group = np.asarray(group)
+    inside = group >= 0
+    w = np.bincount(group[inside], weights=area[inside], minlength=n_groups)
+    out = np.stack([np.bincount(group[inside], weights=area[inside] * P[inside, c],
+                                minlength=n_groups) for c in range(4)], axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (out / w[:, None]).reshape(-1, 2, 2)
+
+
+def principal_stresses(P):
+    """Of stress tensors ``P`` (..., 2, 2) [k_n], compression positive: ``(p, tau, s1,
+    s2)``, the pressure (trace / 2), the largest shear stress and the principal stresses
+    s1 >= s2 of the symmetric part (a disc's tensor is not symmetric while torques act on
+    it)."""
+    P = np.asarray(P, dtype=float)
+    xx, yy = P[..., 0, 0], P[..., 1, 1]
+    xy = 0.5 * (P[..., 0, 1] + P[..., 1, 0])
+    p = 0.5 * (xx + yy)
+    tau = np.sqrt((0.5 * (xx - yy)) ** 2 + xy**2)
+    return p, tau, p + tau, p - tau
+
+
 def profile_kinetic_energy(discs, rate, y_mid):
     """Kinetic energy [k_n d^2] relative to the streaming profile ``v_x = rate (y -
     y_mid)``: translation relative to the profile plus all of the spin."""

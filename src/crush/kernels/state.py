@@ -53,8 +53,10 @@ Pairs = namedtuple("Pairs", ["blocks", "row_ptr", "pair_j", "xi", "bond", "L0", 
                              "index"])
 
 #: The break log (``engine.BreakLog``): time ``t`` [sqrt(m/k_n)], pair ``ij`` (n, 2), the
-#: two terms of eq. 1 ``crit`` (n, 2) [1] and ``count`` (1,), the entries written.
-Breaks = namedtuple("Breaks", ["t", "ij", "crit", "count"])
+#: two terms of eq. 1 ``crit`` (n, 2) [1], where it broke ``pos`` (n, 2) [d] (the midpoint
+#: of the pair, in disc i's image), its stretch ``stretch`` (n,) [d] (``|r_ij| - L0``,
+#: positive when pulled apart) and ``count`` (1,), the entries written.
+Breaks = namedtuple("Breaks", ["t", "ij", "crit", "pos", "stretch", "count"])
 
 #: A run's limits: ``half_skin`` [d] (a disc that moved farther since the list was built
 #: asks for a rebuild), ``speed_limit`` [d sqrt(k_n/m)] and ``overlap_limit`` [d] (beyond

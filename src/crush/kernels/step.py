@@ -12,7 +12,8 @@ import numpy as np
 from numba import njit
 
 from .forces import BROKEN_NOW, INTACT, NO_BOND, pair_forces
-from .geometry import JUMP, KIND, LEES_EDWARDS, LX, OFFSET
+from .geometry import JUMP, KIND, LEES_EDWARDS, LX, OFFSET, min_image
+from .state import KIN_X, KIN_Y
 from .integrate import gather_kick_drift, kick_drift
 
 OK = 0
@@ -26,7 +27,8 @@ def evaluate_forces(t, engine, dt, hist_dt):
     """Pair forces at the drifted positions (time ``t`` [sqrt(m/k_n)]) of ``engine``
     (``state.Engine``) and the break log: ``forces.pair_forces`` with the step ``dt``, the
     springs grown over ``hist_dt`` (0 for a force evaluation only), then each bond broken
-    now recorded, in pair order, and flagged broken. Returns the number of too-deep
+    now recorded (time, pair, the terms of eq. 1, midpoint and stretch), in pair order,
+    and flagged broken. Returns the number of too-deep
     overlaps."""
     pairs = engine.pairs
     breaks = engine.breaks
@@ -36,6 +38,7 @@ def evaluate_forces(t, engine, dt, hist_dt):
         row_ptr = pairs.row_ptr
         pair_j = pairs.pair_j
         bond = pairs.bond
+        kin = engine.discs.kin
         k = breaks.count[0]
         for i in range(row_ptr.size - 1):
             for p in range(row_ptr[i], row_ptr[i + 1]):
@@ -46,6 +49,12 @@ def evaluate_forces(t, engine, dt, hist_dt):
                     breaks.ij[k, 1] = pair_j[p]
                     breaks.crit[k, 0] = pairs.crit_n[p]
                     breaks.crit[k, 1] = pairs.crit_t[p]
+                    j = pair_j[p]
+                    dx, dy, _ = min_image(kin[i, KIN_X] - kin[j, KIN_X],
+                                          kin[i, KIN_Y] - kin[j, KIN_Y], engine.box)
+                    breaks.pos[k, 0] = kin[i, KIN_X] - 0.5 * dx
+                    breaks.pos[k, 1] = kin[i, KIN_Y] - 0.5 * dy
+                    breaks.stretch[k] = np.sqrt(dx * dx + dy * dy) - pairs.L0[p]
                     k += 1
         breaks.count[0] = k
     return n_deep
