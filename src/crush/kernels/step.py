@@ -13,8 +13,8 @@ from numba import njit
 
 from .forces import BROKEN_NOW, INTACT, NO_BOND, pair_forces
 from .geometry import JUMP, KIND, LEES_EDWARDS, LX, OFFSET, min_image
-from .state import KIN_X, KIN_Y
 from .integrate import gather_kick_drift, kick_drift
+from .state import KIN_X, KIN_Y
 
 OK = 0
 REBUILD = 1
