@@ -426,3 +426,16 @@ def test_export_is_read_back_by_the_viewers_libraries(tmp_path):
         first = int(n_bonds[:k].sum())
         np.testing.assert_array_equal(lines[:, 0], back.snap_bond_i.values[first:first
                                                                          + n_bonds[k]])
+
+
+def test_state_file_keeps_series_of_arrays_as_columns(tmp_path):
+    """A series whose samples hold per-particle arrays is kept as one variable per key
+    along ``record`` (not a group per sample), and comes back with its dtypes and bits."""
+    import netCDF4
+
+    rows = [{"t": 0.5 * k, "P": np.arange(3.0) * k, "n": np.arange(3) + k} for k in range(4)]
+    io.write_checkpoint(tmp_path / "s.ckpt", {"sim": {"t": 2.0}, "series": rows}, {})
+    with netCDF4.Dataset(tmp_path / "s.ckpt") as nc:
+        assert nc["series"]["P"].shape == (4, 3) and not nc["series"].groups
+    back, _ = io.read_checkpoint(tmp_path / "s.ckpt", {})
+    _same({"sim": {"t": 2.0}, "series": rows}, back)

@@ -144,3 +144,80 @@ def test_break_catalogue_says_where_and_how_far_each_bond_was_pulled():
     assert sim.breaks.n == 1
     np.testing.assert_allclose(mid, [3.0, 4.0], atol=1e-12)
     assert 5e-3 / 1.3 <= stretch < 5e-3 / 1.3 + 2 * v * 0.04
+
+
+def test_stress_of_a_disc_under_known_loads():
+    """Disc 0 at rest between a bond pulled to 1.02 d (k_n 1.3: tension 0.026 k_n d) on its
+    right and a contact pressed 0.01 d deep on its left (compression 0.013 k_n d), moving
+    at u = 0.1 along x: P_xx = (m u^2 - sum b_x f_x) / A to rounding, nothing else; its
+    load is the bond's eq. 1 term 0.026 / F0_n. The discs' stresses add up to the
+    system's pressure tensor."""
+    from crush.engine import Discs, Simulation
+    from crush.observables import disc_area, disc_stresses, principal_stresses, stress_tensor
+    from crush.params import ContactLaw
+
+    law = ContactLaw(k_n=1.3, k_t=0.7, F0_n=0.05, F0_t=0.07, eta_n=0.0, eta_t=0.0)
+    x = np.array([0.0, 1.02, -0.99])
+    discs = Discs.make(x, np.zeros(3), np.ones(3), body=np.zeros(3, np.int64))
+    sim = Simulation(discs, law, 0.04, bonds=(np.array([0]), np.array([1]), np.array([1.0])))
+    ux = np.array([0.1, 0.0, 0.0])
+    P, load = disc_stresses(sim, ux, np.zeros(3))
+    A = disc_area(1.0)
+    # bond: f on 0 = +x 0.026 (pulled toward 1), branch +(0.5 + 0.01) x
+    # contact: f on 0 = +x 0.013 (pushed away from 2), branch -(0.5 - 0.005) x
+    moment_xx = 0.51 * 1.3 * 0.02 - 0.495 * 1.3 * 0.01
+    want = (1.0 * 0.1**2 - moment_xx) / A
+    np.testing.assert_allclose(P[0], [[want, 0.0], [0.0, 0.0]], rtol=1e-12, atol=1e-15)
+    assert load[0] == pytest.approx(1.3 * 0.02 / 0.05, rel=1e-12) and load[2] == 0.0
+    p, tau, s1, s2 = principal_stresses(P[0])
+    assert p == pytest.approx(want / 2) and tau == pytest.approx(abs(want) / 2)
+    assert s1 == pytest.approx(max(want, 0.0)) and s2 == pytest.approx(min(want, 0.0))
+    at_rest, _ = disc_stresses(sim, sim.discs.vx, sim.discs.vy)  # all at rest: no kinetic part
+    np.testing.assert_allclose(np.einsum("i,iab->ab", disc_area(sim.discs.d), at_rest),
+                               stress_tensor(sim, 1.0), rtol=1e-12, atol=1e-15)
+
+
+def test_disc_stresses_add_up_to_the_system_and_the_pieces_to_their_discs():
+    """Under shear (Lees-Edwards, bonds breaking, k_t != k_n, F0_n != F0_t), at the start
+    (no kick since the forces) and after 300 steps: the discs' area-weighted stresses sum
+    to the box's pressure tensor to rounding, and each particle's largest piece has the
+    area-weighted mean of its discs' stresses."""
+    from crush import packing as P
+    from crush.kernels.geometry import LX, LY
+    from crush.observables import (
+        disc_area,
+        disc_stresses,
+        group_stresses,
+        largest_fragment_groups,
+        piece_stresses,
+        stress_tensor,
+    )
+    from crush.params import ContactLaw
+    from crush.shear import profile_velocities, setup, start_simulation
+
+    law = ContactLaw(k_t=0.7, F0_n=5e-3, F0_t=7e-3)
+    particles = [P.bonded_particle(160, 100 + k)[:2] for k in range(8)]
+    discs, bonds, springs, side, _ = setup(particles, 0.82, seed=1, settle_time=100.0, law=law)
+    sim = start_simulation(discs, bonds, side, 1e-2, law=law, springs=springs)
+    for steps in (0, 300):
+        sim.run(steps)
+        u = profile_velocities(sim.discs, 1e-2, sim.box[LY] / 2)
+        Pd, _ = disc_stresses(sim, *u)
+        A = disc_area(sim.discs.d)
+        area = sim.box[LX] * sim.box[LY]
+        want = stress_tensor(sim, area, 1e-2, sim.box[LY] / 2) * area
+        np.testing.assert_allclose(np.einsum("i,iab->ab", A, Pd), want, rtol=1e-12,
+                                   atol=1e-13 * np.abs(want).max())
+    from crush.kernels.fragments import label_fragments
+
+    bi, bj, _ = sim.pairs.bonds()
+    assert bi.size < sum(b[1][0].size for b in particles)  # bonds broke
+    labels, _ = label_fragments(sim.discs.n, bi, bj)
+    group = largest_fragment_groups(labels, sim.discs.m, sim.discs.body)
+    G = group_stresses(Pd, A, group, 8)
+    for k in range(8):
+        mine = group == k
+        np.testing.assert_allclose(G[k], np.einsum("i,iab->ab", A[mine], Pd[mine]) /
+                                   A[mine].sum(), rtol=1e-12)
+    _, pieces = piece_stresses(sim, *u, group, 8)
+    np.testing.assert_allclose(pieces["piece_P"], 0.5 * (G[:, 0, 0] + G[:, 1, 1]), rtol=1e-12)

@@ -34,12 +34,15 @@ from .datasets import collision_dataset, snapshot_state
 from .engine import Discs, Simulation, overlap_limit
 from .kernels.fragments import label_fragments
 from .observables import (
+    PIECE_STRESS,
     T_MAX,
+    disc_stresses,
     elastic_state,
     end_state,
     group_com,
     largest_fragment_groups,
     normal_velocity,
+    piece_stresses,
 )
 from .packing import Packing
 from .params import PRODUCTION_DT, ContactLaw, disc_mass
@@ -137,7 +140,8 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
             v for k, v in elastic_state(sim).items() if k.endswith("energy"))
         series = {k: [] for k in ("time", "n_bond", "contacts", "touching", "com_x", "com_v",
                                   "largest_x", "largest_v", "v_n", "kinetic", "bond_e",
-                                  "contact_e", "ledger")}
+                                  "contact_e", "ledger",
+                                  *(name for name, _, _ in PIECE_STRESS))}
         snaps, snap_steps = [], [int(round(t / dt)) for t in snapshot_times]
         touched, since = False, 0
     else:
@@ -187,14 +191,23 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         series["bond_e"].append(st["bond_energy"])
         series["contact_e"].append(st["contact_energy"])
         series["ledger"].append(sim.ledger.copy())
+        _, pieces = piece_stresses(sim, *velocities_in_bodies(cv), group, 2)
+        for name, value in pieces.items():
+            series[name].append(value)
         return st
 
+    def velocities_in_bodies(cv):
+        """Each disc's velocity relative to its body's centre of mass ``cv`` (2, 2)."""
+        return discs.vx - cv[discs.body, 0], discs.vy - cv[discs.body, 1]
+
     def snapshot():
+        _, cv = group_com(discs.x, discs.y, discs.vx, discs.vy, discs.m, discs.body)
+        P_disc, _ = disc_stresses(sim, *velocities_in_bodies(cv))
         bi, bj, _ = sim.pairs.bonds()
         labels, _ = label_fragments(n_disc, bi, bj)
         now = np.bincount(bi, minlength=n_disc) + np.bincount(bj, minlength=n_disc)
         snaps.append((sim.t, discs.x.copy(), discs.y.copy(), labels, bonds0 - now,
-                      *snapshot_state(sim, bi, bj)))
+                      *snapshot_state(sim, bi, bj, P_disc)))
 
     def state(trim=False, before=None, ended_by_rule=False):
         """What a run continues from (checkpoints, the end): ``trim`` leaves out the last

@@ -61,39 +61,48 @@ def _frames(snaps, k, n):
     return np.array([snap[k] for snap in snaps]).reshape(len(snaps), n)
 
 
-def snapshot_state(sim, bi, bj):
-    """The last fields of a snapshot tuple: the intact bonds ``bi, bj`` and copies of the
-    discs' velocities and spins."""
+def snapshot_state(sim, bi, bj, P_disc):
+    """The last fields of a snapshot tuple: the intact bonds ``bi, bj``, copies of the
+    discs' velocities and spins, and each disc's pressure and largest shear stress from
+    its stress tensor ``P_disc`` (``observables.disc_stresses``)."""
+    from .observables import principal_stresses
+
     d = sim.discs
+    p, tau, _, _ = principal_stresses(P_disc)
     return (np.asarray(bi, np.int64).copy(), np.asarray(bj, np.int64).copy(), d.vx.copy(),
-            d.vy.copy(), d.w.copy())
+            d.vy.copy(), d.w.copy(), p, tau)
 
 
 def _snapshot_variables(snaps, n):
-    """Positions, velocities, spins, fragment labels and intact bonds of the snapshots
-    ``(clock, x, y, labels, ..., bi, bj, vx, vy, w)`` of a run of ``n`` discs (the last
-    five from ``snapshot_state``). The bonds of all snapshots lie along ``snapshot_bond``,
-    snapshot after snapshot, ``snap_n_bond`` of them each."""
+    """Positions, velocities, spins, stresses, fragment labels and intact bonds of the
+    snapshots ``(clock, x, y, labels, ..., bi, bj, vx, vy, w, P, tau)`` of a run of ``n``
+    discs (the last seven from ``snapshot_state``). The bonds of all snapshots lie along
+    ``snapshot_bond``, snapshot after snapshot, ``snap_n_bond`` of them each."""
     dims = ("snapshot", "disc")
     def joined(k):  # field k of every snapshot, one after the other
         return np.concatenate([np.asarray(snap[k], np.int64) for snap in snaps] or
                               [np.zeros(0, np.int64)])
 
-    counts = np.array([np.size(snap[-5]) for snap in snaps], np.int64)
+    counts = np.array([np.size(snap[-7]) for snap in snaps], np.int64)
     return {"snap_x": variable(dims, _frames(snaps, 1, n), "d", "disc centre x"),
             "snap_y": variable(dims, _frames(snaps, 2, n), "d", "disc centre y"),
-            "snap_vx": variable(dims, _frames(snaps, -3, n), "d sqrt(k_n/m)",
+            "snap_vx": variable(dims, _frames(snaps, -5, n), "d sqrt(k_n/m)",
                                 "disc velocity x (lab frame; under shear the streaming "
                                 "profile included)"),
-            "snap_vy": variable(dims, _frames(snaps, -2, n), "d sqrt(k_n/m)",
+            "snap_vy": variable(dims, _frames(snaps, -4, n), "d sqrt(k_n/m)",
                                 "disc velocity y"),
-            "snap_w": variable(dims, _frames(snaps, -1, n), "sqrt(k_n/m)",
+            "snap_w": variable(dims, _frames(snaps, -3, n), "sqrt(k_n/m)",
                                "disc spin (angular velocity, counter-clockwise positive)"),
+            "snap_P": variable(dims, _frames(snaps, -2, n), "k_n",
+                               "pressure of the disc, (s1 + s2)/2 of its Love-Weber stress "
+                               "(compression positive)"),
+            "snap_tau": variable(dims, _frames(snaps, -1, n), "k_n",
+                                 "largest shear stress (s1 - s2)/2 of the disc's stress"),
             "snap_n_bond": variable("snapshot", counts, "1",
                                     "intact bonds of the snapshot (along snapshot_bond)"),
-            "snap_bond_i": variable("snapshot_bond", joined(-5), "1",
+            "snap_bond_i": variable("snapshot_bond", joined(-7), "1",
                                     "first disc of an intact bond, snapshot after snapshot"),
-            "snap_bond_j": variable("snapshot_bond", joined(-4), "1",
+            "snap_bond_j": variable("snapshot_bond", joined(-6), "1",
                                     "second disc of an intact bond"),
             "fragment": variable(dims, _frames(snaps, 3, n), "1",
                                  "fragment label (connected component of intact bonds)")}
@@ -288,6 +297,18 @@ def read_shear_particle(ds):
     return float(ds["D_particle"]), float(ds["rho_particle"])
 
 
+def piece_stress_variables(series, n_samples, n_bodies):
+    """The stress of each particle's largest piece, sample by sample (``series``: the
+    ``observables.PIECE_STRESS`` names, one array of ``n_bodies`` per sample), as
+    variables along ``(t, body_id)``."""
+    from .observables import PIECE_STRESS
+
+    return {name: variable(("t", "body_id"),
+                           np.array([series_row for series_row in series[name]],
+                                    dtype=float).reshape(n_samples, n_bodies), unit, long)
+            for name, unit, long in PIECE_STRESS}
+
+
 def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, end_reason,
                       touched, window, settle_tol):
     """Dataset of a two-body collision (``crush.collision.run_collision``): its time
@@ -338,6 +359,7 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
         "v_n_largest": variable("t", np.array(series["v_n"]), "d sqrt(k_n/m)",
                                 "relative velocity of the largest fragments' centres of mass "
                                 "along the line from B's to A's, V.n (> 0 apart)"),
+        **piece_stress_variables(series, time.size, 2),
         "com_x": variable(("t", "body_id"), com_x[:, :, 0], "d", "centre of mass x of the body"),
         "com_y": variable(("t", "body_id"), com_x[:, :, 1], "d", "centre of mass y of the body"),
         "com_vx": variable(("t", "body_id"), com_v[:, :, 0], "d sqrt(k_n/m)",
@@ -508,6 +530,11 @@ def shear_dataset(sim, series, snaps, side, rate, n_unbonded=0, barostat=None, s
                              "number mean fragment size over the fragments of discs that had "
                              "a bond at the start (never-bonded discs apart) [discs]"),
         "k_mass": variable("t", col("k_mass"), "1", "mass-weighted mean fragment size [discs]"),
+        "piece_fraction": variable(("t", "body_id"),
+                                   np.array([row["piece_fraction"] for row in series]), "1",
+                                   "mass fraction of the particle's largest piece"),
+        **piece_stress_variables({k: [row[k] for row in series] for k in series[0]},
+                                 len(series), int(s.body.max()) + 1),
         "fragment_size": variable("size", np.arange(hist.size), "1", "fragment size k [discs]"),
         "fragment_count": variable("size", hist, "1", "number of fragments of size k at the end"),
         "diameter": variable("disc", s.d, "d", "disc diameter"),

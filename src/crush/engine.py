@@ -431,6 +431,8 @@ class Simulation:
             self._finish(apply_kick=False)
         else:
             self._restore(restart)
+            # a saved state lies between steps: a kick followed its forces, unless at t = 0
+            self.kick_dt = self.dt if self.steps > 0 else 0.0
 
     def kernel_state(self):
         """The engine's state as the step kernels take it (``kernels.state.Engine``):
@@ -441,8 +443,11 @@ class Simulation:
 
     def _finish(self, apply_kick=True):
         """Forces at the current (drifted) positions and, unless this is the force
-        evaluation at the start, the half kick that completes the step."""
+        evaluation at the start, the half kick that completes the step (``kick_dt``: the
+        step of that kick, 0 without one; the spins have moved by ``kick_dt tq / 2I``
+        since the forces, which a diagnostic of those forces undoes)."""
         kick_dt = self.dt if apply_kick else 0.0
+        self.kick_dt = kick_dt
         engine = self.kernel_state()
         n_deep = st.evaluate_forces(self.t, engine, self.dt, kick_dt)
         gather_kick_drift(engine.discs, engine.pairs, engine.box, kick_dt, False, engine.limits)
@@ -514,6 +519,8 @@ class Simulation:
         done = 0
         while done < n_steps:
             k, status = st.advance(n_steps - done, self.steps, self.kernel_state(), self.dt)
+            if k > 0:
+                self.kick_dt = self.dt  # the closing half kick of a step followed its forces
             done += k
             self.steps += k
             self.t = self.steps * self.dt

@@ -87,7 +87,8 @@ def disc_stresses(sim, ux, uy):
     state = sim.kernel_state()
     moment = np.zeros((sim.discs.n, 4))
     load = np.zeros(sim.discs.n)
-    disc_moments(state.discs, state.pairs, state.law, state.box, sim.dt, moment, load)
+    disc_moments(state.discs, state.pairs, state.law, state.box, sim.dt, sim.kick_dt, moment,
+                 load)
     m = sim.discs.m
     kin = np.stack([m * ux * ux, m * ux * uy, m * uy * ux, m * uy * uy], axis=1)
     area = disc_area(sim.discs.d)
@@ -124,6 +125,35 @@ def principal_stresses(P):
     p = 0.5 * (xx + yy)
     tau = np.sqrt((0.5 * (xx - yy)) ** 2 + xy**2)
     return p, tau, p + tau, p - tau
+
+
+#: the stress of each particle's largest piece in a run's series: name, unit, long name
+PIECE_STRESS = (
+    ("piece_P", "k_n", "pressure (s1 + s2)/2 of the particle's largest piece (Love-Weber "
+     "average over its discs' area; kinetic part relative to the motion it takes part in)"),
+    ("piece_tau", "k_n", "largest shear stress (s1 - s2)/2 of the particle's largest piece"),
+    ("piece_s1", "k_n", "larger principal stress of the particle's largest piece "
+     "(compression positive)"),
+    ("piece_s2", "k_n", "smaller principal stress of the particle's largest piece"),
+    ("piece_load", "1", "largest eq. 1 load -F_n/F0_n + |F_t|/F0_t over the intact bonds of "
+     "the particle's largest piece (1: breaking)"),
+)
+
+
+def piece_stresses(sim, ux, uy, group, n_groups):
+    """The stress of every disc and of each particle's largest piece: ``(P_disc, pieces)``
+    with ``P_disc`` (N, 2, 2) [k_n] (``disc_stresses``; ``ux, uy`` the velocities relative
+    to the motion the discs take part in) and ``pieces`` a dict of ``PIECE_STRESS``'s
+    names, one value per group (``group``: the particle of each disc in its particle's
+    largest piece, -1 for the other discs; ``largest_fragment_groups``)."""
+    P, load = disc_stresses(sim, ux, uy)
+    p, tau, s1, s2 = principal_stresses(group_stresses(P, disc_area(sim.discs.d), group,
+                                                       n_groups))
+    inside = group >= 0
+    top = np.zeros(n_groups)
+    np.maximum.at(top, group[inside], load[inside])
+    return P, {"piece_P": p, "piece_tau": tau, "piece_s1": s1, "piece_s2": s2,
+               "piece_load": top}
 
 
 def profile_kinetic_energy(discs, rate, y_mid):

@@ -38,7 +38,11 @@ from .engine import Discs, Simulation, overlap_limit
 from .kernels.fragments import label_fragments
 from .kernels.geometry import LX, LY, lees_edwards
 from .observables import (
+    disc_stresses,
     fragment_stats,
+    largest_fragment_groups,
+    largest_piece_by_body,
+    piece_stresses,
     profile_kinetic_energy,
     sample_mean,
     stress_tensor,
@@ -410,6 +414,9 @@ def observe(sim, rate, particle=None, n_unbonded=0, strain=None):
     P = 0.5 * (p[0, 0] + p[1, 1])
     tau = -0.5 * (p[0, 1] + p[1, 0])
     D, rho = particle if particle is not None else (np.nan, np.nan)
+    group = largest_fragment_groups(labels, s.m, s.body)
+    _, pieces = piece_stresses(sim, *profile_velocities(s, rate, box[LY] / 2), group,
+                               int(s.body.max()) + 1)
     return {"strain": rate * sim.t if strain is None else strain, "t": sim.t,
             "P_xy": p[0, 1], "P_yx": p[1, 0], "shear_stress": tau,
             "P": P, "P_yy": p[1, 1], "mu": tau / P if P > 0 else np.nan,
@@ -417,14 +424,22 @@ def observe(sim, rate, particle=None, n_unbonded=0, strain=None):
             "L_y": float(box[LY]), "kinetic": profile_kinetic_energy(s, rate, box[LY] / 2),
             "n_bond": int(bi.size), "k_mean": k_mean, "k_mass": k_mass,
             "k_bonded": (s.n - n_unbonded) / (sizes.size - n_unbonded)
-            if sizes.size > n_unbonded else np.nan}
+            if sizes.size > n_unbonded else np.nan,
+            "piece_fraction": largest_piece_by_body(labels, s.m, s.body), **pieces}
 
 
-def _snapshot(sim, strain):
+def profile_velocities(discs, rate, y_mid):
+    """The discs' velocities [d sqrt(k_n/m)] relative to the streaming profile ``v_x =
+    rate (y - y_mid)``: ``(ux, uy)``."""
+    return discs.vx - rate * (discs.y - y_mid), discs.vy
+
+
+def _snapshot(sim, strain, rate):
     bi, bj, _ = sim.pairs.bonds()
     labels, _ = label_fragments(sim.discs.n, bi, bj)
+    P_disc, _ = disc_stresses(sim, *profile_velocities(sim.discs, rate, sim.box[LY] / 2))
     return (strain, sim.discs.x.copy(), sim.discs.y.copy(), labels,
-            *snapshot_state(sim, bi, bj))
+            *snapshot_state(sim, bi, bj, P_disc))
 
 
 def sample_every(sample_strain, rate, dt):
@@ -539,7 +554,8 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     last_ck = time.perf_counter()
     while True:
         while snap_steps and snap_steps[0] <= sim.steps:
-            snaps.append(_snapshot(sim, schedule.strain(sim.steps)))
+            snaps.append(_snapshot(sim, schedule.strain(sim.steps),
+                                   schedule.rate_at(max(sim.steps - 1, 0))))
             snap_done = snap_steps.pop(0)
         if sim.steps >= total:
             break

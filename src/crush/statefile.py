@@ -8,8 +8,9 @@ or a bond list out of it:
 
 - a dict is a group, each key a member (a variable or a sub-group of that name);
 - a list or tuple is a group named like it with members ``item_0, item_1, ...``, or, when
-  every item is a dict of scalars with the same keys (a run's series of samples), a group
-  of one variable per key along the dimension ``record``; when every item is a number or
+  every item is a dict with the same keys, each holding scalars of one type or arrays of
+  one shape (a run's series of samples), a group of one variable per key along the
+  dimension ``record``; when every item is a number or
   an array of one shape and dtype, one variable with the items along its first dimension;
 - an array is a variable (dimensions ``<name>_0, <name>_1, ...``), a scalar a variable of
   no dimension, a string a variable of type string, ``Discs`` a group of its per-disc
@@ -85,17 +86,28 @@ def _put_array(group, name, arr, kind):
     return var
 
 
+def _column_type(v):
+    """How a record's value is kept: a scalar's type name, or ``shape:dtype`` of an
+    array (None for anything else)."""
+    if _is_scalar(v):
+        return _scalar_type(v)
+    if isinstance(v, np.ndarray):
+        return f"array{list(v.shape)}:{v.dtype.str}"
+    return None
+
+
 def _records(items):
-    """The keys if ``items`` is a non-empty list of dicts of scalars with the same keys."""
+    """The keys if ``items`` is a non-empty list of dicts with the same keys whose values
+    under each key are scalars of one type or arrays of one shape and dtype."""
     if not items or not all(isinstance(r, dict) for r in items):
         return None
     keys = list(items[0])
     if not all(list(r) == keys for r in items):
         return None
-    if not all(_is_scalar(r[k]) for r in items for k in keys):
+    types = [_column_type(items[0][k]) for k in keys]
+    if None in types:
         return None
-    types = [_scalar_type(items[0][k]) for k in keys]
-    if any(_scalar_type(r[k]) != t for r in items for k, t in zip(keys, types)):
+    if any(_column_type(r[k]) != t for r in items for k, t in zip(keys, types)):
         return None
     return keys
 
@@ -134,11 +146,17 @@ def _write(group, name, value):
             sub.setncattr("crush_keys", json.dumps(keys))
             sub.createDimension("record", len(items))
             for k in keys:
-                t = _scalar_type(items[0][k])
+                t = _column_type(items[0][k])
                 arr = np.array([r[k] for r in items])
-                var = sub.createVariable(k, np.uint8 if t == "bool" else arr.dtype, ("record",))
+                dims = ["record"]
+                for axis, size in enumerate(arr.shape[1:]):
+                    sub.createDimension(f"{k}_{axis + 1}", size)
+                    dims.append(f"{k}_{axis + 1}")
+                kept = np.uint8 if arr.dtype == np.bool_ else arr.dtype
+                var = sub.createVariable(k, kept, dims)
                 var.set_auto_maskandscale(False)
-                var[:] = arr.astype(np.uint8) if t == "bool" else arr
+                if arr.size:
+                    var[...] = arr.astype(kept, copy=False)
                 var.setncattr("crush_kind", "column")
                 var.setncattr("crush_type", t)
         elif _stackable(items):
@@ -230,9 +248,13 @@ def _read_group(group):
         for k in keys:
             var = group.variables[k]
             var.set_auto_maskandscale(False)
-            arr = np.asarray(var[:])
+            arr = np.asarray(var[...]) if var.size else np.empty(var.shape)
             t = var.getncattr("crush_type")
-            cols[k] = [_restore_scalar(np.asarray(a), t) for a in arr]
+            if t.startswith("array"):
+                dtype = np.dtype(t.split(":", 1)[1])
+                cols[k] = [np.array(a, dtype=dtype) for a in arr]
+            else:
+                cols[k] = [_restore_scalar(np.asarray(a), t) for a in arr]
         items = [{k: cols[k][n] for k in keys} for n in range(len(group.dimensions["record"]))]
         return tuple(items) if kind.startswith("tuple") else items
     if kind == "Discs":

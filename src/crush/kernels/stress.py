@@ -25,10 +25,12 @@ from .state import KIN_RIM, KIN_VX, KIN_VX_PRED, KIN_VY, KIN_VY_PRED, KIN_W, KIN
 
 
 @njit(cache=True)
-def disc_moments(discs, pairs, law, box, dt, moment, load):
+def disc_moments(discs, pairs, law, box, dt, kick_dt, moment, load):
     """Fill ``moment`` (N, 4) [k_n d^2] (xx, xy, yx, yy of ``M_i``) and ``load`` (N,) [1]
     for the state of ``discs`` (``state.Discs``), ``pairs`` (``state.Pairs``), ``law``
-    (``state.Law``), ``box`` and step ``dt`` [sqrt(m/k_n)] (the contact window)."""
+    (``state.Law``), ``box`` and step ``dt`` [sqrt(m/k_n)] (the contact window);
+    ``kick_dt`` the step of the half kick that followed the last forces (0 if none:
+    the forces of a run's start)."""
     kin = discs.kin
     rad = discs.rad
     tq = discs.tq
@@ -52,9 +54,9 @@ def disc_moments(discs, pairs, law, box, dt, moment, load):
             rvhy = kin[i, KIN_VY] - kin[j, KIN_VY]
             rim_sum = kin[i, KIN_RIM] + kin[j, KIN_RIM]
             # the spins at mid-step, as the step's tangential dashpots saw them: the closing
-            # half kick since added 0.5 dt tq / I (the rim speeds are still mid-step's)
-            w_pair = (kin[i, KIN_W] - 0.5 * dt * tq[i] * inv_inertia[i]
-                      + kin[j, KIN_W] - 0.5 * dt * tq[j] * inv_inertia[j])
+            # half kick since added kick_dt tq / 2I (the rim speeds are still mid-step's)
+            w_pair = (kin[i, KIN_W] - 0.5 * kick_dt * tq[i] * inv_inertia[i]
+                      + kin[j, KIN_W] - 0.5 * kick_dt * tq[j] * inv_inertia[j])
             d_ij = rad[i] + rad[j]
             r = np.sqrt(dx * dx + dy * dy)
             if bond[p] == INTACT:
