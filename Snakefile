@@ -35,6 +35,7 @@ include: "workflow/rules/threshold_n.smk"
 include: "workflow/rules/convergence.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/export.smk"
+include: "workflow/rules/grains.smk"
 
 
 localrules:
@@ -86,6 +87,11 @@ rule all:
         rules.shear_flatness.output if FLATNESS_IN_ALL else [],
         rules.fig_fragments.output,
         rules.fig_energy.output,
+        rules.break_table.output,
+        rules.precursor_table.output,
+        rules.fig_breaks.output,
+        rules.fig_precursors.output,
+        rules.fig_grain_stress.output,
         rules.movie_collision.output if MOVIES["in_all"] else [],
         rules.movie_shear.output if MOVIES["in_all"] else [],
         rules.ablation.input if config["criterion_ablation"] else [],

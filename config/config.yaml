@@ -60,7 +60,7 @@ shear:              # many-body shear (paper 3.2): M particles of N discs, Lees-
   rates_log10: [-2.5, -3.5, -4.5]
   strain_end: 1.0   # paper: 10 (config/paper.yaml)
   sample_strain: 0.005
-  snapshot_strains: [0.0, 1.0]
+  snapshot_strains: [0.0, 0.1, 0.25, 0.5, 1.0]  # fig_grain_stress: a grain before and after it fails
   dt: 0.04
   compress_speed: 1.0e-3
   barostat_time: 50.0
@@ -70,6 +70,14 @@ shear:              # many-body shear (paper 3.2): M particles of N discs, Lees-
   rest_kinetic: 1.0e-3
   settle_max_time: 2.0e4
   checkpoint_minutes: 5.0
+
+grains:             # inside the grains: breaks.csv, precursors.csv, fig_breaks, fig_precursors,
+                    # fig_grain_stress
+  burst_window: 1.0   # breaks within this of each other are one burst [sqrt(m/k_n)]
+  mass_loss: 0.1      # a grain fails when its largest piece first holds < 90 % of its mass
+  window_strain: 0.2  # history followed before failure, shear [strain]
+  window_D_over_V: 0.2  # and in collisions [D/V]
+  lags: 21
 
 fig5:               # snapshots of the run (N, rate, sample) at the strains
   N: 200

@@ -166,6 +166,8 @@ def expected_jobs(cfg, target):
     return {**packings, "collide": grid + (0 if on_grid else 1), **tables, "fig1": 1,
             "fig2": 1, "fig3": 1,
             "fig4": 1, "threshold": 1, "fig_fragments": 1, "fig_energy": 1, **movies,
+            "break_table": 1, "precursor_table": 1, "fig_breaks": 1, "fig_precursors": 1,
+            "fig_grain_stress": 1,
             **(ablation if cfg.get("criterion_ablation") else {}),
             **shear_jobs(cfg, "all"), "all": 1}
 
@@ -797,7 +799,8 @@ def test_e2e_adding_a_speed_runs_only_the_new_runs(e2e, tmp_path):
     assert job_counts(out.stdout) == {
         "collide": new_runs, "collide_other_reading": new_runs, "collision_table": 1,
         "threshold_table": 1, "fig3": 1, "fig4": 1, "threshold": 1, "fig_fragments": 1,
-        "fig_energy": 1, "criterion_table": 1, "fig3_criterion": 1, "all": 1}
+        "fig_energy": 1, "criterion_table": 1, "fig3_criterion": 1, "break_table": 1,
+        "precursor_table": 1, "fig_breaks": 1, "all": 1}
 
 
 def test_e2e_changing_fig1_time_reruns_only_its_run(e2e, tmp_path):
@@ -812,7 +815,8 @@ def test_e2e_changing_fig1_time_reruns_only_its_run(e2e, tmp_path):
     assert job_counts(out.stdout) == {
         "collide": 1, "collision_table": 1, "threshold_table": 1, "fig1": 1, "fig3": 1,
         "fig4": 1, "threshold": 1, "fig_fragments": 1, "fig_energy": 1, "criterion_table": 1,
-        "fig3_criterion": 1, "movie_collision_run": 1, "movie_collision": 1, "all": 1}
+        "fig3_criterion": 1, "movie_collision_run": 1, "movie_collision": 1, "break_table": 1,
+        "precursor_table": 1, "fig_breaks": 1, "all": 1}
 
 
 def test_e2e_report(e2e):

@@ -41,6 +41,7 @@ from .observables import (
     end_state,
     group_com,
     largest_fragment_groups,
+    largest_piece_by_body,
     normal_velocity,
     piece_stresses,
 )
@@ -140,7 +141,7 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
             v for k, v in elastic_state(sim).items() if k.endswith("energy"))
         series = {k: [] for k in ("time", "n_bond", "contacts", "touching", "com_x", "com_v",
                                   "largest_x", "largest_v", "v_n", "kinetic", "bond_e",
-                                  "contact_e", "ledger",
+                                  "contact_e", "ledger", "piece_fraction",
                                   *(name for name, _, _ in PIECE_STRESS))}
         snaps, snap_steps = [], [int(round(t / dt)) for t in snapshot_times]
         touched, since = False, 0
@@ -163,14 +164,15 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
                                if k > restart["sim"]["steps"])})
         touched, since = bool(restart["touched"]), int(restart["since"])
     n_disc = discs.n
-    groups = {"n_broken": -1, "group": None}
+    groups = {"n_broken": -1, "group": None, "fraction": None}
 
     def largest_groups(n_broken):
         if n_broken != groups["n_broken"]:  # bonds broke: label the fragments again
             bi, bj, _ = sim.pairs.bonds()
             labels, _ = label_fragments(n_disc, bi, bj)
-            groups.update(n_broken=n_broken, group=largest_fragment_groups(labels, discs.m,
-                                                                       discs.body))
+            groups.update(n_broken=n_broken,
+                          group=largest_fragment_groups(labels, discs.m, discs.body),
+                          fraction=largest_piece_by_body(labels, discs.m, discs.body))
         return groups["group"]
 
     def sample():
@@ -192,6 +194,7 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
         series["contact_e"].append(st["contact_energy"])
         series["ledger"].append(sim.ledger.copy())
         _, pieces = piece_stresses(sim, *velocities_in_bodies(cv), group, 2)
+        series["piece_fraction"].append(groups["fraction"])
         for name, value in pieces.items():
             series[name].append(value)
         return st

@@ -769,3 +769,44 @@ properties:
         exclusiveMinimum: 0
         default: 0.025
         description: width of the running mean applied to the stress before plotting [1]
+  grains:
+    description: >
+      Inside the grains: the catalogue of breaks (modes, bursts), precursors of a grain's
+      failure, and the stress pictures (tables breaks.csv, precursors.csv; figures
+      fig_breaks, fig_precursors, fig_grain_stress).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      burst_window:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: >
+          breaks closer in time than this belong to one burst [sqrt(m/k_n)]: the time
+          sound takes to cross one disc (c ~ d sqrt(k_n/m)), so that a crack running
+          from bond to bond is one burst and breaks that cannot have caused each other
+          are not
+      mass_loss:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.1
+        description: >
+          a grain fails when its largest piece first holds less than 1 - mass_loss of
+          its mass [1]
+      window_strain:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.2
+        description: window of strain before a grain's failure in which its history is followed (shear) [1]
+      window_D_over_V:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.2
+        description: window before a body's failure in which its history is followed (collisions) [D/V]
+      lags:
+        type: integer
+        minimum: 3
+        default: 21
+        description: points of the lag grid over each window

@@ -359,6 +359,9 @@ def collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, n_per_body, e
         "v_n_largest": variable("t", np.array(series["v_n"]), "d sqrt(k_n/m)",
                                 "relative velocity of the largest fragments' centres of mass "
                                 "along the line from B's to A's, V.n (> 0 apart)"),
+        "piece_fraction": variable(("t", "body_id"),
+                                   np.array(series["piece_fraction"]).reshape(time.size, 2),
+                                   "1", "mass fraction of the body's largest piece"),
         **piece_stress_variables(series, time.size, 2),
         "com_x": variable(("t", "body_id"), com_x[:, :, 0], "d", "centre of mass x of the body"),
         "com_y": variable(("t", "body_id"), com_x[:, :, 1], "d", "centre of mass y of the body"),

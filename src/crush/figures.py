@@ -9,10 +9,11 @@ import matplotlib.ticker
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
 from .analysis import WHOLE_FRACTION, exponent_bins, seed_means, shear_means  # noqa: E402
-from .observables import largest_piece_by_body  # noqa: E402
+from .observables import bursts, largest_piece_by_body  # noqa: E402
 from .params import disc_mass  # noqa: E402
 
 #: type sizes for a figure read at one column's width: nothing below 8 pt
@@ -730,4 +731,191 @@ def fig_sensitivity(table):
     fig.suptitle("Sensitivity of the threshold (Fig. 3) and of the shear stress (Fig. 6) "
                  "to the choices the paper leaves open", fontsize=10)
     fig.tight_layout()
+    return fig
+
+
+def _ccdf(ax, values, colour, label):
+    """The complementary cumulative distribution P(X >= x) of ``values`` as steps."""
+    v = np.sort(np.asarray(values, dtype=float))
+    v = v[v > 0]
+    if v.size == 0:
+        return
+    ax.step(v, 1.0 - np.arange(v.size) / v.size, where="post", color=colour, label=label)
+
+
+def fig_breaks(collisions, shear, window):
+    """How the bonds break. (a) the share of breaks mainly in tension (-F_n/F0_n >=
+    |F_t|/F0_t) against V* per b, collisions (mean over samples); (b) the same against the
+    shear rate per control; (c) burst sizes and (d) waits between bursts (``window``
+    [sqrt(m/k_n)]), pooled per study and rate, as P(X >= x), with the fitted power law
+    (dashed) where it holds (``crush.grains.power_law``)."""
+    from .grains import power_law
+
+    fig, axes = plt.subplots(1, 4, figsize=(16.0, 4.2), layout="constrained")
+    ax_v, ax_r, ax_s, ax_w = axes
+    rows = pd.DataFrame([{"V": float(ds.V), "b": float(ds.b),
+                          "share": float(np.mean(ds.break_normal.values
+                                                 >= ds.break_tangential.values))}
+                         for ds in collisions if ds.sizes["break"]])
+    for k, (b, grp) in enumerate(rows.groupby("b") if len(rows) else []):
+        m = grp.groupby("V")["share"].agg(["mean", "sem"]).reset_index()
+        ax_v.errorbar(m["V"], m["mean"], yerr=m["sem"].fillna(0), marker="o", capsize=3,
+                      color=f"C{k}", label=f"b = {b:.2g} D")
+    if len(rows):
+        plain_log_axis(ax_v)
+    ax_v.set_ylim(-0.02, 1.02)
+    ax_v.set_xlabel(SYM["V"])
+    ax_v.set_ylabel("share of breaks mainly in tension [1]")
+    ax_v.set_title("(a) collisions", fontsize=10)
+    ax_v.legend(fontsize=8)
+    srows = pd.DataFrame([{"rate": float(ds.attrs["rate_log10"]), "control": str(ds.control.values),
+                           "share": float(np.mean(ds.break_normal.values
+                                                  >= ds.break_tangential.values))}
+                          for ds in shear if ds.sizes["break"]])
+    for k, (control, grp) in enumerate(srows.groupby("control") if len(srows) else []):
+        m = grp.groupby("rate")["share"].agg(["mean", "sem"]).reset_index()
+        ax_r.errorbar(m["rate"], m["mean"], yerr=m["sem"].fillna(0), marker="s", capsize=3,
+                      color=f"C{k + 3}", label=f"{control} control")
+    ax_r.set_ylim(-0.02, 1.02)
+    ax_r.set_xlabel(r"$\log_{10}\dot\gamma^*$")
+    ax_r.set_ylabel("share of breaks mainly in tension [1]")
+    ax_r.set_title("(b) shear", fontsize=10)
+    ax_r.legend(fontsize=8)
+    pools = [("collisions", collisions)]
+    for lg in sorted({float(ds.attrs["rate_log10"]) for ds in shear}, reverse=True):
+        pools.append((f"shear {rate_text(lg)}",
+                      [ds for ds in shear if float(ds.attrs["rate_log10"]) == lg]))
+    for k, (name, runs) in enumerate(pools):
+        sizes, waits = [], []
+        for ds in runs:
+            s, w = bursts(ds.break_time.values, window)
+            sizes.append(s)
+            waits.append(w)
+        sizes = np.concatenate(sizes) if sizes else np.zeros(0)
+        waits = np.concatenate(waits) if waits else np.zeros(0)
+        for ax, values, discrete in ((ax_s, sizes, True), (ax_w, waits, False)):
+            fit = power_law(values, discrete)
+            note = (rf", $\alpha$ = {fit['alpha']:.2f}" if fit["verdict"] == "holds"
+                    else f", power law: {fit['verdict']}")
+            _ccdf(ax, values, f"C{k}", f"{name} ({len(values)}{note})")
+            if fit["verdict"] == "holds":
+                v = np.sort(values[values >= fit["s_min"]])
+                share = fit["n_tail"] / len(values)
+                ax.plot(v, share * (v / fit["s_min"]) ** (1.0 - fit["alpha"]), ls="--",
+                        color=f"C{k}", lw=1.0)
+    for ax, what, unit in ((ax_s, "burst size", "[breaks]"),
+                           (ax_w, "wait between bursts", r"[$\sqrt{m/k_n}$]")):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(f"{what} {unit}")
+        ax.set_ylabel(r"$P(X \geq x)$ [1]")
+        ax.legend(fontsize=7)
+    ax_s.set_title(rf"(c) bursts: breaks within {window:g} $\sqrt{{m/k_n}}$ of each other",
+                   fontsize=10)
+    ax_w.set_title("(d) quiet times between bursts", fontsize=10)
+    return fig
+
+
+def fig_precursors(shear, mass_loss, window, lags):
+    """Does a grain warn before it fails? For the shear runs at fixed volume, per rate: the
+    mean over the grains of (a) the largest shear stress of the grain's largest piece,
+    relative to its value at the start of the window, (b) the largest eq. 1 load of its
+    bonds and (c) its breaks per unit strain, against the strain to its failure (its
+    largest piece first below ``1 - mass_loss`` of its mass), with a band of one
+    standard error over the grains."""
+    from .grains import aligned_histories, precursor_means
+
+    fig, (ax_t, ax_l, ax_b) = plt.subplots(1, 3, figsize=(14.0, 4.4), layout="constrained")
+    lag = np.linspace(-window, 0.0, lags)
+    controls = sorted({str(ds.control.values) for ds in shear})
+    control = "volume" if "volume" in controls else controls[0]
+    runs = [ds for ds in shear if str(ds.control.values) == control]
+    for k, lg in enumerate(sorted({float(ds.attrs["rate_log10"]) for ds in runs}, reverse=True)):
+        mine = [ds for ds in runs if float(ds.attrs["rate_log10"]) == lg]
+        hist = aligned_histories(mine, mass_loss, lag, "strain")
+        if hist.empty:
+            continue
+        start = hist[hist.lag == lag[0]].set_index(["run", "grain"])["piece_tau"]
+        rel = hist.join(start.rename("tau0"), on=["run", "grain"])
+        rel = rel.assign(piece_tau=rel.piece_tau / rel.tau0)
+        m = precursor_means(rel)
+        n = int(hist.groupby(["run", "grain"]).ngroups)
+        for ax, name in ((ax_t, "piece_tau"), (ax_l, "piece_load"), (ax_b, "break_rate")):
+            ax.plot(m.index, m[name], color=f"C{k}", label=f"{rate_text(lg)} ({n} grains)")
+            ax.fill_between(m.index, m[name] - m[f"{name}_err"].fillna(0),
+                            m[name] + m[f"{name}_err"].fillna(0), color=f"C{k}", alpha=0.2,
+                            lw=0)
+    for ax in (ax_t, ax_l, ax_b):
+        ax.set_xlabel(r"strain to the grain's failure $\dot\gamma (t - t_f)$ [1]")
+        ax.axvline(0.0, color="0.5", lw=0.8)
+    ax_t.set_ylabel(r"$\tau$ of the grain / its value at the window's start [1]")
+    ax_l.set_ylabel(r"largest bond load $-F_n/F_{0n} + |F_t|/F_{0t}$ [1]")
+    ax_b.set_ylabel("breaks of the grain per unit strain [1]")
+    ax_t.set_title(f"(a) shear stress ({control} control)", fontsize=10)
+    ax_l.set_title("(b) the bonds' nearness to eq. 1", fontsize=10)
+    ax_b.set_title(f"(c) break rate; failure: {1 - mass_loss:.0%} of the mass left",
+                   fontsize=10)
+    ax_t.legend(fontsize=8)
+    return fig
+
+
+def fig_grain_stress(ds, mass_loss):
+    """A grain before and after its first large break, like a photoelastic picture: the
+    discs around the first grain of the run that fails between two snapshots (its
+    largest piece first below ``1 - mass_loss`` of its mass), coloured by each disc's
+    largest shear stress (log scale), at the snapshot before and after; the grain's own
+    discs drawn opaque, the others faded."""
+    from matplotlib.colors import LogNorm
+
+    from .grains import failure_times
+
+    _, fail = failure_times(ds, mass_loss)
+    strains = ds["snapshot_strain"].values
+    fail_strain = fail * float(ds.gamma_dot)
+    pick = None
+    for k in np.argsort(fail_strain):
+        if not np.isfinite(fail_strain[k]):
+            break
+        after = np.flatnonzero(strains >= fail_strain[k])
+        if after.size and after[0] > 0:
+            pick = (int(k), int(after[0]) - 1, int(after[0]))
+            break
+    fig, axes = plt.subplots(1, 2, figsize=(10.5, 5.2), layout="constrained")
+    if pick is None:
+        for ax in axes:
+            ax.text(0.5, 0.5, "no grain fails between two snapshots of this run",
+                    ha="center", va="center", transform=ax.transAxes)
+            ax.set_axis_off()
+        return fig
+    grain, before, after = pick
+    mine = ds["body"].values == grain
+    d = ds["diameter"].values
+    tau = ds["snap_tau"].values[[before, after]]
+    positive = tau[tau > 0]
+    norm = LogNorm(vmin=np.percentile(positive, 5), vmax=np.percentile(positive, 99.5))
+    cmap = plt.get_cmap("inferno")
+    x0, y0 = ds["snap_x"].values[before][mine], ds["snap_y"].values[before][mine]
+    span = 0.75 * max(np.ptp(x0), np.ptp(y0), 10.0)
+    for ax, k, name in zip(axes, (before, after), ("before", "after")):
+        x, y = ds["snap_x"].values[k], ds["snap_y"].values[k]
+        cx = np.average(x[mine], weights=d[mine] ** 2)
+        cy = np.average(y[mine], weights=d[mine] ** 2)
+        near = (np.abs(x - cx) < span) & (np.abs(y - cy) < span)
+        colours = cmap(norm(np.clip(ds["snap_tau"].values[k], norm.vmin, None)))
+        colours[~mine, 3] = 0.25
+        draw_discs(ax, x[near], y[near], d[near], colours[near])
+        ax.set_xlim(cx - span, cx + span)
+        ax.set_ylim(cy - span, cy + span)
+        ax.set_xlabel("x [d]")
+        ax.set_ylabel("y [d]")
+        left = largest_piece_by_body(ds["fragment"].values[k].astype(np.int64),
+                                     disc_mass(d), ds["body"].values)[grain]
+        ax.set_title(f"{name}: strain {strains[k]:.3g}, largest piece {left:.2f} of its mass",
+                     fontsize=10)
+    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes, shrink=0.8,
+                 label=r"largest shear stress of the disc $\tau_i$ [$k_n$]")
+    fig.suptitle(f"grain {grain} of M = {int(ds.n_particles)} (N = {int(ds.N)}), "
+                 f"{rate_text(float(ds.attrs['rate_log10']))}: it fails (under "
+                 f"{1 - mass_loss:.0%} of its mass left) at strain {fail_strain[grain]:.3g}; "
+                 "other grains faded", fontsize=10)
     return fig

@@ -1,6 +1,6 @@
 """Rules fig1 ... fig6, fig6_pressure, threshold, fig_fragments, fig_energy, fig3_criterion,
-fig_vc_n, fig_sensitivity: draw the (crush.figures) and save it as png (dpi 150, for the
-report) and pdf."""
+fig_vc_n, fig_sensitivity, fig_breaks, fig_precursors, fig_grain_stress: draw the figure
+(crush.figures) and save it as png (dpi 150, for the report) and pdf."""
 
 from crush.script import start
 
@@ -42,6 +42,14 @@ DRAW = {
     "fig_vc_n": lambda: figures.fig_vc_n(pd.read_csv(inp.table), pd.read_csv(inp.thresholds)),
     "fig_energy": lambda: figures.fig_energy(pd.read_csv(inp.table), params.u, params.k_n),
     "fig_sensitivity": lambda: figures.fig_sensitivity(pd.read_csv(inp.table)),
+    "fig_breaks": lambda: figures.fig_breaks([read_dataset(p) for p in inp.collisions],
+                                             [read_dataset(p) for p in inp.shear],
+                                             params.grains["burst_window"]),
+    "fig_precursors": lambda: figures.fig_precursors(
+        [read_dataset(p) for p in inp.shear], params.grains["mass_loss"],
+        params.grains["window_strain"], params.grains["lags"]),
+    "fig_grain_stress": lambda: figures.fig_grain_stress(read_dataset(inp.run),
+                                                         params.grains["mass_loss"]),
 }
 
 fig = DRAW[snakemake.rule]()
