@@ -399,16 +399,22 @@ def test_e2e_targets_exist(e2e):
     work, cfg, _, _ = e2e
     res = work / "results"
     for name in ("fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "fig6_pressure",
-                 "fig_fragments", "fig_energy", "fig3_criterion"):
+                 "fig_fragments", "fig_energy", "fig3_criterion", "fig_breaks", "fig_precursors",
+                 "fig_grain_stress"):
         for ext in ("png", "pdf"):
             path = res / "figures" / f"{name}.{ext}"
             assert path.stat().st_size > 1000, path
     for name in ("collision", "shear"):
         gif = (res / "movies" / f"{name}.gif").read_bytes()
         assert gif[:6] == b"GIF89a" and gif.count(b"\x21\xf9\x04") >= cfg["movies"]["frames"]
-    for name in ("collisions", "threshold", "shear", "criterion"):
+    for name in ("collisions", "threshold", "shear", "criterion", "breaks", "precursors"):
         assert (res / "tables" / f"{name}.csv").exists()
         assert (res / "tables" / f"{name}.units.csv").exists()
+        assert (res / "tables" / f"{name}.html").exists()
+    breaks = pd.read_csv(res / "tables" / "breaks.csv")
+    assert set(breaks.study) == {"collision", "shear"} and breaks.n_breaks.sum() > 0
+    assert breaks.tension_share.dropna().between(0, 1).all()
+    assert set(pd.read_csv(res / "tables" / "precursors.csv").event) <= {"fail", "first"}
     for seed in range(2 * cfg["samples"]):
         for stage in ("place", "relax", "bond"):
             assert (res / stage / f"seed{seed}.nc").exists()
@@ -826,6 +832,11 @@ def test_e2e_report(e2e):
     assert out.returncode == 0, out.stdout
     html = (work / "results" / "report.html").read_text(errors="replace")
     for name in ("fig1.png", "fig2.png", "fig3.png", "fig4.png", "threshold.png",
-                 "fig5.png", "fig6.png", "collisions.csv", "threshold.csv", "shear.csv"):
+                 "fig5.png", "fig6.png", "collisions.html", "threshold.html", "shear.html",
+                 "breaks.html", "precursors.html", "collision.html", "fig_grain_stress.png"):
         assert name in html, name
+    table = (work / "results" / "tables" / "collisions.html").read_text()
+    assert "<table>" in table and "[sqrt(m/k_n)]" in table  # the units under the names
+    movie = (work / "results" / "movies" / "collision.html").read_text()
+    assert "data:image/gif;base64," in movie
     assert "ERROR/" not in out.stdout, out.stdout  # captions are valid reStructuredText

@@ -126,10 +126,23 @@ def schema_default(section, key):
     return load_schema()["properties"][section]["properties"][key]["default"]
 
 
+def _restart(path, key, must_match):
+    """The end state at ``path`` (None without one) of a run of ``key``, or a ValueError
+    naming the argument and what must be the run's (``must_match``)."""
+    from .io import read_checkpoint
+
+    if path is None:
+        return None
+    state, why = read_checkpoint(path, key)
+    if state is None:
+        raise ValueError(f"argument --restart: {why} ({must_match} must be the run's)")
+    return state
+
+
 def cmd_collide(args):
     from .collision import extension_key, run_collision, run_times
     from .datasets import read_bonds, read_packing
-    from .io import read_checkpoint, read_dataset, write_checkpoint, write_dataset
+    from .io import read_dataset, write_checkpoint, write_dataset
     from .params import ContactLaw
     from .progress import Progress
 
@@ -142,12 +155,7 @@ def cmd_collide(args):
     law = ContactLaw()
     key = extension_key(law, args.V, args.b, args.dt, args.sample_dt, quiet,
                         args.settle_tolerance, args.gap, [args.particle_a, args.particle_b])
-    restart = None
-    if args.restart is not None:
-        restart, why = read_checkpoint(args.restart, key)
-        if restart is None:
-            raise ValueError(f"argument --restart: {why} (the particles, V, b, dt, sampling "
-                             "and end window must be the run's)")
+    restart = _restart(args.restart, key, "the particles, V, b, dt, sampling and end window")
     progress = Progress(t_max, args.dt, label=f"V={args.V:g} b={args.b:g}", stream=sys.stderr,
                         every_s=30.0, may_end_early=True)
     ends = []
@@ -177,7 +185,7 @@ def cmd_shear(args):
     from . import shear
     from .barostat import Barostat
     from .datasets import read_shear_particle, read_shear_setup
-    from .io import read_checkpoint, read_dataset, write_checkpoint, write_dataset
+    from .io import read_dataset, write_checkpoint, write_dataset
     from .params import ContactLaw
     from .progress import Progress
 
@@ -192,12 +200,7 @@ def cmd_shear(args):
                                     args.dt)
     law = ContactLaw()
     key = shear.extension_key(law, args.rate_log10, args.dt, args.sample_strain, barostat)
-    restart = None
-    if args.restart is not None:
-        restart, why = read_checkpoint(args.restart, key)
-        if restart is None:
-            raise ValueError(f"argument --restart: {why} (the rate, dt, sample strain, "
-                             "control and pressure must be the run's)")
+    restart = _restart(args.restart, key, "the rate, dt, sample strain, control and pressure")
     schedule = shear.RateSchedule.for_run(rate, args.dt, 0.0)
     t_end = schedule.steps_to(args.strain) * args.dt
     progress = Progress(t_end, args.dt, label=f"rate=1e{args.rate_log10:g}", stream=sys.stderr,

@@ -13,7 +13,7 @@ import pandas as pd  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
 from .analysis import WHOLE_FRACTION, exponent_bins, seed_means, shear_means  # noqa: E402
-from .observables import bursts, largest_piece_by_body  # noqa: E402
+from .observables import break_modes, bursts, largest_piece_by_body  # noqa: E402
 from .params import disc_mass  # noqa: E402
 
 #: type sizes for a figure read at one column's width: nothing below 8 pt
@@ -751,11 +751,12 @@ def fig_breaks(collisions, shear, window):
     (dashed) where it holds (``crush.grains.power_law``)."""
     from .grains import power_law
 
+    def tension(ds):
+        return break_modes(ds.break_normal.values, ds.break_tangential.values)[1]
+
     fig, axes = plt.subplots(1, 4, figsize=(16.0, 4.2), layout="constrained")
     ax_v, ax_r, ax_s, ax_w = axes
-    rows = pd.DataFrame([{"V": float(ds.V), "b": float(ds.b),
-                          "share": float(np.mean(ds.break_normal.values
-                                                 >= ds.break_tangential.values))}
+    rows = pd.DataFrame([{"V": float(ds.V), "b": float(ds.b), "share": tension(ds)}
                          for ds in collisions if ds.sizes["break"]])
     for k, (b, grp) in enumerate(rows.groupby("b") if len(rows) else []):
         m = grp.groupby("V")["share"].agg(["mean", "sem"]).reset_index()
@@ -768,9 +769,8 @@ def fig_breaks(collisions, shear, window):
     ax_v.set_ylabel("share of breaks mainly in tension [1]")
     ax_v.set_title("(a) collisions", fontsize=10)
     ax_v.legend(fontsize=8)
-    srows = pd.DataFrame([{"rate": float(ds.attrs["rate_log10"]), "control": str(ds.control.values),
-                           "share": float(np.mean(ds.break_normal.values
-                                                  >= ds.break_tangential.values))}
+    srows = pd.DataFrame([{"rate": float(ds.attrs["rate_log10"]),
+                           "control": str(ds.control.values), "share": tension(ds)}
                           for ds in shear if ds.sizes["break"]])
     for k, (control, grp) in enumerate(srows.groupby("control") if len(srows) else []):
         m = grp.groupby("rate")["share"].agg(["mean", "sem"]).reset_index()

@@ -25,7 +25,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from .observables import bursts
+from .observables import break_modes, bursts
 
 #: fewest values above s_min for a power-law fit to be judged at all
 MIN_TAIL = 50
@@ -114,11 +114,11 @@ def break_row(ds, window):
     normal = ds["break_normal"].values
     tangential = ds["break_tangential"].values
     times = ds["break_time"].values
-    tensile = normal >= tangential
+    tensile = normal >= tangential  # mainly tensile (observables.break_modes)
     sizes, waits = bursts(times, window)
     fit_s, fit_w = power_law(sizes, True), power_law(waits, False)
     return {"n_breaks": int(times.size),
-            "tension_share": float(np.mean(tensile)) if times.size else np.nan,
+            "tension_share": break_modes(normal, tangential)[1],
             "stretch_tensile": float(np.median(ds["break_stretch"].values[tensile]))
             if tensile.any() else np.nan,
             "stretch_shear": float(np.median(ds["break_stretch"].values[~tensile]))

@@ -323,14 +323,45 @@ def read_dataset(path: str | os.PathLike) -> xr.Dataset:
             "run the rule that makes it again") from None
 
 
-def write_table(frame: pd.DataFrame, path, units_path, units: Mapping, missing: str = "") -> None:
+def write_table(frame: pd.DataFrame, path, units_path, units: Mapping, missing: str = "",
+                html=None) -> None:
     """Write the table ``frame`` to the CSV ``path`` and its columns' units to the CSV
     ``units_path`` (columns ``column``, ``units``, one row per column of ``frame``, in its
-    order): ``units[c]``, or ``missing`` for a column that ``units`` does not name."""
+    order): ``units[c]``, or ``missing`` for a column that ``units`` does not name; and, if
+    ``html`` is a path, the same table as an HTML page with each column's unit under its
+    name (what the Snakemake report shows in place of the CSV, which it cannot)."""
     frame.to_csv(path, index=False)
-    pd.DataFrame({"column": frame.columns,
-                  "units": [units.get(c, missing) for c in frame.columns]}).to_csv(
-        units_path, index=False)
+    column_units = [units.get(c, missing) for c in frame.columns]
+    pd.DataFrame({"column": frame.columns, "units": column_units}).to_csv(units_path,
+                                                                           index=False)
+    if html is not None:
+        write_table_html(frame, column_units, html, title=Path(path).name)
+
+
+def write_table_html(frame: pd.DataFrame, column_units, path, title) -> None:
+    """``frame`` as a self-contained HTML page: a header row of column names, a row of
+    their units, the values as written to the CSV (numbers to 6 significant digits)."""
+    import html as _html
+
+    head = "".join(f"<th>{_html.escape(str(c))}</th>" for c in frame.columns)
+    unit_row = "".join(f"<td><i>[{_html.escape(str(u))}]</i></td>" for u in column_units)
+
+    def cell(v):
+        if isinstance(v, float):
+            return f"{v:.6g}"
+        return _html.escape(str(v))
+
+    body = "".join("<tr>" + "".join(f"<td>{cell(v)}</td>" for v in row) + "</tr>"
+                   for row in frame.itertuples(index=False))
+    page = (f"<!doctype html><html><head><meta charset='utf-8'><title>{_html.escape(title)}"
+            "</title><style>body{font-family:sans-serif;font-size:12px}table{border-collapse:"
+            "collapse}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
+            "th{background:#eee}</style></head><body>"
+            f"<p>{_html.escape(title)}: {len(frame)} rows; units under each column "
+            "(reduced units: d, m, k_n)</p>"
+            f"<table><thead><tr>{head}</tr><tr>{unit_row}</tr></thead><tbody>{body}</tbody>"
+            "</table></body></html>")
+    Path(path).write_text(page)
 
 
 def file_sha256(path: str | os.PathLike) -> str:

@@ -95,3 +95,16 @@ def shear_movie(ds, path, fps=8, dpi=60):
     title = (f"shear M = {int(ds.n_particles)}, N = {int(ds.N)}, gamma_dot* = {rate:.3g}; "
              "colour: fragment, grey: single discs")
     return _animate(path, d, frames, (0.0, side, 0.0, side), stamp, fps, dpi, title)
+
+
+def gif_page(gif, page):
+    """An HTML page at ``page`` that shows the GIF ``gif`` (embedded, base64), so that a
+    report which shows pages but not GIFs plays it."""
+    import base64
+    from pathlib import Path
+
+    data = base64.b64encode(Path(gif).read_bytes()).decode("ascii")
+    Path(page).write_text("<!doctype html><html><head><meta charset='utf-8'><title>"
+                          f"{Path(gif).name}</title></head><body style='margin:0'>"
+                          f"<img alt='{Path(gif).name}' style='max-width:100%' "
+                          f"src='data:image/gif;base64,{data}'></body></html>")

@@ -26,8 +26,9 @@ rule criterion_table:
             COLLISION["V"], COLLISION["b"], rules.collide_other_reading.output.run
         ),
     output:
-        table=report(
-            "results/tables/criterion.csv",
+        table="results/tables/criterion.csv",
+        html=report(
+            "results/tables/criterion.html",
             labels={"table": "threshold under both readings of eq. 1"},
             caption="../report/criterion_table.rst",
             category="Tables",

@@ -5,8 +5,9 @@ rule collision_table:
     input:
         runs=collision_runs(COLLISION["V"], COLLISION["b"]),
     output:
-        table=report(
-            "results/tables/collisions.csv",
+        table="results/tables/collisions.csv",
+        html=report(
+            "results/tables/collisions.html",
             labels={"table": "collisions, a row per run"},
             caption="../report/collisions.rst",
             category="Tables",
@@ -28,8 +29,9 @@ rule threshold_table:
         table=rules.collision_table.output.table,
         runs=collision_runs(COLLISION["V"], COLLISION["b"]),
     output:
-        table=report(
-            "results/tables/threshold.csv",
+        table="results/tables/threshold.csv",
+        html=report(
+            "results/tables/threshold.html",
             labels={"table": "threshold per b"},
             caption="../report/threshold_table.rst",
             category="Tables",

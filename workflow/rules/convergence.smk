@@ -27,8 +27,9 @@ rule convergence_table:
     input:
         runs=convergence_runs(),
     output:
-        table=report(
-            "results/tables/convergence.csv",
+        table="results/tables/convergence.csv",
+        html=report(
+            "results/tables/convergence.html",
             labels={"table": "time-step study"},
             caption="../report/convergence_table.rst",
             category="Tables",

@@ -7,8 +7,9 @@ rule break_table:
         collisions=collision_runs(COLLISION["V"], COLLISION["b"]),
         shear=shear_runs(SHEAR["N"], SHEAR["rates_log10"]),
     output:
-        table=report(
-            "results/tables/breaks.csv",
+        table="results/tables/breaks.csv",
+        html=report(
+            "results/tables/breaks.html",
             labels={"table": "breaks: modes and bursts, a row per run"},
             caption="../report/breaks.rst",
             category="Tables",
@@ -29,8 +30,9 @@ rule break_table:
 
 use rule break_table as precursor_table with:
     output:
-        table=report(
-            "results/tables/precursors.csv",
+        table="results/tables/precursors.csv",
+        html=report(
+            "results/tables/precursors.html",
             labels={"table": "precursors of a grain's failure"},
             caption="../report/precursors.rst",
             category="Tables",

@@ -36,8 +36,9 @@ rule movie_collision:
     input:
         run=fig1_run(rules.movie_collision_run.output.run),
     output:
-        gif=report(
-            "results/movies/collision.gif",
+        gif="results/movies/collision.gif",
+        page=report(
+            "results/movies/collision.html",
             labels={"movie": "movie of a collision"},
             caption="../report/movie_collision.rst",
             category="Movies",
@@ -56,8 +57,9 @@ rule movie_shear:
     input:
         run=fig5_run(rules.movie_shear_run.output.run),
     output:
-        gif=report(
-            "results/movies/shear.gif",
+        gif="results/movies/shear.gif",
+        page=report(
+            "results/movies/shear.html",
             labels={"movie": "movie of the shear"},
             caption="../report/movie_shear.rst",
             category="Movies",

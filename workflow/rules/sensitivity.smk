@@ -80,8 +80,9 @@ rule sensitivity_table:
     input:
         unpack(sensitivity_inputs),
     output:
-        table=report(
-            "results/tables/sensitivity.csv",
+        table="results/tables/sensitivity.csv",
+        html=report(
+            "results/tables/sensitivity.html",
             labels={"table": "sensitivity to the silent choices"},
             caption="../report/sensitivity_table.rst",
             category="Tables",

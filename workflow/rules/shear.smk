@@ -83,8 +83,9 @@ rule shear_table:
     input:
         runs=sorted(set(shear_runs(SHEAR["N"], SHEAR["rates_log10"])) | {fig5_run()}),
     output:
-        table=report(
-            "results/tables/shear.csv",
+        table="results/tables/shear.csv",
+        html=report(
+            "results/tables/shear.html",
             labels={"table": "shear runs, a row per run"},
             caption="../report/shear_table.rst",
             category="Tables",
@@ -107,8 +108,9 @@ rule shear_flatness:
     input:
         runs=shear_runs(SHEAR["N"], SHEAR["rates_log10"]),
     output:
-        table=report(
-            "results/tables/shear_flatness.csv",
+        table="results/tables/shear_flatness.csv",
+        html=report(
+            "results/tables/shear_flatness.html",
             labels={"table": "flatness of the shear stress (Fig. 6)"},
             caption="../report/shear_flatness.rst",
             category="Tables",

@@ -37,8 +37,9 @@ rule threshold_n_table:
         table=rules.collision_table.output.table,
         runs=threshold_n_runs(),
     output:
-        table=report(
-            "results/tables/threshold_n.csv",
+        table="results/tables/threshold_n.csv",
+        html=report(
+            "results/tables/threshold_n.html",
             labels={"table": "threshold against N"},
             caption="../report/threshold_n_table.rst",
             category="Tables",

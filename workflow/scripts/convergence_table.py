@@ -16,7 +16,7 @@ from crush.io import write_table  # noqa: E402
 
 out = snakemake.output
 by_speed, thresholds = convergence(collision_table(snakemake.input.runs), snakemake.params.u)
-write_table(by_speed, out.table, out.units, convergence_units(by_speed))
+write_table(by_speed, out.table, out.units, convergence_units(by_speed), html=out.html)
 write_table(thresholds, out.thresholds, out.thresholds_units,
             {"dt": "sqrt(m/k_n)", **THRESHOLD_UNITS})
 print(by_speed.to_string())

@@ -19,7 +19,8 @@ for paths, spring_only in ((inp.runs, params.spring_only), (inp.other, not param
     thresholds.append(threshold(runs, params.u).assign(reading=reading_name(spring_only)))
 out = pd.concat(thresholds, ignore_index=True)
 out = out[["reading"] + [c for c in out.columns if c != "reading"]]
-write_table(out, snakemake.output.table, snakemake.output.units, THRESHOLD_UNITS, "-")
+write_table(out, snakemake.output.table, snakemake.output.units, THRESHOLD_UNITS, "-",
+            html=snakemake.output.html)
 write_table(pd.concat(tables, ignore_index=True), snakemake.output.runs,
             snakemake.output.runs_units, UNITS, "-")
 print(out[["reading", "b", "V_c", "V_c_err", "V_f", "V_c_energy_estimate"]].to_string())

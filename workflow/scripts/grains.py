@@ -60,5 +60,6 @@ else:
              "window": "lag_unit", "lag_unit": "1", "quantity": "1", "unit": "1",
              "n_grains": "1", "early": "unit", "late": "unit", "rise": "unit",
              "rise_err": "unit", "precursor": "1"}
-write_table(table, snakemake.output.table, snakemake.output.units, units)
+write_table(table, snakemake.output.table, snakemake.output.units, units,
+            html=snakemake.output.html)
 print(f"{snakemake.rule}: {len(table)} rows")

@@ -1,5 +1,6 @@
 """Rules movie_collision and movie_shear: the animated GIF of the rule's run
-(crush.movies)."""
+(crush.movies), and a page that shows it (the Snakemake report plays a GIF only inside an
+HTML page)."""
 
 from crush.script import start
 
@@ -12,4 +13,5 @@ opts = snakemake.params.movies
 draw = {"movie_collision": movies.collision_movie, "movie_shear": movies.shear_movie}
 draw[snakemake.rule](read_dataset(snakemake.input.run), snakemake.output.gif,
                      fps=opts["fps"], dpi=opts["dpi"])
-print(f"{snakemake.rule}: wrote {snakemake.output.gif}")
+movies.gif_page(snakemake.output.gif, snakemake.output.page)
+print(f"{snakemake.rule}: wrote {snakemake.output.gif} and {snakemake.output.page}")

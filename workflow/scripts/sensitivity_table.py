@@ -19,5 +19,6 @@ for k, (name, changes) in enumerate(params.variants.items()):
           f"shear runs ({sensitivity.describe(changes)})")
     rows.append(sensitivity.variant_row(name, changes, collisions, by_rate, params.u[name]))
 table = sensitivity.sensitivity_table(rows)
-write_table(table, snakemake.output.table, snakemake.output.units, sensitivity.UNITS, "-")
+write_table(table, snakemake.output.table, snakemake.output.units, sensitivity.UNITS, "-",
+            html=snakemake.output.html)
 print(table.to_string())

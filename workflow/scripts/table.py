@@ -19,6 +19,7 @@ make, units = {"collision_table": (analysis.collision_table, analysis.UNITS),
                "shear_table": (analysis.shear_table, analysis.SHEAR_UNITS),
                "shear_flatness": (flatness_table, sensitivity.FLATNESS_UNITS)}[snakemake.rule]
 table = make(list(snakemake.input.runs))
-write_table(table, snakemake.output.table, snakemake.output.units, units)
+write_table(table, snakemake.output.table, snakemake.output.units, units,
+            html=snakemake.output.html)
 print(f"{len(table)} rows, columns without units: "
       f"{[c for c in table.columns if c not in units] or 'none'}")

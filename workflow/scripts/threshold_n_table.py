@@ -16,7 +16,8 @@ grid = pd.read_csv(inp.table)
 runs = pd.concat([grid[np.isclose(grid["b"], params.b)], collision_table(inp.runs)],
                  ignore_index=True)
 out = threshold_n(runs, params.u, params.b)
-write_table(out, snakemake.output.table, snakemake.output.units, THRESHOLD_UNITS, "-")
+write_table(out, snakemake.output.table, snakemake.output.units, THRESHOLD_UNITS, "-",
+            html=snakemake.output.html)
 write_table(runs, snakemake.output.runs, snakemake.output.runs_units, UNITS, "-")
 print(out[["N", "V_c", "V_c_err", "break_p", "V_f_text", "max_local_slope",
            "max_local_slope_err", "V_c_energy_estimate"]].to_string())

@@ -14,5 +14,6 @@ from crush.io import read_dataset, write_table  # noqa: E402
 
 thresholds = threshold(pd.read_csv(snakemake.input.table), snakemake.params.u)
 thresholds = add_mass_exponents(thresholds, [read_dataset(p) for p in snakemake.input.runs])
-write_table(thresholds, snakemake.output.table, snakemake.output.units, THRESHOLD_UNITS)
+write_table(thresholds, snakemake.output.table, snakemake.output.units, THRESHOLD_UNITS,
+            html=snakemake.output.html)
 print(thresholds.to_string())
