@@ -74,6 +74,8 @@ def test_a_stress_that_rises_before_failure_is_a_precursor_and_a_flat_one_is_not
     assert means["piece_P"].iloc[-1] == pytest.approx(1e-4 + 5e-4, rel=1e-9)
     assert means["piece_P"].iloc[0] == pytest.approx(1e-4, rel=1e-9)
     assert means["break_rate"].iloc[5] == pytest.approx(100.0)  # one per 0.01 of strain
+    first = grains.precursor_means(grains.aligned_histories(runs, 0.1, lag, "strain", "first"))
+    assert (first["break_rate"].fillna(0.0) == 0.0).all()  # nothing breaks before the first
     verdict = grains.precursor_verdicts(hist).set_index("quantity")
     assert verdict.loc["piece_P", "precursor"] and not verdict.loc["piece_load", "precursor"]
     assert not verdict.loc["break_rate", "precursor"]

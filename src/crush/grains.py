@@ -175,8 +175,9 @@ def aligned_histories(runs, mass_loss, lag, unit, event="fail"):
     (``"first"``), aligned on that moment: a DataFrame with one row per (run, grain, lag)
     for the ``lag`` grid (<= 0, in ``unit`` of each run: "strain" for a shear run, the
     rate times time, or "D/V" for a collision, V t / D), the ``PRECURSOR_QUANTITIES``
-    interpolated to it, and the grain's breaks per unit lag in each lag bin. Grains whose
-    event comes before the window has passed contribute only the lags they have."""
+    interpolated to it, and the grain's breaks per unit lag in each lag bin, counting the
+    breaks strictly before the event. Grains whose event comes before the window has
+    passed contribute only the lags they have."""
     rows = []
     lag = np.asarray(lag, dtype=float)
     step = float(np.diff(lag).mean()) if lag.size > 1 else 1.0
@@ -189,8 +190,9 @@ def aligned_histories(runs, mass_loss, lag, unit, event="fail"):
         for k in np.flatnonzero(np.isfinite(when)):
             at = (t - when[k]) * scale
             mine = ds["break_body"].values == k
-            rate = np.histogram((ds["break_time"].values[mine] - when[k]) * scale,
-                                bins=edges)[0] / step
+            before = (ds["break_time"].values[mine] - when[k]) * scale
+            # breaks strictly before the event: the first break is not its own precursor
+            rate = np.histogram(before[before < 0], bins=edges)[0] / step
             known = (lag >= at.min()) & (lag <= at.max())
             row = {"run": r, "grain": int(k), "lag": lag, "known": known,
                    "break_rate": np.where(known, rate, np.nan)}
