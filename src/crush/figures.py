@@ -862,7 +862,8 @@ def fig_precursors(shear, mass_loss, window, lags):
 def fig_grain_stress(ds, mass_loss):
     """A grain before and after its first large break, like a photoelastic picture: the
     discs around the first grain of the run that fails between two snapshots (its
-    largest piece first below ``1 - mass_loss`` of its mass), coloured by each disc's
+    largest piece first below ``1 - mass_loss`` of its mass) and lies inside the box at
+    both (not wrapped across its periodic boundaries), coloured by each disc's
     largest shear stress (log scale), at the snapshot before and after; the grain's own
     discs drawn opaque, the others faded."""
     from matplotlib.colors import LogNorm
@@ -872,23 +873,34 @@ def fig_grain_stress(ds, mass_loss):
     _, fail = failure_times(ds, mass_loss)
     strains = ds["snapshot_strain"].values
     fail_strain = fail * float(ds.gamma_dot)
+    side = float(ds.L)
+    body = ds["body"].values
+
+    def whole_in_box(k, snap):
+        """The grain's discs lie within half the box of each other (not wrapped across a
+        periodic boundary, where a zoom on their mean would miss them)."""
+        x, y = ds["snap_x"].values[snap][body == k], ds["snap_y"].values[snap][body == k]
+        return np.ptp(x) < 0.5 * side and np.ptp(y) < 0.5 * side
+
     pick = None
     for k in np.argsort(fail_strain):
         if not np.isfinite(fail_strain[k]):
             break
         after = np.flatnonzero(strains >= fail_strain[k])
-        if after.size and after[0] > 0:
+        if (after.size and after[0] > 0 and whole_in_box(k, after[0] - 1)
+                and whole_in_box(k, after[0])):
             pick = (int(k), int(after[0]) - 1, int(after[0]))
             break
     fig, axes = plt.subplots(1, 2, figsize=(10.5, 5.2), layout="constrained")
     if pick is None:
         for ax in axes:
-            ax.text(0.5, 0.5, "no grain fails between two snapshots of this run",
+            ax.text(0.5, 0.5, "no grain fails between two snapshots of this run\n"
+                    "without straddling the periodic boundaries",
                     ha="center", va="center", transform=ax.transAxes)
             ax.set_axis_off()
         return fig
     grain, before, after = pick
-    mine = ds["body"].values == grain
+    mine = body == grain
     d = ds["diameter"].values
     tau = ds["snap_tau"].values[[before, after]]
     positive = tau[tau > 0]
