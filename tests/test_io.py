@@ -190,7 +190,8 @@ STATE = {"sim": {"t": 12.5, "x": np.arange(5.0) + 0.123456789, "steps": 7,
                     {"t": 1.0, "n": 2, "P": np.float64(2e-4)}],
          "snaps": [(0.5, np.arange(3)), (1.5, np.arange(3) + 1)],
          "stack": [np.ones(2), np.zeros(2)],
-         "label": "end", "nothing": None, "pair": (np.arange(2), np.arange(2.0))}
+         "label": "end", "nothing": None, "pair": (np.arange(2), np.arange(2.0)),
+         "deep": [({"x": 1.0, "ij": np.arange(4).reshape(2, 2)}, 2)]}
 
 
 def _same(a, b):

@@ -132,6 +132,7 @@ def _write(group, name, value):
     if isinstance(value, dict):
         sub = group.createGroup(name)
         sub.setncattr("crush_kind", "dict")
+        sub.setncattr("crush_members", json.dumps(list(value)))  # netCDF lists them apart
         for k, v in value.items():
             if not isinstance(k, str) or not k or "/" in k:
                 raise TypeError(f"state key {k!r} under {name!r}: keys are non-empty strings")
@@ -265,8 +266,7 @@ def _read_group(group):
 
 
 def _member_order(group):
-    """Members in the order they were written (recorded, as netCDF lists variables and
-    groups apart)."""
+    """A dict group's members in the order they were written (``crush_members``)."""
     return json.loads(group.getncattr("crush_members"))
 
 
@@ -314,24 +314,10 @@ def write_state(path, state, key, about=""):
         ds.setncattr("title", about or "crush run state")
         ds.setncattr("run_key", key_json(key))
         ds.setncattr("crush_kind", "dict")
+        ds.setncattr("crush_members", json.dumps(list(state)))
         for k, v in state.items():
             _write(ds, k, v)
-        _set_orders(ds, state)
         ds.setncattr("sha256", _digest(ds))
-
-
-def _set_orders(group, value):
-    """Record each dict group's member order (the state's key order)."""
-    group.setncattr("crush_members", json.dumps(list(value)))
-    for k, v in value.items():
-        if isinstance(v, dict):
-            _set_orders(group.groups[k], v)
-        elif isinstance(v, (list, tuple)) and k in group.groups:
-            sub = group.groups[k]
-            if sub.getncattr("crush_kind") in ("list", "tuple"):
-                for n, item in enumerate(v):
-                    if isinstance(item, dict):
-                        _set_orders(sub.groups[f"item_{n}"], item)
 
 
 def read_state(path):
