@@ -39,15 +39,16 @@ BODY_COLOURS = ("#6baed6", "#fdae6b")  # A, B: intact discs
 BROKEN_COLOURS = ("#08306b", "#a63603")  # A, B: discs that lost a bond
 
 
-#: tick values of a logarithmic axis, 1-2-5 in every decade, and the denser set for an
-#: axis of about one decade, where 1-2-5 leaves two or three ticks
+#: tick values of a logarithmic axis, 1-2-5 in every decade, and 1-2-3-5 for an axis of
+#: about one decade, where 1-2-5 leaves two or three ticks (denser ones collide on a
+#: narrow panel)
 LOG_TICKS = [m * 10.0**e for e in range(-6, 5) for m in (1, 2, 5)]
-DENSE_LOG_TICKS = [m * 10.0**e for e in range(-6, 5) for m in (1, 1.5, 2, 3, 4, 6, 8)]
+DENSE_LOG_TICKS = [m * 10.0**e for e in range(-6, 5) for m in (1, 2, 3, 5)]
 
 
 def plain_log_axis(ax, axis="x", min_ticks=4):
     """Log scale on ``axis`` with plain labels at 1-2-5 ticks inside the data range (at
-    1-1.5-2-3-4-6-8 where 1-2-5 gives fewer than ``min_ticks``) and no minor labels
+    1-2-3-5 where 1-2-5 gives fewer than ``min_ticks``) and no minor labels
     (matplotlib's minor labels overlap on a range of one or two decades)."""
     getattr(ax, f"set_{axis}scale")("log")
     lo, hi = getattr(ax, f"get_{axis}lim")()
