@@ -45,7 +45,7 @@ def test_numbers_given_as_strings_are_numbers():
     (lambda c: c["packing"].update(phi=0.95), "packing.phi"),
     (lambda c: c["collision"].update(dt=0.09), "collision.dt"),
     (lambda c: c["shear"].update(dt=0.5), "shear.dt"),
-    (lambda c: c["fig5"].update(strains=[0.5]), "fig5.strains"),
+    (lambda c: c["fig5"].update(strains=[0.7]), "fig5.strains"),
     (lambda c: c["collision"].update(V=[0.01, 0.0100000001]), "collision.V"),
 ])
 def test_bad_values_name_their_key(edit, key):
@@ -134,7 +134,7 @@ BAD_CONFIGS = [
     ({"shear": {"bogus": 1}}, "shear.bogus"),
     ({"fig5": {"N": 500}}, "fig5.N"),
     ({"fig5": {"sample": 2}}, "fig5.sample"),
-    ({"fig5": {"strains": [0.0, 0.25]}}, "fig5.strains"),
+    ({"fig5": {"strains": [0.0, 0.3]}}, "fig5.strains"),
     ({"fig6": {"rates_log10": [-2.5, -4.0]}}, "fig6.rates_log10"),
     ({"fig6": {"N": [200, 500]}}, "fig6.N"),
     ({"fig6": {"N": [200, 200]}}, "fig6.N"),
