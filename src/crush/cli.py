@@ -139,6 +139,19 @@ def _restart(path, key, must_match):
     return state
 
 
+def extension_arguments(p, which, study, to):
+    """``--restart`` and ``--keep-end`` of a run command: extend ``which`` run (its end
+    state in the workflow's results/<study>/ends/..., or written by --keep-end) ``to`` a
+    larger end."""
+    p.add_argument("--restart", type=input_file, default=None,
+                   help=f"extend {which} whose end state this file holds (the workflow's "
+                   f"results/{study}/ends/..., or --keep-end) to {to}, bitwise as one run "
+                   "made to it at once; the other arguments must be that run's")
+    p.add_argument("--keep-end", type=output_file, default=None,
+                   help="write the run's end state here (the checkpoint format), to extend "
+                   "it later with --restart")
+
+
 def cmd_collide(args):
     from .collision import extension_key, run_collision, run_times
     from .datasets import read_bonds, read_packing
@@ -364,14 +377,7 @@ def build_parser():
                    help="numba threads, 1 to NUMBA_NUM_THREADS")
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
-    p.add_argument("--restart", type=input_file, default=None,
-                   help="extend the run cut at its t_max whose end state this file holds "
-                   "(the workflow's results/collision/ends/..., or --keep-end) to a larger "
-                   "--t-max-D-over-V, bitwise as one run made to it at once; the other "
-                   "arguments must be that run's")
-    p.add_argument("--keep-end", type=output_file, default=None,
-                   help="write the run's end state here (the checkpoint format), to extend "
-                   "it later with --restart")
+    extension_arguments(p, "the run cut at its t_max", "collision", "a larger --t-max-D-over-V")
     p.set_defaults(func=cmd_collide, check=check_stable_dt)
 
     p = sub.add_parser("shear", help="shear a setup of many particles (NetCDF)",
@@ -402,13 +408,7 @@ def build_parser():
                    help="numba threads, 1 to NUMBA_NUM_THREADS")
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
-    p.add_argument("--restart", type=input_file, default=None,
-                   help="extend the run whose end state this file holds (the workflow's "
-                   "results/shear/ends/..., or --keep-end) to --strain, bitwise as one run "
-                   "made to it at once; the other arguments must be that run's")
-    p.add_argument("--keep-end", type=output_file, default=None,
-                   help="write the run's end state here (the checkpoint format), to extend "
-                   "it later with --restart")
+    extension_arguments(p, "the run", "shear", "--strain")
     p.set_defaults(func=cmd_shear, check=check_stable_dt)
 
     p = sub.add_parser("export", help="a run's snapshots for OVITO (extended XYZ) or "
