@@ -304,8 +304,8 @@ def piece_stress_variables(series, n_samples, n_bodies):
     from .observables import PIECE_STRESS
 
     return {name: variable(("t", "body_id"),
-                           np.array([series_row for series_row in series[name]],
-                                    dtype=float).reshape(n_samples, n_bodies), unit, long)
+                           np.array(series[name], dtype=float).reshape(n_samples, n_bodies),
+                           unit, long)
             for name, unit, long in PIECE_STRESS}
 
 
