@@ -15,6 +15,8 @@ from crush.kernels.geometry import (
     circular_wall,
     lees_edwards,
     min_image,
+    periods_below,
+    periods_to_nearest,
 )
 from crush.kernels.state import Discs as KernelDiscs
 from crush.params import ContactLaw
@@ -106,3 +108,21 @@ def test_circular_wall_pushes_a_disc_back_in():
     wall_forces(group, box)
     np.testing.assert_allclose(group.fx, [-k_wall * 0.1 * np.cos(angle), 0.0], atol=1e-14)
     np.testing.assert_allclose(group.fy, [-k_wall * 0.1 * np.sin(angle), 0.0], atol=1e-14)
+
+
+def test_period_counts_skip_the_division_only_where_the_formula_gives_zero():
+    """``periods_to_nearest`` and ``periods_below`` return 0 without dividing for most
+    coordinates; they must give floor(a/L + 1/2) and floor(a/L) bit for bit everywhere,
+    also at the edges of the fast test (0.49 L, 0.99 L, one ulp either side), at the
+    half-period and period themselves, for negative and non-finite values and -0.0."""
+    rng = np.random.default_rng(3)
+    for length in (20.0, 7.3, 1e-3, 123.456):
+        edges = np.array([0.0, -0.0, 0.49, 0.5, 0.99, 1.0, 1.5, 2.0, 0.25]) * length
+        near = np.concatenate([edges, np.nextafter(edges, np.inf), np.nextafter(edges, -np.inf)])
+        values = np.concatenate([near, -near, rng.uniform(-3, 3, 2000) * length,
+                                 [np.inf, -np.inf, np.nan]])
+        for a in values:
+            for fast, formula in ((periods_to_nearest(a, length), np.floor(a / length + 0.5)),
+                                  (periods_below(a, length), np.floor(a / length))):
+                assert np.array_equal(np.array(fast), np.array(formula), equal_nan=True), a
+                assert np.signbit(fast) == np.signbit(formula) or np.isnan(formula), a

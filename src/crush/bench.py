@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from .kernels.forces import U
 from .kernels.integrate import gather_kick_drift
 from .kernels.step import evaluate_forces
 from .params import PRODUCTION_DT
@@ -326,8 +327,8 @@ def _floor_bond_loop(k, x, y, vx, vy, w, rad, bi, bj, L0, xi, fx, fy, tq, law, d
         fy[:] = 0.0
         tq[:] = 0.0
         for q in range(bi.size):
-            i = bi[q]
-            j = bj[q]
+            i = U(bi[q])  # unsigned, as in the engine's loops (kernels.forces.U)
+            j = U(bj[q])
             dx = x[i] - x[j]
             dy = y[i] - y[j]
             r = np.sqrt(dx * dx + dy * dy)

@@ -40,6 +40,15 @@ from . import prange_only
 from .geometry import CENTRE_X, CENTRE_Y, K_WALL, RADIUS, image_of, min_image, min_image_le
 from .state import KIN_RIM, KIN_VX, KIN_VX_PRED, KIN_VY, KIN_VY_PRED, KIN_W, KIN_X, KIN_Y
 
+#: Array indices in the hot loops are unsigned (``U``): numba wraps a negative signed index
+#: round the array's length, an extra shift, mask and add (and a register spilled) on
+#: every access by an index it cannot prove non-negative, one loaded from memory or a
+#: ``prange`` variable; in the bond loop those cost a third of its time. Unsigned
+#: arithmetic keeps to unsigned operands (``ONE``): numba types uint64 with int64 as
+#: float64.
+U = np.uint64
+ONE = np.uint64(1)
+
 BROKEN_NOW = -1  # bond flag of a bond that broke in the current step (caller records it)
 NO_BOND = 0
 INTACT = 1
@@ -286,8 +295,8 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
     block_virial = np.zeros((n_blocks, 4))
     block_ledger = np.zeros((n_blocks, 4))
     for blk in prange(n_blocks):
-        lo = blocks[blk]
-        end = blocks[blk + 1]
+        lo = U(blocks[blk])
+        end = U(blocks[blk + 1])
         for i in range(lo, end):
             fx[i] = 0.0
             fy[i] = 0.0
@@ -303,11 +312,11 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
         e_slide = 0.0
         e_break = 0.0
         # the block's pairs of the bond graph, row by row: the intact bonds that hold
-        k = bond_blk[blk]
-        k1 = bond_blk[blk + 1]
+        k = U(bond_blk[blk])
+        k1 = U(bond_blk[blk + 1])
         n_left = k  # the pairs left to pair_force go to deferred[bond_blk[blk]:n_left]
         while k < k1:
-            i = np.int64(bond_i[k])
+            i = U(bond_i[k])
             x_i = kin[i, KIN_X]
             y_i = kin[i, KIN_Y]
             vpx_i = kin[i, KIN_VX_PRED]
@@ -321,9 +330,9 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
             sum_fy = fy[i]
             sum_tq = tq[i]
             while k < k1 and bond_i[k] == i:
-                p = np.int64(bond_p[k])
+                p = U(bond_p[k])
                 if bond[p] == INTACT:
-                    j = np.int64(bond_j[k])
+                    j = U(bond_j[k])
                     dx, dy, dvx = min_image_le(x_i - kin[j, KIN_X], y_i - kin[j, KIN_Y], image)
                     r = np.sqrt(dx * dx + dy * dy)
                     nx, ny, delta, v_n, v_t, v_th = pair_frame(
@@ -347,25 +356,26 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
                         sum_fx += f_x
                         sum_fy += f_y
                         sum_tq -= (rad_i - 0.5 * delta) * ft
-                        k += 1
+                        k += ONE
                         continue
                 deferred[n_left] = k
-                n_left += 1
-                k += 1
+                n_left += ONE
+                k += ONE
             fx[i] = sum_fx
             fy[i] = sum_fy
             tq[i] = sum_tq
         # then the bonds that break now or broke, and the other pairs
-        k0 = bond_blk[blk]
-        o0 = other_blk[blk]
-        for k in range(k0, n_left + other_blk[blk + 1] - o0):
+        k0 = U(bond_blk[blk])
+        o0 = U(other_blk[blk])
+        for k in range(k0, n_left + U(other_blk[blk + 1]) - o0):
             if k < n_left:
-                p = np.int64(bond_p[deferred[k]])
-                i = np.int64(bond_i[deferred[k]])
+                q = U(deferred[k])
+                p = U(bond_p[q])
+                i = U(bond_i[q])
             else:
-                i = np.int64(other_i[o0 + k - n_left])
-                p = np.int64(other_p[o0 + k - n_left])
-            j = pair_j[p]
+                i = U(other_i[o0 + k - n_left])
+                p = U(other_p[o0 + k - n_left])
+            j = U(pair_j[p])
             dx, dy, dvx = min_image_le(kin[i, KIN_X] - kin[j, KIN_X],
                                        kin[i, KIN_Y] - kin[j, KIN_Y], image)
             rvx = kin[i, KIN_VX_PRED] - kin[j, KIN_VX_PRED] + dvx
@@ -435,8 +445,8 @@ def gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j):
     sx = 0.0
     sy = 0.0
     st = 0.0
-    for a in range(t_ptr[i], t_ptr[i + 1]):
-        p = t_pair[a]
+    for a in range(U(t_ptr[i]), U(t_ptr[i + ONE])):
+        p = U(t_pair[a])
         sx -= pfx[p]
         sy -= pfy[p]
         st += ptq_j[p]
@@ -469,7 +479,7 @@ def gather_forces(discs, pairs):
     fy = discs.fy
     tq = discs.tq
     for i in prange(fx.size):
-        sx, sy, st = gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j)
+        sx, sy, st = gather_one(U(i), t_ptr, t_pair, pfx, pfy, ptq_j)
         fx[i] += sx
         fy[i] += sy
         tq[i] += st

@@ -76,16 +76,43 @@ def image_of(box):
     return Image(box[KIND] == LEES_EDWARDS, box[LX], box[LY], box[OFFSET], box[JUMP])
 
 
+#: below this share of a period a coordinate is certainly nearer than half a period to its
+#: nearest image and inside the period from 0: ``periods_to_nearest`` and ``periods_below``
+#: give 0 there without a division (the divisions' rounding cannot carry 0.49 or 0.99 to
+#: the next integer, so the result is the formula's, bit for bit)
+NEAR = 0.49
+INSIDE = 0.99
+
+
+@njit(inline="always", cache=True)
+def periods_to_nearest(a, length):
+    """``floor(a/length + 0.5)``: how many periods ``length`` [d] the separation ``a`` [d]
+    lies from its nearest image (0 for most pairs, which are closer than half a period:
+    then without the division)."""
+    if abs(a) < NEAR * length:
+        return 0.0
+    return np.floor(a / length + 0.5)
+
+
+@njit(inline="always", cache=True)
+def periods_below(a, length):
+    """``floor(a/length)``: the periods to take off coordinate ``a`` [d] to bring it into
+    [0, length) (0 for a coordinate already well inside: then without the division)."""
+    if 0.0 < a < INSIDE * length:
+        return 0.0
+    return np.floor(a / length)
+
+
 @njit(inline="always", cache=True)
 def min_image_le(dx, dy, image):
     """``min_image`` under an ``Image`` read once from the box, for hot loops where the
     compiler cannot prove that ``box`` is not written."""
     if not image.sheared:
         return dx, dy, 0.0
-    shift = np.floor(dy / image.ly + 0.5)
+    shift = periods_to_nearest(dy, image.ly)
     dx -= shift * image.offset
     dy -= shift * image.ly
-    dx -= np.floor(dx / image.lx + 0.5) * image.lx
+    dx -= periods_to_nearest(dx, image.lx) * image.lx
     return dx, dy, -shift * image.jump
 
 

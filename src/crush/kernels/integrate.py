@@ -22,8 +22,18 @@ import numpy as np
 from numba import njit, prange
 
 from . import prange_only
-from .forces import gather_one, wall_one
-from .geometry import CIRCULAR_WALL, JUMP, KIND, LEES_EDWARDS, LX, LY, OFFSET
+from .forces import ONE, U, gather_one, wall_one
+from .geometry import (
+    CIRCULAR_WALL,
+    JUMP,
+    KIND,
+    LEES_EDWARDS,
+    LX,
+    LY,
+    OFFSET,
+    periods_below,
+    periods_to_nearest,
+)
 from .state import KIN_RIM, KIN_VX, KIN_VX_PRED, KIN_VY, KIN_VY_PRED, KIN_W, KIN_X, KIN_Y
 
 
@@ -52,7 +62,7 @@ def _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, x_ref,
             yi += box[LY]
             xi += box[OFFSET]
             vxi += box[JUMP]
-        xi -= np.floor(xi / box[LX]) * box[LX]
+        xi -= periods_below(xi, box[LX]) * box[LX]
     kin[i, KIN_X] = xi
     kin[i, KIN_Y] = yi
     kin[i, KIN_VX_PRED] = vxi + hm * fxi
@@ -65,10 +75,10 @@ def _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, x_ref,
     ey = yi - y_ref[i]
     if le:
         # a wrapped disc has moved by about a box length: compare with its image
-        sy = np.floor(ey / box[LY] + 0.5)
+        sy = periods_to_nearest(ey, box[LY])
         ex -= sy * box[OFFSET]
         ey -= sy * box[LY]
-        ex -= np.floor(ex / box[LX] + 0.5) * box[LX]
+        ex -= periods_to_nearest(ex, box[LX]) * box[LX]
     moved = ex * ex + ey * ey > half_skin * half_skin
     sp2 = vxi * vxi + vyi * vyi
     bad = not (sp2 <= speed_limit * speed_limit and np.isfinite(xi + yi + wi))
@@ -99,7 +109,7 @@ def kick_drift(discs, pairs, box, dt, limits):
     n_moved = 0
     n_bad = 0
     for i in prange(fx.size):
-        moved, bad = _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
+        moved, bad = _kick_drift_one(U(i), kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
                                      x_ref, y_ref, half_skin, speed_limit)
         n_moved += moved
         n_bad += bad
@@ -132,21 +142,29 @@ def gather_kick_drift(discs, pairs, box, dt, drift, limits):
     y_ref = pairs.y_ref
     half_skin = limits.half_skin
     speed_limit = limits.speed_limit
+    n = fx.size
+    # the cross-block terms, on the discs that have any (a loop of its own: the pass
+    # below then has no inner loop and vectorises)
+    for i_s in prange(n):
+        i = U(i_s)
+        if t_ptr[i + ONE] > t_ptr[i]:
+            sx, sy, st = gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j)
+            fx[i] += sx
+            fy[i] += sy
+            tq[i] += st
+    if box[KIND] == CIRCULAR_WALL:
+        for i_s in prange(n):
+            i = U(i_s)
+            wx, wy = wall_one(kin[i, KIN_X], kin[i, KIN_Y], rad[i], box)
+            fx[i] += wx
+            fy[i] += wy
     n_moved = 0
     n_bad = 0
-    wall = box[KIND] == CIRCULAR_WALL
-    for i in prange(fx.size):
-        sx, sy, st = gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j)
-        fxi = fx[i] + sx
-        fyi = fy[i] + sy
-        if wall:
-            wx, wy = wall_one(kin[i, KIN_X], kin[i, KIN_Y], rad[i], box)
-            fxi += wx
-            fyi += wy
-        tqi = tq[i] + st
-        fx[i] = fxi
-        fy[i] = fyi
-        tq[i] = tqi
+    for i_s in prange(n):
+        i = U(i_s)
+        fxi = fx[i]
+        fyi = fy[i]
+        tqi = tq[i]
         hm = 0.5 * dt * inv_m[i]
         kin[i, KIN_VX] += hm * fxi
         kin[i, KIN_VY] += hm * fyi
