@@ -251,7 +251,8 @@ def _repeat_forces(k, t, engine, dt):
 def _repeat_integration(k, engine, dt):
     """``k`` integration passes (gather, kick, drift) of ``engine`` from compiled code."""
     for _ in range(k):
-        gather_kick_drift(engine.discs, engine.pairs, engine.box, dt, True, engine.limits)
+        gather_kick_drift(engine.discs, engine.pairs, engine.box, dt, drift=True,
+                          limits=engine.limits)
 
 
 def _seconds_per_call(call, seconds=KERNEL_SECONDS, batches=3):

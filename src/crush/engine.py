@@ -173,10 +173,11 @@ class PairList:
         row_ptr = np.zeros(n + 1, np.int64)
         np.cumsum(counts, out=row_ptr[1:])
         n_new = int(row_ptr[-1])
-        old = None
+        old = None  # the previous list's rows and per-pair state, by name
         if self.n_builds > 0:
-            old = (self.row_ptr, self.pair_j.copy(), self.xi.copy(), self.bond.copy(),
-                   self.L0.copy())
+            old = {"old_ptr": self.row_ptr, "old_j": self.pair_j.copy(),
+                   "old_xi": self.xi.copy(), "old_bond": self.bond.copy(),
+                   "old_L0": self.L0.copy()}
         if n_new > self.capacity:
             self._alloc(int(1.5 * n_new) + 64)
         self.n_pairs = n_new
@@ -188,9 +189,9 @@ class PairList:
             self.bond[:] = 0
             self.L0[:] = 0.0
         else:
-            n_old_bonds = int(np.count_nonzero(old[3] == INTACT))
-            kept = nb.carry_pair_state(*old, row_ptr, self.pair_j, self.xi, self.bond,
-                                       self.L0)
+            n_old_bonds = int(np.count_nonzero(old["old_bond"] == INTACT))
+            kept = nb.carry_pair_state(**old, new_ptr=row_ptr, new_j=self.pair_j,
+                                       new_xi=self.xi, new_bond=self.bond, new_L0=self.L0)
             if kept != n_old_bonds:
                 raise BlowUpError(
                     f"{n_old_bonds - kept} intact bond(s) stretched beyond the neighbour "
