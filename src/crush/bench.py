@@ -410,8 +410,8 @@ def print_breakdown(title, sim, parts, limits, whole_ns=None):
           f"({c['pairs']:.2f} listed pairs/disc: {c['graph']:.2f} of the bond graph, "
           f"{c['bonded']:.2f} bonded, "
           f"{c['touching']:.2f} touching, {c['near']:.2f} near, {c['far']:.2f} far; "
-          f"{c['cross']:.2f} cross-block; working set {working_set_bytes(sim) / 2**20:.2f} "
-          f"MiB, the memory bound is DRAM's)")
+          f"{c['cross']:.2f} cross-block, {c['receivers']:.2f} receiving; working set "
+          f"{working_set_bytes(sim) / 2**20:.2f} MiB, the memory bound is DRAM's)")
     bandwidth, peak = limits
     traffic = kernel_traffic(sim)
     for name, (ns, call_s, per_step) in parts.items():

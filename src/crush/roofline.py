@@ -35,7 +35,8 @@ pair loop writes and reads its index in ``deferred`` (16 B). Per other pair:
 ``L0`` 8 B (fetched with its cache line); a pair whose j lies in a later block also
 writes ``pfx, pfy, ptq_j`` (24 B).
 Integration (``gather_kick_drift`` with the next drift) per disc: ``t_ptr`` 8 B, ``fx, fy,
-tq`` read and written 48 B, ``inv_m, inv_inertia`` 16 B, the ``kin`` row (the state:
+tq`` read and written 48 B (and once more, 48 B, for a disc that receives cross-block
+terms: the gather is a pass of its own), ``inv_m, inv_inertia`` 16 B, the ``kin`` row (the state:
 positions, velocities, spin, and what the force kernel reads) read and written 128 B,
 ``x_ref, y_ref`` 16 B, ``rad`` 8 B; per cross-block pair gathered: ``t_pair`` 8 B and
 ``pfx, pfy, ptq_j`` 24 B.
@@ -58,8 +59,9 @@ BOND_FLOPS = 75
 #: separation, relative velocities, torques, virial and sums); far pairs stop at the
 #: distance test and the spring they release
 OTHER_PAIR_FLOPS = {"touching": 81, "near": 58, "far": 13}
-#: flops per pair of the Lees-Edwards minimum image (``geometry.min_image_le``)
-LE_IMAGE_FLOPS = 13
+#: flops per pair of the Lees-Edwards minimum image (``geometry.min_image_le``) for a pair
+#: nearer than 0.49 of a period, as nearly all are (no division: ``periods_to_nearest``)
+LE_IMAGE_FLOPS = 7
 PAIR_DISC_BYTES = 96  #: pair forces, per disc [B]
 BOND_BYTES = 37  #: pair forces, per listed pair of the bond graph (bond loop) [B]
 DEFERRED_BYTES = 16  #: pair forces, per graph pair deferred to the pair loop [B]
@@ -68,11 +70,13 @@ CROSS_PAIR_BYTES = 24  #: pair forces, per pair whose j is in a later block [B]
 
 #: flops per disc of the gather, closing half kick and next drift
 INTEGRATION_FLOPS = 38
-#: flops per disc of the Lees-Edwards wrap and image of the displacement check
-LE_INTEGRATION_FLOPS = 16
+#: flops per disc of the Lees-Edwards wrap and image of the displacement check, for a disc
+#: well inside the cell (no division: ``periods_below``, ``periods_to_nearest``)
+LE_INTEGRATION_FLOPS = 8
 GATHER_FLOPS = 3  #: per cross-block pair gathered onto its disc j
 INTEGRATION_DISC_BYTES = 224  #: integration, per disc [B]
 GATHER_BYTES = 32  #: integration, per cross-block pair gathered [B]
+RECEIVER_BYTES = 48  #: integration, per disc that receives cross-block terms [B]
 
 FMA_CHAIN_FLOPS = 2 * 8 * 16 + 14  #: flops per element of ``_fma_chains``
 
@@ -81,7 +85,8 @@ def pair_census(sim):
     """Listed pairs of ``sim`` per disc, by the path they take in ``pair_forces`` now:
     dict of ``pairs``, ``graph`` (pairs of the bond graph: the bond loop), ``bonded``
     (intact bonds), ``touching``, ``near`` and ``far`` (the other pairs by the branch of
-    ``pair_force``; broken bonds among them) and ``cross`` (j in a later block).
+    ``pair_force``; broken bonds among them), ``cross`` (j in a later block) and
+    ``receivers`` (discs with cross-block terms to gather).
     Touching is judged by the overlap at the current positions (``pair_force`` looks at
     both ends of the step)."""
     from .engine import pair_indices
@@ -98,7 +103,8 @@ def pair_census(sim):
     block_end = p.blocks[np.searchsorted(p.blocks, i, side="right")]
     counts = {"pairs": i.size, "graph": p.bond_index.bond_i.size, "bonded": bonded.sum(),
               "touching": touching.sum(), "near": (~bonded & ~far & ~touching).sum(),
-              "far": far.sum(), "cross": np.count_nonzero(j >= block_end)}
+              "far": far.sum(), "cross": np.count_nonzero(j >= block_end),
+              "receivers": np.count_nonzero(np.diff(p.t_ptr))}
     return {k: float(v) / n for k, v in counts.items()}
 
 
@@ -116,7 +122,8 @@ def kernel_traffic(sim):
                   + CROSS_PAIR_BYTES * c["cross"])
     integ_flops = (INTEGRATION_FLOPS + sheared * LE_INTEGRATION_FLOPS
                    + GATHER_FLOPS * c["cross"])
-    integ_bytes = INTEGRATION_DISC_BYTES + GATHER_BYTES * c["cross"]
+    integ_bytes = (INTEGRATION_DISC_BYTES + GATHER_BYTES * c["cross"]
+                   + RECEIVER_BYTES * c["receivers"])
     return {"pair forces": (pair_bytes, pair_flops), "integration": (integ_bytes, integ_flops)}
 
 
