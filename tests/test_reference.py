@@ -142,6 +142,36 @@ def test_series_end_where_the_runs_ended():
     assert "9 separated (all at V <= 0.008), 28\nsettled and 11 reached t_max" in page
 
 
+def test_grid_series_end_where_the_runs_ended():
+    """Every N = 10^4 run of the grid has its reduced series, which ends at the run's end
+    and says how (the table's ``end_reason``); a run that ended before t_max gives the
+    table's e~ from its last relative normal velocity; no head-on run that separated has
+    e < 0; and the page's count of the grid's ends is the series'."""
+    import xarray as xr
+
+    grid = table("collisions")
+    paths = sorted((REF / "series").glob("V*_b*_s*.nc"))
+    assert len(paths) == len(grid)
+    assert sum(p.stat().st_size for p in paths) < 4e6
+    ends = {"separated": 0, "settled": 0, "t_max": 0}
+    for path in paths:
+        with xr.open_dataset(path) as ds:
+            row = grid[(grid["V"] == float(ds.V)) & (grid["b"] == float(ds.b))
+                       & (grid["sample"] == int(ds.attrs["sample"]))].iloc[0]
+            reason = ds.end_reason.item()
+            assert reason == row["end_reason"]
+            ends[reason] += 1
+            if reason != "t_max":
+                assert float(ds.t[-1]) == row["t_contact_end"]
+                assert float(ds.v_n_largest[-1]) / float(ds.V_n) == pytest.approx(
+                    row["e_tilde"], rel=1e-9)
+            if reason == "separated" and row["b"] == 0.0:
+                assert row["e"] >= 0
+    page = " ".join((REF / "README.md").read_text().split())
+    assert (f"Of the {len(grid)} runs at N = 10^4, {ends['separated']} separated, "
+            f"{ends['settled']} settled and {ends['t_max']} reached t_max") in page
+
+
 def sensitivity_rows(t):
     """The page's rows for the sensitivity table ``t``: the threshold's (variants with
     collisions) and the shear's (variants with shear runs), to the digits printed."""

@@ -449,7 +449,9 @@ def fig_fragments(table, thresholds, exponents):
         ax.set_xlabel(SYM["V"])
         ax.set_title(name, fontsize=9)
         ax.legend()
-    ax_b.legend(loc="upper left")
+    lo, hi = ax_b.get_ylim()
+    ax_b.set_ylim(lo, hi + 0.4 * (hi - lo))  # room for the legend above the curves
+    ax_b.legend(loc="upper left", fontsize=7)
     ax_a.set_ylabel("m / M")
     ax_b.set_ylabel(SYM["M2"])
     ax_c.set_ylabel("mass fraction")
