@@ -144,13 +144,34 @@ def test_v_f_is_a_bound_where_m2_still_grows():
 
 
 def test_one_sample_crack_is_not_a_fragmentation_peak():
-    """An M2 spike in one sample at one speed (one crack), nothing in the others: the mean
-    peaks inside the grid, but not beyond its own error, so V_f is not resolved."""
+    """An M2 spike in one sample at one speed (one crack), a little M2 growing with V in the
+    others: the mean peaks inside the grid, but the samples do not agree on it (the mean of
+    a one-sample spike is its standard error), so it is passed over and the highest mean
+    left, at the top speed, makes V_f a bound."""
     spike = _table(_broken, samples=2,
                    m2=lambda v, s: 0.1 if (s == 0 and v == 0.012) else 1e-4 * v / 0.032)
     row = A.threshold(spike, u=5e-3, n_boot=20).iloc[0]
-    assert row["V_f_kind"] == "unresolved" and np.isnan(row["V_f"])
-    assert row["V_f_text"] == "not resolved"
+    assert row["V_f_kind"] == "above" and np.isnan(row["V_f"])
+    assert row["V_f_text"] == "> 0.032"
+
+
+def test_one_sample_crack_is_not_a_peak_whatever_the_other_sample_holds():
+    """The N = 10^4 case: one sample cracks at V = 0.010 (M2 = 0.085), the other holds a
+    little more there (4e-5) than at the neighbouring speeds (1e-5, 3e-5), and both
+    samples fragment at 0.024 (0.035 and 0.029, less at 0.032). The mean at 0.010 then
+    stands above its neighbours by a hair more than its standard error (the mean of a
+    one-sample spike is its standard error), which one standard error took for the peak;
+    V_f is the peak both samples show, near 0.024."""
+    background = {0.004: 6e-6, 0.006: 6e-6, 0.008: 1.1e-5, 0.010: 4e-5, 0.012: 3.1e-5,
+                  0.016: 4e-5, 0.024: 0.032, 0.032: 0.018}
+
+    def crack(v, s):
+        if v == 0.010 and s == 0:
+            return 0.085
+        return background[v] * (1.1 if (v == 0.024 and s == 0) else 1.0)
+
+    row = A.threshold(_table(_broken, samples=2, m2=crack), u=5e-3, n_boot=20).iloc[0]
+    assert row["V_f_kind"] == "value" and GRID[5] < row["V_f"] < GRID[7]
 
 
 def test_largest_local_slope_tells_a_step_from_a_power_law():

@@ -284,25 +284,41 @@ def max_local_slope(v, f, f_se):
     return float(slopes[k]), float(errs[k]), float(np.exp(0.5 * (lnv[k] + lnv[k + 1])))
 
 
+#: standard errors of its mean that the mean of M2 at a speed must exceed for the samples
+#: to agree on it (``fragment_peak``): the mean of a spike in one sample (a value there,
+#: nothing in the others) is exactly its own standard error, whatever the number of
+#: samples, so one sample's crack never passes, while with two samples a value that both
+#: show passes when the smaller is at least a third of the larger
+PEAK_STANDARD_ERRORS = 2.0
+
+
 def fragment_peak(v, m2):
     """The fragmentation speed V_f: where the sample mean of ``M2`` (the second moment of
     the fragment masses without the largest) peaks against ``v``; refined by the parabola
-    in ln V through the highest mean and its two neighbours. Returns ``(V_f, kind)``:
-    kind ``"value"`` for a peak inside the grid that stands above both neighbours by more
-    than the standard error of its mean (one sample's crack is not a transition);
-    ``"above"`` (V_f > the grid's top speed, returned) where the mean still grows at the
-    top; ``"below"`` (V_f < the lowest speed) where it peaks there; ``"unresolved"`` (NaN)
-    for an interior maximum within its error, or M2 zero everywhere."""
+    in ln V through the peak's mean and its two neighbours. Speeds where the samples do
+    not agree on M2 (its mean at most ``PEAK_STANDARD_ERRORS`` standard errors, as for one
+    sample's crack) are left out, as candidates and as neighbours. Returns ``(V_f,
+    kind)``: kind ``"value"`` for a peak inside the grid that stands above both
+    neighbours by more than the standard error of its mean; ``"above"`` (V_f > the grid's
+    top speed, returned) where the mean is highest at the top speed left (no speed above
+    it shows the fall); ``"below"`` (V_f < the lowest speed) likewise at the bottom;
+    ``"unresolved"`` (NaN) for an interior maximum within its error, no speed left, or
+    M2 zero everywhere."""
     grp = pd.Series(np.asarray(m2, float)).groupby(np.asarray(v, float))
     means, se = grp.mean(), grp.sem().fillna(np.inf)
     if not (means > 0).any():
         return float("nan"), "unresolved"
+    agreed = (means > PEAK_STANDARD_ERRORS * se).values
+    top, bottom = means.index.values[-1], means.index.values[0]
+    means, se = means[agreed], se[agreed]
+    if means.empty:
+        return float("nan"), "unresolved"
     lnv, y = np.log(means.index.values), means.values
     k = int(np.argmax(y))
-    if k == y.size - 1:
-        return float(np.exp(lnv[k])), "above"
+    if k == y.size - 1:  # nothing the samples agree on above it: still growing
+        return float(top), "above"
     if k == 0:
-        return float(np.exp(lnv[k])), "below"
+        return float(bottom), "below"
     if y[k] - max(y[k - 1], y[k + 1]) <= se.values[k]:
         return float("nan"), "unresolved"
     a, b, _ = np.polyfit(lnv[k - 1:k + 2], y[k - 1:k + 2], 2)
