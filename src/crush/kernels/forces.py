@@ -43,7 +43,7 @@ from .state import KIN_RIM, KIN_VX, KIN_VX_PRED, KIN_VY, KIN_VY_PRED, KIN_W, KIN
 #: Array indices in the hot loops are unsigned (``U``): numba wraps a negative signed index
 #: round the array's length, an extra shift, mask and add (and a register spilled) on
 #: every access by an index it cannot prove non-negative, one loaded from memory or a
-#: ``prange`` variable; in the bond loop those cost a third of its time. Unsigned
+#: ``prange`` variable; in the plainest bond loop they took 40 % of its time. Unsigned
 #: arithmetic keeps to unsigned operands (``ONE``): numba types uint64 with int64 as
 #: float64.
 U = np.uint64
@@ -440,8 +440,9 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
 
 @njit(inline="always", cache=True)
 def gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j):
-    """Cross-block force and torque on disc i: the sum over the pairs (k, i) with k in an
-    earlier block, in a fixed order (so the result does not depend on the thread count)."""
+    """Cross-block force and torque on disc ``i`` (unsigned, ``U``): the sum over the pairs
+    (k, i) with k in an earlier block, in a fixed order (so the result does not depend on
+    the thread count)."""
     sx = 0.0
     sy = 0.0
     st = 0.0
