@@ -470,7 +470,8 @@ def wall_one(xi, yi, radius, box):
 @njit(parallel=prange_only(), cache=True)
 def gather_forces(discs, pairs):
     """Add the cross-block pair terms of ``pairs`` (``state.Pairs``) to the forces
-    ``discs.fx, fy`` [k_n d] and torques ``discs.tq`` [k_n d^2] (``state.Discs``)."""
+    ``discs.fx, fy`` [k_n d] and torques ``discs.tq`` [k_n d^2] (``state.Discs``) of the
+    discs that have any."""
     t_ptr = pairs.t_ptr
     t_pair = pairs.t_pair
     pfx = pairs.pfx
@@ -479,11 +480,13 @@ def gather_forces(discs, pairs):
     fx = discs.fx
     fy = discs.fy
     tq = discs.tq
-    for i in prange(fx.size):
-        sx, sy, st = gather_one(U(i), t_ptr, t_pair, pfx, pfy, ptq_j)
-        fx[i] += sx
-        fy[i] += sy
-        tq[i] += st
+    for i_s in prange(fx.size):
+        i = U(i_s)
+        if t_ptr[i + ONE] > t_ptr[i]:
+            sx, sy, st = gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j)
+            fx[i] += sx
+            fy[i] += sy
+            tq[i] += st
 
 
 @njit(parallel=prange_only(), cache=True)

@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import prange_only
-from .forces import ONE, U, gather_one, wall_one
+from .forces import U, gather_forces, wall_forces
 from .geometry import (
     CIRCULAR_WALL,
     JUMP,
@@ -133,31 +133,16 @@ def gather_kick_drift(discs, pairs, box, dt, drift, limits):
     rad = discs.rad
     inv_m = discs.inv_m
     inv_inertia = discs.inv_inertia
-    t_ptr = pairs.t_ptr
-    t_pair = pairs.t_pair
-    pfx = pairs.pfx
-    pfy = pairs.pfy
-    ptq_j = pairs.ptq_j
     x_ref = pairs.x_ref
     y_ref = pairs.y_ref
     half_skin = limits.half_skin
     speed_limit = limits.speed_limit
     n = fx.size
-    # the cross-block terms, on the discs that have any (a loop of its own: the pass
-    # below then has no inner loop and vectorises)
-    for i_s in prange(n):
-        i = U(i_s)
-        if t_ptr[i + ONE] > t_ptr[i]:
-            sx, sy, st = gather_one(i, t_ptr, t_pair, pfx, pfy, ptq_j)
-            fx[i] += sx
-            fy[i] += sy
-            tq[i] += st
+    # the cross-block terms and the wall first, each in a pass of its own, so that the
+    # kick and drift below have no inner loop
+    gather_forces(discs, pairs)
     if box[KIND] == CIRCULAR_WALL:
-        for i_s in prange(n):
-            i = U(i_s)
-            wx, wy = wall_one(kin[i, KIN_X], kin[i, KIN_Y], rad[i], box)
-            fx[i] += wx
-            fy[i] += wy
+        wall_forces(discs, box)
     n_moved = 0
     n_bad = 0
     for i_s in prange(n):
