@@ -3,6 +3,7 @@ circular wall (kind 1)."""
 
 import numpy as np
 import pytest
+from numba import njit
 
 from crush.engine import Discs, Simulation
 from crush.kernels.forces import wall_forces
@@ -10,11 +11,14 @@ from crush.kernels.geometry import (
     CIRCULAR_WALL,
     K_WALL,
     KIND,
+    NEAR,
     OFFSET,
     RADIUS,
     circular_wall,
+    image_of,
     lees_edwards,
     min_image,
+    min_image_le,
     periods_below,
     periods_to_nearest,
 )
@@ -126,3 +130,45 @@ def test_period_counts_skip_the_division_only_where_the_formula_gives_zero():
                                   (periods_below(a, length), np.floor(a / length))):
                 assert np.array_equal(np.array(fast), np.array(formula), equal_nan=True), a
                 assert np.signbit(fast) == np.signbit(formula) or np.isnan(formula), a
+
+
+def _formula_image(dx, dy, image):
+    """The minimum image by its formula, every term computed (no shortcut)."""
+    shift = np.floor(dy / image.ly + 0.5)
+    dx -= shift * image.offset
+    dy -= shift * image.ly
+    dx -= np.floor(dx / image.lx + 0.5) * image.lx
+    return dx, dy, -shift * image.jump
+
+
+_FLAGS = {"plain": {}, "contracted": {"fastmath": {"contract"}}}  # as in the force kernel
+_FAST_IMAGE = {k: njit(**f)(lambda dx, dy, image: min_image_le(dx, dy, image))
+               for k, f in _FLAGS.items()}
+_FORMULA_IMAGE = {k: njit(**f)(_formula_image) for k, f in _FLAGS.items()}
+
+
+def test_minimum_image_of_near_pairs_is_the_formula_bit_for_bit():
+    """``min_image_le`` returns a pair nearer than ``NEAR`` of a period both ways without
+    the shift arithmetic; separation and velocity term must be the formula's bit for bit,
+    signs of zeros included, at the edges of that test (one ulp either side of 0.49 L in
+    x and in y), across it (0.5 L, 1.2 L) and with zero, positive and negative offsets and
+    jumps, compiled as in the force kernel (multiply-adds contracted) and plainly."""
+    rng = np.random.default_rng(11)
+    for lx, ly in ((20.0, 20.0), (7.3, 131.45)):
+        def coords(length):
+            edges = np.array([0.0, 0.25, NEAR, 0.5, 1.2]) * length
+            near = np.concatenate([edges, np.nextafter(edges, np.inf),
+                                   np.nextafter(edges, -np.inf)])
+            return np.concatenate([near, -near, [-0.0], rng.uniform(-1.5, 1.5, 12) * length])
+        xs, ys = coords(lx), coords(ly)
+        for offset in (0.0, 0.3 * lx, np.nextafter(lx, 0.0), -0.2 * lx):
+            for jump in (0.0, 0.05, -0.05):
+                image = image_of(lees_edwards(lx, ly, offset, jump))
+                for dx in xs:
+                    for dy in ys:
+                        for flags in _FLAGS:
+                            fast = _FAST_IMAGE[flags](dx, dy, image)
+                            formula = _FORMULA_IMAGE[flags](dx, dy, image)
+                            for a, b in zip(fast, formula):
+                                assert a == b and np.signbit(a) == np.signbit(b), (
+                                    flags, lx, ly, offset, jump, dx, dy, fast, formula)

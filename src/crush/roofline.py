@@ -60,8 +60,9 @@ BOND_FLOPS = 75
 #: distance test and the spring they release
 OTHER_PAIR_FLOPS = {"touching": 81, "near": 58, "far": 13}
 #: flops per pair of the Lees-Edwards minimum image (``geometry.min_image_le``) for a pair
-#: nearer than 0.49 of a period, as nearly all are (no division: ``periods_to_nearest``)
-LE_IMAGE_FLOPS = 7
+#: nearer than 0.49 of a period both ways, as nearly all are: the two bounds of the test and
+#: the zero shift of x and of the velocity (no division, no shift arithmetic)
+LE_IMAGE_FLOPS = 5
 PAIR_DISC_BYTES = 96  #: pair forces, per disc [B]
 BOND_BYTES = 37  #: pair forces, per listed pair of the bond graph (bond loop) [B]
 DEFERRED_BYTES = 16  #: pair forces, per graph pair deferred to the pair loop [B]
@@ -71,8 +72,9 @@ CROSS_PAIR_BYTES = 24  #: pair forces, per pair whose j is in a later block [B]
 #: flops per disc of the gather, closing half kick and next drift
 INTEGRATION_FLOPS = 38
 #: flops per disc of the Lees-Edwards wrap and image of the displacement check, for a disc
-#: well inside the cell (no division: ``periods_below``, ``periods_to_nearest``)
-LE_INTEGRATION_FLOPS = 8
+#: well inside the cell that moved less than half a period since the list was built: the
+#: wrap's bound and zero shift (``periods_below``), the two bounds of the image test
+LE_INTEGRATION_FLOPS = 5
 GATHER_FLOPS = 3  #: per cross-block pair gathered onto its disc j
 INTEGRATION_DISC_BYTES = 224  #: integration, per disc [B]
 GATHER_BYTES = 32  #: integration, per cross-block pair gathered [B]

@@ -242,16 +242,16 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
     step, 0 for a force evaluation only); ``overlap_limit`` [d].
 
     Discs are processed in the fixed blocks ``blocks[b]:blocks[b+1]``, one thread each.
-    A block first runs over its pairs of the bond graph, row by row: an intact bond that
-    holds (``bond_law``) deposits its force at once, summed for disc i in registers along
-    the row; the others (a bond that breaks now, or broke) are left to a second loop with
-    the block's other pairs, which goes through ``pair_force``; a pair out of reach of the
-    step window leaves that loop after the distance test (``out_of_reach``). A pair
-    inside a block adds its force to both discs at once; a pair that crosses into a later
-    block stores the force on i ``pfx, pfy`` [k_n d] (j gets the opposite) and the torque
-    on j ``ptq_j`` [k_n d^2] for ``gather_forces``. Every disc thus sums its terms in an
-    order fixed by the bond graph and the block layout, whatever the number of threads or
-    the time of the last list build.
+    A block first runs over its pairs of the bond graph in their order: an intact bond
+    that holds (``bond_law``) deposits its force at once; the others (a bond that breaks
+    now, or broke) are left to a second loop with the block's other pairs, which goes
+    through ``pair_force``; a pair out of reach of the step window leaves that loop after
+    the distance test (``out_of_reach``). A pair inside a block adds its force to both
+    discs at once; a pair that crosses into a later block stores the force on i ``pfx,
+    pfy`` [k_n d] (j gets the opposite) and the torque on j ``ptq_j`` [k_n d^2] for
+    ``gather_forces``. Every disc thus sums its terms in an order fixed by the bond graph
+    and the block layout, whatever the number of threads or the time of the last list
+    build.
 
     Outputs: ``discs.fx, fy`` [k_n d], ``tq`` [k_n d^2] (all but the cross-block terms);
     for a bond broken here ``bond`` -1 (``BROKEN_NOW``) and the two terms of eq. 1 in
@@ -311,59 +311,49 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
         e_t = 0.0
         e_slide = 0.0
         e_break = 0.0
-        # the block's pairs of the bond graph, row by row: the intact bonds that hold
+        # the block's pairs of the bond graph, in order: the intact bonds that hold. Each
+        # adds its force to both discs at once; summing disc i's row in registers instead
+        # gives the same bits but costs a mispredicted branch at the end of every row
+        # (rows hold 1.7 bonds on average), more than the memory round trip it saves
         k = U(bond_blk[blk])
         k1 = U(bond_blk[blk + 1])
         n_left = k  # the pairs left to pair_force go to deferred[bond_blk[blk]:n_left]
         while k < k1:
-            i = U(bond_i[k])
-            x_i = kin[i, KIN_X]
-            y_i = kin[i, KIN_Y]
-            vpx_i = kin[i, KIN_VX_PRED]
-            vpy_i = kin[i, KIN_VY_PRED]
-            vx_i = kin[i, KIN_VX]
-            vy_i = kin[i, KIN_VY]
-            rim_i = kin[i, KIN_RIM]
-            w_i = kin[i, KIN_W]
-            rad_i = rad[i]
-            sum_fx = fx[i]  # j-side terms of earlier rows already in; none come later
-            sum_fy = fy[i]
-            sum_tq = tq[i]
-            while k < k1 and bond_i[k] == i:
-                p = U(bond_p[k])
-                if bond[p] == INTACT:
-                    j = U(bond_j[k])
-                    dx, dy, dvx = min_image_le(x_i - kin[j, KIN_X], y_i - kin[j, KIN_Y], image)
-                    r = np.sqrt(dx * dx + dy * dy)
-                    nx, ny, delta, v_n, v_t, v_th = pair_frame(
-                        dx, dy, vpx_i - kin[j, KIN_VX_PRED] + dvx, vpy_i - kin[j, KIN_VY_PRED],
-                        vx_i - kin[j, KIN_VX] + dvx, vy_i - kin[j, KIN_VY],
-                        rim_i + kin[j, KIN_RIM], w_i + kin[j, KIN_W], rad_i + rad[j], r)
-                    fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi[p], L0[p], law, hist_dt)
-                    if cn + ct < 1.0:
-                        f_x = fn * nx - ft * ny
-                        f_y = fn * ny + ft * nx
-                        xi[p] = s
-                        e_n += law.eta_n_bond * v_n * v_n
-                        e_t += law.eta_t_bond * v_t * v_t
-                        n_deep += delta > overlap_limit
-                        _deposit_j(j, end, p, f_x, f_y, -(rad[j] - 0.5 * delta) * ft, fx, fy,
-                                   tq, pfx, pfy, ptq_j)
-                        wxx += dx * f_x
-                        wxy += dx * f_y
-                        wyx += dy * f_x
-                        wyy += dy * f_y
-                        sum_fx += f_x
-                        sum_fy += f_y
-                        sum_tq -= (rad_i - 0.5 * delta) * ft
-                        k += ONE
-                        continue
-                deferred[n_left] = k
-                n_left += ONE
-                k += ONE
-            fx[i] = sum_fx
-            fy[i] = sum_fy
-            tq[i] = sum_tq
+            p = U(bond_p[k])
+            if bond[p] == INTACT:
+                i = U(bond_i[k])
+                j = U(bond_j[k])
+                dx, dy, dvx = min_image_le(kin[i, KIN_X] - kin[j, KIN_X],
+                                           kin[i, KIN_Y] - kin[j, KIN_Y], image)
+                r = np.sqrt(dx * dx + dy * dy)
+                nx, ny, delta, v_n, v_t, v_th = pair_frame(
+                    dx, dy, kin[i, KIN_VX_PRED] - kin[j, KIN_VX_PRED] + dvx,
+                    kin[i, KIN_VY_PRED] - kin[j, KIN_VY_PRED],
+                    kin[i, KIN_VX] - kin[j, KIN_VX] + dvx, kin[i, KIN_VY] - kin[j, KIN_VY],
+                    kin[i, KIN_RIM] + kin[j, KIN_RIM], kin[i, KIN_W] + kin[j, KIN_W],
+                    rad[i] + rad[j], r)
+                fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi[p], L0[p], law, hist_dt)
+                if cn + ct < 1.0:
+                    f_x = fn * nx - ft * ny
+                    f_y = fn * ny + ft * nx
+                    xi[p] = s
+                    e_n += law.eta_n_bond * v_n * v_n
+                    e_t += law.eta_t_bond * v_t * v_t
+                    n_deep += delta > overlap_limit
+                    _deposit_j(j, end, p, f_x, f_y, -(rad[j] - 0.5 * delta) * ft, fx, fy, tq,
+                               pfx, pfy, ptq_j)
+                    wxx += dx * f_x
+                    wxy += dx * f_y
+                    wyx += dy * f_x
+                    wyy += dy * f_y
+                    fx[i] += f_x
+                    fy[i] += f_y
+                    tq[i] -= (rad[i] - 0.5 * delta) * ft
+                    k += ONE
+                    continue
+            deferred[n_left] = k
+            n_left += ONE
+            k += ONE
         # then the bonds that break now or broke, and the other pairs
         k0 = U(bond_blk[blk])
         o0 = U(other_blk[blk])

@@ -109,6 +109,12 @@ def min_image_le(dx, dy, image):
     compiler cannot prove that ``box`` is not written."""
     if not image.sheared:
         return dx, dy, 0.0
+    if abs(dy) < NEAR * image.ly and abs(dx) < NEAR * image.lx:
+        # nearer than half a period both ways, as nearly all pairs are: what the lines
+        # below give then (no shift; the zero products kept for the signs of zeros), in
+        # one branch where they take two and a chain of multiply-adds (a third of the
+        # shear workload's pair forces)
+        return dx - 0.0 * image.offset, dy, -0.0 * image.jump
     shift = periods_to_nearest(dy, image.ly)
     dx -= shift * image.offset
     dy -= shift * image.ly

@@ -30,6 +30,7 @@ from .geometry import (
     LEES_EDWARDS,
     LX,
     LY,
+    NEAR,
     OFFSET,
     periods_below,
     periods_to_nearest,
@@ -73,8 +74,9 @@ def _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, x_ref,
     kin[i, KIN_W] = wi
     ex = xi - x_ref[i]
     ey = yi - y_ref[i]
-    if le:
-        # a wrapped disc has moved by about a box length: compare with its image
+    if le and not (abs(ey) < NEAR * box[LY] and abs(ex) < NEAR * box[LX]):
+        # a wrapped disc has moved by about a box length: compare with its image (a disc
+        # nearer than half a period both ways is its own nearest image)
         sy = periods_to_nearest(ey, box[LY])
         ex -= sy * box[OFFSET]
         ey -= sy * box[LY]
