@@ -52,7 +52,7 @@ def test_fire_step_grows_to_dt_max_and_a_restart_cuts_it():
     positive power the step grows by f_inc per step, up to dt_max."""
     params = FireParams(dt_start=0.1, dt_max=0.15, n_min=2, f_inc=1.2, f_dec=0.4)
     kin = np.zeros((1, KIN_COLUMNS))
-    state = fire_init(1, params)
+    state = fire_init(n=1, params=params)
     m = np.ones(1)
     push = np.array([1.0])
     zero = np.zeros(1)

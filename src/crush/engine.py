@@ -451,7 +451,8 @@ class Simulation:
         self.kick_dt = kick_dt
         engine = self.kernel_state()
         n_deep = st.evaluate_forces(self.t, engine, self.dt, kick_dt)
-        gather_kick_drift(engine.discs, engine.pairs, engine.box, kick_dt, False, engine.limits)
+        gather_kick_drift(engine.discs, engine.pairs, engine.box, kick_dt, drift=False,
+                          limits=engine.limits)
         self._check(st.DEEP_OVERLAP if n_deep > 0 else st.OK)
 
     def _check(self, status):
@@ -485,6 +486,7 @@ class Simulation:
         """Everything beyond the discs and bonds that a restart needs, as plain arrays:
         forces, the tangential springs of the listed pairs, time, steps, box, break log."""
         t, ij, crit = self.breaks.records()
+        pos, stretch = self.breaks.sites()
         pair_i, pair_j, pair_xi = self.pairs.springs()
         graph_i, graph_j = self.pairs.graph()
         return {"fx": self.fx.copy(), "fy": self.fy.copy(), "tq": self.tq.copy(),
@@ -495,8 +497,7 @@ class Simulation:
                 "ledger": self.ledger.copy(),
                 "n_bonds_initial": self.n_bonds_initial,
                 "break_t": t.copy(), "break_ij": ij.copy(), "break_crit": crit.copy(),
-                "break_pos": self.breaks.sites()[0].copy(),
-                "break_stretch": self.breaks.sites()[1].copy()}
+                "break_pos": pos.copy(), "break_stretch": stretch.copy()}
 
     def _restore(self, c):
         self.fx[:], self.fy[:], self.tq[:] = c["fx"], c["fy"], c["tq"]
