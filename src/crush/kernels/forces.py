@@ -213,6 +213,13 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
             eta_n * v_n * v_n * frac, dash_t, slide, released)
 
 
+@njit(inline="always", cache=True, fastmath=_FAST)
+def virial_sums(wxx, wxy, wyx, wyy, dx, dy, f_x, f_y):
+    """The pair virial's sums ``w_ab`` [k_n d^2] with the term ``r_a f_b`` of one more
+    pair added: its separation ``dx, dy`` [d] and the force on i ``f_x, f_y`` [k_n d]."""
+    return wxx + dx * f_x, wxy + dx * f_y, wyx + dy * f_x, wyy + dy * f_y
+
+
 @njit(inline="always", cache=True)
 def _deposit_j(j, end, p, f_x, f_y, torque_j, fx, fy, tq, pfx, pfy, ptq_j):
     """The force ``-f`` [k_n d] and torque ``torque_j`` [k_n d^2] of a pair on its disc j:
@@ -342,10 +349,7 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
                     n_deep += delta > overlap_limit
                     _deposit_j(j, end, p, f_x, f_y, -(rad[j] - 0.5 * delta) * ft, fx, fy, tq,
                                pfx, pfy, ptq_j)
-                    wxx += dx * f_x
-                    wxy += dx * f_y
-                    wyx += dy * f_x
-                    wyy += dy * f_y
+                    wxx, wxy, wyx, wyy = virial_sums(wxx, wxy, wyx, wyy, dx, dy, f_x, f_y)
                     fx[i] += f_x
                     fy[i] += f_y
                     tq[i] -= (rad[i] - 0.5 * delta) * ft
@@ -398,10 +402,7 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
             n_deep += delta > overlap_limit
             _deposit_j(j, end, p, f_x, f_y, -(rad[j] - 0.5 * delta) * f_t, fx, fy, tq, pfx,
                        pfy, ptq_j)
-            wxx += dx * f_x
-            wxy += dx * f_y
-            wyx += dy * f_x
-            wyy += dy * f_y
+            wxx, wxy, wyx, wyy = virial_sums(wxx, wxy, wyx, wyy, dx, dy, f_x, f_y)
             fx[i] += f_x
             fy[i] += f_y
             tq[i] -= (rad[i] - 0.5 * delta) * f_t
