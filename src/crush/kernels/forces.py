@@ -320,8 +320,8 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
         e_break = 0.0
         # the block's pairs of the bond graph, in order: the intact bonds that hold. Each
         # adds its force to both discs at once; summing disc i's row in registers instead
-        # gives the same bits but costs a mispredicted branch at the end of every row
-        # (rows hold 1.7 bonds on average), more than the memory round trip it saves
+        # gives the same bits but ran slower (docs/performance.md): a branch on the data
+        # ends every row, and rows hold 1.7 bonds on average
         k = U(bond_blk[blk])
         k1 = U(bond_blk[blk + 1])
         n_left = k  # the pairs left to pair_force go to deferred[bond_blk[blk]:n_left]
