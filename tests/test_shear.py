@@ -163,6 +163,47 @@ def test_fragment_stats_by_hand():
     assert k_mass == pytest.approx((3.96 * 3 + 1.96) / 5.92, rel=1e-14)
 
 
+def test_samples_with_and_without_load_are_one_table_in_the_state_file(system, tmp_path):
+    """A sample at P <= 0 (no contact: mu and the inertial number undefined, NaN) has the
+    value types of a sample under load, so a run's series is kept in its state file as one
+    table of records and read back as it was. (A fixed box unloads to P ~ 0 late in a slow
+    run; with a NaN of another type the series became a group per sample, and the state of
+    a run at 10^-4.5 took minutes to write.)"""
+    import netCDF4
+
+    from crush.engine import Simulation
+    from crush.statefile import read_state, write_state
+
+    discs, bonds, springs, side, _ = system
+
+    def scaled(factor):  # the system's discs at rest, positions and box times ``factor``
+        out = discs.copy()
+        for field in (out.x, out.y):
+            field *= factor
+        for field in (out.vx, out.vy, out.w):
+            field[:] = 0.0
+        return out, lees_edwards(factor * side, factor * side, 0.0, 0.0)
+
+    pressed, box = scaled(0.97)  # every contact and bond pressed by 3 %
+    loaded = Simulation(pressed, bonds=bonds, box=box, dt=0.04)
+    apart, box = scaled(3.0)  # three diameters apart or more: no contact
+    unloaded = Simulation(apart, box=box, dt=0.04)
+    samples = [shear.observe(sim, 0.0, particle=(12.0, 0.9)) for sim in (loaded, unloaded)]
+    assert samples[0]["P"] > 0 and np.isfinite(samples[0]["mu"])
+    assert samples[1]["P"] <= 0 and np.isnan(samples[1]["mu"]) and np.isnan(samples[1]["inertial"])
+    assert [type(v) for v in samples[0].values()] == [type(v) for v in samples[1].values()]
+    path = tmp_path / "state.ckpt"
+    write_state(path, {"series": samples}, {"run": "test"})
+    with netCDF4.Dataset(path) as ds:
+        assert ds["series"].getncattr("crush_kind") == "list:records"
+    state, _ = read_state(path)
+    for back, sample in zip(state["series"], samples):
+        assert list(back) == list(sample)
+        for name, value in sample.items():
+            np.testing.assert_array_equal(back[name], value)
+            assert type(back[name]) is type(value), name
+
+
 @pytest.mark.parametrize("control, ramp_strain",
                          [("volume", 0.0), ("pressure", 0.0), ("volume", 0.04)])
 def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path, control, ramp_strain):

@@ -414,13 +414,17 @@ def observe(sim, rate, particle=None, n_unbonded=0, strain=None):
     P = 0.5 * (p[0, 0] + p[1, 1])
     tau = -0.5 * (p[0, 1] + p[1, 0])
     D, rho = particle if particle is not None else (np.nan, np.nan)
+    # the type of tau / P: every sample then has one type per value, and a run's series
+    # goes into its state file as one table (a sample at P <= 0 with a Python NaN made it a
+    # group per sample, whose writing took minutes on a long run)
+    undefined = np.float64(np.nan)
     group = largest_fragment_groups(labels, s.m, s.body)
     _, pieces = piece_stresses(sim, *profile_velocities(s, rate, box[LY] / 2), group,
                                int(s.body.max()) + 1)
     return {"strain": rate * sim.t if strain is None else strain, "t": sim.t,
             "P_xy": p[0, 1], "P_yx": p[1, 0], "shear_stress": tau,
-            "P": P, "P_yy": p[1, 1], "mu": tau / P if P > 0 else np.nan,
-            "inertial": rate * D * np.sqrt(rho / P) if P > 0 else np.nan,
+            "P": P, "P_yy": p[1, 1], "mu": tau / P if P > 0 else undefined,
+            "inertial": rate * D * np.sqrt(rho / P) if P > 0 else undefined,
             "L_y": float(box[LY]), "kinetic": profile_kinetic_energy(s, rate, box[LY] / 2),
             "n_bond": int(bi.size), "k_mean": k_mean, "k_mass": k_mass,
             "k_bonded": (s.n - n_unbonded) / (sizes.size - n_unbonded)
