@@ -109,12 +109,27 @@ def min_image_le(dx, dy, image):
     compiler cannot prove that ``box`` is not written."""
     if not image.sheared:
         return dx, dy, 0.0
-    if abs(dy) < NEAR * image.ly and abs(dx) < NEAR * image.lx:
-        # nearer than half a period both ways, as nearly all pairs are: what the lines
-        # below give then (no shift; the zero products kept for the signs of zeros), in
-        # one branch where they take two and a chain of multiply-adds (a third of the
-        # shear workload's pair forces)
+    if is_own_image(dx, dy, image):
+        # what ``far_image`` gives then (no shift; the zero products kept for the signs
+        # of zeros), in one branch where it takes two and a chain of multiply-adds (a
+        # third of the shear workload's pair forces)
         return dx - 0.0 * image.offset, dy, -0.0 * image.jump
+    return far_image(dx, dy, image)
+
+
+@njit(inline="always", cache=True)
+def is_own_image(dx, dy, image):
+    """Whether a separation (dx, dy) [d] in the sheared box ``image`` is nearer than
+    ``NEAR`` of a period both ways, as nearly all pairs' are: then it is its own nearest
+    image (``far_image`` shifts it by nothing)."""
+    return abs(dy) < NEAR * image.ly and abs(dx) < NEAR * image.lx
+
+
+@njit(inline="always", cache=True)
+def far_image(dx, dy, image):
+    """The minimum image of a separation (dx, dy) [d] in the sheared box ``image`` by
+    the periods it lies from it, and the x velocity jump [d sqrt(k_n/m)] of that image
+    (``min_image``, for any separation)."""
     shift = periods_to_nearest(dy, image.ly)
     dx -= shift * image.offset
     dy -= shift * image.ly

@@ -25,25 +25,22 @@ from . import prange_only
 from .forces import U, gather_forces, wall_forces
 from .geometry import (
     CIRCULAR_WALL,
-    JUMP,
     KIND,
-    LEES_EDWARDS,
-    LX,
-    LY,
-    NEAR,
-    OFFSET,
+    far_image,
+    image_of,
+    is_own_image,
     periods_below,
-    periods_to_nearest,
 )
 from .state import KIN_RIM, KIN_VX, KIN_VX_PRED, KIN_VY, KIN_VY_PRED, KIN_W, KIN_X, KIN_Y
 
 
 @njit(inline="always", cache=True)
-def _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, x_ref, y_ref,
+def _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, image, x_ref, y_ref,
                     half_skin, speed_limit):
     """Half kick and drift of disc i in its ``kin`` row (``state.Discs``): the half-step
     velocity and spin, the position, the velocity predicted at the new time and the rim
-    speed. Returns (moved beyond half_skin, state bad)."""
+    speed, in the box read once per pass as ``image`` (``geometry.image_of``). Returns
+    (moved beyond half_skin, state bad)."""
     hm = 0.5 * dt * inv_m[i]
     hi = 0.5 * dt * inv_inertia[i]
     fxi = fx[i]
@@ -53,17 +50,16 @@ def _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, x_ref,
     wi = kin[i, KIN_W] + hi * tq[i]
     xi = kin[i, KIN_X] + dt * vxi
     yi = kin[i, KIN_Y] + dt * vyi
-    le = box[KIND] == LEES_EDWARDS
-    if le:
-        if yi >= box[LY]:
-            yi -= box[LY]
-            xi -= box[OFFSET]
-            vxi -= box[JUMP]
+    if image.sheared:
+        if yi >= image.ly:
+            yi -= image.ly
+            xi -= image.offset
+            vxi -= image.jump
         elif yi < 0.0:
-            yi += box[LY]
-            xi += box[OFFSET]
-            vxi += box[JUMP]
-        xi -= periods_below(xi, box[LX]) * box[LX]
+            yi += image.ly
+            xi += image.offset
+            vxi += image.jump
+        xi -= periods_below(xi, image.lx) * image.lx
     kin[i, KIN_X] = xi
     kin[i, KIN_Y] = yi
     kin[i, KIN_VX_PRED] = vxi + hm * fxi
@@ -74,13 +70,9 @@ def _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box, x_ref,
     kin[i, KIN_W] = wi
     ex = xi - x_ref[i]
     ey = yi - y_ref[i]
-    if le and not (abs(ey) < NEAR * box[LY] and abs(ex) < NEAR * box[LX]):
-        # a wrapped disc has moved by about a box length: compare with its image (a disc
-        # nearer than half a period both ways is its own nearest image)
-        sy = periods_to_nearest(ey, box[LY])
-        ex -= sy * box[OFFSET]
-        ey -= sy * box[LY]
-        ex -= periods_to_nearest(ex, box[LX]) * box[LX]
+    if image.sheared and not is_own_image(ex, ey, image):
+        # a wrapped disc has moved by about a box length: compare with its image
+        ex, ey, _ = far_image(ex, ey, image)
     moved = ex * ex + ey * ey > half_skin * half_skin
     sp2 = vxi * vxi + vyi * vyi
     bad = not (sp2 <= speed_limit * speed_limit and np.isfinite(xi + yi + wi))
@@ -108,10 +100,11 @@ def kick_drift(discs, pairs, box, dt, limits):
     y_ref = pairs.y_ref
     half_skin = limits.half_skin
     speed_limit = limits.speed_limit
+    image = image_of(box)
     n_moved = 0
     n_bad = 0
     for i in prange(fx.size):
-        moved, bad = _kick_drift_one(U(i), kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
+        moved, bad = _kick_drift_one(U(i), kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, image,
                                      x_ref, y_ref, half_skin, speed_limit)
         n_moved += moved
         n_bad += bad
@@ -145,6 +138,7 @@ def gather_kick_drift(discs, pairs, box, dt, drift, limits):
     gather_forces(discs, pairs)
     if box[KIND] == CIRCULAR_WALL:
         wall_forces(discs, box)
+    image = image_of(box)
     n_moved = 0
     n_bad = 0
     for i_s in prange(n):
@@ -157,7 +151,7 @@ def gather_kick_drift(discs, pairs, box, dt, drift, limits):
         kin[i, KIN_VY] += hm * fyi
         kin[i, KIN_W] += 0.5 * dt * tqi * inv_inertia[i]
         if drift:
-            moved, bad = _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, box,
+            moved, bad = _kick_drift_one(i, kin, fx, fy, tq, inv_m, inv_inertia, rad, dt, image,
                                          x_ref, y_ref, half_skin, speed_limit)
             n_moved += moved
             n_bad += bad
