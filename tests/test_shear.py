@@ -367,3 +367,24 @@ def test_a_run_extended_from_its_end_state_is_one_long_run(system, tmp_path, con
     assert int(long.n_bond[-1]) < int(short.n_bond[-1])
     with pytest.raises(ValueError, match="past strain_end"):
         shear.run_shear(None, None, side, strain_end=0.02, restart=ends[0], **kw)
+    # a snapshot before the end of the run it extends, which that run did not take, would
+    # be taken at the wrong strain: refused
+    state, _ = io.read_checkpoint(path, {"run": "short"})
+    with pytest.raises(ValueError, match="snapshot strains 0, 0.02, 0.03 lie before the restart"):
+        shear.run_shear(None, None, side, strain_end=0.09, restart=state,
+                        snapshot_strains=(0.0, 0.02, 0.03, 0.07), barostat=baro(), **kw)
+
+
+def test_head_strain_is_one_sample_past_the_pressure_window():
+    """A volume-controlled run's head ends one sampling interval past the window its P_yy
+    is matched over, so that its last, off-grid sample lies outside the window; no head
+    where it would not be shorter than the run, and a bad window is refused."""
+    assert shear.head_strain((0.2, 1.0), 0.01, 10.0) == pytest.approx(1.01, abs=1e-15)
+    assert shear.head_strain([0.01, 0.04], 0.005, 0.05) == pytest.approx(0.045, abs=1e-15)
+    assert shear.head_strain((0.2, 1.0), 0.01, 1.0) is None  # the default's runs end at 1
+    assert shear.head_strain((0.2, 1.0), 0.01, 1.01) is None
+    with pytest.raises(ValueError, match="window"):
+        shear.head_strain((1.0, 0.2), 0.01, 10.0)
+    with pytest.raises(ValueError, match="sample_strain"):
+        shear.head_strain((0.2, 1.0), 0.0, 10.0)
+    assert shear.head_snapshots([0.0, 1.0, 10.0], 1.01) == [0.0, 1.0]

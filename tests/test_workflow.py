@@ -105,12 +105,20 @@ def shear_jobs(cfg, target):
         runs = grid(sizes6, ["volume" if target == "fig6" else "pressure"], fig6["rates_log10"])
     else:
         runs = grid(sh["N"], sh["controls"], sh["rates_log10"]) | fig5_run
+    partners = set()  # the volume-controlled runs whose P_yy the pressure runs hold
     if sh["pressure_target"] == "volume_runs":
-        runs |= {v for (n, c, r, _) in runs if c == "pressure"
-                 for v in grid([n], ["volume"], [r])}
-    setups = {(n, k) for (n, _, _, k) in runs}
+        partners = {v for (n, c, r, _) in runs if c == "pressure"
+                    for v in grid([n], ["volume"], [r])}
+    # where that window ends before the runs, every volume-controlled run is its head
+    # (a job of its own) and the rest, and the pressure-controlled runs read the heads
+    split = (sh["pressure_target"] == "volume_runs"
+             and {"volume", "pressure"} <= set(sh["controls"])
+             and sh["pressure_window"][1] + sh["sample_strain"] < sh["strain_end"])
+    heads = (partners | {v for v in runs if v[1] == "volume"}) if split else set()
+    runs = runs if split else runs | partners
+    setups = {(n, k) for (n, _, _, k) in runs | heads}
     jobs = {"grain": sh["M"] * len(setups), "shear_setup": len(setups),
-            "shear_run": len(runs)}
+            "shear_run": len(runs), **({"shear_head": len(heads)} if heads else {})}
     if target in ("fig5", "fig6", "fig6_pressure"):
         return {**jobs, target: 1}
     jobs["shear_table"] = 1
@@ -220,8 +228,9 @@ def test_dry_run_jobs_with_samples_by_and_matched_pressure(clean, tmp_path, targ
     out = snakemake(clean, "-n", target, "--configfile", "config/test.yaml", str(path))
     assert out.returncode == 0, out.stdout
     assert job_counts(out.stdout) == expected_jobs(cfg, target)
-    if target == "fig6_pressure":  # per rate: N = 160, 1 pressure on 2 volume runs;
-        assert job_counts(out.stdout)["shear_run"] == 2 * ((1 + 2) + (1 + 1))  # 200: 1 on 1
+    if target == "fig6_pressure":  # per rate: N = 160, 1 pressure run on the heads of 2
+        jobs = job_counts(out.stdout)  # volume runs; N = 200: 1 on 1, never the whole runs
+        assert jobs["shear_run"] == 2 * (1 + 1) and jobs["shear_head"] == 2 * (2 + 1)
 
 
 def sensitivity_jobs(cfg):
@@ -298,6 +307,7 @@ def test_reference_config_dry_run(clean):
     assert jobs == expected_jobs(cfg, "all")
     assert jobs["collide"] == 48 and jobs["collide_n"] == 48
     assert jobs["shear_run"] == 3 * (3 + 1) + 3 * (1 + 1) + 1 and jobs["shear_setup"] == 4
+    assert jobs["shear_head"] == 3 * 3 + 3 * 1 + 1  # every volume-controlled run's first strain
     assert jobs["shear_flatness"] == 1
     assert "movie_collision" not in jobs and "collide_other_reading" not in jobs
     assert cfg["packing"]["N"] == 10_000 and cfg["shear"]["strain_end"] == 10.0
@@ -433,7 +443,9 @@ def test_e2e_netcdf_units_and_provenance(e2e):
     work, cfg, _, _ = e2e
     files = sorted((work / "results").rglob("*.nc"))
     sh = cfg["shear"]
-    shear_files = len(sh["N"]) * sh["samples"] * (sh["M"] + 1) + len(shear_grid(cfg))
+    volume_runs = sum(c == "volume" for (_, c, _, _) in shear_grid(cfg))
+    shear_files = (len(sh["N"]) * sh["samples"] * (sh["M"] + 1) + len(shear_grid(cfg))
+                   + volume_runs)  # and a head of every volume-controlled run
     movies = 2  # the runs that record the movies' frames
     assert len(files) == (3 * 2 * cfg["samples"] + 2 * len(grid(cfg)) + shear_files
                           + movies)  # the collision grid twice: both readings of eq. 1
@@ -488,7 +500,7 @@ def test_e2e_outputs_pass_the_cf_checker(e2e, tmp_path):
     work, _, _, _ = e2e
     res = work / "results"
     stages = ["place", "relax", "bond", "collision", "shear/grains", "shear/setup",
-              "shear/runs", "ablation/collision", "movies"]
+              "shear/heads", "shear/runs", "ablation/collision", "movies"]
     for k, stage in enumerate(stages):
         path = sorted((res / stage).rglob("*.nc"))[0]
         assert cf_errors(path, tmp_path / f"{k}.json") == [], path
@@ -525,7 +537,10 @@ def test_e2e_shear_run_provenance_and_series(e2e):
         history = ds.attrs["history"].splitlines()
         seeds = range(sh["seed_base"], sh["seed_base"] + sh["M"])
         assert all(sum(f"grain: seed {seed}," in line for line in history) == 1 for seed in seeds)
-        assert "shear_setup:" in history[-2] and "shear_run:" in history[-1]
+        # made as its head and the rest (config/test.yaml's pressure runs hold the volume
+        # runs' P_yy over a window that ends before them)
+        assert "shear_setup:" in history[-3] and "shear_head:" in history[-2]
+        assert "shear_run:" in history[-1] and "extended from its head" in history[-1]
         assert float(ds.gamma_dot) == pytest.approx(10 ** fig5["rate_log10"], rel=1e-12)
         assert float(ds.strain[0]) == 0.0 and float(ds.strain[-1]) >= sh["strain_end"]
         assert ds.P_xy.attrs["reduced_units"] == "k_n"
@@ -556,10 +571,41 @@ def test_e2e_pressure_run_holds_the_volume_runs_normal_stress(e2e):
         assert list(np.atleast_1d(ds.attrs["config.shear.pressure_window"])) == \
             sh["pressure_window"]
         history = ds.attrs["history"].splitlines()
-        assert "shear_run:" in history[-2] and "shear_run:" in history[-1]
+        # its partners' heads (the window ends before the runs), then the run
+        assert "shear_head:" in history[-2] and "shear_run:" in history[-1]
     table = pd.read_csv(work / "results" / "tables" / "shear.csv")
     volume = table[table.control == "volume"]
     assert volume.P_target_err.isna().all() and volume.P_target.isna().all()
+
+
+def test_e2e_heads_are_the_volume_runs_first_strain(e2e):
+    """A volume-controlled run's head (rule shear_head, to one sample past the pressure
+    window) holds the run's samples up to there bit for bit, its last sample (off the
+    sampling grid) past the window, so that the P_yy the pressure runs read from it is
+    the run's; the run itself is the run made at once
+    (test_e2e_command_line_runs_are_the_workflows)."""
+    from crush.shear import head_strain, matched_pressure
+
+    work, cfg, _, _ = e2e
+    sh = cfg["shear"]
+    strain = head_strain(sh["pressure_window"], sh["sample_strain"], sh["strain_end"])
+    assert strain is not None and sh["pressure_window"][1] < strain < sh["strain_end"]
+    for rate in sh["rates_log10"]:
+        path = (work / "results" / "shear" / "heads" / f"N{sh['N'][0]}"
+                / f"rate1e{rate:g}_s0.nc")
+        head = xr.load_dataset(path, engine="netcdf4")
+        run = xr.load_dataset(shear_path(work, sh["N"][0], rate, 0), engine="netcdf4")
+        assert float(head.strain[-1]) >= strain > float(head.strain[-2])
+        assert float(head.strain[-2]) > sh["pressure_window"][1]
+        on_grid = head.isel(t=slice(0, -1))
+        assert on_grid.sizes["t"] < run.sizes["t"]
+        shared = [name for name in on_grid.data_vars if "t" in on_grid[name].dims]
+        assert {"P_yy", "shear_stress", "n_bond", "L_y"} <= set(shared)
+        xr.testing.assert_equal(on_grid[shared],
+                                run[shared].isel(t=slice(0, on_grid.sizes["t"])))
+        assert matched_pressure([head], sh["pressure_window"]) == \
+            matched_pressure([run], sh["pressure_window"])
+        assert f"to strain {strain:g}" in head.attrs["history"].splitlines()[-1]
 
 
 def test_e2e_shear_run_resumes_after_interruption(e2e, tmp_path):

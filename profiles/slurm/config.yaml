@@ -40,6 +40,7 @@ set-threads:              # the engine's thread count (NUMBA_NUM_THREADS) is the
   collide_dt: 8
   sens_collide: 8
   movie_collision_run: 8
+  shear_head: 8
   shear_run: 8
   sens_shear_run: 8
   movie_shear_run: 8
@@ -54,6 +55,8 @@ set-resources:
     # N = 10^4 on 2 threads or more, ~20 min at V = 6e-2), doubled on the retry. A
     # fixed limit here replaces the estimate and does not double on the retry:
     # runtime: 6h
+  shear_head:
+    mem_mb: 4000
   shear_run:
     mem_mb: 4000
     # Estimated per run from M, N, the rate, strain_end and dt (common.smk:

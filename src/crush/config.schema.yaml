@@ -474,7 +474,8 @@ properties:
           the normal stress P_yy a pressure-controlled run holds: shear.pressure, the
           setup's (setup), or that of the volume-controlled runs at the same N and rate,
           their mean over the strain window shear.pressure_window (volume_runs: every such
-          run is an input of the pressure-controlled one, which starts once they end; the
+          run, or its head where the window ends before shear.strain_end, is an input of the
+          pressure-controlled one, which starts once they have passed the window; the
           two controls then differ in what the box may do, not in how hard the particles
           are pressed; needs volume in shear.controls and shear.strain_end at or past the
           window's end)

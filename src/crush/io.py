@@ -459,12 +459,13 @@ def checkpoint_key(inputs, **params):
             "code": git_commit()}
 
 
-def run_checkpointed(run, path, key, every_s, log=print, **args):
+def run_checkpointed(run, path, key, every_s, log=print, start=None, **args):
     """``run(**args)`` (``crush.shear.run_shear`` or ``crush.collision.run_collision``)
     with its state saved to ``path`` every ``every_s`` seconds of wall time, resumed from
     ``path`` if a checkpoint of the run ``key`` is there (a damaged one is set aside and
-    the run starts again). Returns ``(dataset, resumed)``; the caller removes the
-    checkpoint (``discard_checkpoint``) once the dataset is written."""
+    the run starts again), else from ``start`` if given (the end state of a shorter run
+    that this one extends) or its beginning. Returns ``(dataset, resumed)``; the caller
+    removes the checkpoint (``discard_checkpoint``) once the dataset is written."""
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     state, why = read_checkpoint(path, key)
     log(why)
@@ -473,7 +474,8 @@ def run_checkpointed(run, path, key, every_s, log=print, **args):
         write_checkpoint(path, st, key)
         log(f"checkpoint at t = {st['sim']['t']:.6g} -> {path}")
 
-    ds = run(**args, restart=state, checkpoint=save, checkpoint_every_s=every_s)
+    ds = run(**args, restart=start if state is None else state, checkpoint=save,
+             checkpoint_every_s=every_s)
     return ds, state is not None
 
 

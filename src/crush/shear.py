@@ -536,6 +536,12 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
                          restart=restart["sim"])
         series, snaps = [dict(row) for row in restart["series"]], list(restart["snaps"])
         snap_done = restart["snap_done"]
+        taken = [k for k in snap_steps if k <= snap_done or k < sim.steps]
+        if len(taken) != len(snaps):  # those before the state would come at the wrong strain
+            at = ", ".join(f"{schedule.strain(k):.3g}" for k in taken)
+            raise ValueError(f"snapshot strains {at} lie before the restart state (strain "
+                             f"{schedule.strain(sim.steps):g}), which has taken {len(snaps)}: "
+                             "the run it continues had other snapshot strains")
         snap_steps = [k for k in snap_steps if k > snap_done]
         if sim.steps % every and sim.steps < total:  # the end sample of a shorter run
             series.pop()
@@ -616,3 +622,29 @@ def matched_pressure(volume_runs, window):
         raise ValueError(f"matched_pressure: the volume-controlled runs have P_yy = {P_yy:g} "
                          f"k_n over strain {lo:g}-{hi:g}; a pressure control needs P_yy > 0")
     return P_yy, err
+
+
+def head_strain(window, sample_strain, strain_end):
+    """The strain [1] to which a volume-controlled run is first made as its own job (its
+    head) when pressure-controlled runs hold its P_yy over the strain ``window`` (lo, hi)
+    (``matched_pressure``), or None where the head would not be shorter than the run
+    (``strain_end``). One sampling interval ``sample_strain`` past ``hi``: the head then
+    holds every sample of the run up to ``hi`` (the same steps, so the same bits), and its
+    last sample, off the sampling grid, lies past the window. The run extends the head's
+    end state to ``strain_end`` (``run_shear``'s ``restart``: the bits of one run made at
+    once), so the pressure-controlled runs need the heads only and run beside the rest of
+    their partners."""
+    lo, hi = (float(x) for x in window)
+    if not 0.0 <= lo < hi:
+        raise ValueError(f"head_strain: window {window} is not 0 <= lo < hi")
+    if not sample_strain > 0:
+        raise ValueError(f"head_strain: sample_strain must be > 0, got {sample_strain}")
+    strain = hi + float(sample_strain)
+    return strain if strain < strain_end else None
+
+
+def head_snapshots(snapshot_strains, strain):
+    """The snapshot strains [1] a head made to ``strain`` takes: those it reaches. The
+    extended run takes the rest (``run_shear`` skips the snapshots its restart state has
+    taken)."""
+    return [g for g in snapshot_strains if g <= strain]

@@ -6,6 +6,7 @@
 
 import math
 import re
+from types import SimpleNamespace
 
 from snakemake.exceptions import WorkflowError
 
@@ -20,6 +21,7 @@ from crush.config import (
 )
 from crush.packing import particle_diameter
 from crush.sensitivity import MIN_FLATNESS_STRAIN, experiments, variant_config
+from crush.shear import head_snapshots, head_strain
 
 try:
     check(config)
@@ -73,6 +75,15 @@ RATE_OF = {
 }
 SHEAR_RUN_KEYS = keys_used_by(config, "shear", "shear_run")
 PRESSURE_RUN_KEYS = keys_used_by(config, "shear", "pressure_run")
+# the strain of the volume-controlled runs' heads (rule shear_head), where pressure-
+# controlled runs hold their P_yy over shear.pressure_window and it ends before
+# shear.strain_end; None: no heads, the pressure-controlled runs read the whole runs
+HEAD_STRAIN = (
+    head_strain(SHEAR["pressure_window"], SHEAR["sample_strain"], SHEAR["strain_end"])
+    if SHEAR["pressure_target"] == "volume_runs"
+    and {"volume", "pressure"} <= set(SHEAR["controls"])
+    else None
+)
 # the flatness table needs runs whose last third lies past strain 1
 FLATNESS_IN_ALL = SHEAR["strain_end"] >= MIN_FLATNESS_STRAIN
 # the collision section as the runs' params: not the grid, not the checkpoint interval

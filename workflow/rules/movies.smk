@@ -1,6 +1,7 @@
 # Animations: the Fig. 1 collision from t = 0 to the Fig. 1 time and the Fig. 5 shear run
 # over its whole strain, each from a run of its own that records movies.frames snapshots
-# (the figures' runs keep their two snapshots), written as animated GIF.
+# (the figures' runs keep their two snapshots), written as animated GIF. The shear movie's
+# run is made at once: a head's snapshots are those of the figures' run.
 
 
 use rule collide as movie_collision_run with:
@@ -19,6 +20,9 @@ use rule collide as movie_collision_run with:
 
 
 use rule shear_run as movie_shear_run with:
+    input:
+        setup=rules.shear_setup.output.setup,
+        volume_runs=matched_volume_runs,
     output:
         run="results/movies/shear_N{N}_{control}_rate{rate}_s{sample}.nc",
         end="results/movies/shear_N{N}_{control}_rate{rate}_s{sample}.end.ckpt",

@@ -36,10 +36,11 @@ SHEAR_ENGINE_RATE = (
 )
 
 
-def shear_run_runtime(wildcards, threads, attempt):
-    """Wall-time request of a shear run [minutes] (a run that hits it resumes from its
-    checkpoint on the retry)."""
-    steps = SHEAR["strain_end"] / (10.0 ** RATE_OF[wildcards.rate] * SHEAR["dt"])
+def shear_run_runtime(wildcards, threads, attempt, strain=None):
+    """Wall-time request of a shear run [minutes] to ``strain`` (default shear.strain_end;
+    a run that hits it resumes from its checkpoint on the retry)."""
+    strain = SHEAR["strain_end"] if strain is None else strain
+    steps = strain / (10.0 ** RATE_OF[wildcards.rate] * SHEAR["dt"])
     seconds = (
         SHEAR["M"]
         * int(wildcards.N)
@@ -47,6 +48,11 @@ def shear_run_runtime(wildcards, threads, attempt):
         / (SHEAR_ENGINE_RATE * min(max(threads, 1), 2))
     )
     return attempt * (STARTUP_MIN + math.ceil(RUNTIME_SAFETY * seconds / 60))
+
+
+def shear_head_runtime(wildcards, threads, attempt):
+    """Wall-time request of a volume-controlled run's head [minutes]."""
+    return shear_run_runtime(wildcards, threads, attempt, HEAD_STRAIN)
 
 
 def sens_collide_runtime(wildcards, threads, attempt):

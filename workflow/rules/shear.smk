@@ -1,9 +1,10 @@
 # Many crushable particles under shear (paper section 3.2): the particles (the factory in
 # one job per seed), one setup per (N, sample) pressed to shear.pressure and at rest, one
 # Lees-Edwards run per (N, control, rate, sample) at fixed volume or at fixed normal stress,
-# and the table of runs. A run checkpoints to results/shear/checkpoints/ (not an output)
-# and resumes from there when it is started again after an interruption. The shear chain
-# has priority over the collisions: its runs are the longest jobs, and started first they
+# and the table of runs; where pressure-controlled runs hold the P_yy of volume-controlled
+# ones, the volume-controlled runs' first strain as jobs of their own (heads). A run
+# checkpoints to results/shear/checkpoints/ (not an output) and resumes from there when it
+# is started again after an interruption. The shear chain has priority over the collisions: its runs are the longest jobs, and started first they
 # overlap with the many short collisions instead of running alone at the end.
 
 
@@ -52,8 +53,37 @@ rule shear_setup:
         "../scripts/shear_setup.py"
 
 
+# the first strain of a volume-controlled run, to HEAD_STRAIN, where pressure-controlled
+# runs hold its P_yy: they start from the heads and run beside the rest of their partners,
+# which extend the heads' end states (the bits of one run made at once)
+rule shear_head:
+    input:
+        setup=rules.shear_setup.output.setup,
+    output:
+        run="results/shear/heads/N{N}/rate{rate}_s{sample}.nc",
+        end="results/shear/heads/N{N}/rate{rate}_s{sample}.ckpt",
+    log:
+        "results/logs/shear/heads/N{N}_rate{rate}_s{sample}.log",
+    benchmark:
+        "results/benchmarks/shear/heads/N{N}_rate{rate}_s{sample}.tsv"
+    priority: 2
+    conda:
+        "../envs/crush.yaml"
+    threads: 1
+    resources:
+        mem_mb=shear_mem_mb,
+        runtime=shear_head_runtime,
+    params:
+        physics=PHYSICS,
+        run=shear_head_params,
+        checkpoint="results/shear/checkpoints/heads/N{N}_rate{rate}_s{sample}.pkl",
+    script:
+        "../scripts/shear_run.py"
+
+
 rule shear_run:
     input:
+        unpack(shear_run_head),
         setup=rules.shear_setup.output.setup,
         volume_runs=matched_volume_runs,
     output:

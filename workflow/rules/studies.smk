@@ -104,13 +104,54 @@ def shear_run_params(wildcards):
     }
 
 
+def shear_head_params(wildcards):
+    """``shear_run_params`` of the volume-controlled run whose head this is, to
+    HEAD_STRAIN, with the snapshots it reaches (``crush.shear.head_strain``)."""
+    run = shear_run_params(
+        SimpleNamespace(
+            N=wildcards.N,
+            rate=wildcards.rate,
+            sample=wildcards.sample,
+            control="volume",
+        )
+    )
+    return {
+        **run,
+        "strain_end": HEAD_STRAIN,
+        "snapshot_strains": head_snapshots(run["snapshot_strains"], HEAD_STRAIN),
+    }
+
+
+def shear_run_head(wildcards):
+    """The head a volume-controlled run extends, where there are heads (HEAD_STRAIN): its
+    end state (``head``) and its run (``head_run``, for the provenance); none for a
+    pressure-controlled run."""
+    if wildcards.control != "volume" or HEAD_STRAIN is None:
+        return {}
+    files = rules.shear_head.output
+    return {
+        name: expand(
+            pattern, N=wildcards.N, rate=wildcards.rate, sample=wildcards.sample
+        )
+        for name, pattern in (("head", files.end), ("head_run", files.run))
+    }
+
+
 def matched_volume_runs(wildcards):
     """The volume-controlled runs whose P_yy a pressure-controlled run holds
-    (shear.pressure_target volume_runs): every sample at the same N and rate; none for a
-    volume-controlled run or a target of shear.pressure."""
+    (shear.pressure_target volume_runs): every sample at the same N and rate, as their
+    heads where there are heads (HEAD_STRAIN); none for a volume-controlled run or a
+    target of shear.pressure."""
     if wildcards.control != "pressure" or SHEAR["pressure_target"] != "volume_runs":
         return []
-    return shear_runs([wildcards.N], [RATE_OF[wildcards.rate]], ["volume"])
+    if HEAD_STRAIN is None:
+        return shear_runs([wildcards.N], [RATE_OF[wildcards.rate]], ["volume"])
+    return expand(
+        rules.shear_head.output.run,
+        N=wildcards.N,
+        rate=wildcards.rate,
+        sample=range(shear_samples(SHEAR, int(wildcards.N), "volume")),
+    )
 
 
 def movie_shear_params(wildcards):

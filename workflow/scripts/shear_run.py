@@ -5,7 +5,10 @@ stopped. The checkpoint is removed once the output is written; the state at the 
 kept (output end, the checkpoint format), from which `crush shear --restart` extends the
 run to a larger strain, bitwise as if it had been made to it at once. A pressure-controlled run
 with shear.pressure_target volume_runs holds the P_yy of its volume-controlled partners
-(input volume_runs; crush.shear.matched_pressure) instead of shear.pressure."""
+(input volume_runs; crush.shear.matched_pressure) instead of shear.pressure. Rule
+shear_head makes a volume-controlled run's first strain with this script (no input
+volume_runs, no input head); a volume-controlled run with input head extends that head's
+end state, bitwise the run made at once (crush.shear.head_strain)."""
 
 import sys
 
@@ -22,6 +25,7 @@ from crush.io import (  # noqa: E402
     checkpoint_key,
     config_from_attrs,
     discard_checkpoint,
+    read_checkpoint,
     read_dataset,
     run_checkpointed,
     write_checkpoint,
@@ -29,6 +33,13 @@ from crush.io import (  # noqa: E402
 )
 from crush.params import ContactLaw  # noqa: E402
 from crush.progress import Progress  # noqa: E402
+
+
+def inputs(name):
+    """The rule's input files under ``name``, as a list (empty where it has none)."""
+    files = snakemake.input.get(name, [])
+    return [files] if isinstance(files, str) else list(files)
+
 
 params = snakemake.params
 run = params.run
@@ -40,7 +51,7 @@ t_end = schedule.steps_to(run["strain_end"]) * run["dt"]
 start = (f"rate ramped from gamma_dot/{schedule.pieces} over t = "
          f"{schedule.ramp_steps * run['dt']:g}" if schedule.ramped
          else "impulsive start")
-print(f"shear_run: N = {run['N']}, {run['control']} control, gamma_dot = "
+print(f"{snakemake.rule}: N = {run['N']}, {run['control']} control, gamma_dot = "
       f"10^{run['rate_log10']:g} = {rate:.6g}, sample {sample}, L = {side:.6g} d, dt = "
       f"{run['dt']:g}, to strain {run['strain_end']:g} (t = {t_end:.6g}), {start}; threads "
       f"{snakemake.threads}, numba threads {numba.get_num_threads()}")
@@ -48,8 +59,12 @@ print(f"shear_run: N = {run['N']}, {run['control']} control, gamma_dot = "
 law = ContactLaw(**params.physics)
 barostat = None
 matched = None  # (P_yy, error) [k_n] of the volume-controlled runs this run is matched to
+
+
+volume_runs = inputs("volume_runs")
+head, head_runs = inputs("head"), inputs("head_run")  # this run's head: its end state, run
 if run["control"] == "pressure" and run["pressure_target"] == "volume_runs":
-    runs = [read_dataset(path) for path in snakemake.input.volume_runs]
+    runs = [read_dataset(path) for path in volume_runs]
     P_yy, P_err = matched = shear.matched_pressure(runs, run["pressure_window"])
     run = {**run, "pressure": P_yy}  # the run's key and its recorded config say so
     print(f"P_yy target: {P_yy:.6g} +- {P_err:.2g} k_n, the mean over the {len(runs)} "
@@ -62,6 +77,16 @@ if run["control"] == "pressure":
     print(f"pressure control: P_yy -> {run['pressure']:g} k_n, tau_p = "
           f"{run['barostat_time']:g}, K = {run['barostat_modulus']:g} k_n, box updated every "
           f"{barostat.every} steps")
+key = shear.extension_key(law, run["rate_log10"], run["dt"], run["sample_strain"], barostat,
+                          run["ramp_strain"])
+head_state = None
+if head:
+    head_state, why = read_checkpoint(head[0], key)
+    if head_state is None:
+        raise ValueError(f"shear_run: the head {head[0]} cannot be extended: {why} (its "
+                         "rate, time step, sampling, control and start must be this run's)")
+    print(f"extending the head {head[0]} (strain "
+          f"{schedule.strain(head_state['sim']['steps']):g}) to strain {run['strain_end']:g}")
 minutes = snakemake.config["shear"]["checkpoint_minutes"]  # not a param: no effect on results
 progress = Progress(t_end, run["dt"], label=f"rate=1e{run['rate_log10']:g} s={sample}",
                     stream=sys.stderr, every_s=30.0,
@@ -69,15 +94,14 @@ progress = Progress(t_end, run["dt"], label=f"rate=1e{run['rate_log10']:g} s={sa
 ends = []  # the state at the run's end, kept to extend it (crush shear --restart)
 ds, resumed = run_checkpointed(
     shear.run_shear, params.checkpoint,
-    checkpoint_key([snakemake.input.setup, *snakemake.input.volume_runs],
-                   physics=params.physics, run=run),
-    60.0 * minutes, discs=discs, bonds=bonds, side=side, rate=rate,
+    checkpoint_key([snakemake.input.setup, *head, *volume_runs], physics=params.physics,
+                   run=run),
+    60.0 * minutes, start=head_state, discs=discs, bonds=bonds, side=side, rate=rate,
     strain_end=run["strain_end"], law=law, dt=run["dt"],
     sample_strain=run["sample_strain"], snapshot_strains=run["snapshot_strains"],
     springs=springs, barostat=barostat, particle=read_shear_particle(setup),
     ramp_strain=run["ramp_strain"], progress=progress, at_end=ends.append)
-write_checkpoint(snakemake.output.end, ends[0], shear.extension_key(
-    law, run["rate_log10"], run["dt"], run["sample_strain"], barostat, run["ramp_strain"]))
+write_checkpoint(snakemake.output.end, ends[0], key)
 shear.carry_setup(ds, setup)
 if matched is not None:
     ds["P_target_err"] = variable(
@@ -86,10 +110,12 @@ if matched is not None:
 ds.attrs.update(sample=sample, rate_log10=run["rate_log10"])
 config = {"physics": params.physics, "packing": {"N": run["N"]},
           "shear": {**config_from_attrs(setup.attrs)["shear"], **run}}  # setup's, then run's
+how = ((f" (extended from its head {head[0]})" if head else "")
+       + (" (resumed from a checkpoint)" if resumed else ""))
 write_dataset(ds, snakemake.output.run, config, sample,
-              f"shear_run: gamma_dot = 10^{run['rate_log10']:g}, sample {sample}, to strain "
-              f"{run['strain_end']:g}" + (" (resumed from a checkpoint)" if resumed else ""),
-              parents=[snakemake.input.setup, *snakemake.input.volume_runs])
+              f"{snakemake.rule}: gamma_dot = 10^{run['rate_log10']:g}, sample {sample}, to "
+              f"strain {run['strain_end']:g}{how}",
+              parents=[snakemake.input.setup, *head_runs, *volume_runs])
 discard_checkpoint(params.checkpoint)
 print(f"N_bond {int(ds.n_bond[0])} -> {int(ds.n_bond[-1])}, <k> {float(ds.k_mean[0]):.4g} -> "
       f"{float(ds.k_mean[-1]):.4g}, mean shear stress {float(ds.shear_stress[1:].mean()):.4g} "
