@@ -207,7 +207,7 @@ def _same(a, b):
     elif isinstance(a, np.ndarray):
         assert b.dtype == a.dtype and b.shape == a.shape and b.tobytes() == a.tobytes()
     else:
-        assert type(b) is type(a) and b == a
+        assert type(b) is type(a) and (b == a or (a != a and b != b)), (a, b)  # NaN is NaN
 
 
 def test_checkpoint_round_trip_and_format(tmp_path):
@@ -440,3 +440,37 @@ def test_state_file_keeps_series_of_arrays_as_columns(tmp_path):
         assert nc["series"]["P"].shape == (4, 3) and not nc["series"].groups
     back, _ = io.read_checkpoint(tmp_path / "s.ckpt", {})
     _same({"sim": {"t": 2.0}, "series": rows}, back)
+
+
+def test_state_file_keeps_python_and_numpy_scalars_of_one_dtype_as_one_column(tmp_path):
+    """A column whose values mix a Python float and np.float64 (int and np.int64, bool and
+    np.bool_) is still one variable along ``record``, each record's type kept beside it, and
+    comes back with each value's type and bits; a series that mixes dtypes (a float and an
+    int, np.float64 and np.float32) is kept item by item and comes back as well. (A series
+    of 1001 samples kept item by item is 21 000 variables: minutes to write.)"""
+    import netCDF4
+
+    from crush.statefile import read_state, write_state
+
+    rows = [{"t": 0.5 * k, "mu": (float if k % 2 else np.float64)(0.1 * k),
+             "n": (int if k == 2 else np.int64)(k), "ok": (bool if k else np.bool_)(k > 1)}
+            for k in range(4)]
+    rows[3]["mu"] = np.float64("nan")
+    write_state(tmp_path / "mixed.ckpt", {"series": rows}, {})
+    with netCDF4.Dataset(tmp_path / "mixed.ckpt") as nc:
+        group = nc["series"]
+        assert group.getncattr("crush_kind") == "list:records" and not group.groups
+        assert group["mu"].shape == (4,) and group["mu"].getncattr("crush_type") == "mixed"
+        assert group["t"].getncattr("crush_type") == "float"  # one type: no index beside it
+        assert "t__crush_type" not in group.variables
+    back, _ = read_state(tmp_path / "mixed.ckpt")
+    _same({"series": rows}, back)
+    assert [type(r["mu"]) for r in back["series"]] == [np.float64, float, np.float64, np.float64]
+
+    for other in (1, np.float32(0.5)):  # another dtype than a float's: item by item
+        rows = [{"mu": 0.25}, {"mu": other}]
+        write_state(tmp_path / "items.ckpt", {"series": rows}, {})
+        with netCDF4.Dataset(tmp_path / "items.ckpt") as nc:
+            assert nc["series"].getncattr("crush_kind") == "list"
+        back, _ = read_state(tmp_path / "items.ckpt")
+        _same({"series": rows}, back)

@@ -594,6 +594,17 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     return shear_dataset(sim, series, snaps, side, rate, n_unbonded, barostat, schedule)
 
 
+def strain_window(window, who):
+    """The strain window ``(lo, hi)`` [1] as floats, ValueError naming ``who`` unless
+    0 <= lo < hi: the one check of the window over which pressure-controlled runs hold
+    their partners' P_yy, for the target (``matched_pressure``) and for the heads
+    (``head_strain``) alike."""
+    lo, hi = (float(x) for x in window)
+    if not 0.0 <= lo < hi:
+        raise ValueError(f"{who}: window {window} is not 0 <= lo < hi")
+    return lo, hi
+
+
 def matched_pressure(volume_runs, window):
     """The normal stress P_yy [k_n] that a pressure-controlled run holds to be compared with
     volume-controlled runs at the same N and rate: per run the block mean of its P_yy
@@ -602,9 +613,7 @@ def matched_pressure(volume_runs, window):
     Holding the stress the volume-controlled runs have once the start's transient is
     over, the two controls differ in what the box may do, not in how hard the particles
     are pressed."""
-    lo, hi = (float(x) for x in window)
-    if not 0.0 <= lo < hi:
-        raise ValueError(f"matched_pressure: window {window} is not 0 <= lo < hi")
+    lo, hi = strain_window(window, "matched_pressure")
     if not volume_runs:
         raise ValueError("matched_pressure: no volume-controlled runs to match")
     pairs = []
@@ -634,9 +643,7 @@ def head_strain(window, sample_strain, strain_end):
     end state to ``strain_end`` (``run_shear``'s ``restart``: the bits of one run made at
     once), so the pressure-controlled runs need the heads only and run beside the rest of
     their partners."""
-    lo, hi = (float(x) for x in window)
-    if not 0.0 <= lo < hi:
-        raise ValueError(f"head_strain: window {window} is not 0 <= lo < hi")
+    lo, hi = strain_window(window, "head_strain")
     if not sample_strain > 0:
         raise ValueError(f"head_strain: sample_strain must be > 0, got {sample_strain}")
     strain = hi + float(sample_strain)

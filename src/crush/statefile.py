@@ -10,7 +10,9 @@ or a bond list out of it:
 - a list or tuple is a group named like it with members ``item_0, item_1, ...``, or, when
   every item is a dict with the same keys, each holding scalars of one type or arrays of
   one shape (a run's series of samples), a group of one variable per key along the
-  dimension ``record``; when every item is a number or
+  dimension ``record`` (a key whose scalars mix types of one dtype, a Python float and
+  np.float64, has beside it ``<key>__crush_type``: each record's type, an index into its
+  attribute ``crush_types``); when every item is a number or
   an array of one shape and dtype, one variable with the items along its first dimension;
 - an array is a variable (dimensions ``<name>_0, <name>_1, ...``), a scalar a variable of
   no dimension, a string a variable of type string, ``Discs`` a group of its per-disc
@@ -96,18 +98,46 @@ def _column_type(v):
     return None
 
 
+#: the numpy dtype in which a Python scalar's value is kept
+_PYTHON_DTYPES = {"int": np.dtype(np.int64).str, "float": np.dtype(np.float64).str,
+                  "bool": np.dtype(np.bool_).str}
+
+
+def _scalar_dtype(t):
+    """The dtype (its ``str``) that holds the values of scalars of type name ``t``."""
+    return _PYTHON_DTYPES.get(t, t)
+
+
+def _type_variable(key):
+    """The name of the variable that holds a mixed column's type per record."""
+    return f"{key}__crush_type"
+
+
+def _column_types(items, key):
+    """The distinct type names of the values under ``key`` in the records ``items``, in
+    the order they first come, if they can make one column: one type, or scalars whose
+    values one dtype holds (a Python float and np.float64); else None."""
+    types = list(dict.fromkeys(_column_type(r[key]) for r in items))
+    if None in types:
+        return None
+    if len(types) == 1:
+        return types
+    scalars = all(not t.startswith("array") for t in types)
+    return types if scalars and len({_scalar_dtype(t) for t in types}) == 1 else None
+
+
 def _records(items):
     """The keys if ``items`` is a non-empty list of dicts with the same keys whose values
-    under each key are scalars of one type or arrays of one shape and dtype."""
+    under each key are scalars of one dtype (of one type, or Python and numpy scalars of
+    it: a column keeps each record's type) or arrays of one shape and dtype."""
     if not items or not all(isinstance(r, dict) for r in items):
         return None
     keys = list(items[0])
     if not all(list(r) == keys for r in items):
         return None
-    types = [_column_type(items[0][k]) for k in keys]
-    if None in types:
+    if any(_type_variable(k) in keys for k in keys):
         return None
-    if any(_column_type(r[k]) != t for r in items for k, t in zip(keys, types)):
+    if any(_column_types(items, k) is None for k in keys):
         return None
     return keys
 
@@ -147,8 +177,15 @@ def _write(group, name, value):
             sub.setncattr("crush_keys", json.dumps(keys))
             sub.createDimension("record", len(items))
             for k in keys:
-                t = _column_type(items[0][k])
+                types = _column_types(items, k)
                 arr = np.array([r[k] for r in items])
+                if len(types) > 1:  # one dtype (_column_types), each record's type apart
+                    arr = arr.astype(_scalar_dtype(types[0]), copy=False)
+                    which = sub.createVariable(_type_variable(k), np.uint8, ["record"])
+                    which[...] = np.array([types.index(_column_type(r[k])) for r in items],
+                                          dtype=np.uint8)
+                    which.setncattr("crush_kind", "column types")
+                    which.setncattr("crush_types", json.dumps(types))
                 dims = ["record"]
                 for axis, size in enumerate(arr.shape[1:]):
                     sub.createDimension(f"{k}_{axis + 1}", size)
@@ -159,7 +196,7 @@ def _write(group, name, value):
                 if arr.size:
                     var[...] = arr.astype(kept, copy=False)
                 var.setncattr("crush_kind", "column")
-                var.setncattr("crush_type", t)
+                var.setncattr("crush_type", types[0] if len(types) == 1 else "mixed")
         elif _stackable(items):
             arr = np.stack([np.asarray(v) for v in items])
             var = _put_array(group, name, arr, f"{seq}:stack")
@@ -254,6 +291,12 @@ def _read_group(group):
             if t.startswith("array"):
                 dtype = np.dtype(t.split(":", 1)[1])
                 cols[k] = [np.array(a, dtype=dtype) for a in arr]
+            elif t == "mixed":
+                which = group.variables[_type_variable(k)]
+                which.set_auto_maskandscale(False)
+                names = json.loads(which.getncattr("crush_types"))
+                cols[k] = [_restore_scalar(np.asarray(a), names[i])
+                           for a, i in zip(arr, np.asarray(which[...]))]
             else:
                 cols[k] = [_restore_scalar(np.asarray(a), t) for a in arr]
         items = [{k: cols[k][n] for k in keys} for n in range(len(group.dimensions["record"]))]
