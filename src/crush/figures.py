@@ -506,7 +506,8 @@ def fig_energy(table, u, k_n=1.0):
         worst = float(np.max(np.abs(grp["energy_closing_error"])))
         ax.set_title(f"b = {b:.2g} D (closing error <= {worst:.1e})", fontsize=9)
         ax.set_ylim(0.0, 1.0)
-        ax.set_xlim(grp["V"].min(), grp["V"].max())
+        if grp["V"].nunique() > 1:  # one speed: matplotlib's own limits around it
+            ax.set_xlim(grp["V"].min(), grp["V"].max())
         plain_log_axis(ax)
         ax.set_xlabel(SYM["V"])
         if k == 0:
