@@ -127,9 +127,10 @@ def _column_types(items, key):
 
 
 def _records(items):
-    """The keys if ``items`` is a non-empty list of dicts with the same keys whose values
-    under each key are scalars of one dtype (of one type, or Python and numpy scalars of
-    it: a column keeps each record's type) or arrays of one shape and dtype."""
+    """``{key: its _column_types}`` if ``items`` is a non-empty list of dicts with the same
+    keys whose values under each key are scalars of one dtype (of one type, or Python and
+    numpy scalars of it: a column keeps each record's type) or arrays of one shape and
+    dtype; else None."""
     if not items or not all(isinstance(r, dict) for r in items):
         return None
     keys = list(items[0])
@@ -137,9 +138,8 @@ def _records(items):
         return None
     if any(_type_variable(k) in keys for k in keys):
         return None
-    if any(_column_types(items, k) is None for k in keys):
-        return None
-    return keys
+    columns = {k: _column_types(items, k) for k in keys}
+    return None if None in columns.values() else columns
 
 
 def _stackable(items):
@@ -170,14 +170,13 @@ def _write(group, name, value):
     elif isinstance(value, (list, tuple)):
         seq = "tuple" if isinstance(value, tuple) else "list"
         items = list(value)
-        keys = _records(items)
-        if keys is not None:
+        columns = _records(items)
+        if columns is not None:
             sub = group.createGroup(name)
             sub.setncattr("crush_kind", f"{seq}:records")
-            sub.setncattr("crush_keys", json.dumps(keys))
+            sub.setncattr("crush_keys", json.dumps(list(columns)))
             sub.createDimension("record", len(items))
-            for k in keys:
-                types = _column_types(items, k)
+            for k, types in columns.items():
                 arr = np.array([r[k] for r in items])
                 if len(types) > 1:  # one dtype (_column_types), each record's type apart
                     arr = arr.astype(_scalar_dtype(types[0]), copy=False)
