@@ -48,6 +48,30 @@ def test_collisions_cover_the_grid():
     assert sorted(c.loc[c["b"] == 0.0, "V"]) == sorted(grid * CONFIG["samples"])
 
 
+def test_the_store_holds_every_run_the_campaign_plans():
+    """The store is the campaign complete: a row of collisions.csv for every (b, V, sample)
+    of config/reference.yaml's grid and a row of shear.csv for every (N, control, rate,
+    sample) it plans (samples per N and control from shear.samples_by), with Fig. 5's run;
+    no run twice, and none the configuration does not plan."""
+    from itertools import product
+
+    from crush.config import shear_samples
+
+    col, sh, fig5 = CONFIG["collision"], CONFIG["shear"], CONFIG["fig5"]
+    c = table("collisions")
+    made = list(zip(c["b"], c["V"], c["sample"]))
+    assert sorted(made) == sorted(product(col["b"], col["V"], range(CONFIG["samples"])))
+    runs = {(N, control, rate, sample) for N, control, rate in product(sh["N"], sh["controls"],
+                                                                        sh["rates_log10"])
+            for sample in range(shear_samples(sh, N, control))}
+    runs.add((fig5["N"], "volume", fig5["rate_log10"], fig5["sample"]))
+    t = table("shear")
+    made = list(zip(t["N"], t["control"], t["rate_log10"], t["sample"]))
+    assert len(made) == len(set(made))
+    assert set(made) == runs, (f"not in the store: {sorted(runs - set(made))}; "
+                               f"not planned: {sorted(set(made) - runs)}")
+
+
 #: a row of the page's V_c(N) table:
 #: ``| N | V_c | F = .., p = .. | V_f | steepest slope | slope ratio | estimates |``
 ROW = re.compile(r"^\| (\d+) \| ([^|]+?) \| F = ([0-9.]+), p = ([0-9.]+) \| ([^|]+?) \| "
