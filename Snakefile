@@ -4,7 +4,7 @@
 #   snakemake --cores 2 fig3            only what Fig. 3 needs (targets: fig1 ... fig6,
 #                                       fig6_pressure, threshold, fig_fragments, fig_energy,
 #                                       fig_vc_n, ablation, movie_collision, movie_shear,
-#                                       convergence, sensitivity, all)
+#                                       convergence, sensitivity, regime, all)
 #   snakemake --report results/report.html
 # Rules by stage in workflow/rules/; helpers and config validation in common.smk, studies.smk,
 # variants.smk and resources.smk.
@@ -36,6 +36,7 @@ include: "workflow/rules/convergence.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/export.smk"
 include: "workflow/rules/grains.smk"
+include: "workflow/rules/regime.smk"
 
 
 localrules:
@@ -68,6 +69,10 @@ localrules:
     sensitivity_table,
     fig_sensitivity,
     sensitivity,
+    regime_table,
+    fig6_regime,
+    regime_map,
+    regime,
 
 
 rule all:
@@ -96,3 +101,4 @@ rule all:
         rules.movie_shear.output if MOVIES["in_all"] else [],
         rules.ablation.input if config["criterion_ablation"] else [],
         rules.fig_vc_n.output if THRESHOLD_N["N"] else [],
+        rules.regime.input if REGIME["in_all"] and REGIME["grids"] else [],

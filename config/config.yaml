@@ -71,6 +71,11 @@ shear:              # many-body shear (paper 3.2): M particles of N discs, Lees-
   settle_max_time: 2.0e4
   checkpoint_minutes: 5.0
 
+regime:             # shear at one normal stress at every rate (target `regime`): the load
+  in_all: false     # number P D / F0_n = 0.19 and 0.77 at N = 200, from the shear setups
+  grids:
+    - {N: 200, P: [5.0e-5, 2.0e-4], rates_log10: [-2.5, -3.5], samples: 1, strain_end: 1.0}
+
 grains:             # inside the grains: breaks.csv, precursors.csv, fig_breaks, fig_precursors,
                     # fig_grain_stress
   burst_window: 1.0   # breaks within this of each other are one burst [sqrt(m/k_n)]

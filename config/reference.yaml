@@ -30,15 +30,15 @@ packing:
   u: 5.0e-3
   rest_length: created
 
-samples: 2          # two pairs of N = 10^4 particles (the paper: 10)
+samples: 5          # five pairs of N = 10^4 particles (the paper: 10)
 
 criterion_ablation: false
 
 collision:          # densely around the paper's V_c ~ 1e-2, the paper's three b
-  V: [0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
+  V: [0.002, 0.003, 0.004, 0.006, 0.008, 0.010, 0.012, 0.016, 0.024, 0.032]
   b: [0.0, 0.3, 0.6]
   dt: 0.04
-  t_max_D_over_V: 1.0   # at N = 10^4 the bodies stick; their bonds have stopped breaking
+  t_max_D_over_V: 3.0   # at N = 10^4 the bodies stick; their bonds have stopped breaking
                         # by ~0.6 D/V (99.6 % of the breaks of the Fig. 1 case happen
                         # before 1 D/V), so a run that has not settled by 1 D/V stops there
   sample_dt: 1.0
@@ -92,6 +92,19 @@ shear:              # Figs. 5 and 6: 20 particles of N = 500 and 1000 to strain 
   rest_kinetic: 1.0e-3
   settle_max_time: 4.0e4
   checkpoint_minutes: 10.0
+
+regime:             # shear at one normal stress at every rate, from the shear setups (P 5e-5)
+  in_all: true
+  grids:
+    # Fig. 6 at one pressure: where the fastest rate's matched run stayed dense
+    # (P D / F0_n = 3.3), and near the slower rates' matched pressures (0.52)
+    - {N: 500, P: [5.5e-4], rates_log10: [-2.5, -3.5, -4.5], samples: 3, strain_end: 10.0}
+    - {N: 500, P: [8.5e-5], rates_log10: [-3.5, -4.5], samples: 3, strain_end: 10.0}
+    # the map: P D / F0_n = 0.05, 0.19, 0.77, 3.1 at N = 200 (D = 19.2 d) and a slower
+    # rate at the highest pressure, where I is smallest
+    - {N: 200, P: [1.3e-5, 5.0e-5, 2.0e-4, 8.0e-4], rates_log10: [-2.5, -3.5, -4.5],
+       samples: 2, strain_end: 5.0}
+    - {N: 200, P: [8.0e-4], rates_log10: [-5.5], samples: 1, strain_end: 5.0}
 
 fig5:               # the paper's Fig. 5 rate
   N: 500

@@ -85,6 +85,11 @@ fig6:
   rates_log10: [-2.0, -2.5]
   smooth_strain: 0.01
 
+regime:             # the target `regime` at the test's size: two pressures, two rates
+  in_all: false
+  grids:
+    - {N: 160, P: [2.0e-5, 1.0e-4], rates_log10: [-2.0, -2.5], samples: 1, strain_end: 0.2}
+
 sensitivity:        # the target `sensitivity` at the test's size: two variants and the default
   N: 200
   samples: 2

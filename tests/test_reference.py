@@ -41,40 +41,63 @@ def test_threshold_against_n_has_every_size():
     assert (t["V_f"].notna() == (t["V_f_kind"] == "value")).all()
 
 
-def test_collisions_cover_the_grid():
-    c = table("collisions")
-    grid = sorted(CONFIG["collision"]["V"])
-    assert (c["N"] == CONFIG["packing"]["N"]).all()
-    assert sorted(c.loc[c["b"] == 0.0, "V"]) == sorted(grid * CONFIG["samples"])
+def test_collisions_are_the_grids_size():
+    assert (table("collisions")["N"] == CONFIG["packing"]["N"]).all()
 
 
-def test_the_store_holds_every_run_the_campaign_plans():
-    """The store is the campaign complete: a row of collisions.csv for every (b, V, sample)
-    of config/reference.yaml's grid and a row of shear.csv for every (N, control, rate,
-    sample) it plans (samples per N and control from shear.samples_by), with Fig. 5's run;
-    no run twice, and none the configuration does not plan."""
-    from itertools import product
+def test_progress_is_the_store_against_the_plan():
+    """progress.csv is the campaign's state: a row for every run config/reference.yaml
+    plans (collisions on the (b, V, sample) grid, shear runs on the (N, control, rate,
+    sample) grid with Fig. 5's run, regime runs on each grid's (N, P, rate, sample)), each
+    stored, to extend (a collision stored at a shorter t_max that it reached) or to run,
+    as the store holds them now (no stored run twice or unplanned: campaign_progress
+    refuses those); and the page states the counts."""
+    import copy
 
-    from crush.config import shear_samples
+    from crush.config import check
+    from crush.reference import campaign_plan, campaign_progress
 
-    col, sh, fig5 = CONFIG["collision"], CONFIG["shear"], CONFIG["fig5"]
-    c = table("collisions")
-    made = list(zip(c["b"], c["V"], c["sample"]))
-    assert sorted(made) == sorted(product(col["b"], col["V"], range(CONFIG["samples"])))
-    runs = {(N, control, rate, sample) for N, control, rate in product(sh["N"], sh["controls"],
-                                                                        sh["rates_log10"])
-            for sample in range(shear_samples(sh, N, control))}
-    runs.add((fig5["N"], "volume", fig5["rate_log10"], fig5["sample"]))
-    t = table("shear")
-    made = list(zip(t["N"], t["control"], t["rate_log10"], t["sample"]))
-    assert len(made) == len(set(made))
-    assert set(made) == runs, (f"not in the store: {sorted(runs - set(made))}; "
-                               f"not planned: {sorted(set(made) - runs)}")
+    cfg = check(copy.deepcopy(CONFIG))
+    now = campaign_progress(REF, cfg)
+    committed = pd.read_csv(REF / "progress.csv", keep_default_na=False)
+    assert committed.equals(now), "progress.csv is not the store's state: run crush reference"
+    assert len(now) == sum(len(v) for v in campaign_plan(cfg).values())
+    counts = now["status"].value_counts()
+    page = " ".join((REF / "README.md").read_text().split())
+    assert (f"{len(now)} runs: {counts.get('stored', 0)} in the store, "
+            f"{counts.get('to extend', 0)} to extend, {counts.get('to run', 0)} to run"
+            in page)
 
 
-#: a row of the page's V_c(N) table:
-#: ``| N | V_c | F = .., p = .. | V_f | steepest slope | slope ratio | estimates |``
-ROW = re.compile(r"^\| (\d+) \| ([^|]+?) \| F = ([0-9.]+), p = ([0-9.]+) \| ([^|]+?) \| "
+def test_progress_refuses_a_store_that_is_not_the_configurations(tmp_path):
+    """A stored run that the configuration does not plan, or one listed twice, is refused
+    by name."""
+    import copy
+    import shutil
+
+    from crush.config import check
+    from crush.reference import campaign_progress
+
+    cfg = check(copy.deepcopy(CONFIG))
+    store = tmp_path / "store"
+    store.mkdir()
+    for name in ("collisions.csv", "shear.csv"):
+        shutil.copyfile(REF / name, store / name)
+    campaign_progress(store, cfg)
+    c = pd.read_csv(store / "collisions.csv")
+    pd.concat([c, c.iloc[:1]]).to_csv(store / "collisions.csv", index=False)
+    with pytest.raises(ValueError, match="listed twice"):
+        campaign_progress(store, cfg)
+    c.assign(V=c["V"] + 1e-4).to_csv(store / "collisions.csv", index=False)
+    with pytest.raises(ValueError, match="does not plan"):
+        campaign_progress(store, cfg)
+
+
+#: a row of the page's V_c(N) table: ``| N | V_c | F = .., p = .. | F = .., p = .. | V_f |
+#: steepest slope | slope ratio | estimates |`` (the break test against a power law and
+#: against a smooth bend)
+ROW = re.compile(r"^\| (\d+) \| ([^|]+?) \| F = (-?[0-9.]+), p = ([0-9.]+) \| "
+                 r"F = (-?[0-9.]+), p = ([0-9.]+) \| ([^|]+?) \| "
                  r"([0-9.]+) \+- ([0-9.]+) \| ([0-9.]+ \+- [0-9.]+|-) \| "
                  r"([0-9.]+) / ([0-9.]+) \|$", re.M)
 
@@ -85,21 +108,27 @@ def _close(text, value):
 
 def test_page_quotes_the_tables():
     """Each row of the page's V_c(N) table matches threshold_n.csv to the digits printed:
-    V_c with its error or "no break", the break test, V_f as the table states it (a value
-    or a bound), the steepest slope and the slope ratio with errors, both energy
-    estimates."""
+    V_c with its error, a bound (on its search range's edge) or "no break", both break
+    tests, V_f as the table states it (a value or a bound), the steepest slope and the
+    slope ratio with errors, both energy estimates."""
     page = (REF / "README.md").read_text()
     t = table("threshold_n").set_index("N")
     rows = ROW.findall(page)
     assert sorted(int(r[0]) for r in rows) == sorted(t.index)
-    for n, v_c, f_stat, p, v_f, slope, slope_err, ratio, est, est_real in rows:
+    for (n, v_c, f_stat, p, f_smooth, p_smooth, v_f, slope, slope_err, ratio, est,
+         est_real) in rows:
         row = t.loc[int(n)]
-        if row["break_detected"]:
+        if row["break_detected"] and row["V_c_at_edge"]:
+            kind, value = v_c.split()
+            assert kind == row["V_c_text"].split()[0] and _close(value, row["V_c"])
+        elif row["break_detected"]:
             value, err = v_c.split(" +- ")
             assert _close(value, row["V_c"]) and _close(err, row["V_c_err"])
         else:
             assert v_c == "no break" and ratio == "-"
         assert _close(f_stat, row["break_F"]) and _close(p, row["break_p"])
+        assert _close(f_smooth, row["break_F_smooth"]) and _close(p_smooth,
+                                                                  row["break_p_smooth"])
         assert v_f == row["V_f_text"]
         assert _close(slope, row["max_local_slope"]) and _close(slope_err,
                                                                 row["max_local_slope_err"])

@@ -98,8 +98,10 @@ def test_each_branch_holds_three_speeds():
 def test_error_of_v_c_covers_a_dropped_grid_point():
     """The jackknife over speeds makes V_c's error cover how much V_c moves when one speed
     is dropped: the V_c of the grid without its lowest (or highest) speed lies within two
-    errors of the full grid's, which the bootstrap over samples alone does not ensure."""
-    table = _table(lambda v: _broken(v, 1.0e-2, 2.0, 0.7), noise=0.15, seed=3)
+    errors of the full grid's, which the bootstrap over samples alone does not ensure (8 %
+    noise: at 15 % a quadratic in ln V describes these eight speeds as well, and the break
+    is not detected)."""
+    table = _table(lambda v: _broken(v, 1.0e-2, 2.0, 0.7), noise=0.08, seed=3)
     row = A.threshold(table, u=5e-3, n_boot=50).iloc[0]
     assert row["break_detected"] == 1 and row["V_c_err_grid"] > 0
     for drop in (GRID[0], GRID[-1]):
@@ -111,7 +113,7 @@ def test_error_of_v_c_covers_a_dropped_grid_point():
 def test_error_of_a_group_ignores_the_other_groups():
     """A group's bootstrap error depends on its own runs: N = 10^4 alone and beside an
     N = 500 group (processed first) get the same V_c_err."""
-    table = pd.concat([_table(lambda v: _broken(v), noise=0.2, seed=1, n=n)
+    table = pd.concat([_table(lambda v: _broken(v), noise=0.05, seed=1, n=n)
                        for n in (500, 10_000)])
     both = A.threshold(table, u=5e-3, n_boot=30).set_index("N")
     alone = A.threshold(table[table["N"] == 10_000], u=5e-3, n_boot=30).set_index("N")
@@ -204,3 +206,89 @@ def test_energy_estimates_of_one_particle():
         assert (n * mass) * v**2 / 4 == pytest.approx(A.energy_estimate(nb * n, u))
     assert A.threshold_estimate(nb, u) == pytest.approx(0.0132, abs=1e-4)
     assert A.threshold_estimate(nb, u, A.MEAN_DISC_MASS) == pytest.approx(0.0108, abs=1e-4)
+
+
+def test_a_smooth_curvature_is_not_a_threshold():
+    """A quadratic in ln V (a smooth bend, no crossover) with 3 % noise: a single power law
+    is rejected, so a test against it alone would call this a break; against the smooth
+    curvature the broken law gains nothing, and the table gives no V_c."""
+    curve = lambda v: np.exp(np.log(0.05) + 1.6 * np.log(v / 0.01)  # noqa: E731
+                             - 0.45 * np.log(v / 0.01) ** 2)
+    table = _table(curve, noise=0.03, seed=2)
+    row = A.threshold(table, u=5e-3, n_boot=10).iloc[0]
+    assert row["break_p"] < A.BREAK_P  # curvature beats a straight line
+    assert row["break_p_smooth"] >= A.BREAK_P and row["break_detected"] == 0
+    assert np.isnan(row["V_c"]) and row["V_c_text"] == "no break"
+    assert "quadratic" in row["method"]
+
+
+def test_a_sharp_break_beats_the_smooth_curvature():
+    """A broken power law, slope 3 below V_c = 0.011 and 0.5 above, 3 % noise: it beats
+    both smooth laws, and V_c inside its search range is a value with an error."""
+    table = _table(lambda v: _broken(v, 1.1e-2, 3.0, 0.5), noise=0.03, seed=5)
+    row = A.threshold(table, u=5e-3, n_boot=20).iloc[0]
+    assert row["break_p"] < A.BREAK_P and row["break_p_smooth"] < A.BREAK_P
+    assert row["break_detected"] == 1 and row["V_c_at_edge"] == 0
+    assert row["V_c"] == pytest.approx(1.1e-2, rel=0.1)
+    value, err = row["V_c_text"].split(" +- ")
+    assert float(value) == pytest.approx(row["V_c"], rel=1e-2) and float(err) > 0
+
+
+def test_a_crossover_on_its_search_edge_is_a_bound():
+    """Data that bend below the third speed put the crossover on the search range's lower
+    edge: the table states a bound, with no symmetric error; adding two speeds below
+    moves the edge, and the same curve then has its V_c inside the range."""
+    curve = lambda v: _broken(v, 0.0055, 3.0, 0.8)  # noqa: E731
+    row = A.threshold(_table(curve, noise=0.02), u=5e-3, n_boot=10).iloc[0]
+    assert row["V_c_at_edge"] == 1 and row["V_c_search_low"] == pytest.approx(GRID[2])
+    assert row["V_c_text"] == f"<= {GRID[2]:.3g}" and np.isnan(row["V_c_err"])
+    wider = np.concatenate([[0.002, 0.003], GRID])
+    row = A.threshold(_table(curve, speeds=wider, noise=0.02), u=5e-3, n_boot=10).iloc[0]
+    assert row["V_c_at_edge"] == 0 and row["V_c"] == pytest.approx(0.0055, rel=0.15)
+    assert "+-" in row["V_c_text"]
+
+
+def _ended(rows):
+    cols = ["N", "b", "V", "sample", "end_reason", "V_n", "e", "e_tilde"]
+    return pd.DataFrame(rows, columns=cols)
+
+
+def test_restitution_table_keeps_stuck_runs_apart():
+    """Settled (stuck) and separated runs at one speed are rows of their own, never
+    averaged together; a run that reached t_max has no e; the t interval is for each
+    class's own n."""
+    t = _ended([(500, 0.0, 0.01, 0, "separated", 0.01, 0.20, 0.21),
+                (500, 0.0, 0.01, 1, "separated", 0.01, 0.30, 0.29),
+                (500, 0.0, 0.01, 2, "settled", 0.01, -0.01, -0.01),
+                (500, 0.0, 0.02, 0, "t_max", 0.02, np.nan, np.nan)])
+    r = A.restitution_table(t).set_index(["V", "end_class"])
+    sep, stuck = r.loc[(0.01, "separated")], r.loc[(0.01, "settled")]
+    assert sep["n_runs"] == 2 and sep["e"] == pytest.approx(0.25)
+    assert sep["e_ci"] == pytest.approx(12.7062047 * 0.05, rel=1e-6)  # t for one dof
+    assert stuck["n_runs"] == 1 and stuck["e"] == -0.01 and np.isnan(stuck["e_ci"])
+    assert np.isnan(r.loc[(0.02, "t_max"), "e"])
+    with pytest.raises(ValueError, match="end reason"):
+        A.restitution_table(t.assign(end_reason="bounced"))
+
+
+def test_b_pairs_compare_the_same_particles():
+    """Three pairs of particles of different strength (factors 1, 2, 4 at every speed and
+    b) where b = 0.6 breaks 0.7 times as much as b = 0 at the same speed: each pair's ratio
+    is 0.7 exactly, so the paired interval is zero wide although the pairs' own fractions
+    differ fourfold; at equal normal speed the b = 0 curve is read at V_n (within its
+    speeds only)."""
+    rows = []
+    for s, strength in enumerate((1.0, 2.0, 4.0)):
+        for v in GRID:
+            for b, factor in ((0.0, 1.0), (0.6, 0.7)):
+                rows.append({"N": 500, "b": b, "V": v, "sample": s, "V_n": v * (0.8 if b else 1.0),
+                             "broken_fraction": factor * strength * 1e-2 * (v / 0.01) ** 2})
+    p = A.b_pairs(pd.DataFrame(rows)).set_index(["compare", "V"], drop=False)
+    at_v = p[p["compare"] == "V"]
+    assert (at_v["n_pairs"] == 3).all()
+    assert at_v["ratio"].to_numpy() == pytest.approx(0.7) and at_v["ln_ratio_ci"].max() < 1e-12
+    at_vn = p[(p["compare"] == "V_n") & p["V"].notna()]
+    assert at_vn["ratio"].to_numpy() == pytest.approx(0.7 / 0.8**2, rel=1e-9)
+    assert GRID[0] not in set(at_vn["V"])  # V_n = 0.0032 lies below the b = 0 curve
+    overall = p[(p["compare"] == "V") & p["V"].isna()].iloc[0]
+    assert overall["n_pairs"] == 3 and overall["ratio"] == pytest.approx(0.7)

@@ -99,7 +99,14 @@ def shear_jobs(cfg, target):
 
     fig5_run = {(fig5["N"], fig5["control"], fig5["rate_log10"], fig5["sample"])}
     sizes6 = fig6["N"] if isinstance(fig6["N"], list) else [fig6["N"]]
-    if target == "fig5":
+    reg = cfg.get("regime", {})
+    regime = set()  # the regime study's runs: (N, P, rate, sample), from the shear setups
+    if target == "regime" or (target == "all" and reg.get("in_all") and reg.get("grids")):
+        regime = {(g["N"], p, lg, k) for g in reg["grids"] for p in g["P"]
+                  for lg in g["rates_log10"] for k in range(g["samples"])}
+    if target == "regime":
+        runs = set()
+    elif target == "fig5":
         runs = fig5_run
     elif target in ("fig6", "fig6_pressure"):
         runs = grid(sizes6, ["volume" if target == "fig6" else "pressure"], fig6["rates_log10"])
@@ -116,10 +123,13 @@ def shear_jobs(cfg, target):
              and sh["pressure_window"][1] + sh["sample_strain"] < sh["strain_end"])
     heads = (partners | {v for v in runs if v[1] == "volume"}) if split else set()
     runs = runs if split else runs | partners
-    setups = {(n, k) for (n, _, _, k) in runs | heads}
+    setups = {(n, k) for (n, _, _, k) in runs | heads | regime}
     jobs = {"grain": sh["M"] * len(setups), "shear_setup": len(setups),
-            "shear_run": len(runs), **({"shear_head": len(heads)} if heads else {})}
-    if target in ("fig5", "fig6", "fig6_pressure"):
+            **({"shear_run": len(runs)} if runs else {}),
+            **({"shear_head": len(heads)} if heads else {})}
+    if regime:
+        jobs.update(regime_run=len(regime), regime_table=1, fig6_regime=1, regime_map=1)
+    if target in ("fig5", "fig6", "fig6_pressure", "regime"):
         return {**jobs, target: 1}
     jobs["shear_table"] = 1
     if target == "all":
@@ -131,7 +141,7 @@ def shear_jobs(cfg, target):
 
 def expected_jobs(cfg, target):
     """Jobs per rule that ``target`` needs from scratch, computed from the config."""
-    if target in ("fig5", "fig6", "fig6_pressure", "shear_table"):
+    if target in ("fig5", "fig6", "fig6_pressure", "shear_table", "regime"):
         return shear_jobs(cfg, target)
     if target == "movie_shear":
         return {"grain": cfg["shear"]["M"], "shear_setup": 1, "movie_shear_run": 1,
@@ -190,7 +200,7 @@ def clean(tmp_path_factory):
 
 TARGETS = ["all", "fig1", "fig2", "fig3", "fig4", "threshold", "fig5", "fig6", "fig6_pressure",
            "shear_table",
-           "fig_fragments", "fig_energy", "ablation", "movie_collision", "movie_shear"]
+           "fig_fragments", "fig_energy", "ablation", "movie_collision", "movie_shear", "regime"]
 
 
 @pytest.mark.parametrize("target", TARGETS)
@@ -296,17 +306,23 @@ def test_paper_config_dry_run(clean):
 
 def test_reference_config_dry_run(clean):
     """The reference campaign plans the paper's study at its scale (docs/reference/): the
-    collisions of N = 10^4 at the three b on 8 speeds, two samples, the Fig. 1 case among
+    collisions of N = 10^4 at the three b on 10 speeds, five samples, the Fig. 1 case among
     them, the same speeds at N = 500 and 2000, shear of 20 particles to strain 10 at the
     three rates, N = 500 with three samples at fixed volume and one at the matched normal
-    stress, N = 1000 with one of each, Fig. 5's run, and the flatness table."""
+    stress, N = 1000 with one of each, Fig. 5's run, the flatness table, and the regime
+    study's runs at one pressure per grid."""
     cfg = load_config("reference.yaml")
     out = snakemake(clean, "-n", "--configfile", "config/reference.yaml")
     assert out.returncode == 0, out.stdout
     jobs = job_counts(out.stdout)
     assert jobs == expected_jobs(cfg, "all")
-    assert jobs["collide"] == 48 and jobs["collide_n"] == 48
-    assert jobs["shear_run"] == 3 * (3 + 1) + 3 * (1 + 1) + 1 and jobs["shear_setup"] == 4
+    # ten speeds (two below the first campaign's), three b, five pairs of particles; the
+    # threshold against N on the same speeds
+    assert jobs["collide"] == 150 and jobs["collide_n"] == 60
+    # one pressure at every rate (N = 500) and the regime map (N = 200)
+    assert jobs["regime_run"] == 3 * 3 + 2 * 3 + 4 * 3 * 2 + 1
+    assert jobs["shear_run"] == 3 * (3 + 1) + 3 * (1 + 1) + 1
+    assert jobs["shear_setup"] == 4 + 2  # and N = 200's two samples for the map
     assert jobs["shear_head"] == 3 * 3 + 3 * 1 + 1  # every volume-controlled run's first strain
     assert jobs["shear_flatness"] == 1
     assert "movie_collision" not in jobs and "collide_other_reading" not in jobs
@@ -576,6 +592,43 @@ def test_e2e_pressure_run_holds_the_volume_runs_normal_stress(e2e):
     table = pd.read_csv(work / "results" / "tables" / "shear.csv")
     volume = table[table.control == "volume"]
     assert volume.P_target_err.isna().all() and volume.P_target.isna().all()
+
+
+def test_e2e_regime_runs_hold_their_grids_pressure_from_the_shear_setups(e2e):
+    """Target regime on the e2e workspace makes only its own runs (the shear setups and
+    particles are there already), each pressure-controlled at its grid's P from the shear
+    setup of its N and sample (the same box and bonds at the start as the shear runs),
+    and its tables (a row per run and per (N, P, rate), the slowest rate's spread 1) and
+    figures."""
+    work, cfg, _, _ = e2e
+    out = snakemake(work, "--cores", "2", "regime", "--configfile", "config/test.yaml")
+    assert out.returncode == 0, out.stdout
+    grid = cfg["regime"]["grids"][0]
+    made = job_counts(out.stdout)
+    assert made["regime_run"] == len(grid["P"]) * len(grid["rates_log10"]) * grid["samples"]
+    assert "shear_setup" not in made and "grain" not in made
+    n, sh = grid["N"], cfg["shear"]
+    with xr.open_dataset(shear_path(work, n, sh["rates_log10"][0], 0)) as volume:
+        L0, bonds0 = float(volume.L_y[0]), int(volume.n_bond[0])
+    for p in grid["P"]:
+        for lg in grid["rates_log10"]:
+            path = (work / "results" / "regime" / "runs" / f"N{n}" / f"P{label(p)}"
+                    / f"rate1e{lg:g}_s0.nc")
+            with xr.open_dataset(path, engine="netcdf4") as ds:
+                assert str(ds.control.values) == "pressure"
+                assert float(ds.P_target) == p and float(ds.P_setup) == sh["pressure"]
+                assert ds.attrs["config.shear.pressure_target"] == "regime"
+                assert float(ds.L_y[0]) == L0 and int(ds.n_bond[0]) == bonds0
+                assert float(ds.strain[-1]) == pytest.approx(grid["strain_end"], abs=1e-3)
+    tables = work / "results" / "tables"
+    runs = pd.read_csv(tables / "regime.csv")
+    cells = pd.read_csv(tables / "regime_cells.csv")
+    assert len(runs) == len(cells) == len(grid["P"]) * len(grid["rates_log10"])
+    slowest = cells[cells.rate_log10 == min(grid["rates_log10"])]
+    assert (slowest.rate_spread == 1.0).all()
+    assert (cells.load > 0).all() and cells.flatness.notna().all()
+    for name in ("fig6_regime", "regime_map"):
+        assert (work / "results" / "figures" / f"{name}.png").stat().st_size > 10_000
 
 
 def test_e2e_heads_are_the_volume_runs_first_strain(e2e):

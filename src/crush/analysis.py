@@ -23,8 +23,12 @@ each), each branch holding at least three speeds, so V_c is the crossover speed 
 growth of f slows down. A logistic fit in ln V (the first method tried) puts V_c at the
 midpoint of a plateau that a N = 500 particle does not reach within V <= 0.08, so its V_c
 followed the top of the V grid; the crossover does not. A crossover is reported only where
-the break is real: the broken law must beat a single power law, F-statistic against its
-residual-bootstrap null (``break_test``, p < 0.05). Its error adds in quadrature (in ln V)
+the break is real: the broken law must beat both a single power law and a smooth
+curvature (a quadratic in ln V, one parameter fewer than the broken law), F-statistic
+against each one's residual-bootstrap null (``break_test``, p < 0.05 for both): a bend
+that a smooth curve describes as well is not a threshold. A crossover on the edge of its
+search range (the third speed from either end) is a bound, not a value, and has no
+symmetric error (``V_c_text``: ``<= 0.008``). Its error adds in quadrature (in ln V)
 the jackknife over speeds (how much V_c hangs on the grid) and the bootstrap over samples.
 The steepness of the rise is the largest local slope ``d ln f / d ln V`` between
 neighbouring speeds (``max_local_slope``), which a step raises on any grid, and the ratio
@@ -37,6 +41,7 @@ import xarray as xr
 
 from .observables import T_MAX, block_mean, break_modes, largest_piece_by_body
 from .params import D_SMALL, SIZE_RATIO, disc_mass
+from .stats import CONFIDENCE, edge_bound, t_interval, t_quantile
 
 #: the mean constituent mass of the factory's particles [m]: half small discs (mass m),
 #: half large (1.4^2 m)
@@ -139,15 +144,119 @@ def reading_name(spring_only):
 
 
 def seed_means(table, columns=("broken_fraction", "e", "e_tilde", "V_n")):
-    """Mean, standard error (``<col>_se``; NaN for one sample) and number of defined
-    values (``<col>_count``) of each column per (N, b, V), over the runs where it is
-    defined (NaN values, e.g. e of a run still in contact at its end, are left out), and
-    the number of runs ``n_samples``."""
+    """Mean, standard error (``<col>_se``; NaN for one sample), the half width of its
+    ``crush.stats.CONFIDENCE`` t interval for the number of values (``<col>_ci``; NaN for
+    one) and that number (``<col>_count``) of each column per (N, b, V), over the runs
+    where it is defined (NaN values, e.g. e of a run still in contact at its end, are left
+    out), and the number of runs ``n_samples``."""
     g = table.groupby(["N", "b", "V"])
     cols = list(columns)
     out = g[cols].mean().join(g[cols].sem().add_suffix("_se"))
     out = out.join(g[cols].count().add_suffix("_count")).join(g.size().rename("n_samples"))
+    for c in cols:
+        t = out[f"{c}_count"].map(lambda n: t_quantile(n - 1) if n > 1 else np.nan)
+        out[f"{c}_ci"] = t * out[f"{c}_se"]
     return out.reset_index()
+
+
+#: how a collision ended, as Fig. 4 and the restitution table class its runs: the bodies
+#: flew apart (separated), came to rest on each other (settled: stuck, e is the closing
+#: speed the settling rule leaves, not a rebound), or neither by t_max (no e)
+END_CLASSES = ("separated", "settled", "t_max")
+
+#: units of the restitution table's columns
+RESTITUTION_UNITS = {"N": "1", "b": "D", "V": "d sqrt(k_n/m)", "end_class": "-",
+                     "n_runs": "1", "V_n": "d sqrt(k_n/m)", "e": "1", "e_ci": "1",
+                     "e_min": "1", "e_max": "1", "e_tilde": "1", "e_tilde_ci": "1",
+                     "e_tilde_min": "1", "e_tilde_max": "1", "confidence": "1"}
+
+
+def restitution_table(table):
+    """Fig. 4's numbers, one row per (N, b, V) and end class (``END_CLASSES``): the runs
+    of that class, their mean V_n, e and e~ with the half widths of their t intervals
+    (NaN for one run) and their least and largest values; a class is never averaged with
+    another, and runs that reached t_max have no e."""
+    rows = []
+    for (n, b, v, end), g in table.groupby(["N", "b", "V", "end_reason"]):
+        if end not in END_CLASSES:
+            raise ValueError(f"restitution_table: end reason {end!r} is not one of "
+                             f"{END_CLASSES}")
+        row = {"N": int(n), "b": float(b), "V": float(v), "end_class": end,
+               "n_runs": len(g), "V_n": float(g["V_n"].mean()), "confidence": CONFIDENCE}
+        for c in ("e", "e_tilde"):
+            x = g[c].dropna().values
+            mean, half, _ = t_interval(x) if x.size else (np.nan, np.nan, 0)
+            row.update({c: mean, f"{c}_ci": half,
+                        f"{c}_min": float(x.min()) if x.size else np.nan,
+                        f"{c}_max": float(x.max()) if x.size else np.nan})
+        rows.append(row)
+    out = pd.DataFrame(rows, columns=list(RESTITUTION_UNITS))
+    order = {c: k for k, c in enumerate(END_CLASSES)}
+    return out.sort_values(["N", "b", "V", "end_class"],
+                           key=lambda c: c.map(order) if c.name == "end_class" else c
+                           ).reset_index(drop=True)
+
+
+#: units of the paired comparison of impact parameters (``b_pairs``)
+B_PAIRS_UNITS = {"N": "1", "b": "D", "b_ref": "D", "V": "d sqrt(k_n/m)",
+                 "compare": "-", "n_pairs": "1", "ratio": "1", "ratio_low": "1",
+                 "ratio_high": "1", "ln_ratio": "1", "ln_ratio_ci": "1",
+                 "ratio_min": "1", "ratio_max": "1", "confidence": "1"}
+
+
+def _ln_f_at(v, f, at):
+    """ln f of one sample's curve (speeds ``v``, broken fractions ``f``, all > 0)
+    interpolated linearly in (ln V, ln f) at the speeds ``at``; NaN outside its speeds."""
+    order = np.argsort(v)
+    lnv, lnf = np.log(np.asarray(v, float)[order]), np.log(np.asarray(f, float)[order])
+    x = np.log(np.asarray(at, float))
+    return np.where((x >= lnv[0]) & (x <= lnv[-1]), np.interp(x, lnv, lnf), np.nan)
+
+
+def b_pairs(table, b_ref=0.0):
+    """The broken fraction at each impact parameter b against ``b_ref``, paired by sample
+    (the same two particles collide at every b and V, so the particles' own strength
+    cancels in each pair's ratio): per (N, b, V) and ``compare`` ``V`` (both at the same
+    speed V) or ``V_n`` (the b run's normal speed V_n against the b_ref curve of the same
+    sample interpolated there in (ln V, ln f); pairs outside that curve's speeds left
+    out), the mean of the pairs' ln(f_b / f_ref) with the half width of its t interval,
+    the ratio exp(mean) with its interval, and the least and largest pair ratio; and per
+    (N, b, compare) over every speed (V NaN): each pair's mean ln ratio over the speeds,
+    then its t interval over the pairs. Runs with f = 0 have no ratio and are left out
+    (``n_pairs`` counts the rest)."""
+    rows = []
+    for n, grid in table.groupby("N"):
+        ref = grid[np.isclose(grid["b"], b_ref) & (grid["broken_fraction"] > 0)]
+        curves = {s: g for s, g in ref.groupby("sample")}
+        pairs = []
+        for (b, v), g in grid[~np.isclose(grid["b"], b_ref)].groupby(["b", "V"]):
+            g = g[(g["broken_fraction"] > 0) & g["sample"].isin(list(curves))]
+            for compare in ("V", "V_n"):
+                for _, run in g.iterrows():
+                    c = curves[run["sample"]]
+                    at = run["V"] if compare == "V" else run["V_n"]
+                    ln_ref = float(_ln_f_at(c["V"].values, c["broken_fraction"].values,
+                                            [at])[0])
+                    if np.isfinite(ln_ref):
+                        pairs.append((b, compare, v, run["sample"],
+                                      np.log(run["broken_fraction"]) - ln_ref))
+        pairs = pd.DataFrame(pairs, columns=["b", "compare", "V", "sample", "ln_r"])
+        # per (b, compare, V), and over every speed: each pair's mean over the speeds,
+        # then over the pairs (V NaN)
+        per_v = [(b, c, v, g["ln_r"].values)
+                 for (b, c, v), g in pairs.groupby(["b", "compare", "V"])]
+        per_all = [(b, c, np.nan, g.groupby("sample")["ln_r"].mean().values)
+                   for (b, c), g in pairs.groupby(["b", "compare"])]
+        for b, compare, v, ln_r in per_v + per_all:
+            mean, half, k = t_interval(ln_r)
+            rows.append({"N": int(n), "b": float(b), "b_ref": float(b_ref), "V": float(v),
+                         "compare": compare, "n_pairs": k, "ratio": float(np.exp(mean)),
+                         "ratio_low": float(np.exp(mean - half)),
+                         "ratio_high": float(np.exp(mean + half)),
+                         "ln_ratio": mean, "ln_ratio_ci": half,
+                         "ratio_min": float(np.exp(min(ln_r))),
+                         "ratio_max": float(np.exp(max(ln_r))), "confidence": CONFIDENCE})
+    return pd.DataFrame(rows, columns=list(B_PAIRS_UNITS))
 
 
 def broken_power_law(lnv, ln_vc, c, a_low, a_high):
@@ -212,32 +321,52 @@ def fit_threshold(v, f, sample=None, n_grid=400):
     return float(np.exp(ln_vc)), float(a_low), float(a_high), float(np.mean(coef[0, 3:]))
 
 
-def break_test(v, f, sample=None, n_null=BREAK_NULL_DRAWS, n_grid=200, seed=0):
+#: the smooth laws a break must beat (``break_test``): a single power law, and a smooth
+#: curvature, a quadratic in ln V (one parameter fewer than the broken law, so that what
+#: passes is a bend sharper than any smooth one, not curvature alone)
+NULL_LAWS = ("power", "quadratic")
+
+
+def _null_design(lnv, offsets, law):
+    """The smooth law's design matrix: each sample's intercept and ``ln V`` (``power``),
+    and ``(ln V)^2`` (``quadratic``)."""
+    if law not in NULL_LAWS:
+        raise ValueError(f"break_test: null law {law!r} is not one of {NULL_LAWS}")
+    columns = [lnv] + ([lnv**2] if law == "quadratic" else [])
+    return np.column_stack(columns + [offsets])
+
+
+def break_test(v, f, sample=None, n_null=BREAK_NULL_DRAWS, n_grid=200, seed=0,
+               null="power"):
     """Is there a break? The broken power law (``fit_threshold``: S intercepts for S
-    samples, two slopes and V_c) against a single power law ``ln f = c_s + a ln V``
-    (S + 1 parameters) over the runs with f > 0: the statistic
-    ``F = ((RSS_1 - RSS_2) / 2) / (RSS_2 / (n - S - 3))`` and its p-value under the
-    single law, from ``n_null`` residual-bootstrap draws of that law each refitted with
-    the same crossover search (the tabulated F distribution does not apply: the crossover
-    is searched, which inflates F). Returns ``(F, p, a_single)``, ``a_single`` the single
-    law's exponent."""
+    samples, two slopes and V_c, S + 3 parameters) against a smooth law over the runs
+    with f > 0: ``null`` ``power``, a single power law ``ln f = c_s + a ln V`` (S + 1
+    parameters), or ``quadratic``, ``ln f = c_s + a ln V + q (ln V)^2`` (S + 2). The
+    statistic ``F = ((RSS_0 - RSS_2) / k) / (RSS_2 / (n - S - 3))``, k the broken law's
+    extra parameters, and its p-value under the smooth law, from ``n_null``
+    residual-bootstrap draws of that law each refitted with the same crossover search
+    (the tabulated F distribution does not apply: the crossover is searched, which
+    inflates F). Returns ``(F, p, a_single)``, ``a_single`` the single power law's
+    exponent."""
     lnv, lnf, speeds, offsets = _positive(v, f, sample)
     n, dof = lnv.size, max(lnv.size - offsets.shape[1] - 3, 1)
-    line = np.column_stack([lnv, offsets])
-    proj = line @ np.linalg.pinv(line)
-    fit1 = proj @ lnf
-    resid = lnf - fit1
+    design = _null_design(lnv, offsets, null)
+    extra = offsets.shape[1] + 3 - design.shape[1]
+    proj = design @ np.linalg.pinv(design)
+    fit0 = proj @ lnf
+    resid = lnf - fit0
     grid = _break_grid(speeds, n_grid)
 
     def stat(y):
-        rss1 = np.sum((y - y @ proj.T) ** 2, axis=1)
+        rss0 = np.sum((y - y @ proj.T) ** 2, axis=1)
         rss2 = np.maximum(_fit_batch(lnv, y, grid, offsets)[0], 1e-300)
-        return ((rss1 - rss2) / 2.0) / (rss2 / dof)
+        return ((rss0 - rss2) / extra) / (rss2 / dof)
 
     f_obs = float(stat(lnf[None])[0])
     rng = np.random.default_rng(seed)
-    null = fit1[None, :] + rng.choice(resid, size=(n_null, n), replace=True)
-    p = (1 + np.count_nonzero(stat(null) >= f_obs)) / (n_null + 1)
+    draws = fit0[None, :] + rng.choice(resid, size=(n_null, n), replace=True)
+    p = (1 + np.count_nonzero(stat(draws) >= f_obs)) / (n_null + 1)
+    line = _null_design(lnv, offsets, "power")
     slope = np.linalg.lstsq(line, lnf, rcond=None)[0][0]
     return f_obs, float(p), float(slope)
 
@@ -353,12 +482,17 @@ def threshold(table, u, n_boot=200, seed=0):
         nan = float("nan")
         row.update(V_c=nan, V_c_err=nan, V_c_err_grid=nan, V_c_err_samples=nan,
                    slope_below=nan, slope_above=nan, slope_ratio=nan, slope_ratio_err=nan,
-                   broken_fraction_at_V_c=nan, break_F=nan, break_p=nan, break_detected=0,
-                   slope_single=nan, V_c_at_edge=0)
+                   broken_fraction_at_V_c=nan, break_F=nan, break_p=nan, break_F_smooth=nan,
+                   break_p_smooth=nan, break_detected=0, slope_single=nan, V_c_at_edge=0,
+                   V_c_search_low=nan, V_c_search_high=nan, V_c_text="")
         if n_speeds >= MIN_SPEEDS:
             f_stat, p, a_single = break_test(v, f, smp, seed=seed)
-            row.update(break_F=f_stat, break_p=p, break_detected=int(p < BREAK_P),
-                       slope_single=a_single)
+            f_smooth, p_smooth, _ = break_test(v, f, smp, seed=seed, null="quadratic")
+            low, high = np.exp(_break_grid(np.log(np.unique(v[f > 0])), 2))
+            row.update(break_F=f_stat, break_p=p, break_F_smooth=f_smooth,
+                       break_p_smooth=p_smooth,
+                       break_detected=int(p < BREAK_P and p_smooth < BREAK_P),
+                       slope_single=a_single, V_c_search_low=low, V_c_search_high=high)
         if row["break_detected"]:
             v_c, a_low, a_high, c = fit_threshold(v, f, smp)
 
@@ -375,6 +509,9 @@ def threshold(table, u, n_boot=200, seed=0):
                                                       np.nan_to_num(r_samples))),
                        broken_fraction_at_V_c=float(np.exp(c)),
                        V_c_at_edge=int(_at_search_edge(v_c, v[f > 0])))
+            if row["V_c_at_edge"]:  # a bound of the grid's making: no symmetric error
+                row.update(V_c_err=nan, V_c_err_grid=nan, V_c_err_samples=nan)
+        row["V_c_text"] = vc_bound_text(row)
         means = seed_means(grp, ("broken_fraction",))
         slope, slope_err, slope_v = max_local_slope(means["V"], means["broken_fraction"],
                                                     means["broken_fraction_se"])
@@ -393,18 +530,39 @@ def threshold(table, u, n_boot=200, seed=0):
                    V_c_energy_estimate_real_mass=float(threshold_estimate(nb, u,
                                                                           MEAN_DISC_MASS)),
                    V_c_paper_seen=PAPER_VC_SEEN, V_c_paper_estimate=PAPER_VC_ESTIMATE)
+        tests = (f"p = {row['break_p']:.3g} against a single power law, "
+                 f"{row['break_p_smooth']:.3g} against a quadratic in ln V")
         if row["break_detected"]:
-            row["method"] = (f"break detected (p = {row['break_p']:.3g} < {BREAK_P}); V_c "
-                             "crossover of the broken power law, err: jackknife over speeds "
-                             "and bootstrap over samples in quadrature")
+            row["method"] = (f"break detected ({tests}, both < {BREAK_P}); V_c crossover of "
+                             "the broken power law, searched over "
+                             f"[{row['V_c_search_low']:.3g}, {row['V_c_search_high']:.3g}]; "
+                             + ("on the search range's edge, so a bound" if row["V_c_at_edge"]
+                                else "err: jackknife over speeds and bootstrap over samples "
+                                "in quadrature"))
         elif n_speeds >= MIN_SPEEDS:
-            row["method"] = (f"no break: a single power law is not rejected (p = "
-                             f"{row['break_p']:.3g} >= {BREAK_P}), so no V_c")
+            row["method"] = (f"no break: a smooth law is not rejected ({tests}; a break "
+                             f"needs both < {BREAK_P}), so no V_c")
         else:
             row["method"] = (f"V_c not fitted: {n_speeds} speeds with f > 0, the broken "
                              f"power law needs {MIN_SPEEDS} ({BRANCH_SPEEDS} per branch)")
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def vc_bound_text(row):
+    """V_c of a threshold row as a table states it: ``0.0122 +- 0.0016``, a bound ``<=
+    0.008`` (``>= ...``) where the crossover sits on the lower (upper) edge of its search
+    range, or why there is none."""
+    v_c = row["V_c"]
+    if np.isfinite(v_c):
+        if row["V_c_at_edge"]:
+            return f"{edge_bound(v_c, [row['V_c_search_low'], row['V_c_search_high']])} " \
+                   f"{v_c:.3g}"
+        return f"{v_c:.3g} +- {row['V_c_err']:.2g}" if np.isfinite(row["V_c_err"]) \
+            else f"{v_c:.3g}"
+    if np.isfinite(row["break_p"]):
+        return "no break"
+    return "not fitted"
 
 
 def _at_search_edge(v_c, speeds):
@@ -561,7 +719,9 @@ THRESHOLD_UNITS = {"N": "1", "b": "D", "n_samples": "1", "n_speeds": "1",
                    "slope_below": "1", "slope_above": "1", "slope_ratio": "1",
                    "slope_ratio_err": "1", "broken_fraction_at_V_c": "1", "break_F": "1",
                    "break_p": "1", "break_detected": "1", "slope_single": "1",
-                   "V_c_at_edge": "1",
+                   "V_c_at_edge": "1", "break_F_smooth": "1", "break_p_smooth": "1",
+                   "V_c_search_low": "d sqrt(k_n/m)", "V_c_search_high": "d sqrt(k_n/m)",
+                   "V_c_text": "d sqrt(k_n/m)",
                    "max_local_slope": "1", "max_local_slope_err": "1",
                    "max_local_slope_V": "d sqrt(k_n/m)", "V_f": "d sqrt(k_n/m)",
                    "V_f_err": "d sqrt(k_n/m)", "V_f_bound": "d sqrt(k_n/m)", "V_f_kind": "-",

@@ -212,6 +212,7 @@ def check(config, schema_path=SCHEMA):
             "comes from the collision grid; list only the other sizes"
         )
     errors += shear_config_errors(config, law)
+    errors += regime_errors(config)
     errors += size_errors(config)
     if errors:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))
@@ -350,6 +351,45 @@ def shear_config_errors(config, law):
     return errors
 
 
+def regime_runs(regime):
+    """Every run of the regime study as ``(N, P, rate_log10, sample, strain_end)``, grid by
+    grid (config section ``regime``)."""
+    return [(g["N"], p, lg, s, g["strain_end"]) for g in regime["grids"] for p in g["P"]
+            for lg in g["rates_log10"] for s in range(g["samples"])]
+
+
+def regime_errors(config):
+    """The checks of the regime section that the schema cannot express: a (N, P, rate) in
+    one grid only, labels that tell pressures and rates apart, snapshot and flatness
+    windows that a run reaches."""
+    errors, seen, reg = [], {}, config["regime"]
+    for k, g in enumerate(reg["grids"]):
+        key = f"regime.grids[{k}]"
+        for name, values, lab in (("P", g["P"], label), ("rates_log10", g["rates_log10"],
+                                                         rate_label)):
+            if len({lab(x) for x in values}) != len(values):
+                errors.append(f"config key '{key}.{name}' = {values}: values must differ "
+                              "in their first 6 significant digits (file names use them)")
+        if g["strain_end"] < config["shear"]["sample_strain"] * 2 * BLOCKS:
+            errors.append(f"config key '{key}.strain_end' = {g['strain_end']:g}: shorter "
+                          f"than {2 * BLOCKS} samples of shear.sample_strain = "
+                          f"{config['shear']['sample_strain']:g} (the early window's block "
+                          "errors need them)")
+        for p in g["P"]:
+            for lg in g["rates_log10"]:
+                cell = (g["N"], label(p), rate_label(lg))
+                if cell in seen:
+                    errors.append(f"config key '{key}': N = {g['N']}, P = {p:g}, rate "
+                                  f"10^{lg:g} is also in regime.grids[{seen[cell]}]")
+                seen.setdefault(cell, k)
+    for k, (early, late) in enumerate(reg["flatness_windows"]):
+        if not (early[0] < early[1] <= late[0] < late[1]):
+            errors.append(f"config key 'regime.flatness_windows[{k}]' = {[early, late]}: "
+                          "the early window must run from a smaller to a larger strain and "
+                          "end where the late one starts or before")
+    return errors
+
+
 def job_estimate(config):
     """About how many jobs the configuration's targets ask for, every target together:
     three per packing (place, relax, bond), one per collision, shear setup and run, the
@@ -371,7 +411,8 @@ def job_estimate(config):
                   + n_variants * len(sens["V"]) * sens["samples"])
     shear = (setups + runs * len(sh["rates_log10"])
              + n_variants * sens["shear_samples"] * (1 + len(sens["rates_log10"])))
-    return 3 * packings + grains + collisions + shear
+    regime = len(regime_runs(config["regime"]))
+    return 3 * packings + grains + collisions + shear + regime
 
 
 def largest_job_discs(config):
@@ -379,8 +420,9 @@ def largest_job_discs(config):
     or a shear box of M particles."""
     tn, conv, sens, sh = (config["threshold_n"], config["convergence"],
                           config["sensitivity"], config["shear"])
+    regime = [g["N"] for g in config["regime"]["grids"]]
     return max(2 * config["packing"]["N"], 2 * max(tn["N"], default=0), 2 * conv["N"],
-               2 * sens["N"], sh["M"] * max(sh["N"]), sh["M"] * sens["shear_N"])
+               2 * sens["N"], sh["M"] * max(sh["N"] + regime), sh["M"] * sens["shear_N"])
 
 
 def job_memory_limit():

@@ -606,6 +606,91 @@ properties:
         description: >
           wall time between checkpoints of a shear run [min]; an interrupted run resumes
           from its last checkpoint and ends bitwise as if it had not stopped
+  regime:
+    description: >
+      Shear at a set normal stress (crush.regime; target `regime`, not in `all` unless
+      in_all): every run of a grid holds the same P_yy at every rate, so that what the
+      rates change is the rate alone, and the grids together map the inertial number
+      I = gamma_dot D sqrt(rho/P) against the load number P D / F0_n. A run starts from
+      the shear setup of its N and sample (pressed to shear.pressure, the runs of the
+      shear section's own), holds P_yy at its grid's pressure under the pressure control of
+      the shear section (barostat_time, barostat_modulus) and otherwise runs as the shear
+      section says (dt, sample_strain, ramp_strain); table results/tables/regime.csv and
+      figures results/figures/fig6_regime.png and regime_map.png.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      in_all:
+        type: boolean
+        default: false
+        description: also make the regime study's table and figures in target `all`
+      grids:
+        type: array
+        default: []
+        items:
+          type: object
+          additionalProperties: false
+          required: [N, P, rates_log10, samples, strain_end]
+          properties:
+            N:
+              type: integer
+              minimum: 100
+              multipleOf: 2
+              description: constituent discs per crushable particle
+            P:
+              type: array
+              minItems: 1
+              uniqueItems: true
+              items:
+                type: number
+                exclusiveMinimum: 0
+              description: normal stresses P_yy the runs hold [k_n], one run per rate each
+            rates_log10:
+              type: array
+              minItems: 1
+              uniqueItems: true
+              items:
+                type: number
+                minimum: -8
+                maximum: -1
+              description: shear rates as log10(gamma_dot*)
+            samples:
+              type: integer
+              minimum: 1
+              description: >
+                samples per (P, rate): sample s starts from the shear setup of sample s
+                (the particles of seeds shear.seed_base + s M ...)
+            strain_end:
+              type: number
+              exclusiveMinimum: 0
+              description: strain gamma_dot t at which a run ends [1]
+        description: >
+          the runs, a grid each: every P of the grid at every rate of it, its samples, to
+          its strain_end, e.g. `[{N: 500, P: [5.5e-4], rates_log10: [-2.5, -3.5, -4.5],
+          samples: 3, strain_end: 10.0}]`; a (N, P, rate) in two grids is refused
+      flatness_windows:
+        type: array
+        minItems: 1
+        items:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items:
+              type: number
+              minimum: 0
+              maximum: 1
+        default: [[[0.2, 0.4], [0.8, 1.0]], [[0.3, 0.5], [0.6, 1.0]]]
+        description: >
+          the (early, late) strain windows of the flatness, the late shear stress over the
+          early one, as fractions of a run's strain_end (the first pair is the table's
+          flatness, the others are shown beside it): both after the start's transient,
+          which at a set pressure includes the barostat's move from the setup's pressure
+          (for strain 10: 2-4 against 8-10, and 3-5 against 6-10)
   sensitivity:
     description: >
       The sensitivity of the threshold (Fig. 3) and of the shear stress (Fig. 6) to the

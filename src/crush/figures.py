@@ -15,6 +15,7 @@ from matplotlib.collections import EllipseCollection  # noqa: E402
 from .analysis import WHOLE_FRACTION, exponent_bins, seed_means, shear_means  # noqa: E402
 from .observables import break_modes, bursts, largest_piece_by_body  # noqa: E402
 from .params import disc_mass  # noqa: E402
+from .stats import CONFIDENCE  # noqa: E402
 
 #: type sizes for a figure read at one column's width: nothing below 8 pt
 plt.rcParams.update({"font.size": 9, "legend.fontsize": 8, "axes.titlesize": 9,
@@ -196,21 +197,32 @@ def vc_text(row):
     """V_c of a threshold row as the figures state it: ``V_c = 0.0101 +- 0.0012``, or why
     there is none (no break, or too few speeds)."""
     if np.isfinite(row["V_c"]):
-        edge = " (search edge)" if row.get("V_c_at_edge", 0) else ""
-        return f"{SYM['Vc']} = {row['V_c']:.3g} ± {np.nan_to_num(row['V_c_err']):.2g}{edge}"
+        if row.get("V_c_at_edge", 0):
+            return f"{SYM['Vc']} {row['V_c_text'].split()[0]} {row['V_c']:.3g} (search edge)"
+        return f"{SYM['Vc']} = {row['V_c']:.3g} ± {np.nan_to_num(row['V_c_err']):.2g}"
     if np.isfinite(row.get("break_p", np.nan)):
-        return f"no break (p = {row['break_p']:.2g})"
+        return (f"no break (p = {row['break_p']:.2g}; {row.get('break_p_smooth', np.nan):.2g} "
+                "against a smooth bend)")
     return f"{SYM['Vc']} not fitted (too few speeds)"
 
 
+def ci_text(means, column="broken_fraction"):
+    """What the figures' error bars are: a t interval over the samples, with their n."""
+    n = sorted({int(x) for x in means[f"{column}_count"]})
+    ns = f"{n[0]}" if len(n) == 1 else f"{n[0]}-{n[-1]}"
+    return f"bars: {CONFIDENCE:.0%} t interval over n = {ns} samples"
+
+
 def fig3(table, thresholds):
-    """Broken fraction against V* for each b (mean and standard error over samples), the
-    energy estimate (dashed) and the measured V_c (shaded: +- its uncertainty)."""
+    """Broken fraction against V* for each b (mean and t interval over samples), the
+    energy estimate (dashed) and the measured V_c (shaded: +- its uncertainty; a line
+    where it is a bound)."""
     means = seed_means(table)
-    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    fig, ax = plt.subplots(figsize=(5.5, 4.4))
     for b, grp in means.groupby("b"):
-        ax.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_se"],
+        ax.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_ci"],
                     marker="o", capsize=3, label=f"b = {b:.2g} D")
+    ax.set_title(ci_text(means))
     est = float(thresholds["V_c_energy_estimate"].mean())
     ax.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
     vc = thresholds.loc[thresholds["b"].idxmin()]
@@ -243,7 +255,7 @@ def fig3_criterion(table, thresholds):
         for k, (b, grp) in enumerate(seed_means(runs).groupby("b")):
             row = thresholds[(thresholds["reading"] == reading)
                              & np.isclose(thresholds["b"], b)].iloc[0]
-            ax.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_se"],
+            ax.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_ci"],
                         ls=ls, marker=marker, ms=4, capsize=3, color=colours[k],
                         mfc="white" if ls == "--" else colours[k],
                         label=f"{reading}, b = {b:.2g} D: {vc_text(row)}")
@@ -265,7 +277,7 @@ def fig3_criterion(table, thresholds):
 
 def fig_vc_n(table, thresholds):
     """The threshold against N: (a) the broken fraction against V* for each N (means and
-    standard errors over samples) with V_c(N) marked; (b) V_c and V_f against N with
+    t intervals over samples) with V_c(N) marked; (b) V_c and V_f against N with
     their errors, beside the energy estimate (which does not depend on N) and the paper's
     values."""
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -274,7 +286,7 @@ def fig_vc_n(table, thresholds):
     for k, (n, grp) in enumerate(seed_means(table).groupby("N")):
         c = colours[k % len(colours)]
         row = thresholds[thresholds["N"] == n].iloc[0]
-        ax_a.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_se"],
+        ax_a.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_ci"],
                       marker="o", ms=4, capsize=3, color=c,
                       label=f"N = {n}: {vc_text(row)}, steepest slope "
                             f"{row['max_local_slope']:.2g} ± "
@@ -287,12 +299,18 @@ def fig_vc_n(table, thresholds):
     plain_log_axis(ax_a)
     ax_a.set_xlabel(SYM["V"])
     ax_a.set_ylabel(SYM["broken"])
-    ax_a.set_title(f"(a) broken fraction, b = {float(table['b'].iloc[0]):.2g} D", fontsize=9)
+    ax_a.set_title(f"(a) broken fraction, b = {float(table['b'].iloc[0]):.2g} D; "
+                   f"{ci_text(seed_means(table))}", fontsize=9)
     lo, hi = ax_a.get_ylim()
     ax_a.set_ylim(lo, hi + 0.45 * (hi - lo))  # room for the legend above the curves
     ax_a.legend(loc="upper left")
-    ax_b.errorbar(thresholds["N"], thresholds["V_c"], yerr=thresholds["V_c_err"].fillna(0),
-                  marker="o", capsize=3, label=f"{SYM['Vc']} (broken fraction)")
+    value = thresholds[thresholds["V_c_at_edge"] == 0]
+    ax_b.errorbar(value["N"], value["V_c"], yerr=value["V_c_err"].fillna(0),
+                  marker="o", capsize=3, color="C0", label=f"{SYM['Vc']} (broken fraction)")
+    edge = thresholds[thresholds["V_c_at_edge"] == 1]
+    if len(edge):
+        ax_b.plot(edge["N"], edge["V_c"], ls="none", marker="v", color="C0",
+                  label=f"{SYM['Vc']} <= lowest crossover searched (a bound)")
     ax_b.errorbar(thresholds["N"], thresholds["V_f"], yerr=thresholds["V_f_err"].fillna(0),
                   marker="s", capsize=3, label=f"{SYM['Vf']} (peak of {SYM['M2']})")
     bound = thresholds[thresholds["V_f_kind"] == "above"]
@@ -324,26 +342,33 @@ END_MARKERS = {"separated": "o", "settled": "s"}
 
 
 def fig4(table, e_n):
-    """(a) e and (b) e~ against V_n* for each b: every run that ended (separated: circles;
-    settled, the bodies resting on each other: squares) and the mean over them (line with
-    its standard error), dashed at e_n. Runs that reached t_max without ending have no e,
-    e~; the figure counts them. Several N in ``table``: a curve per (N, b)."""
+    """(a) e and (b) e~ against V_n* for each b: every run that ended, by how
+    (``analysis.END_CLASSES``): separated (circles; their mean, a line with its t interval
+    over the runs) and settled, the bodies stuck on each other (open squares, each run as
+    measured and never averaged with the separated ones: its e is the closing speed the
+    settling rule leaves, not a rebound); dashed at e_n. Runs that reached t_max without
+    ending have no e, e~; the figure counts them. Several N in ``table``: a curve per
+    (N, b)."""
     ended = table[table["end_reason"] != "t_max"]
-    means = seed_means(ended)
+    separated = ended[ended["end_reason"] == "separated"]
+    means = seed_means(separated)
     counts = table["end_reason"].value_counts()
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.2))
-    fig.text(0.5, 0.005, f"{len(table)} runs: {counts.get('separated', 0)} separated, "
-             f"{counts.get('settled', 0)} settled, {counts.get('t_max', 0)} reached t_max "
-             f"without ending (no {SYM['e']}, {SYM['et']}; left out)", ha="center",
-             va="bottom", fontsize=8)
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.4))
+    fig.text(0.5, 0.005, f"{len(table)} runs: {counts.get('separated', 0)} separated (the "
+             f"lines: their mean, bars a {CONFIDENCE:.0%} t interval over the runs at each "
+             f"speed), {counts.get('settled', 0)} settled (stuck; not averaged), "
+             f"{counts.get('t_max', 0)} reached t_max without ending (no {SYM['e']}, "
+             f"{SYM['et']})", ha="center", va="bottom", fontsize=8)
     several_n = table["N"].nunique() > 1
+    groups = sorted({(n, b) for n, b in zip(ended["N"], ended["b"])})
     for name, ax, label in ((("e"), axes[0], f"(a) {SYM['e']}"),
                              ("e_tilde", axes[1], f"(b) {SYM['et']}")):
-        for k, ((n, b), grp) in enumerate(means.groupby(["N", "b"])):
+        for k, (n, b) in enumerate(groups):
             c = colours[k % len(colours)]
-            ax.errorbar(grp["V_n"], grp[name], yerr=grp[name + "_se"], color=c, capsize=3,
-                        label=(f"N = {n}, " if several_n else "") + f"b = {b:.2g} D, mean")
+            grp = means[(means["N"] == n) & np.isclose(means["b"], b)]
+            ax.errorbar(grp["V_n"], grp[name], yerr=grp[name + "_ci"], color=c, capsize=3,
+                        label=(f"N = {n}, " if several_n else "") + f"b = {b:.2g} D")
             for reason, marker in END_MARKERS.items():
                 runs = ended[(ended["N"] == n) & np.isclose(ended["b"], b)
                              & (ended["end_reason"] == reason)]
@@ -351,12 +376,13 @@ def fig4(table, e_n):
                         mfc="white" if reason == "settled" else c, alpha=0.8)
         for reason, marker in END_MARKERS.items():
             ax.plot([], [], ls="none", marker=marker, color="0.3",
-                    mfc="white" if reason == "settled" else "0.3", label=f"a run, {reason}")
+                    mfc="white" if reason == "settled" else "0.3",
+                    label=f"a run, {reason}" + (" (stuck)" if reason == "settled" else ""))
         ax.axhline(e_n, ls="--", color="k", label=f"$e_n$ = {e_n:.3g}")
         ax.axhline(0.0, color="0.6", lw=0.5)
         plain_log_axis(ax)
-        ax.set_xlabel(SYM["Vn"])
-        ax.set_ylabel(label[4:])
+        ax.set_xlabel(f"{SYM['Vn']} [$d\\sqrt{{k_n/m}}$]")
+        ax.set_ylabel(f"{label[4:]} [1]")
         ax.set_title(label)
         ax.legend()
     fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))
@@ -369,7 +395,7 @@ def threshold_figure(table, thresholds):
     threshold.csv)."""
     from .analysis import broken_power_law
 
-    fig, ax = plt.subplots(figsize=(6.0, 4.4))
+    fig, ax = plt.subplots(figsize=(6.4, 5.6), layout="constrained")
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     v_grid = np.geomspace(table["V"].min(), table["V"].max(), 200)
     for k, row in thresholds.reset_index(drop=True).iterrows():
@@ -386,7 +412,7 @@ def threshold_figure(table, thresholds):
         ax.plot(v_grid, np.exp(fit), color=c,
                 label=f"b = {row['b']:.2g} D: {vc_text(row)} (slopes "
                       f"{row['slope_below']:.2g}, {row['slope_above']:.2g}; p = "
-                      f"{row['break_p']:.2g})")
+                      f"{row['break_p']:.2g}, {row['break_p_smooth']:.2g} smooth)")
         ax.axvline(row["V_c"], color=c, lw=0.8, ls=":")
     est = float(thresholds["V_c_energy_estimate"].mean())
     ax.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
@@ -394,10 +420,9 @@ def threshold_figure(table, thresholds):
                label=f"paper, seen {float(thresholds['V_c_paper_seen'].iloc[0]):.2g}")
     plain_log_axis(ax)
     ax.set_yscale("log")
-    ax.set_xlabel(SYM["V"])
-    ax.set_ylabel("broken fraction")
-    ax.legend()
-    fig.tight_layout()
+    ax.set_xlabel(f"{SYM['V']} [$d\\sqrt{{k_n/m}}$]")
+    ax.set_ylabel("broken fraction [1]")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), fontsize=8, frameon=False)
     return fig
 
 
@@ -417,19 +442,20 @@ def fig_fragments(table, thresholds, exponents):
     for k, (b, grp) in enumerate(means.groupby("b")):
         c = colours[k % len(colours)]
         kw = dict(marker="o", capsize=3, color=c, ms=4)
-        ax_a.errorbar(grp["V"], grp["largest_fraction"], yerr=grp["largest_fraction_se"],
+        ax_a.errorbar(grp["V"], grp["largest_fraction"], yerr=grp["largest_fraction_ci"],
                       label=f"largest, b = {b:.2g} D", **kw)
-        ax_a.errorbar(grp["V"], grp["second_fraction"], yerr=grp["second_fraction_se"],
+        ax_a.errorbar(grp["V"], grp["second_fraction"], yerr=grp["second_fraction_ci"],
                       ls="--", mfc="white", label=f"second, b = {b:.2g} D", **kw)
         row = thresholds[np.isclose(thresholds["b"], b)].iloc[0]
-        ax_b.errorbar(grp["V"], grp["M2"], yerr=grp["M2_se"],
-                      label=f"b = {b:.2g} D: {SYM['Vf']} {row['V_f_text']}, {vc_text(row)}",
+        ax_b.errorbar(grp["V"], grp["M2"], yerr=grp["M2_ci"],
+                      label=f"b = {b:.2g} D: {SYM['Vf']} {row['V_f_text']}"
+                            + (f", {vc_text(row)}" if np.isfinite(row["V_c"]) else ""),
                       **kw)
         if np.isfinite(row["V_f"]):
             ax_b.axvline(row["V_f"], color=c, lw=1.0)
         if np.isfinite(row["V_c"]):
             ax_b.axvline(row["V_c"], color=c, lw=1.0, ls=":")
-        ax_c.errorbar(grp["V"], grp["shattering"], yerr=grp["shattering_se"],
+        ax_c.errorbar(grp["V"], grp["shattering"], yerr=grp["shattering_ci"],
                       label=f"b = {b:.2g} D", **kw)
         dist, tau, tau_err, v_f, n_runs = exponents.get(float(b), (None,) * 5)
         if dist is not None:
@@ -465,6 +491,8 @@ def fig_fragments(table, thresholds, exponents):
     else:
         ax_d.text(0.5, 0.5, f"no run above {SYM['Vf']}:\n{SYM['Vf']} not resolved or only bounded",
                   transform=ax_d.transAxes, ha="center", va="center", fontsize=9)
+    fig.suptitle(f"fragments at the end of the collisions; panels (a)-(c) "
+                 f"{ci_text(means, 'M2')}")
     fig.tight_layout()
     return fig
 
@@ -620,6 +648,29 @@ def arrow_points(x, y, count=4, gap=0.06):
     return out
 
 
+def stress_against_k(ax, runs, smooth_strain, colour, style, name):
+    """One curve of Fig. 6 on ``ax``: the shear stress against the mean fragment size of
+    the bonded discs, mean over the ``runs`` (samples of one condition, ``shear_means``),
+    a band of one standard error over them where there are two or more, a dot at strain
+    0 and arrows along time; its legend entry is ``name`` with the number of samples and
+    the strain reached. Returns the means (``shear_means``)."""
+    m = shear_means(runs, smooth_strain)
+    n_s = int(m.n_samples[0])
+    ax.plot(m.k_bonded, m.shear_stress, color=colour, ls=style, lw=1.2,
+            label=f"{name} ({n_s} sample{'s' if n_s != 1 else ''}, to strain "
+                  f"{m.strain.iloc[-1]:.3g})")
+    if n_s > 1:
+        ax.fill_between(m.k_bonded, m.shear_stress - m.shear_stress_err,
+                        m.shear_stress + m.shear_stress_err, color=colour, alpha=0.2, lw=0)
+    ax.plot(m.k_bonded.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
+    for i, j in arrow_points(m.k_bonded, m.shear_stress):
+        ax.annotate("", xy=(m.k_bonded.iloc[j], m.shear_stress.iloc[j]),
+                    xytext=(m.k_bonded.iloc[i], m.shear_stress.iloc[i]),
+                    arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2,
+                                "mutation_scale": 14})
+    return m
+
+
 def fig6(runs_by_size, smooth_strain):
     """Shear stress tau = -(P_xy + P_yx)/2 (P compression positive, so tau > 0 is the
     stress the material resists shear with) against the mean fragment size of the bonded
@@ -638,26 +689,14 @@ def fig6(runs_by_size, smooth_strain):
     if len(runs_by_size) > len(SIZE_STYLES):
         raise ValueError(f"fig6: at most {len(SIZE_STYLES)} sizes N, got {sorted(runs_by_size)}")
     for style, (N, by_rate) in zip(SIZE_STYLES, sorted(runs_by_size.items())):
+        size = f"N = {N}, " if len(runs_by_size) > 1 else ""
         for lg, runs in sorted(by_rate.items(), reverse=True):
-            m = shear_means(runs, smooth_strain)
+            m = stress_against_k(ax, runs, smooth_strain, f"C{rates.index(lg)}", style,
+                                 f"{size}{rate_text(lg)}")
             colour = f"C{rates.index(lg)}"
-            n_s = int(m.n_samples[0])
-            size = f"N = {N}, " if len(runs_by_size) > 1 else ""
-            ax.plot(m.k_bonded, m.shear_stress, color=colour, ls=style, lw=1.2,
-                    label=f"{size}{rate_text(lg)} ({n_s} sample"
-                          f"{'s' if n_s != 1 else ''}, to strain {m.strain.iloc[-1]:.3g})")
-            if n_s > 1:
-                ax.fill_between(m.k_bonded, m.shear_stress - m.shear_stress_err,
-                                m.shear_stress + m.shear_stress_err, color=colour,
-                                alpha=0.2, lw=0)
+            if int(m.n_samples[0]) > 1:
                 ax_mu.fill_between(m.strain, m.mu - m.mu_err, m.mu + m.mu_err,
                                    color=colour, alpha=0.2, lw=0)
-            ax.plot(m.k_bonded.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
-            for i, j in arrow_points(m.k_bonded, m.shear_stress):
-                ax.annotate("", xy=(m.k_bonded.iloc[j], m.shear_stress.iloc[j]),
-                            xytext=(m.k_bonded.iloc[i], m.shear_stress.iloc[i]),
-                            arrowprops={"arrowstyle": "-|>", "color": colour,
-                                        "lw": 1.2, "mutation_scale": 14})
             first = style == SIZE_STYLES[0]  # the rates' legend once, from the first N
             ax_mu.plot(m.strain, m.mu, color=colour, ls=style, lw=1.0,
                        label=rf"$10^{{{lg:g}}}$" if first else None)
@@ -684,6 +723,105 @@ def fig6(runs_by_size, smooth_strain):
     ax_i.set_xlabel(r"strain $\dot\gamma t$ [1]")
     ax_i.set_ylabel(r"inertial number $I = \dot\gamma D \sqrt{\rho/P}$ [1]")
     ax_i.set_title(r"$I$ against strain (quasi-static below $10^{-3}$)")
+    return fig
+
+
+def runs_by_pressure(datasets):
+    """Regime runs grouped by (N, P_target), then by rate: ``{(N, P): {log10 rate:
+    [datasets]}}``."""
+    cells = {}
+    for ds in datasets:
+        key = (int(ds.N), float(ds.P_target))
+        cells.setdefault(key, {}).setdefault(float(ds.attrs["rate_log10"]), []).append(ds)
+    return dict(sorted(cells.items()))
+
+
+def fig6_regime(datasets, smooth_strain, F0_n):
+    """Fig. 6 at a set normal stress: a panel per (N, P_yy) of the regime study, the shear
+    stress against the mean fragment size of the bonded discs at each rate of that
+    pressure (``stress_against_k``); ``F0_n`` [k_n d] for the load number in the titles."""
+    cells = runs_by_pressure(datasets)
+    if not cells:
+        raise ValueError("fig6_regime: no runs")
+    rates = sorted({lg for by_rate in cells.values() for lg in by_rate}, reverse=True)
+    ncols = min(3, len(cells))
+    nrows = -(-len(cells) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.8 * ncols, 4.6 * nrows),
+                             layout="constrained", squeeze=False)
+    for ax, ((N, P), by_rate) in zip(axes.flat, cells.items()):
+        D = float(next(iter(by_rate.values()))[0].D_particle)
+        for lg, runs in sorted(by_rate.items(), reverse=True):
+            stress_against_k(ax, runs, smooth_strain, f"C{rates.index(lg)}", "-",
+                             rate_text(lg))
+        plain_log_axis(ax)
+        ax.set_yscale("log")
+        ax.set_title(f"N = {N}, $P_{{yy}}$ = {P:.3g} $k_n$ ($P D / F_0^n$ = "
+                     f"{P * D / F0_n:.2g})")
+        ax.set_xlabel(f"{SYM['k']} of the bonded discs [discs]")
+        ax.set_ylabel(f"shear stress {SYM['tau']} [$k_n$]")
+        ax.legend(loc="lower left", frameon=False)
+    for ax in axes.flat[len(cells):]:
+        ax.set_visible(False)
+    fig.suptitle("Fig. 6 at one normal stress for every rate: dots strain 0, arrows time, "
+                 "bands ±1 standard error over samples")
+    return fig
+
+
+def regime_map(cells):
+    """The regime map from the regime study's cells (``crush.regime.cell_table``): where
+    each (N, P, rate) lies in (I_D, P D / F0_n) coloured by its flatness; the flatness
+    and mu against I_D; the broken fraction against the load number; error bars the
+    t intervals over the samples (``*_ci``; the block error's for one sample)."""
+    fig, axes = plt.subplots(2, 2, figsize=(10.5, 8.6), layout="constrained")
+    (ax_map, ax_flat), (ax_mu, ax_broken) = axes
+    markers = dict(zip(sorted(cells.N.unique()), "osD^v"))
+    rates = sorted(cells.rate_log10.unique(), reverse=True)
+    norm = matplotlib.colors.LogNorm(cells.load.min(), max(cells.load.max(),
+                                                           1.01 * cells.load.min()))
+    flat_norm = matplotlib.colors.TwoSlopeNorm(1.0, min(0.4, cells.flatness.min()),
+                                               max(1.2, cells.flatness.max()))
+    for n, g in cells.groupby("N"):
+        mk = markers[n]
+        sc = ax_map.scatter(g.I_D, g.load, c=g.flatness, cmap="coolwarm_r", norm=flat_norm,
+                            marker=mk, s=60, edgecolors="k", linewidths=0.5,
+                            label=f"N = {n}")
+        for ax, col in ((ax_flat, "flatness"), (ax_mu, "mu")):
+            for _, r in g.iterrows():
+                ax.errorbar(r.I_D, r[col], yerr=np.nan_to_num(r[f"{col}_ci"]),
+                            fmt=mk, ms=5, color=matplotlib.cm.viridis(norm(r.load)),
+                            ecolor="0.5", elinewidth=0.8, capsize=2)
+        for lg in rates:
+            h = g[g.rate_log10 == lg].sort_values("load")
+            ax_broken.errorbar(h.load, h.broken_fraction,
+                               yerr=np.nan_to_num(h.broken_fraction_ci), fmt=mk + "-",
+                               ms=5, color=f"C{rates.index(lg)}", lw=0.8, capsize=2,
+                               label=f"N = {n}, {rate_text(lg)}")
+    fig.colorbar(sc, ax=ax_map, location="top", shrink=0.8,
+                 label="colour: flatness, late over early shear stress [1]")
+    ax_map.axvline(1e-3, color="0.5", ls=":", lw=1)
+    ax_map.text(1e-3, 0.98, " quasi-static below", transform=ax_map.get_xaxis_transform(),
+                fontsize=8, va="top", color="0.4")
+    ax_map.axhline(1.0, color="0.5", ls="--", lw=0.8)
+    ax_map.set_xscale("log")
+    ax_map.set_yscale("log")
+    ax_map.set_xlabel(r"inertial number $I_D = \dot\gamma D \sqrt{\rho/P}$ (late) [1]")
+    ax_map.set_ylabel(r"load number $P_{yy} D / F_0^n$ [1]")
+    ax_map.legend(loc="lower right")
+    ax_flat.axhline(1.0, color="0.5", ls="--", lw=0.8)
+    for ax, name in ((ax_flat, "flatness, late over early shear stress [1]"),
+                     (ax_mu, f"friction ratio {SYM['mu']} (late) [1]")):
+        ax.set_xscale("log")
+        ax.set_xlabel(r"inertial number $I_D$ (late) [1]")
+        ax.set_ylabel(name)
+    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax_flat,
+                 label=r"colour: load number $P_{yy} D / F_0^n$ [1]")
+    ax_flat.set_title("flatness against I (bars: t interval over samples)")
+    ax_mu.set_title(r"$\mu(I)$ (colour: load number, as above)")
+    ax_broken.set_xscale("log")
+    ax_broken.set_xlabel(r"load number $P_{yy} D / F_0^n$ [1]")
+    ax_broken.set_ylabel("broken fraction of the bonds at the end [1]")
+    ax_broken.set_title("breakage against the load number")
+    ax_broken.legend(ncol=1 + (len(rates) * len(markers) > 5))
     return fig
 
 

@@ -40,13 +40,15 @@ from .io import read_dataset, write_table
 #: the store's per-run tables and the columns that name a run in each
 RUN_TABLES = {"collisions": ("N", "b", "V", "sample"),
               "threshold_n_runs": ("N", "b", "V", "sample"),
-              "shear": ("N", "control", "rate_log10", "sample")}
+              "shear": ("N", "control", "rate_log10", "sample"),
+              "regime": ("N", "P_target", "rate_log10", "sample")}
 #: the figures drawn from each per-run table: a table replaced by another analysis' takes
 #: them along to ``superseded/``
 DRAWN_FROM = {"collisions": ("fig2", "fig3", "fig4", "threshold", "fig_fragments",
                              "fig_energy"),
               "threshold_n_runs": ("fig_vc_n",),
-              "shear": ("fig6", "fig6_pressure")}
+              "shear": ("fig6", "fig6_pressure"),
+              "regime": ("fig6_regime", "regime_map")}
 #: tables the workflow makes of a whole study in one piece (the time-step study)
 WHOLE_TABLES = ("convergence", "convergence_threshold")
 #: figures of a single run
@@ -165,31 +167,40 @@ def _runs(results):
     results = Path(results)
     return {"collisions": sorted((results / "collision").glob("*.nc")),
             "threshold_n_runs": sorted((results / "threshold_n").glob("N*/*.nc")),
-            "shear": sorted((results / "shear" / "runs").glob("N*/*/*.nc"))}
+            "shear": sorted((results / "shear" / "runs").glob("N*/*/*.nc")),
+            "regime": sorted((results / "regime" / "runs").glob("N*/P*/*.nc"))}
 
 
 def _series_path(out, table, path):
     """Where the store keeps a run's series: ``series/<name>`` for the grid,
-    ``series/threshold_n/N<N>/<name>``, ``series/shear/N<N>/<control>/<name>``."""
+    ``series/threshold_n/N<N>/<name>``, ``series/shear/N<N>/<control>/<name>``,
+    ``series/regime/N<N>/P<P>/<name>``."""
     series = Path(out) / "series"
     if table == "collisions":
         return series / path.name
     if table == "threshold_n_runs":
         return series / "threshold_n" / path.parent.name / path.name
-    return series / "shear" / path.parent.parent.name / path.parent.name / path.name
+    return series / table / path.parent.parent.name / path.parent.name / path.name
 
 
 def collect(results, out, config):
     """Add the finished products of ``results`` to the store ``out`` (module docstring) and
     redraw ``out`` from it (``rebuild``). Returns ``(written, missing)`` names."""
     from . import analysis as A
+    from . import regime as R
 
     results, out = Path(results), Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
+
+    def regime_rows(paths):
+        return R.run_table([read_dataset(p) for p in paths],
+                           config["regime"]["flatness_windows"], config["physics"]["F0_n"])
+
     make = {"collisions": (A.collision_table, A.UNITS, series_dataset),
             "threshold_n_runs": (A.collision_table, A.UNITS, series_dataset),
-            "shear": (A.shear_table, A.SHEAR_UNITS, shear_series_dataset)}
+            "shear": (A.shear_table, A.SHEAR_UNITS, shear_series_dataset),
+            "regime": (regime_rows, R.RUN_UNITS, shear_series_dataset)}
     for table, paths in _runs(results).items():
         if not paths:
             continue
@@ -225,6 +236,97 @@ def collect(results, out, config):
     return written + drawn, missing
 
 
+def write_progress(out, config):
+    """``campaign_progress`` as ``OUT/progress.csv``; returns the counts per status."""
+    progress = campaign_progress(out, config)
+    write_table(progress, Path(out) / "progress.csv", Path(out) / "progress.units.csv",
+                PROGRESS_UNITS)
+    return progress["status"].value_counts().reindex(STATUSES, fill_value=0)
+
+
+#: units of the campaign's progress table
+PROGRESS_UNITS = {"table": "-", "run": "-", "status": "-"}
+#: what ``campaign_progress`` says of a planned run: in the store as planned; in the store
+#: but made to a shorter t_max than planned and stopped there (its run is to be made again
+#: to the planned one: the first part comes out bit for bit the same); not in the store
+STATUSES = ("stored", "to extend", "to run")
+
+
+def campaign_plan(config):
+    """Every run ``config`` (checked) plans, by store table: ``{"collisions": {(b, V,
+    sample)}, "threshold_n_runs": {(N, b, V, sample)} (the sizes other than the grid's),
+    "shear": {(N, control, rate_log10, sample)} (Fig. 5's run with them),
+    "regime": {(N, P, rate_log10, sample)}}``."""
+    from itertools import product
+
+    from .config import regime_runs, shear_samples
+
+    col, sh, fig5, tn = (config["collision"], config["shear"], config["fig5"],
+                         config["threshold_n"])
+    shear = {(N, control, rate, sample)
+             for N, control, rate in product(sh["N"], sh["controls"], sh["rates_log10"])
+             for sample in range(shear_samples(sh, N, control))}
+    shear.add((fig5["N"], fig5["control"], fig5["rate_log10"], fig5["sample"]))
+    return {"collisions": set(product(col["b"], col["V"], range(config["samples"]))),
+            "threshold_n_runs": set(product(tn["N"], [tn["b"]], col["V"],
+                                            range(tn["samples"]))),
+            "shear": shear,
+            "regime": {(n, p, lg, s) for n, p, lg, s, _ in regime_runs(config["regime"])}}
+
+
+def _stored_runs(out):
+    """The runs the store ``out`` holds, by table: ``{table: [key, ...]}`` (duplicates
+    kept, so that a run listed twice shows)."""
+    keys = {**RUN_TABLES, "collisions": ("b", "V", "sample")}
+    stored = {}
+    for table, cols in keys.items():
+        path = Path(out) / f"{table}.csv"
+        t = pd.read_csv(path) if path.exists() else pd.DataFrame(columns=list(cols))
+        if table == "threshold_n_runs" and len(t):  # the grid's own rows, kept beside them
+            t = t[t["N"] != int(pd.read_csv(Path(out) / "collisions.csv")["N"].iloc[0])]
+        stored[table] = [tuple(r) for r in t[list(cols)].itertuples(index=False)]
+    return stored
+
+
+def _short_collisions(out, t_max):
+    """Collision runs of the store that reached a t_max [D/V] shorter than ``t_max``: their
+    (b, V, sample), from the runs' series."""
+    short = set()
+    for path in sorted((Path(out) / "series").glob("V*_b*_s*.nc")):
+        ds = read_dataset(path)
+        if (str(ds.end_reason.item()) == "t_max"
+                and float(ds.attrs["config.collision.t_max_D_over_V"]) < t_max):
+            short.add((float(ds.b), float(ds.V), int(ds.attrs["sample"])))
+    return short
+
+
+def _key_text(key):
+    return " ".join(f"{x:g}" if isinstance(x, float) else str(x) for x in key)
+
+
+def campaign_progress(out, config):
+    """The campaign's progress: a row per planned run (``campaign_plan``) with its
+    ``STATUSES`` in the store ``out``, by table and key (``run``: the key's values in the
+    plan's order). A stored run that the plan does not hold, or one stored twice, is an
+    error: the store would not be this configuration's."""
+    plan, stored = campaign_plan(config), _stored_runs(out)
+    short = _short_collisions(out, config["collision"]["t_max_D_over_V"])
+    rows = []
+    for table, planned in plan.items():
+        have = stored[table]
+        twice = sorted({k for k in have if have.count(k) > 1})
+        extra = sorted(set(have) - planned)
+        if twice or extra:
+            raise ValueError(f"the store's {table}.csv: runs listed twice {twice}, runs the "
+                             f"configuration does not plan {extra}")
+        for key in sorted(planned):
+            status = ("to run" if key not in have
+                      else "to extend" if table == "collisions" and key in short
+                      else "stored")
+            rows.append({"table": table, "run": _key_text(key), "status": status})
+    return pd.DataFrame(rows, columns=list(PROGRESS_UNITS))
+
+
 def _store_series(out, pattern):
     return [read_dataset(p) for p in sorted((Path(out) / "series").glob(pattern))]
 
@@ -235,8 +337,10 @@ def rebuild(out, config):
     from the grid's series), ``threshold_n.csv`` and ``threshold_n_runs.csv`` (the b of
     ``threshold_n`` at the grid's N with the stored runs of the other sizes),
     ``shear_flatness.csv`` (from the shear series that reach
-    ``sensitivity.MIN_FLATNESS_STRAIN``), Figs. 2, 3, 4, 6 (both controls), the threshold,
-    fragment, energy and V_c(N) figures. ``config``: the campaign's, checked
+    ``sensitivity.MIN_FLATNESS_STRAIN``), ``restitution.csv`` and ``b_pairs.csv`` (Fig. 4 by
+    end class, the impact parameters paired by sample), ``regime_cells.csv`` (from
+    ``regime.csv``), Figs. 2, 3, 4, 6 (both controls), the threshold, fragment, energy and
+    V_c(N) figures, Fig. 6 at a set pressure and the regime map. ``config``: the campaign's, checked
     (``crush.config.check``). Returns ``(written, missing)`` names."""
     import matplotlib
 
@@ -245,6 +349,7 @@ def rebuild(out, config):
 
     from . import analysis as A
     from . import figures as F
+    from . import regime as R
     from .params import ContactLaw
     from .sensitivity import FLATNESS_UNITS, MIN_FLATNESS_STRAIN, flatness_table
 
@@ -272,6 +377,13 @@ def rebuild(out, config):
             figures["fig2"] = lambda: F.fig2(fig2_runs)
         if "end_reason" in grid:  # runs analysed with the end rule
             figures["fig4"] = lambda: F.fig4(grid, e_n)
+            write_table(A.restitution_table(grid), out / "restitution.csv",
+                        out / "restitution.units.csv", A.RESTITUTION_UNITS)
+            tables.append("restitution.csv")
+        if "sample" in grid:  # pairs are the same particles at every b
+            write_table(A.b_pairs(grid), out / "b_pairs.csv", out / "b_pairs.units.csv",
+                        A.B_PAIRS_UNITS)
+            tables.append("b_pairs.csv")
     others_path = out / "threshold_n_runs.csv"
     if grid is not None and others_path.exists():
         others = pd.read_csv(others_path)
@@ -301,8 +413,18 @@ def rebuild(out, config):
         tables.append("shear_flatness.csv")
     else:
         missing.append("shear_flatness.csv")
+    if (out / "regime.csv").exists():
+        windows = cfg["regime"]["flatness_windows"]
+        cells = R.cell_table(pd.read_csv(out / "regime.csv"), len(windows))
+        write_table(cells, out / "regime_cells.csv", out / "regime_cells.units.csv",
+                    R.CELL_UNITS)
+        tables.append("regime_cells.csv")
+        regime_runs = _store_series(out, "regime/N*/P*/*.nc")
+        F0_n = cfg["physics"]["F0_n"]
+        figures["fig6_regime"] = lambda: F.fig6_regime(regime_runs, smooth, F0_n)
+        figures["regime_map"] = lambda: F.regime_map(cells)
     for name in ("fig2", "fig3", "fig4", "threshold", "fig6", "fig6_pressure",
-                 "fig_fragments", "fig_energy", "fig_vc_n"):
+                 "fig_fragments", "fig_energy", "fig_vc_n", "fig6_regime", "regime_map"):
         if name not in figures:
             missing.append(f"{name}.png")
             continue
@@ -332,8 +454,10 @@ def main(argv=None, prog="python -m crush.reference"):
         if not (Path(args.results) / "benchmarks").is_dir():
             ap.error(f"{args.results} has no benchmarks/: not a workflow's results folder")
         written, missing = collect(args.results, args.out, cfg)
-    print(f"wrote {len(written)}: {', '.join(written)}")
+    counts = write_progress(args.out, cfg)
+    print(f"wrote {len(written)}: {', '.join(written)}, progress.csv")
     print(f"no runs for ({len(missing)}): {', '.join(missing) or 'none'}")
+    print("the campaign's runs: " + ", ".join(f"{n} {s}" for s, n in counts.items()))
     return 0
 
 

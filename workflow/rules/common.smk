@@ -17,6 +17,7 @@ from crush.config import (
     keys_used_by,
     label,
     rate_label,
+    regime_runs,
     shear_samples,
 )
 from crush.packing import particle_diameter
@@ -46,6 +47,7 @@ MOVIES = config["movies"]
 THRESHOLD_N = config["threshold_n"]
 CONVERGENCE = config["convergence"]
 SENSITIVITY = config["sensitivity"]
+REGIME = config["regime"]
 try:  # each variant's whole configuration, validated, and its shear control
     _VARIANTS = {
         name: variant_config(config, name, changes)
@@ -71,8 +73,17 @@ SAMPLES = list(range(config["samples"]))
 SEEDS = list(range(2 * config["samples"]))  # sample s: seeds 2s (body A), 2s + 1 (B)
 RATE_OF = {
     rate_label(x): x
-    for x in SHEAR["rates_log10"] + [FIG5["rate_log10"]] + SENSITIVITY["rates_log10"]
+    for x in SHEAR["rates_log10"]
+    + [FIG5["rate_log10"]]
+    + SENSITIVITY["rates_log10"]
+    + [lg for g in REGIME["grids"] for lg in g["rates_log10"]]
 }
+# the regime study's runs: (N, P label, rate label, sample) -> strain_end, and its
+# normal stresses by label
+REGIME_RUNS = {
+    (n, label(p), rate_label(lg), s): end for n, p, lg, s, end in regime_runs(REGIME)
+}
+P_OF = {label(p): p for g in REGIME["grids"] for p in g["P"]}
 SHEAR_RUN_KEYS = keys_used_by(config, "shear", "shear_run")
 PRESSURE_RUN_KEYS = keys_used_by(config, "shear", "pressure_run")
 # the strain of the volume-controlled runs' heads (rule shear_head), where pressure-
@@ -105,6 +116,7 @@ wildcard_constraints:
     variant="|".join(re.escape(x) for x in SENSITIVITY["variants"]),
     rest="created|contact",
     dt="|".join(re.escape(x) for x in DT_OF),
+    P="|".join(re.escape(x) for x in P_OF) or "none",
 
 
 def grain_packing(wildcards):

@@ -55,6 +55,14 @@ def shear_head_runtime(wildcards, threads, attempt):
     return shear_run_runtime(wildcards, threads, attempt, HEAD_STRAIN)
 
 
+def regime_runtime(wildcards, threads, attempt):
+    """Wall-time request of a regime run [minutes], to its grid's strain_end."""
+    end = REGIME_RUNS[
+        (int(wildcards.N), wildcards.P, wildcards.rate, int(wildcards.sample))
+    ]
+    return shear_run_runtime(wildcards, threads, attempt, end)
+
+
 def sens_collide_runtime(wildcards, threads, attempt):
     """Wall-time request of a sensitivity collision [minutes] (its variant's time step)."""
     dt = VARIANT[wildcards.variant]["collision"]["dt"]

@@ -187,3 +187,31 @@ def fig5_run(pattern=None):
         rate=rate_label(FIG5["rate_log10"]),
         sample=FIG5["sample"],
     )[0]
+
+
+def regime_run_params(wildcards):
+    """``shear_run_params`` of a regime run: pressure control at the grid's P [k_n] (not
+    the setup's shear.pressure), to the grid's strain_end, with the shear section's
+    snapshots it reaches and one at its end."""
+    end = REGIME_RUNS[
+        (int(wildcards.N), wildcards.P, wildcards.rate, int(wildcards.sample))
+    ]
+    run = shear_run_params(SimpleNamespace(**dict(wildcards), control="pressure"))
+    return {
+        **run,
+        "pressure_target": "regime",
+        "pressure": P_OF[wildcards.P],
+        "strain_end": end,
+        "snapshot_strains": sorted(
+            {g for g in SHEAR["snapshot_strains"] if g < end} | {end}
+        ),
+    }
+
+
+def regime_run_files(pattern=None):
+    """The regime study's run files (of rule regime_run, or of the output ``pattern``),
+    grid by grid."""
+    return [
+        expand(pattern or rules.regime_run.output.run, N=n, P=p, rate=rate, sample=s)[0]
+        for n, p, rate, s in REGIME_RUNS
+    ]

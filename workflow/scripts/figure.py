@@ -1,5 +1,6 @@
 """Rules fig1 ... fig6, fig6_pressure, threshold, fig_fragments, fig_energy, fig3_criterion,
-fig_vc_n, fig_sensitivity, fig_breaks, fig_precursors, fig_grain_stress: draw the figure
+fig_vc_n, fig_sensitivity, fig_breaks, fig_precursors, fig_grain_stress, fig6_regime,
+regime_map: draw the figure
 (crush.figures) and save it as png (dpi 150, for the report) and pdf."""
 
 from crush.script import start
@@ -41,6 +42,9 @@ DRAW = {
                                                      pd.read_csv(inp.thresholds)),
     "fig_vc_n": lambda: figures.fig_vc_n(pd.read_csv(inp.table), pd.read_csv(inp.thresholds)),
     "fig_energy": lambda: figures.fig_energy(pd.read_csv(inp.table), params.u, params.k_n),
+    "fig6_regime": lambda: figures.fig6_regime([read_dataset(path) for path in inp.runs],
+                                               params.smooth_strain, params.F0_n),
+    "regime_map": lambda: figures.regime_map(pd.read_csv(inp.cells)),
     "fig_sensitivity": lambda: figures.fig_sensitivity(pd.read_csv(inp.table)),
     "fig_breaks": lambda: figures.fig_breaks([read_dataset(p) for p in inp.collisions],
                                              [read_dataset(p) for p in inp.shear],
