@@ -315,3 +315,32 @@ def test_page_quotes_the_flatness_table():
     for row in rows:
         assert row in page, row
 
+
+
+def test_page_quotes_the_flatness_after_the_transient():
+    """The page's table of the flatness in the regime study's windows is shear_flatness.csv's,
+    row by row, to the digits printed, with the windows it names."""
+    page = (REF / "README.md").read_text()
+    t = table("shear_flatness")
+    assert (t["window_after_0"] == "2-4 against 8-10").all()
+    assert (t["window_after_1"] == "3-5 against 6-10").all()
+    for r in t.itertuples():
+        row = (f"| {r.N} | {r.control} | 10^{r.rate_log10:g} | {r.n_samples} | "
+               f"{r.flatness:.2f} ± {r.flatness_err:.2f} | {r.flatness_after_0:.2f} ± "
+               f"{r.flatness_after_0_err:.2f} | {r.flatness_after_1:.2f} ± "
+               f"{r.flatness_after_1_err:.2f} |")
+        assert row in page, row
+
+
+def test_page_quotes_the_energy_of_the_broken_bonds():
+    """The page's table of the energy the broken bonds take at b = 0 is collisions.csv's
+    mean over the pairs at every speed, to the digits printed."""
+    page = (REF / "README.md").read_text()
+    c = table("collisions")
+    g = c[c["b"] == 0.0].groupby("V").agg(f=("broken_fraction", "mean"),
+                                          share=("share_released_by_breaks", "mean"),
+                                          n=("sample", "count"))
+    assert g["share"].max() < 0.035  # the page's "3 % of E0 or less"
+    for v, r in g.iterrows():
+        row = f"| {v:g} | {int(r.n)} | {r.f:.4f} | {r.share:.4f} |"
+        assert row in page, row

@@ -100,7 +100,7 @@ def test_flatness_table_per_size_control_and_rate():
     big = _run(STRAIN, 2 * tau, noise=1e-6, seed=9)
     big["N"] = 500
     table = S.flatness_table(runs + [big])
-    assert list(table.columns) == list(S.FLATNESS_UNITS)
+    assert list(table.columns) == S.FLATNESS_BASE
     key = table.set_index(["N", "control", "rate_log10"])
     assert list(key.index) == [(200, "pressure", -2.0), (200, "pressure", -3.0),
                                (200, "volume", -2.0), (200, "volume", -3.0),
@@ -113,6 +113,21 @@ def test_flatness_table_per_size_control_and_rate():
     assert falls.flatness == pytest.approx(0.5, rel=0.02) and falls.n_samples == 1
     assert key.loc[(200, "pressure", -2.0)].tau_late_over_slowest == \
         pytest.approx(2.0, rel=0.02)  # flat against a stress that halved
+    # after the transient: the windows as fractions of the strain reached, the linear fall's
+    # ratio of its window means
+    windows = [[[0.2, 0.4], [0.8, 1.0]], [[0.3, 0.5], [0.6, 1.0]]]
+    after = S.flatness_table(runs + [big], windows).set_index(["N", "control", "rate_log10"])
+    assert list(after.columns[-6:]) == ["window_after_0", "flatness_after_0",
+                                        "flatness_after_0_err", "window_after_1",
+                                        "flatness_after_1", "flatness_after_1_err"]
+    end = float(STRAIN[-1])
+    line = lambda s: 1 - 0.5 * (s - 0.6) / 1.9  # noqa: E731
+    for k, (early, late) in enumerate(windows):
+        expect = line(end * np.mean(late)) / line(end * np.mean(early))
+        assert after.loc[(200, "pressure", -3.0), f"flatness_after_{k}"] == \
+            pytest.approx(expect, rel=0.02)
+    assert after.loc[(200, "volume", -3.0), "window_after_0"] == \
+        f"{0.2 * end:.3g}-{0.4 * end:.3g} against {0.8 * end:.3g}-{end:.3g}"
     assert key.loc[(500, "volume", -3.0)].tau_late == pytest.approx(2e-4, rel=0.01)
     np.testing.assert_allclose(table.broken_fraction, 0.1)
 

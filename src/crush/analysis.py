@@ -31,7 +31,9 @@ search range (the third speed from either end) is a bound, not a value, and has 
 symmetric error (``V_c_text``: ``<= 0.008``). Its error adds in quadrature (in ln V)
 the jackknife over speeds (how much V_c hangs on the grid) and the bootstrap over samples.
 The steepness of the rise is the largest local slope ``d ln f / d ln V`` between
-neighbouring speeds (``max_local_slope``), which a step raises on any grid, and the ratio
+neighbouring speeds of the sample means (``max_local_slope``; over the speeds that every
+sample has run, so that no slope compares one pair's mean with another's), which a step
+raises on any grid, and the ratio
 of the two branches' slopes, each with its error.
 """
 
@@ -512,7 +514,10 @@ def threshold(table, u, n_boot=200, seed=0):
             if row["V_c_at_edge"]:  # a bound of the grid's making: no symmetric error
                 row.update(V_c_err=nan, V_c_err_grid=nan, V_c_err_samples=nan)
         row["V_c_text"] = vc_bound_text(row)
+        # the steepest rise between sample means over the same pairs of particles: speeds
+        # that not every sample has run yet would mix a weaker pair's mean with both's
         means = seed_means(grp, ("broken_fraction",))
+        means = means[means["n_samples"] == len(samples)]
         slope, slope_err, slope_v = max_local_slope(means["V"], means["broken_fraction"],
                                                     means["broken_fraction_se"])
         row.update(max_local_slope=slope, max_local_slope_err=slope_err,

@@ -408,7 +408,8 @@ def rebuild(out, config):
             figures[name] = lambda held=held: F.fig6(A.runs_by_size(held), smooth)
     long_runs = [ds for ds in shear if float(ds.strain[-1]) >= MIN_FLATNESS_STRAIN]
     if long_runs:
-        write_table(flatness_table(long_runs), out / "shear_flatness.csv",
+        write_table(flatness_table(long_runs, cfg["regime"]["flatness_windows"]),
+                    out / "shear_flatness.csv",
                     out / "shear_flatness.units.csv", FLATNESS_UNITS)
         tables.append("shear_flatness.csv")
     else:

@@ -151,15 +151,26 @@ FLATNESS_UNITS = {"N": "1", "control": "1", "rate_log10": "1", "n_samples": "1",
                   "flatness_err": "1", "tau_late_over_slowest": "1",
                   "tau_late_over_slowest_err": "1", "P_late": "k_n", "P_late_err": "k_n",
                   "mu_late": "1", "broken_fraction": "1"}
+#: the flatness table's columns without windows after the transient
+FLATNESS_BASE = list(FLATNESS_UNITS)
+#: window pairs after the transient that the flatness table can carry
+AFTER_WINDOWS = 4
+for _k in range(AFTER_WINDOWS):
+    FLATNESS_UNITS.update({f"window_after_{_k}": "1", f"flatness_after_{_k}": "1",
+                           f"flatness_after_{_k}_err": "1"})
 
 
-def flatness_table(runs):
+def flatness_table(runs, windows=()):
     """Fig. 6's finding with its error, one row per (N, control, rate) of the shear runs
     ``runs`` (datasets): the shear stress early (strain 0.2-1) and over the last third,
     their ratio (the flatness: 1 for the paper's flat stress), the late stress over that
     of the slowest rate at the same N and control (1: rate independent), P and mu = tau/P
     of the late means, and the mean broken fraction at the end; errors over the samples
-    (``observables.sample_mean``: their scatter, or their own block errors if larger)."""
+    (``observables.sample_mean``: their scatter, or their own block errors if larger).
+    ``windows``: (early, late) strain windows as fractions of the group's strain (the
+    regime study's, ``regime.flatness_windows``), whose flatness after the start's
+    transient is added per pair k (``flatness_after_<k>``, its error and its
+    ``window_after_<k>``; up to ``AFTER_WINDOWS`` pairs)."""
     groups = {}
     for ds in runs:
         groups.setdefault((int(ds.N), str(ds.control.values)), []).append(ds)
@@ -171,7 +182,7 @@ def flatness_table(runs):
         for lg in sorted(per, reverse=True):
             w = per[lg]
             spread = ratio(w["tau_late"], slowest)
-            rows.append({
+            row = {
                 "N": n, "control": control, "rate_log10": lg, "n_samples": len(by_rate[lg]),
                 "strain_end": strain_end, "tau_early": w["tau_early"][0],
                 "tau_early_err": w["tau_early"][1], "tau_late": w["tau_late"][0],
@@ -179,8 +190,22 @@ def flatness_table(runs):
                 "flatness_err": w["flatness"][1], "tau_late_over_slowest": spread[0],
                 "tau_late_over_slowest_err": spread[1], "P_late": w["P_late"][0],
                 "P_late_err": w["P_late"][1], "mu_late": w["tau_late"][0] / w["P_late"][0],
-                "broken_fraction": w["broken_fraction"]})
-    return pd.DataFrame(rows, columns=list(FLATNESS_UNITS))
+                "broken_fraction": w["broken_fraction"]}
+            for k, (early, late) in enumerate(list(windows)[:AFTER_WINDOWS]):
+                def mean(window):
+                    lo, hi = window[0] * strain_end, window[1] * strain_end
+                    return sample_mean([window_mean(ds, "shear_stress", lo, hi)
+                                        for ds in by_rate[lg]])
+                flat = ratio(mean(late), mean(early))
+                row.update({f"window_after_{k}": f"{early[0] * strain_end:.3g}-"
+                            f"{early[1] * strain_end:.3g} against {late[0] * strain_end:.3g}-"
+                            f"{late[1] * strain_end:.3g}",
+                            f"flatness_after_{k}": flat[0], f"flatness_after_{k}_err": flat[1]})
+            rows.append(row)
+    after = [f"{c}_{k}" if c == "window_after" else c.replace("_k", f"_{k}")
+             for k in range(min(len(windows), AFTER_WINDOWS))
+             for c in ("window_after", "flatness_after_k", "flatness_after_k_err")]
+    return pd.DataFrame(rows, columns=[*FLATNESS_BASE, *after])
 
 
 def variant_row(name, overrides, collision_paths, shear_runs, u):

@@ -153,5 +153,7 @@ rule shear_flatness:
     resources:
         mem_mb=2000,
         runtime=10,
+    params:
+        windows=REGIME["flatness_windows"],
     script:
         "../scripts/table.py"

@@ -12,7 +12,8 @@ from crush.io import read_dataset, write_table  # noqa: E402
 
 
 def flatness_table(paths):
-    return sensitivity.flatness_table([read_dataset(path) for path in paths])
+    return sensitivity.flatness_table([read_dataset(path) for path in paths],
+                                      snakemake.params.windows)
 
 
 make, units = {"collision_table": (analysis.collision_table, analysis.UNITS),
