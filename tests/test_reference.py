@@ -344,3 +344,36 @@ def test_page_quotes_the_energy_of_the_broken_bonds():
     for v, r in g.iterrows():
         row = f"| {v:g} | {int(r.n)} | {r.f:.4f} | {r.share:.4f} |"
         assert row in page, row
+
+
+def regime_rows(cells):
+    """The page's rows for regime_cells.csv, to the digits printed."""
+    def ci(x):
+        return "-" if pd.isna(x) else f"{x:.1g}"
+
+    return [f"| {r.N} | {r.P_target:.3g} | {r.load:.2g} | 10^{r.rate_log10:g} | {r.n_samples} | "
+            f"{r.tau:.3g} ± {ci(r.tau_ci)} | {r.mu:.2f} ± {ci(r.mu_ci)} | {r.phi:.3f} | "
+            f"{r.I_D:.2g} | {r.I_k:.2g} | {r.broken_fraction:.3f} | {r.flatness:.2f} ± "
+            f"{ci(r.flatness_ci)} | {r.flatness_1:.2f} ± {ci(r.flatness_1_ci)} | "
+            f"{r.rate_spread:.2f} ± {ci(r.rate_spread_ci)} |" for r in cells.itertuples()]
+
+
+def test_page_quotes_the_regime_table():
+    """The page's table of the regime study is regime_cells.csv, every (N, P, rate) the
+    store holds, to the digits printed; regime_cells.csv is the cells of regime.csv's runs
+    (crush.regime.cell_table), and every run of regime.csv has its series."""
+    import copy
+
+    from crush.config import check
+    from crush.regime import cell_table
+
+    cfg = check(copy.deepcopy(CONFIG))
+    runs, cells = table("regime"), table("regime_cells")
+    again = cell_table(runs, len(cfg["regime"]["flatness_windows"]))
+    pd.testing.assert_frame_equal(again, cells, check_dtype=False)
+    for r in runs.itertuples():
+        assert (REF / "series" / "regime" / f"N{r.N}" / f"P{r.P_target:g}"
+                / f"rate1e{r.rate_log10:g}_s{r.sample}.nc").exists()
+    page = (REF / "README.md").read_text()
+    for row in regime_rows(cells):
+        assert row in page, row

@@ -510,7 +510,7 @@ def threshold(table, u, n_boot=200, seed=0):
                        slope_ratio_err=float(np.hypot(np.nan_to_num(r_grid),
                                                       np.nan_to_num(r_samples))),
                        broken_fraction_at_V_c=float(np.exp(c)),
-                       V_c_at_edge=int(_at_search_edge(v_c, v[f > 0])))
+                       V_c_at_edge=int(bool(edge_bound(v_c, [low, high]))))
             if row["V_c_at_edge"]:  # a bound of the grid's making: no symmetric error
                 row.update(V_c_err=nan, V_c_err_grid=nan, V_c_err_samples=nan)
         row["V_c_text"] = vc_bound_text(row)
@@ -568,15 +568,6 @@ def vc_bound_text(row):
     if np.isfinite(row["break_p"]):
         return "no break"
     return "not fitted"
-
-
-def _at_search_edge(v_c, speeds):
-    """Whether the crossover sits on an end of its search range (the third speed from
-    either end): then the data would put it further out, where a branch has fewer than
-    three speeds, and V_c is a bound of the grid's making."""
-    speeds = np.unique(speeds)
-    edges = speeds[BRANCH_SPEEDS - 1], speeds[-BRANCH_SPEEDS]
-    return bool(np.any(np.isclose(v_c, edges, rtol=1e-6)))
 
 
 def _spread(values, width=None):

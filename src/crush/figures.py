@@ -762,8 +762,8 @@ def fig6_regime(datasets, smooth_strain, F0_n):
         ax.legend(loc="lower left", frameon=False)
     for ax in axes.flat[len(cells):]:
         ax.set_visible(False)
-    fig.suptitle("Fig. 6 at one normal stress for every rate: dots strain 0, arrows time, "
-                 "bands ±1 standard error over samples")
+    fig.suptitle("Fig. 6 at one normal stress for every rate\n(dots: strain 0; arrows: "
+                 "time; bands: ±1 standard error over samples)")
     return fig
 
 
@@ -776,8 +776,9 @@ def regime_map(cells):
     (ax_map, ax_flat), (ax_mu, ax_broken) = axes
     markers = dict(zip(sorted(cells.N.unique()), "osD^v"))
     rates = sorted(cells.rate_log10.unique(), reverse=True)
-    norm = matplotlib.colors.LogNorm(cells.load.min(), max(cells.load.max(),
-                                                           1.01 * cells.load.min()))
+    # whole decades of the load number, so that one cell or a narrow range still reads
+    norm = matplotlib.colors.LogNorm(10.0 ** np.floor(np.log10(cells.load.min())),
+                                     10.0 ** np.ceil(np.log10(cells.load.max()) + 1e-9))
     flat_norm = matplotlib.colors.TwoSlopeNorm(1.0, min(0.4, cells.flatness.min()),
                                                max(1.2, cells.flatness.max()))
     for n, g in cells.groupby("N"):
@@ -803,7 +804,7 @@ def regime_map(cells):
                 fontsize=8, va="top", color="0.4")
     ax_map.axhline(1.0, color="0.5", ls="--", lw=0.8)
     ax_map.set_xscale("log")
-    ax_map.set_yscale("log")
+    plain_log_axis(ax_map, "y", min_ticks=2)
     ax_map.set_xlabel(r"inertial number $I_D = \dot\gamma D \sqrt{\rho/P}$ (late) [1]")
     ax_map.set_ylabel(r"load number $P_{yy} D / F_0^n$ [1]")
     ax_map.legend(loc="lower right")

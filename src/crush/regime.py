@@ -28,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from .observables import BLOCKS, block_mean, window_mean
+from .sensitivity import ratio
 from .stats import CONFIDENCE, t_interval, t_quantile
 
 #: the columns a window pair adds per run: the early and late tau, their errors, flatness
@@ -84,12 +85,6 @@ def disc_fraction(ds):
     return float(ds.phi) * float(ds.L_y[-1]) / ds.L_y.values
 
 
-def _ratio(a, a_err, b, b_err):
-    """a / b with the error of independent a and b."""
-    r = a / b
-    return r, abs(r) * float(np.hypot(a_err / a, b_err / b))
-
-
 def run_row(ds, windows, F0_n):
     """One run of the regime study (a dataset of ``crush.shear.run_shear``, whole or as
     the store's series) as a dict: module docstring. ``windows``: ``[[early, late],
@@ -107,7 +102,7 @@ def run_row(ds, windows, F0_n):
     for k, (early, late) in enumerate(windows):
         e = window_mean(ds, "shear_stress", early[0] * end, early[1] * end)
         l_ = window_mean(ds, "shear_stress", late[0] * end, late[1] * end)
-        row.update(zip(window_columns(k), (*e, *l_, *_ratio(*l_, *e))))
+        row.update(zip(window_columns(k), (*e, *l_, *ratio(l_, e))))
         if k == 0:
             row["window_early"] = f"{early[0] * end:.3g}-{early[1] * end:.3g}"
             row["window_late"] = f"{late[0] * end:.3g}-{late[1] * end:.3g}"
@@ -115,9 +110,9 @@ def run_row(ds, windows, F0_n):
     s = ds.strain.values
     late = (s >= lo) & (s <= hi)
     tau, tau_err = row["tau_late"], row["tau_late_err"]
-    P, _ = block_mean(ds.P.values[late])
+    P, P_err = block_mean(ds.P.values[late])
     P_yy, P_yy_err = block_mean(ds.P_yy.values[late])
-    mu, mu_err = _ratio(tau, tau_err, P, block_mean(ds.P.values[late])[1])
+    mu, mu_err = ratio((tau, tau_err), (P, P_err))
     area = float(ds.L) * ds.L_y.values[late]
     k_mean = float(np.mean(ds.k_mean.values[late]))
     rho = float(ds.rho_particle)
@@ -184,10 +179,9 @@ def cell_table(runs, n_windows=1):
     for _, row in cells.iterrows():
         same = cells[(cells.N == row.N) & (cells.P_target == row.P_target)]
         ref = same.loc[same.rate_log10.idxmin()]
-        r = row.tau / ref.tau
+        r, r_ci = ratio((row.tau, row.tau_ci), (ref.tau, ref.tau_ci))
         spread.append(r)
-        spread_ci.append(abs(r) * float(np.hypot(row.tau_ci / row.tau, ref.tau_ci / ref.tau))
-                         if row.rate_log10 != ref.rate_log10 else 0.0)
+        spread_ci.append(r_ci if row.rate_log10 != ref.rate_log10 else 0.0)
         slowest.append(float(ref.rate_log10))
     cells["rate_spread"], cells["rate_spread_ci"] = spread, spread_ci
     cells["slowest_rate_log10"] = slowest
