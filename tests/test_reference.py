@@ -377,3 +377,21 @@ def test_page_quotes_the_regime_table():
     page = (REF / "README.md").read_text()
     for row in regime_rows(cells):
         assert row in page, row
+
+
+def test_page_quotes_the_paired_b_ratios_and_v_c():
+    """The decisive tests' sentences on b and V_c are b_pairs.csv's and threshold.csv's:
+    the paired ratios over all speeds with their intervals and n, and V_c at b = 0 as the
+    table states it (a value with its error, or a bound)."""
+    page = " ".join((REF / "README.md").read_text().split())
+    p = table("b_pairs")
+    overall = p[p["V"].isna()].set_index(["b", "compare"])
+    six, six_n = overall.loc[(0.6, "V")], overall.loc[(0.6, "V_n")]
+    three = overall.loc[(0.3, "V")]
+    assert (f"f(0.6 D)/f(0) paired over all speeds is {six.ratio:.2f}, 95 % t interval "
+            f"{six.ratio_low:.2g}-{six.ratio_high:.2g} ({six_n.ratio:.2f}, "
+            f"{six_n.ratio_low:.2g}-{six_n.ratio_high:.2g}, at equal normal speed); "
+            f"f(0.3 D)/f(0) {three.ratio:.2f} ({three.ratio_low:.2g}-{three.ratio_high:.2g}) "
+            f"(`b_pairs.csv`, n = {int(six.n_pairs)})") in page
+    t = table("threshold").set_index("b")
+    assert f"V_c = {t.loc[0.0, 'V_c_text']} (`threshold.csv`)" in page
