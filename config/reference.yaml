@@ -1,15 +1,15 @@
 # The reference campaign: the paper's study at its own scale on the engine and analysis
 # of this code: collisions of two N = 10^4 particles at the three impact parameters of
-# Figs. 2-4 on eight speeds, two samples each; the threshold against N (500, 2000); the
-# time-step study; shear of 20 particles of N = 500 (three samples per rate at fixed
-# volume, one at the fixed normal stress the volume-controlled runs have over strain
-# 0.2-1) and of N = 1000 (one sample of each control) to strain 10 at the paper's three
-# rates, and Fig. 5's run at 10^-4. docs/reference/ holds its products, the job times
-# and the campaign's cost (docs/reference/README.md: ~60 h of one core on the machine it
-# ran on, most of it the shear runs at 10^-4.5 and the N = 10^4 collisions at the slow
-# speeds). Every job resumes or restarts by itself; run it in pieces by target over
-# several sittings, e.g.
-#   snakemake --cores 2 --configfile config/reference.yaml fig6
+# Figs. 2-4 on ten speeds (0.002 to 0.032), five pairs of particles, to 3 D/V; the
+# threshold against N (500, 2000); the time-step study; shear of 20 particles of N = 500
+# (three samples per rate at fixed volume, one at the fixed normal stress the
+# volume-controlled runs have over strain 0.2-1) and of N = 1000 (one sample of each
+# control) to strain 10 at the paper's three rates, and Fig. 5's run at 10^-4; the regime
+# study (shear at one normal stress at every rate, section regime). docs/reference/
+# holds its products, the job times and the campaign's state (progress.csv: what is in
+# the store, what is left). Every job resumes or restarts by itself; run it in pieces by
+# target over several sittings, e.g.
+#   snakemake --cores 2 --configfile config/reference.yaml regime
 # or all of it (everything but the movies):
 #   snakemake --cores 2 --configfile config/reference.yaml
 
