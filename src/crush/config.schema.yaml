@@ -672,6 +672,7 @@ properties:
       flatness_windows:
         type: array
         minItems: 1
+        maxItems: 4
         items:
           type: array
           minItems: 2

@@ -1,5 +1,5 @@
 """Shear at a set normal stress: the regime study (config section ``regime``;
-docs/model.md, section 7).
+docs/model.md, section 7b).
 
 Every run of a grid holds the same P_yy at every rate, so that a change between rates is
 the rate's alone. Two numbers should govern a run:
@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 from .observables import BLOCKS, block_mean, window_mean
-from .sensitivity import ratio
+from .sensitivity import AFTER_WINDOWS, ratio
 from .stats import CONFIDENCE, t_interval, t_quantile
 
 #: the columns a window pair adds per run: the early and late tau, their errors, flatness
@@ -59,7 +59,7 @@ def window_columns(k):
     return [c if k == 0 else f"{c}_{k}" for c in WINDOW_COLUMNS]
 
 
-for _k in range(8):
+for _k in range(AFTER_WINDOWS):
     RUN_UNITS.update(dict(zip(window_columns(_k), ("k_n", "k_n", "k_n", "k_n", "1", "1"))))
     CELL_UNITS.update({f"flatness{'' if _k == 0 else f'_{_k}'}": "1",
                        f"flatness{'' if _k == 0 else f'_{_k}'}_ci": "1"})

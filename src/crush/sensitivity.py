@@ -153,7 +153,8 @@ FLATNESS_UNITS = {"N": "1", "control": "1", "rate_log10": "1", "n_samples": "1",
                   "mu_late": "1", "broken_fraction": "1"}
 #: the flatness table's columns without windows after the transient
 FLATNESS_BASE = list(FLATNESS_UNITS)
-#: window pairs after the transient that the flatness table can carry
+#: window pairs after the transient that the flatness and regime tables carry (the
+#: schema's most for regime.flatness_windows)
 AFTER_WINDOWS = 4
 for _k in range(AFTER_WINDOWS):
     FLATNESS_UNITS.update({f"window_after_{_k}": "1", f"flatness_after_{_k}": "1",
