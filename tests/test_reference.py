@@ -1,8 +1,7 @@
 """The committed reference campaign (docs/reference/, from config/reference.yaml): every
-table has its units file, the tables hold the rows the page cites, and the page's V_c(N)
-table quotes the numbers of threshold_n.csv."""
+table has its units file, the tables hold the rows the page reads, the series are the
+runs', and the results page is the one its tables render (crush.page)."""
 
-import re
 from pathlib import Path
 
 import pandas as pd
@@ -93,56 +92,6 @@ def test_progress_refuses_a_store_that_is_not_the_configurations(tmp_path):
         campaign_progress(store, cfg)
 
 
-#: a row of the page's V_c(N) table: ``| N | V_c | F = .., p = .. | F = .., p = .. | V_f |
-#: steepest slope | slope ratio | estimates |`` (the break test against a power law and
-#: against a smooth bend)
-ROW = re.compile(r"^\| (\d+) \| ([^|]+?) \| F = (-?[0-9.]+), p = ([0-9.]+) \| "
-                 r"F = (-?[0-9.]+), p = ([0-9.]+) \| ([^|]+?) \| "
-                 r"([0-9.]+) \+- ([0-9.]+) \| ([0-9.]+ \+- [0-9.]+|-) \| "
-                 r"([0-9.]+) / ([0-9.]+) \|$", re.M)
-
-
-def _close(text, value):
-    return float(text) == pytest.approx(value, abs=0.6 * 10.0 ** -_decimals(text))
-
-
-def test_page_quotes_the_tables():
-    """Each row of the page's V_c(N) table matches threshold_n.csv to the digits printed:
-    V_c with its error, a bound (on its search range's edge) or "no break", both break
-    tests, V_f as the table states it (a value or a bound), the steepest slope and the
-    slope ratio with errors, both energy estimates."""
-    page = (REF / "README.md").read_text()
-    t = table("threshold_n").set_index("N")
-    rows = ROW.findall(page)
-    assert sorted(int(r[0]) for r in rows) == sorted(t.index)
-    for (n, v_c, f_stat, p, f_smooth, p_smooth, v_f, slope, slope_err, ratio, est,
-         est_real) in rows:
-        row = t.loc[int(n)]
-        if row["break_detected"] and row["V_c_at_edge"]:
-            kind, value = v_c.split()
-            assert kind == row["V_c_text"].split()[0] and _close(value, row["V_c"])
-        elif row["break_detected"]:
-            value, err = v_c.split(" +- ")
-            assert _close(value, row["V_c"]) and _close(err, row["V_c_err"])
-        else:
-            assert v_c == "no break" and ratio == "-"
-        assert _close(f_stat, row["break_F"]) and _close(p, row["break_p"])
-        assert _close(f_smooth, row["break_F_smooth"]) and _close(p_smooth,
-                                                                  row["break_p_smooth"])
-        assert v_f == row["V_f_text"]
-        assert _close(slope, row["max_local_slope"]) and _close(slope_err,
-                                                                row["max_local_slope_err"])
-        if row["break_detected"]:
-            value, err = ratio.split(" +- ")
-            assert _close(value, row["slope_ratio"]) and _close(err, row["slope_ratio_err"])
-        assert _close(est, row["V_c_energy_estimate"])
-        assert _close(est_real, row["V_c_energy_estimate_real_mass"])
-
-
-def _decimals(text):
-    return len(text.split(".")[1]) if "." in text else 0
-
-
 def test_job_times():
     times = table("job_times")
     assert {"rule", "job", "wall_s", "cpu_s"} <= set(times.columns)
@@ -150,24 +99,10 @@ def test_job_times():
     assert "collide" in set(times["rule"])
 
 
-def test_earlier_shear_runs_the_page_quotes():
-    """superseded/shear.csv, the one-sample runs of the earlier setup that the page's Figs. 5
-    and 6 sections quote, holds Fig. 6's rates and Fig. 5's, each run to the configured
-    strain, with the columns the page reads (stress and its block error, the particles'
-    largest pieces)."""
-    sh = table("superseded/shear")
-    rates = sorted(set(CONFIG["shear"]["rates_log10"]) | {CONFIG["fig5"]["rate_log10"]})
-    assert sorted(sh["rate_log10"]) == rates
-    assert sh["strain_end"].to_numpy() == pytest.approx(CONFIG["shear"]["strain_end"], abs=1e-3)
-    for col in ("shear_stress", "shear_stress_err", "P", "whole_particles",
-                "largest_piece_min", "largest_piece_max"):
-        assert sh[col].notna().all(), col
-
-
 def test_series_end_where_the_runs_ended():
     """Every N = 500 and 2000 run has its reduced series; each ends at its run's end and
     says how, its last relative normal velocity gives the table's e~ (e~ = V.n(t_c)/V_n),
-    and the page's count of ends (9 separated, 28 settled, 11 at t_max) is the series'."""
+    and the counts of ends are the series'."""
     import xarray as xr
 
     runs = table("threshold_n_runs")
@@ -190,9 +125,7 @@ def test_series_end_where_the_runs_ended():
                     row["e_tilde"], rel=1e-9)
             if reason == "separated":
                 assert float(ds.v_n_largest[-1]) > 0 and row["e"] >= 0
-    assert ends == {"separated": 9, "settled": 28, "t_max": 11}
-    page = (REF / "README.md").read_text()
-    assert "9 separated (all at V <= 0.008), 28\nsettled and 11 reached t_max" in page
+    assert ends == runs["end_reason"].value_counts().to_dict()
 
 
 def test_grid_series_end_where_the_runs_ended():
@@ -221,7 +154,7 @@ def test_grid_series_end_where_the_runs_ended():
             if reason == "separated" and row["b"] == 0.0:
                 assert row["e"] >= 0
     page = " ".join((REF / "README.md").read_text().split())
-    assert (f"Of the {len(grid)} runs at N = 10^4, {ends['separated']} separated, "
+    assert (f"Of the {len(grid)} runs {ends['separated']} separated, "
             f"{ends['settled']} settled and {ends['t_max']} reached t_max") in page
 
 
@@ -299,69 +232,9 @@ def test_shear_store_holds_a_series_per_run():
                                                          abs=1e-3)
 
 
-def flatness_rows(t):
-    """The page's rows for shear_flatness.csv, to the digits printed."""
-    return [f"| {r.N} | {r.control} | 10^{r.rate_log10:g} | {r.n_samples} | "
-            f"{r.tau_early:.2e} ± {r.tau_early_err:.1e} | {r.tau_late:.2e} ± "
-            f"{r.tau_late_err:.1e} | {r.flatness:.2f} ± {r.flatness_err:.2f} | "
-            f"{r.mu_late:.2f} | {r.broken_fraction:.3f} |" for r in t.itertuples()]
-
-
-def test_page_quotes_the_flatness_table():
-    """The page's table of the complete campaign's shear so far is shear_flatness.csv."""
-    page = (REF / "README.md").read_text()
-    rows = flatness_rows(table("shear_flatness"))
-    assert rows
-    for row in rows:
-        assert row in page, row
-
-
-
-def test_page_quotes_the_flatness_after_the_transient():
-    """The page's table of the flatness in the regime study's windows is shear_flatness.csv's,
-    row by row, to the digits printed, with the windows it names."""
-    page = (REF / "README.md").read_text()
-    t = table("shear_flatness")
-    assert (t["window_after_0"] == "2-4 against 8-10").all()
-    assert (t["window_after_1"] == "3-5 against 6-10").all()
-    for r in t.itertuples():
-        row = (f"| {r.N} | {r.control} | 10^{r.rate_log10:g} | {r.n_samples} | "
-               f"{r.flatness:.2f} ± {r.flatness_err:.2f} | {r.flatness_after_0:.2f} ± "
-               f"{r.flatness_after_0_err:.2f} | {r.flatness_after_1:.2f} ± "
-               f"{r.flatness_after_1_err:.2f} |")
-        assert row in page, row
-
-
-def test_page_quotes_the_energy_of_the_broken_bonds():
-    """The page's table of the energy the broken bonds take at b = 0 is collisions.csv's
-    mean over the pairs at every speed, to the digits printed."""
-    page = (REF / "README.md").read_text()
-    c = table("collisions")
-    g = c[c["b"] == 0.0].groupby("V").agg(f=("broken_fraction", "mean"),
-                                          share=("share_released_by_breaks", "mean"),
-                                          n=("sample", "count"))
-    assert g["share"].max() < 0.035  # the page's "3 % of E0 or less"
-    for v, r in g.iterrows():
-        row = f"| {v:g} | {int(r.n)} | {r.f:.4f} | {r.share:.4f} |"
-        assert row in page, row
-
-
-def regime_rows(cells):
-    """The page's rows for regime_cells.csv, to the digits printed."""
-    def ci(x):
-        return "-" if pd.isna(x) else f"{x:.1g}"
-
-    return [f"| {r.N} | {r.P_target:.3g} | {r.load:.2g} | 10^{r.rate_log10:g} | {r.n_samples} | "
-            f"{r.tau:.3g} ± {ci(r.tau_ci)} | {r.mu:.2f} ± {ci(r.mu_ci)} | {r.phi:.3f} | "
-            f"{r.I_D:.2g} | {r.I_k:.2g} | {r.broken_fraction:.3f} | {r.flatness:.2f} ± "
-            f"{ci(r.flatness_ci)} | {r.flatness_1:.2f} ± {ci(r.flatness_1_ci)} | "
-            f"{r.rate_spread:.2f} ± {ci(r.rate_spread_ci)} |" for r in cells.itertuples()]
-
-
-def test_page_quotes_the_regime_table():
-    """The page's table of the regime study is regime_cells.csv, every (N, P, rate) the
-    store holds, to the digits printed; regime_cells.csv is the cells of regime.csv's runs
-    (crush.regime.cell_table), and every run of regime.csv has its series."""
+def test_regime_cells_are_the_runs_cells():
+    """regime_cells.csv is the cells of regime.csv's runs (crush.regime.cell_table), and
+    every run of regime.csv has its series."""
     import copy
 
     from crush.config import check
@@ -374,24 +247,20 @@ def test_page_quotes_the_regime_table():
     for r in runs.itertuples():
         assert (REF / "series" / "regime" / f"N{r.N}" / f"P{r.P_target:g}"
                 / f"rate1e{r.rate_log10:g}_s{r.sample}.nc").exists()
-    page = (REF / "README.md").read_text()
-    for row in regime_rows(cells):
-        assert row in page, row
 
 
-def test_page_quotes_the_paired_b_ratios_and_v_c():
-    """The decisive tests' sentences on b and V_c are b_pairs.csv's and threshold.csv's:
-    the paired ratios over all speeds with their intervals and n, and V_c at b = 0 as the
-    table states it (a value with its error, or a bound)."""
-    page = " ".join((REF / "README.md").read_text().split())
-    p = table("b_pairs")
-    overall = p[p["V"].isna()].set_index(["b", "compare"])
-    six, six_n = overall.loc[(0.6, "V")], overall.loc[(0.6, "V_n")]
-    three = overall.loc[(0.3, "V")]
-    assert (f"f(0.6 D)/f(0) paired over all speeds is {six.ratio:.2f}, 95 % t interval "
-            f"{six.ratio_low:.2g}-{six.ratio_high:.2g} ({six_n.ratio:.2f}, "
-            f"{six_n.ratio_low:.2g}-{six_n.ratio_high:.2g}, at equal normal speed); "
-            f"f(0.3 D)/f(0) {three.ratio:.2f} ({three.ratio_low:.2g}-{three.ratio_high:.2g}) "
-            f"(`b_pairs.csv`, n = {int(six.n_pairs)})") in page
-    t = table("threshold").set_index("b")
-    assert f"V_c = {t.loc[0.0, 'V_c_text']} (`threshold.csv`)" in page
+
+
+def test_page_is_rendered_from_the_store():
+    """docs/reference/README.md is what crush.page renders from the store's tables now, so
+    that no number on it can differ from its table (run ``python -m crush.reference
+    results docs/reference --reanalyse`` after a change of the store or of the page's
+    code)."""
+    import copy
+
+    from crush.config import check
+    from crush.page import render
+
+    cfg = check(copy.deepcopy(CONFIG))
+    assert render(REF, cfg) == (REF / "README.md").read_text(), \
+        "docs/reference/README.md is not its tables' page: run crush reference --reanalyse"

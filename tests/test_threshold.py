@@ -142,7 +142,7 @@ def test_v_f_is_a_bound_where_m2_still_grows():
                     * (1 + 0.05 * s))
     row = A.threshold(peaked, u=5e-3, n_boot=20).iloc[0]
     assert row["V_f_kind"] == "value" and GRID[3] < row["V_f"] < GRID[5]
-    assert row["V_f_text"].startswith(f"{row['V_f']:.3g} +- ")
+    assert row["V_f_text"].startswith(f"{row['V_f']:.3g} ± ")
 
 
 def test_one_sample_crack_is_not_a_fragmentation_peak():
@@ -230,7 +230,7 @@ def test_a_sharp_break_beats_the_smooth_curvature():
     assert row["break_p"] < A.BREAK_P and row["break_p_smooth"] < A.BREAK_P
     assert row["break_detected"] == 1 and row["V_c_at_edge"] == 0
     assert row["V_c"] == pytest.approx(1.1e-2, rel=0.1)
-    value, err = row["V_c_text"].split(" +- ")
+    value, err = row["V_c_text"].split(" ± ")
     assert float(value) == pytest.approx(row["V_c"], rel=1e-2) and float(err) > 0
 
 
@@ -245,7 +245,7 @@ def test_a_crossover_on_its_search_edge_is_a_bound():
     wider = np.concatenate([[0.002, 0.003], GRID])
     row = A.threshold(_table(curve, speeds=wider, noise=0.02), u=5e-3, n_boot=10).iloc[0]
     assert row["V_c_at_edge"] == 0 and row["V_c"] == pytest.approx(0.0055, rel=0.15)
-    assert "+-" in row["V_c_text"]
+    assert "±" in row["V_c_text"]
 
 
 def _ended(rows):

@@ -457,10 +457,10 @@ def fragment_peak(v, m2):
 
 
 def fragment_peak_text(v_f, kind, err=float("nan")):
-    """How the table and the figures state V_f: ``0.0123 +- 0.001``, ``> 0.032``,
+    """How the table and the figures state V_f: ``0.0123 ± 0.001``, ``> 0.032``,
     ``< 0.004`` or ``not resolved``."""
     if kind == "value":
-        return f"{v_f:.3g} +- {err:.2g}" if np.isfinite(err) else f"{v_f:.3g}"
+        return f"{v_f:.3g} ± {err:.2g}" if np.isfinite(err) else f"{v_f:.3g}"
     return {"above": f"> {v_f:.3g}", "below": f"< {v_f:.3g}"}.get(kind, "not resolved")
 
 
@@ -555,7 +555,7 @@ def threshold(table, u, n_boot=200, seed=0):
 
 
 def vc_bound_text(row):
-    """V_c of a threshold row as a table states it: ``0.0122 +- 0.0016``, a bound ``<=
+    """V_c of a threshold row as a table states it: ``0.0122 ± 0.0016``, a bound ``<=
     0.008`` (``>= ...``) where the crossover sits on the lower (upper) edge of its search
     range, or why there is none."""
     v_c = row["V_c"]
@@ -563,7 +563,7 @@ def vc_bound_text(row):
         if row["V_c_at_edge"]:
             return f"{edge_bound(v_c, [row['V_c_search_low'], row['V_c_search_high']])} " \
                    f"{v_c:.3g}"
-        return f"{v_c:.3g} +- {row['V_c_err']:.2g}" if np.isfinite(row["V_c_err"]) \
+        return f"{v_c:.3g} ± {row['V_c_err']:.2g}" if np.isfinite(row["V_c_err"]) \
             else f"{v_c:.3g}"
     if np.isfinite(row["break_p"]):
         return "no break"

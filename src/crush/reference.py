@@ -21,7 +21,8 @@ sitting keeps nothing but what is committed, so ``OUT`` is made to grow:
 Then ``rebuild`` recomputes the thresholds, the flatness table and the figures from the
 store alone, so that each names every run finished so far; ``--reanalyse`` does only that
 (for an analysis that changed while the runs did not). Products with no runs yet are
-listed, not invented.
+listed, not invented. Last, ``OUT/progress.csv`` (every planned run, stored or not) and
+the results page ``OUT/README.md`` (``crush.page``) are written from the store.
 """
 
 import argparse
@@ -36,6 +37,7 @@ import yaml
 from .cli_checks import plain
 from .config import as_list, check
 from .io import read_dataset, write_table
+from .page import write as write_page
 
 #: the store's per-run tables and the columns that name a run in each
 RUN_TABLES = {"collisions": ("N", "b", "V", "sample"),
@@ -456,7 +458,8 @@ def main(argv=None, prog="python -m crush.reference"):
             ap.error(f"{args.results} has no benchmarks/: not a workflow's results folder")
         written, missing = collect(args.results, args.out, cfg)
     counts = write_progress(args.out, cfg)
-    print(f"wrote {len(written)}: {', '.join(written)}, progress.csv")
+    page = write_page(args.out, cfg)
+    print(f"wrote {len(written)}: {', '.join(written)}, progress.csv, {page.name}")
     print(f"no runs for ({len(missing)}): {', '.join(missing) or 'none'}")
     print("the campaign's runs: " + ", ".join(f"{n} {s}" for s, n in counts.items()))
     return 0
