@@ -15,6 +15,7 @@ from matplotlib.collections import EllipseCollection  # noqa: E402
 from .analysis import WHOLE_FRACTION, exponent_bins, seed_means, shear_means  # noqa: E402
 from .observables import break_modes, bursts, largest_piece_by_body  # noqa: E402
 from .params import disc_mass  # noqa: E402
+from .regime import QUASI_STATIC_I  # noqa: E402
 from .stats import CONFIDENCE  # noqa: E402
 
 #: type sizes for a figure read at one column's width: nothing below 8 pt
@@ -22,11 +23,12 @@ plt.rcParams.update({"font.size": 9, "legend.fontsize": 8, "axes.titlesize": 9,
                      "axes.labelsize": 9, "figure.titlesize": 10})
 
 #: the paper's symbols in mathtext, one place for each
-SYM = {"V": r"$V^*$", "t": r"$t^*$", "Vn": r"$V_n^*$", "e": r"$e$", "et": r"$\tilde{e}$",
+SYM = {"V": r"$V^*$", "t": r"$t^* = t\sqrt{k_n/m}$", "Vn": r"$V_n^*$", "e": r"$e$",
+       "et": r"$\tilde{e}$",
        "Nbond": r"$N_\mathrm{bond}/N$",
        "broken": r"$(N_\mathrm{bond}^\mathrm{ini} - N_\mathrm{bond}^\mathrm{fin})"
                  r"/N_\mathrm{bond}^\mathrm{ini}$",
-       "tau": r"$\tau^* = -(P_{xy} + P_{yx})/2$", "mu": r"$\mu = \tau/P$",
+       "tau": r"$\tau^* = -(P_{xy} + P_{yx})/(2 k_n)$", "mu": r"$\mu = \tau/P$",
        "gd": r"$\dot\gamma^*$", "M2": r"$M_2$", "Vc": r"$V_c$", "Vf": r"$V_f$",
        "time": r"$\sqrt{m/k_n}$", "k": r"$\langle k \rangle$"}
 
@@ -172,7 +174,7 @@ def fig2(datasets):
         groups.setdefault(float(ds.b), {}).setdefault(float(ds.V), []).append(ds)
     bs = sorted(groups)
     fig, axes = plt.subplots(1, len(bs), figsize=(5.0 * len(bs), 4.0), squeeze=False,
-                             sharey=True)
+                             sharex=True, sharey=True)
     cmap = plt.get_cmap("viridis")
     for ax, b in zip(axes[0], bs):
         speeds = sorted(groups[b])
@@ -183,10 +185,13 @@ def fig2(datasets):
             # a run that stopped early keeps its final bond count
             curves = [np.interp(grid, r.t.values, r.n_bond.values / (2 * int(r.N)))
                       for r in runs]
-            ax.plot(grid, np.mean(curves, axis=0), color=cmap(k / max(1, len(speeds) - 1)),
-                    label=f"{SYM['V']} = {v:.3g}")
-        ax.set_xlabel(f"{SYM['t']} [{SYM['time']}]")
-        ax.set_title(f"b = {b:.2g} D ({len(runs)} samples)")
+            colour = cmap(k / max(1, len(speeds) - 1))
+            ax.plot(grid, np.mean(curves, axis=0), color=colour, label=f"{SYM['V']} = {v:.3g}")
+            if len(curves) > 1:
+                ax.fill_between(grid, np.min(curves, axis=0), np.max(curves, axis=0),
+                                color=colour, alpha=0.25, lw=0)
+        ax.set_xlabel(SYM["t"])
+        ax.set_title(f"b = {b:.2g} D (mean of {len(runs)} samples; band: their range)")
         ax.legend()
     axes[0][0].set_ylabel(SYM["Nbond"])
     fig.tight_layout()
@@ -206,39 +211,73 @@ def vc_text(row):
     return f"{SYM['Vc']} not fitted (too few speeds)"
 
 
-def ci_text(means, column="broken_fraction"):
-    """What the figures' error bars are: a t interval over the samples, with their n."""
+def ci_text(means, column="broken_fraction", cut=False):
+    """What the figures' error bars are: a t interval over the samples, with their n (and,
+    with ``cut``, that bars beyond the axes are cut: ``points_limits``)."""
     n = sorted({int(x) for x in means[f"{column}_count"]})
     ns = f"{n[0]}" if len(n) == 1 else f"{n[0]}-{n[-1]}"
-    return f"bars: {CONFIDENCE:.0%} t interval over n = {ns} samples"
+    return (f"bars: {CONFIDENCE:.0%} t interval over n = {ns} samples"
+            + (", cut at the axes" if cut else ""))
+
+
+def points_limits(ax, values, floor=None, pad=0.08):
+    """The y limits of ``ax`` from the runs' own values, padded by ``pad`` of their range
+    and from ``floor`` where given: the t interval of two samples (t = 12.7) would
+    otherwise flatten the data. Bars beyond them are cut at the axes, which the figure
+    says (``ci_text(..., cut=True)``)."""
+    v = np.asarray(values, dtype=np.float64)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return
+    lo, hi = float(v.min()), float(v.max())
+    span = (hi - lo) or abs(hi) or 1.0
+    lo, hi = lo - pad * span, hi + pad * span
+    ax.set_ylim(lo if floor is None else max(lo, floor), hi)
+
+
+def offset(V, k, count, step=0.03):
+    """Speeds ``V`` of the k-th of ``count`` curves moved by a small factor on a log axis,
+    so that curves at the same speeds do not hide each other's bars."""
+    return np.asarray(V, dtype=np.float64) * np.exp(step * (k - 0.5 * (count - 1)))
 
 
 def fig3(table, thresholds):
-    """Broken fraction against V* for each b (mean and t interval over samples), the
-    energy estimate (dashed) and the measured V_c (shaded: +- its uncertainty; a line
-    where it is a bound)."""
+    """Broken fraction against V* for each b (mean and t interval over samples, the b
+    slightly apart on the V axis so that their bars show), the energy estimate (dashed),
+    the paper's seen threshold (dash-dotted) and each b's measured V_c (shaded: +- its
+    standard error; a line where it is a bound)."""
     means = seed_means(table)
-    fig, ax = plt.subplots(figsize=(5.5, 4.4))
-    for b, grp in means.groupby("b"):
-        ax.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_ci"],
-                    marker="o", capsize=3, label=f"b = {b:.2g} D")
-    ax.set_title(ci_text(means))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, ax = plt.subplots(figsize=(6.0, 5.6), layout="constrained")
+    groups = list(means.groupby("b"))
+    for k, (b, grp) in enumerate(groups):
+        ax.errorbar(offset(grp["V"], k, len(groups)), grp["broken_fraction"],
+                    yerr=grp["broken_fraction_ci"], marker="o", ms=4, capsize=3,
+                    color=colours[k % len(colours)], label=f"b = {b:.2g} D")
+        row = thresholds[np.isclose(thresholds["b"], b)]
+        if len(row) and np.isfinite(row["V_c"].iloc[0]):
+            row = row.iloc[0]
+            err = np.nan_to_num(row["V_c_err"])
+            c = colours[k % len(colours)]
+            ax.axvspan(row["V_c"] - err, row["V_c"] + err, color=c, alpha=0.15, lw=0,
+                       zorder=0, label=f"measured, b = {b:.2g} D: {vc_text(row)}")
+            if err == 0.0:
+                ax.axvline(row["V_c"], color=c, lw=1.5, zorder=0)
+    none = [f"{b:.2g}" for b in thresholds["b"] if not np.isfinite(
+        thresholds.loc[np.isclose(thresholds["b"], b), "V_c"].iloc[0])]
+    if none:
+        ax.plot([], [], " ", label=f"no threshold at b = {', '.join(none)} D")
     est = float(thresholds["V_c_energy_estimate"].mean())
     ax.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
-    vc = thresholds.loc[thresholds["b"].idxmin()]
-    if np.isfinite(vc["V_c"]):
-        err = np.nan_to_num(vc["V_c_err"])
-        ax.axvspan(vc["V_c"] - err, vc["V_c"] + err, color="0.85", zorder=0,
-                   label=f"measured (b = {vc['b']:.2g} D): {vc_text(vc)}")
-        if err == 0.0:
-            ax.axvline(vc["V_c"], color="0.6", lw=1.5, zorder=0)
-    else:
-        ax.plot([], [], " ", label=f"b = {vc['b']:.2g} D: {vc_text(vc)}")
+    seen = float(thresholds["V_c_paper_seen"].iloc[0])
+    ax.axvline(seen, ls="-.", color="0.4", label=f"paper, seen {seen:.2g}")
     plain_log_axis(ax)
+    points_limits(ax, table["broken_fraction"], floor=0.0)
     ax.set_xlabel(SYM["V"])
     ax.set_ylabel(SYM["broken"])
-    ax.legend()
-    fig.tight_layout()
+    ax.set_title(ci_text(means, cut=True))
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=8,
+              frameon=False)
     return fig
 
 
@@ -281,12 +320,14 @@ def fig_vc_n(table, thresholds):
     their errors, beside the energy estimate (which does not depend on N) and the paper's
     values."""
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(10.5, 4.4))
+    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(10.5, 5.6), layout="constrained")
     thresholds = thresholds.sort_values("N")
-    for k, (n, grp) in enumerate(seed_means(table).groupby("N")):
+    groups = list(seed_means(table).groupby("N"))
+    for k, (n, grp) in enumerate(groups):
         c = colours[k % len(colours)]
         row = thresholds[thresholds["N"] == n].iloc[0]
-        ax_a.errorbar(grp["V"], grp["broken_fraction"], yerr=grp["broken_fraction_ci"],
+        ax_a.errorbar(offset(grp["V"], k, len(groups)), grp["broken_fraction"],
+                      yerr=grp["broken_fraction_ci"],
                       marker="o", ms=4, capsize=3, color=c,
                       label=f"N = {n}: {vc_text(row)}, steepest slope "
                             f"{row['max_local_slope']:.2g} ± "
@@ -297,26 +338,36 @@ def fig_vc_n(table, thresholds):
     ax_a.axvline(float(est.mean()), ls="--", color="k", label=f"energy estimate "
                  f"{float(est.mean()):.3g}")
     plain_log_axis(ax_a)
+    points_limits(ax_a, table["broken_fraction"], floor=0.0)
     ax_a.set_xlabel(SYM["V"])
     ax_a.set_ylabel(SYM["broken"])
     ax_a.set_title(f"(a) broken fraction, b = {float(table['b'].iloc[0]):.2g} D; "
-                   f"{ci_text(seed_means(table))}", fontsize=9)
-    lo, hi = ax_a.get_ylim()
-    ax_a.set_ylim(lo, hi + 0.45 * (hi - lo))  # room for the legend above the curves
-    ax_a.legend(loc="upper left")
+                   f"{ci_text(seed_means(table), cut=True)}", fontsize=9)
+    ax_a.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=8, frameon=False)
     value = thresholds[thresholds["V_c_at_edge"] == 0]
-    ax_b.errorbar(value["N"], value["V_c"], yerr=value["V_c_err"].fillna(0),
-                  marker="o", capsize=3, color="C0", label=f"{SYM['Vc']} (broken fraction)")
-    edge = thresholds[thresholds["V_c_at_edge"] == 1]
-    if len(edge):
-        ax_b.plot(edge["N"], edge["V_c"], ls="none", marker="v", color="C0",
-                  label=f"{SYM['Vc']} <= lowest crossover searched (a bound)")
+    ax_b.errorbar(value["N"], value["V_c"], yerr=value["V_c_err"].fillna(0), ls="none",
+                  marker="o", capsize=3, color="C0",
+                  label=f"{SYM['Vc']} (broken fraction; bar: one standard error)")
     ax_b.errorbar(thresholds["N"], thresholds["V_f"], yerr=thresholds["V_f_err"].fillna(0),
-                  marker="s", capsize=3, label=f"{SYM['Vf']} (peak of {SYM['M2']})")
+                  ls="none", marker="s", capsize=3, color="C1",
+                  label=f"{SYM['Vf']} (peak of {SYM['M2']}; bar: one standard error)")
+    # a bound is an arrow from the edge of the searched range, never a point with a bar
+    arrow = {"arrowstyle": "-|>", "lw": 1.2, "mutation_scale": 12}
+    edge = thresholds[thresholds["V_c_at_edge"] == 1]
     bound = thresholds[thresholds["V_f_kind"] == "above"]
-    if len(bound):
-        ax_b.plot(bound["N"], bound["V_f_bound"], ls="none", marker="^", color="C1",
-                  label=f"{SYM['Vf']} > top speed ({SYM['M2']} still grows)")
+    span = float(np.nanmax([thresholds["V_f_bound"].max(), thresholds["V_f"].max(),
+                            thresholds["V_c"].max(), 0.02]))
+    for rows, y, sign, c, name in (
+            (edge, "V_c", -1.0, "C0", f"{SYM['Vc']} at or below the lowest crossover "
+                                      "searched (a bound)"),
+            (bound, "V_f_bound", 1.0, "C1", f"{SYM['Vf']} above the top speed ({SYM['M2']} "
+                                            "still grows; a bound)")):
+        for _, r in rows.iterrows():
+            ax_b.annotate("", xy=(r["N"], r[y] + sign * 0.12 * span), xytext=(r["N"], r[y]),
+                          arrowprops={**arrow, "color": c})
+        if len(rows):
+            ax_b.plot(rows["N"], rows[y], ls="none", marker="_", ms=14, mew=2, color=c,
+                      label=name)
     ax_b.plot(thresholds["N"], est, "k--",
               label=r"energy estimate $u\sqrt{4 N_\mathrm{bond}/N}$, $M \sim N m$")
     ax_b.plot(thresholds["N"], thresholds["V_c_energy_estimate_real_mass"], "k:",
@@ -328,12 +379,10 @@ def fig_vc_n(table, thresholds):
     ax_b.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax_b.set_xticks(sorted(thresholds["N"].unique()))
     ax_b.set_xlabel("N (constituent discs per particle)")
-    ax_b.set_ylabel(r"speed [$d\sqrt{k_n/m}$]")
+    ax_b.set_ylabel(f"speed {SYM['V']}")
     ax_b.set_title("(b) thresholds against N", fontsize=9)
-    lo, hi = ax_b.get_ylim()
-    ax_b.set_ylim(lo, hi + 0.5 * (hi - lo))
-    ax_b.legend(loc="upper left")
-    fig.tight_layout()
+    ax_b.set_ylim(0.0, 1.2 * span)
+    ax_b.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=8, frameon=False)
     return fig
 
 
@@ -357,9 +406,9 @@ def fig4(table, e_n):
     fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.4))
     fig.text(0.5, 0.005, f"{len(table)} runs: {counts.get('separated', 0)} separated (the "
              f"lines: their mean, bars a {CONFIDENCE:.0%} t interval over the runs at each "
-             f"speed), {counts.get('settled', 0)} settled (stuck; not averaged), "
-             f"{counts.get('t_max', 0)} reached t_max without ending (no {SYM['e']}, "
-             f"{SYM['et']})", ha="center", va="bottom", fontsize=8)
+             f"speed, cut at the axes),\n{counts.get('settled', 0)} settled (stuck; not "
+             f"averaged), {counts.get('t_max', 0)} reached t_max without ending (no "
+             f"{SYM['e']}, {SYM['et']})", ha="center", va="bottom", fontsize=8)
     several_n = table["N"].nunique() > 1
     groups = sorted({(n, b) for n, b in zip(ended["N"], ended["b"])})
     for name, ax, label in ((("e"), axes[0], f"(a) {SYM['e']}"),
@@ -381,11 +430,12 @@ def fig4(table, e_n):
         ax.axhline(e_n, ls="--", color="k", label=f"$e_n$ = {e_n:.3g}")
         ax.axhline(0.0, color="0.6", lw=0.5)
         plain_log_axis(ax)
-        ax.set_xlabel(f"{SYM['Vn']} [$d\\sqrt{{k_n/m}}$]")
-        ax.set_ylabel(f"{label[4:]} [1]")
+        points_limits(ax, np.append(ended[name].to_numpy(), e_n), pad=0.12)
+        ax.set_xlabel(SYM["Vn"])
+        ax.set_ylabel(label[4:])
         ax.set_title(label)
         ax.legend()
-    fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))
+    fig.tight_layout(rect=(0.0, 0.07, 1.0, 1.0))
     return fig
 
 
@@ -420,8 +470,8 @@ def threshold_figure(table, thresholds):
                label=f"paper, seen {float(thresholds['V_c_paper_seen'].iloc[0]):.2g}")
     plain_log_axis(ax)
     ax.set_yscale("log")
-    ax.set_xlabel(f"{SYM['V']} [$d\\sqrt{{k_n/m}}$]")
-    ax.set_ylabel("broken fraction [1]")
+    ax.set_xlabel(SYM["V"])
+    ax.set_ylabel(SYM["broken"])
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), fontsize=8, frameon=False)
     return fig
 
@@ -433,7 +483,14 @@ def fig_fragments(table, thresholds, exponents):
     V_c from the broken fraction (dotted) and the energy estimate (dashed), (c) the
     shattering degree; (d) the pooled fragment-mass distributions of the runs above V_f
     with the fitted power law (``exponents`` from ``analysis.mass_exponents``)."""
-    cols = ["largest_fraction", "second_fraction", "M2", "shattering"]
+    # the mass in single discs beyond that of the lowest speed (the discs the factory never
+    # bonded, single from the start, and the few the slowest impact frees), pair by pair
+    lowest = table.loc[table.groupby(["b", "sample"])["V"].idxmin(),
+                       ["b", "sample", "shattering"]]
+    table = table.merge(lowest.rename(columns={"shattering": "shattering_base"}),
+                        on=["b", "sample"], how="left")
+    table["shattering_freed"] = table["shattering"] - table["shattering_base"]
+    cols = ["largest_fraction", "second_fraction", "M2", "shattering_freed"]
     means = seed_means(table, cols)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     fig, axes = plt.subplots(2, 2, figsize=(10.0, 7.6))
@@ -452,10 +509,12 @@ def fig_fragments(table, thresholds, exponents):
                             + (f", {vc_text(row)}" if np.isfinite(row["V_c"]) else ""),
                       **kw)
         if np.isfinite(row["V_f"]):
-            ax_b.axvline(row["V_f"], color=c, lw=1.0)
+            err = np.nan_to_num(row["V_f_err"])
+            ax_b.axvspan(row["V_f"] - err, row["V_f"] + err, color=c, alpha=0.12, lw=0,
+                         zorder=0, label=f"{SYM['Vf']} ± one standard error, b = {b:.2g} D")
         if np.isfinite(row["V_c"]):
             ax_b.axvline(row["V_c"], color=c, lw=1.0, ls=":")
-        ax_c.errorbar(grp["V"], grp["shattering"], yerr=grp["shattering_ci"],
+        ax_c.errorbar(grp["V"], grp["shattering_freed"], yerr=grp["shattering_freed_ci"],
                       label=f"b = {b:.2g} D", **kw)
         dist, tau, tau_err, v_f, n_runs = exponents.get(float(b), (None,) * 5)
         if dist is not None:
@@ -468,16 +527,17 @@ def fig_fragments(table, thresholds, exponents):
                           label=f"b = {b:.2g} D, V* > {v_f:.2g} ({n_runs} runs): "
                                 rf"$\tau$ = {tau:.2f} ± {tau_err:.2f}")
     ax_b.axvline(est, ls="--", color="k", label=f"energy estimate {est:.3g}")
-    for ax, name in ((ax_a, "(a) mass fraction of the largest fragments"),
-                     (ax_b, r"(b) $M_2 = \sum (m_f/M)^2$, largest left out"),
-                     (ax_c, "(c) shattering degree (mass in single discs)")):
+    for ax, name, col in (
+            (ax_a, "(a) mass fraction of the largest fragments",
+             ["largest_fraction", "second_fraction"]),
+            (ax_b, r"(b) $M_2 = \sum (m_f/M)^2$, largest left out", ["M2"]),
+            (ax_c, "(c) mass in single discs, beyond the lowest speed's (never bonded)",
+             ["shattering_freed"])):
         plain_log_axis(ax)
+        points_limits(ax, np.concatenate([table[c].to_numpy() for c in col]), floor=0.0)
         ax.set_xlabel(SYM["V"])
         ax.set_title(name, fontsize=9)
-        ax.legend()
-    lo, hi = ax_b.get_ylim()
-    ax_b.set_ylim(lo, hi + 0.4 * (hi - lo))  # room for the legend above the curves
-    ax_b.legend(loc="upper left", fontsize=7)
+        ax.legend(fontsize=7)
     ax_a.set_ylabel("m / M")
     ax_b.set_ylabel(SYM["M2"])
     ax_c.set_ylabel("mass fraction")
@@ -492,7 +552,7 @@ def fig_fragments(table, thresholds, exponents):
         ax_d.text(0.5, 0.5, f"no run above {SYM['Vf']}:\n{SYM['Vf']} not resolved or only bounded",
                   transform=ax_d.transAxes, ha="center", va="center", fontsize=9)
     fig.suptitle(f"fragments at the end of the collisions; panels (a)-(c) "
-                 f"{ci_text(means, 'M2')}")
+                 f"{ci_text(means, 'M2', cut=True)}")
     fig.tight_layout()
     return fig
 
@@ -532,7 +592,9 @@ def fig_energy(table, u, k_n=1.0):
         ax.stackplot(grp["V"], *[grp[c].clip(lower=0.0) for c in names], colors=colours,
                      labels=[lab for _, lab in ENERGY_CHANNELS], alpha=0.9)
         worst = float(np.max(np.abs(grp["energy_closing_error"])))
-        ax.set_title(f"b = {b:.2g} D (closing error <= {worst:.1e})", fontsize=9)
+        n = n_text(grp["energy_initial_count"])
+        ax.set_title(f"b = {b:.2g} D, mean of n = {n} pairs\n(closing error <= {worst:.1e})",
+                     fontsize=9)
         ax.set_ylim(0.0, 1.0)
         if grp["V"].nunique() > 1:  # one speed: matplotlib's own limits around it
             ax.set_xlim(grp["V"].min(), grp["V"].max())
@@ -548,8 +610,9 @@ def fig_energy(table, u, k_n=1.0):
         grp = means[means["b"] == b].sort_values("V")
         rel = released[released["b"] == b].sort_values("V")
         c = plt.rcParams["axes.prop_cycle"].by_key()["color"][k]
-        ax.errorbar(rel["V"], rel["released"], yerr=rel["released_se"], marker="o",
-                    color=c, capsize=3, ms=4, label=f"released by broken bonds, b = {b:.2g} D")
+        ax.errorbar(offset(rel["V"], k, len(bs)), rel["released"], yerr=rel["released_ci"],
+                    marker="o", color=c, capsize=3, ms=4,
+                    label=f"released by broken bonds, b = {b:.2g} D")
         if k == 0:
             ax.plot(grp["V"], grp["energy_initial"], "k-", lw=1.0,
                     label=r"initial kinetic energy $E_0$")
@@ -566,13 +629,23 @@ def fig_energy(table, u, k_n=1.0):
                    label=rf"$E_0 = U_\mathrm{{bonds}}$ at $V^*$ = {v_est:.3g} ({name})")
     plain_log_axis(ax)
     ax.set_yscale("log")
-    low, high = ax.get_ylim()
-    ax.set_ylim(low, high * (high / low) ** 0.6)  # head room for the legend above the data
+    shown = np.concatenate([released["released"].to_numpy(), means["energy_initial"].to_numpy(),
+                            [u_bonds]])
+    shown = shown[np.isfinite(shown) & (shown > 0)]
+    ax.set_ylim(0.5 * shown.min(), 2.0 * shown.max())
     ax.set_xlabel(SYM["V"])
     ax.set_ylabel(r"energy [$k_n d^2$]")
-    ax.legend(loc="upper left", ncol=2 if len(bs) > 1 else 1)
+    ax.set_title(f"bars: {CONFIDENCE:.0%} t interval over n = "
+                 f"{n_text(released['released_count'])} pairs, cut at the axes", fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def n_text(counts):
+    """A count of samples as a figure states it: ``2`` or ``2-3``."""
+    lo, hi = int(np.min(counts)), int(np.max(counts))
+    return f"{lo}" if lo == hi else f"{lo}-{hi}"
 
 
 def _snapshot_index(ds, strain):
@@ -651,19 +724,21 @@ def arrow_points(x, y, count=4, gap=0.06):
 def stress_against_k(ax, runs, smooth_strain, colour, style, name):
     """One curve of Fig. 6 on ``ax``: the shear stress against the mean fragment size of
     the bonded discs, mean over the ``runs`` (samples of one condition, ``shear_means``),
-    a band of one standard error over them where there are two or more, a dot at strain
-    0 and arrows along time; its legend entry is ``name`` with the number of samples and
-    the strain reached. Returns the means (``shear_means``)."""
+    a band of one standard error over them where there are two or more (drawn in ln tau,
+    tau exp(+-err/tau), so that on the log axis it neither plunges to zero nor hides the
+    curve), a dot at strain 0 and arrows along time; its legend entry is ``name`` with the
+    number of samples and the strain reached. Returns the means (``shear_means``)."""
     m = shear_means(runs, smooth_strain)
     n_s = int(m.n_samples[0])
     ax.plot(m.k_bonded, m.shear_stress, color=colour, ls=style, lw=1.2,
             label=f"{name} ({n_s} sample{'s' if n_s != 1 else ''}, to strain "
                   f"{m.strain.iloc[-1]:.3g})")
     if n_s > 1:
-        ax.fill_between(m.k_bonded, m.shear_stress - m.shear_stress_err,
-                        m.shear_stress + m.shear_stress_err, color=colour, alpha=0.2, lw=0)
+        spread = np.exp(m.shear_stress_err / m.shear_stress)
+        ax.fill_between(m.k_bonded, m.shear_stress / spread, m.shear_stress * spread,
+                        color=colour, alpha=0.2, lw=0)
     ax.plot(m.k_bonded.iloc[0], m.shear_stress.iloc[0], "o", color=colour, ms=4)
-    for i, j in arrow_points(m.k_bonded, m.shear_stress):
+    for i, j in arrow_points(m.k_bonded, m.shear_stress, gap=0.12):
         ax.annotate("", xy=(m.k_bonded.iloc[j], m.shear_stress.iloc[j]),
                     xytext=(m.k_bonded.iloc[i], m.shear_stress.iloc[i]),
                     arrowprops={"arrowstyle": "-|>", "color": colour, "lw": 1.2,
@@ -684,15 +759,25 @@ def fig6(runs_by_size, smooth_strain):
     every = [ds for by_rate in runs_by_size.values() for runs in by_rate.values()
              for ds in runs]
     controls = {str(ds.control.values) for ds in every}
-    n_unbonded = sorted({int(ds.n_unbonded) for ds in every})
+    unbonded = {}
+    for ds in every:
+        unbonded.setdefault(int(ds.N), set()).add(int(ds.n_unbonded))
+    unbonded_text = "; ".join(
+        f"N = {n}: " + (f"{min(c)}-{max(c)}" if len(c) > 1 else f"{min(c)}")
+        for n, c in sorted(unbonded.items()))
+    several = any(len(runs) > 1 for by_rate in runs_by_size.values()
+                  for runs in by_rate.values())
+    held = "pressure" in controls
     rates = sorted({lg for by_rate in runs_by_size.values() for lg in by_rate}, reverse=True)
     if len(runs_by_size) > len(SIZE_STYLES):
         raise ValueError(f"fig6: at most {len(SIZE_STYLES)} sizes N, got {sorted(runs_by_size)}")
     for style, (N, by_rate) in zip(SIZE_STYLES, sorted(runs_by_size.items())):
         size = f"N = {N}, " if len(runs_by_size) > 1 else ""
         for lg, runs in sorted(by_rate.items(), reverse=True):
+            target = (f", $P_{{yy}}$ = {float(runs[0].P_target):.2g} $k_n$" if held
+                      and "P_target" in runs[0] else "")
             m = stress_against_k(ax, runs, smooth_strain, f"C{rates.index(lg)}", style,
-                                 f"{size}{rate_text(lg)}")
+                                 f"{size}{rate_text(lg)}{target}")
             colour = f"C{rates.index(lg)}"
             if int(m.n_samples[0]) > 1:
                 ax_mu.fill_between(m.strain, m.mu - m.mu_err, m.mu + m.mu_err,
@@ -704,12 +789,12 @@ def fig6(runs_by_size, smooth_strain):
     plain_log_axis(ax)
     ax.set_yscale("log")  # the rates' stresses differ by decades
     ax.set_xlabel(f"mean fragment size of the bonded discs {SYM['k']} [discs]")
-    ax.set_ylabel(f"shear stress {SYM['tau']} [$k_n$]")
+    ax.set_ylabel(f"shear stress {SYM['tau']}")
+    bands = ("bands: ±1 standard error over samples" if several
+             else "one sample per curve, no band")
     ax.set_title(f"{' / '.join(sorted(controls))} control; dots: strain 0, arrows: time, "
-                 "bands: ±1 standard error over samples\n"
-                 f"({', '.join(map(str, n_unbonded))} never-bonded discs left out of "
-                 f"{SYM['k']})",
-                 fontsize=9)
+                 f"{bands}\nnever-bonded discs left out of {SYM['k']} (per setup): "
+                 f"{unbonded_text}", fontsize=9)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=8,
               frameon=False)  # below the axes: over them it hides a curve
     ax_mu.set_xlabel(r"strain $\dot\gamma t$ [1]")
@@ -719,10 +804,16 @@ def fig6(runs_by_size, smooth_strain):
     ax_mu.set_title(r"$\mu$ against strain" + (f" ({key})" if len(runs_by_size) > 1 else ""),
                     fontsize=9)
     ax_mu.legend(title=SYM["gd"])
+    ax_i.axhline(QUASI_STATIC_I, color="0.4", ls=":", lw=1.0)
+    ax_i.text(0.02, QUASI_STATIC_I * 1.3, "quasi-static below", fontsize=8, color="0.3",
+              transform=ax_i.get_yaxis_transform())
+    ax_i.set_yscale("log")
+    lo, hi = ax_i.get_ylim()
+    ax_i.set_ylim(min(lo, 0.3 * QUASI_STATIC_I), hi)
     plain_log_axis(ax_i, "y")
     ax_i.set_xlabel(r"strain $\dot\gamma t$ [1]")
-    ax_i.set_ylabel(r"inertial number $I = \dot\gamma D \sqrt{\rho/P}$ [1]")
-    ax_i.set_title(r"$I$ against strain (quasi-static below $10^{-3}$)")
+    ax_i.set_ylabel(r"inertial number $I = \dot\gamma D \sqrt{\rho/P}$, D the intact particle")
+    ax_i.set_title(r"$I$ against strain")
     return fig
 
 
@@ -758,7 +849,7 @@ def fig6_regime(datasets, smooth_strain, F0_n):
         ax.set_title(f"N = {N}, $P_{{yy}}$ = {P:.3g} $k_n$ ($P D / F_0^n$ = "
                      f"{P * D / F0_n:.2g})")
         ax.set_xlabel(f"{SYM['k']} of the bonded discs [discs]")
-        ax.set_ylabel(f"shear stress {SYM['tau']} [$k_n$]")
+        ax.set_ylabel(f"shear stress {SYM['tau']}")
         ax.legend(loc="lower left", frameon=False)
     for ax in axes.flat[len(cells):]:
         ax.set_visible(False)
@@ -799,8 +890,8 @@ def regime_map(cells):
                                label=f"N = {n}, {rate_text(lg)}")
     fig.colorbar(sc, ax=ax_map, location="top", shrink=0.8,
                  label="colour: flatness, late over early shear stress [1]")
-    ax_map.axvline(1e-3, color="0.5", ls=":", lw=1)
-    ax_map.text(1e-3, 0.98, " quasi-static below", transform=ax_map.get_xaxis_transform(),
+    ax_map.axvline(QUASI_STATIC_I, color="0.5", ls=":", lw=1)
+    ax_map.text(QUASI_STATIC_I, 0.98, " quasi-static below", transform=ax_map.get_xaxis_transform(),
                 fontsize=8, va="top", color="0.4")
     ax_map.axhline(1.0, color="0.5", ls="--", lw=0.8)
     ax_map.set_xscale("log")

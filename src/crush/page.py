@@ -24,6 +24,7 @@ import pandas as pd
 
 from .analysis import PAPER_VC_ESTIMATE, PAPER_VC_SEEN, WHOLE_FRACTION
 from .params import ContactLaw
+from .regime import QUASI_STATIC_I
 from .stats import CONFIDENCE, t_interval
 
 #: the paper's bonds per disc before a collision
@@ -40,8 +41,6 @@ LITTLE_BREAKAGE = 0.10
 #: within ``EVEN_SPREAD`` of each other
 BROKEN_PIECE = 0.5
 EVEN_SPREAD = 0.1
-#: the inertial number below which a shear flow is taken to be quasi-static
-QUASI_STATIC_I = 1e-3
 #: the one-sided p below which a sign test over runs decides a claim about their sign
 SIGN_P = 0.05
 #: the premise of the paper's energy estimate, K = U at V_c, is taken to hold if the

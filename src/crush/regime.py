@@ -31,6 +31,9 @@ from .observables import BLOCKS, block_mean, window_mean
 from .sensitivity import AFTER_WINDOWS, ratio
 from .stats import CONFIDENCE, t_interval, t_quantile
 
+#: the inertial number below which a shear flow is taken to be quasi-static
+QUASI_STATIC_I = 1e-3
+
 #: the columns a window pair adds per run: the early and late tau, their errors, flatness
 WINDOW_COLUMNS = ("tau_early", "tau_early_err", "tau_late", "tau_late_err", "flatness",
                   "flatness_err")
