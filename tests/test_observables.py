@@ -221,3 +221,14 @@ def test_disc_stresses_add_up_to_the_system_and_the_pieces_to_their_discs():
                                    A[mine].sum(), rtol=1e-12)
     _, pieces = piece_stresses(sim, *u, group, 8)
     np.testing.assert_allclose(pieces["piece_P"], 0.5 * (G[:, 0, 0] + G[:, 1, 1]), rtol=1e-12)
+
+
+def test_bonded_mean_size_leaves_the_never_bonded_discs_out():
+    """<k> of Fig. 6: 10 discs in 4 fragments, 2 of them never-bonded single discs, give
+    (10 - 2) / (4 - 2) = 4 discs, where the plain mean over all fragments is 2.5; no
+    fragment of bonded discs left, no mean."""
+    from crush.observables import bonded_mean_size
+
+    assert bonded_mean_size(10, 4, 2) == 4.0
+    assert bonded_mean_size(10, 4, 0) == 2.5
+    assert np.isnan(bonded_mean_size(10, 2, 2))

@@ -13,7 +13,12 @@ import pandas as pd  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
 from .analysis import WHOLE_FRACTION, exponent_bins, seed_means, shear_means  # noqa: E402
-from .observables import break_modes, bursts, largest_piece_by_body  # noqa: E402
+from .observables import (  # noqa: E402
+    bonded_mean_size,
+    break_modes,
+    bursts,
+    largest_piece_by_body,
+)
 from .params import disc_mass  # noqa: E402
 from .regime import QUASI_STATIC_I  # noqa: E402
 from .stats import CONFIDENCE  # noqa: E402
@@ -678,8 +683,9 @@ def fig5(ds, strains):
         ax.set_xlim(-0.02 * side, 1.02 * side)
         ax.set_ylim(-0.09 * side, 1.09 * side)
         largest = largest_piece_by_body(labels, disc_mass(d), ds["body"].values)
+        k_bonded = bonded_mean_size(labels.size, sizes.size, int(ds.n_unbonded))
         ax.set_title(f"({'abcdefgh'[n]}) strain {float(ds.snapshot_strain[k]):.3g}: "
-                     f"{sizes.size} fragments, {SYM['k']} = {labels.size / sizes.size:.3g}\n"
+                     f"{sizes.size} fragments, {SYM['k']} = {k_bonded:.3g} (bonded discs)\n"
                      f"largest piece {largest.min():.2f}-{largest.max():.2f} of a particle's "
                      f"mass, {np.count_nonzero(largest >= WHOLE_FRACTION)} of {largest.size} "
                      "whole", fontsize=10)

@@ -172,6 +172,16 @@ def fragment_stats(labels, m):
     return k_mean, k_mass, sizes
 
 
+def bonded_mean_size(n_discs, n_fragments, n_unbonded):
+    """``<k>`` of Fig. 6 [discs]: the number mean size over the fragments of the discs that
+    had a bond at the start, ``(n_discs - n_unbonded) / (n_fragments - n_unbonded)``, where
+    the ``n_unbonded`` never-bonded discs are fragments of their own from the start
+    (docs/model.md section 7); NaN where no such fragment is left."""
+    if n_fragments <= n_unbonded:
+        return np.nan
+    return (n_discs - n_unbonded) / (n_fragments - n_unbonded)
+
+
 #: fragment-mass bins [m]: edges 10^(k/5 - 1/10), five per decade from just below one
 #: small disc (m = 1) upwards, the same for every run so that runs pool bin by bin
 MASS_BINS_PER_DECADE = 5

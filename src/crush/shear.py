@@ -38,6 +38,7 @@ from .engine import Discs, Simulation, overlap_limit
 from .kernels.fragments import label_fragments
 from .kernels.geometry import LX, LY, lees_edwards
 from .observables import (
+    bonded_mean_size,
     disc_stresses,
     fragment_stats,
     largest_fragment_groups,
@@ -427,8 +428,7 @@ def observe(sim, rate, particle=None, n_unbonded=0, strain=None):
             "inertial": rate * D * np.sqrt(rho / P) if P > 0 else undefined,
             "L_y": float(box[LY]), "kinetic": profile_kinetic_energy(s, rate, box[LY] / 2),
             "n_bond": int(bi.size), "k_mean": k_mean, "k_mass": k_mass,
-            "k_bonded": (s.n - n_unbonded) / (sizes.size - n_unbonded)
-            if sizes.size > n_unbonded else np.nan,
+            "k_bonded": bonded_mean_size(s.n, sizes.size, n_unbonded),
             "piece_fraction": largest_piece_by_body(labels, s.m, s.body), **pieces}
 
 
