@@ -181,17 +181,24 @@ def test_figure_draws_every_variant_and_leaves_out_what_a_variant_does_not_reach
     for name, coll, shear in (("default", True, True), ("collisions_only", True, False),
                               ("shear_only", False, True)):
         row = {k: np.nan for k in S.UNITS}
-        row.update(variant=name, changes="-", control="volume")
+        row.update(variant=name, changes="-", control="volume", n_collision_runs=0,
+                   n_shear_samples=0)
         if coll:
             row.update(V_c=0.01, V_c_err=0.002, slope_ratio=0.4, slope_ratio_err=0.1,
-                       max_local_slope=2.0, max_local_slope_err=0.3)
+                       max_local_slope=2.0, max_local_slope_err=0.3, N_collision=500,
+                       n_collision_runs=24)
         if shear:
             row.update(flatness_fast=0.6, flatness_fast_err=0.05, flatness_slow=0.9,
                        flatness_slow_err=0.1, rate_spread=3.0, rate_spread_err=0.4,
-                       broken_fraction_slow=0.05)
+                       broken_fraction_slow=0.05, N_shear=200, n_shear_samples=1,
+                       strain_end=3.0, rate_fast_log10=-2.5, rate_slow_log10=-3.5)
         rows.append(row)
     fig = fig_sensitivity(pd.DataFrame(rows))
     v_c_panel, flat_panel = fig.axes[0], fig.axes[3]
+    # the panels name the rates, the title the sizes, samples and strain
+    assert "10^{-3.5}" in fig.axes[4].get_xlabel() and "10^{-2.5}" in flat_panel.get_xlabel()
+    title = fig._suptitle.get_text()
+    assert "N = 500, 24 runs" in title and "N = 200, 1 sample, to strain 3" in title
     assert [t.get_text() for t in v_c_panel.get_yticklabels()] == \
         ["default", "collisions_only", "shear_only"]
     points = lambda ax: ax.lines[0].get_xydata()  # noqa: E731

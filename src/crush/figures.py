@@ -928,17 +928,30 @@ SENSITIVITY_PANELS = (
     ("V_c", "V_c_err", "collisions: V_c [d sqrt(k_n/m)]"),
     ("slope_ratio", "slope_ratio_err", "collisions: slope ratio above/below V_c [1]"),
     ("max_local_slope", "max_local_slope_err", "collisions: largest d ln f / d ln V [1]"),
-    ("flatness_fast", "flatness_fast_err", "shear: flatness, fastest rate [1]"),
-    ("flatness_slow", "flatness_slow_err", "shear: flatness, slowest rate [1]"),
-    ("rate_spread", "rate_spread_err", "shear: rate spread, fastest / slowest [1]"),
-    ("broken_fraction_slow", None, "shear: broken fraction, slowest rate [1]"),
+    ("flatness_fast", "flatness_fast_err", "shear: flatness at {fast} [1]"),
+    ("flatness_slow", "flatness_slow_err", "shear: flatness at {slow} [1]"),
+    ("rate_spread", "rate_spread_err", "shear: rate spread, {fast} / {slow} [1]"),
+    ("broken_fraction_slow", None, "shear: broken fraction at {slow} [1]"),
 )
+
+
+def _one(table, column):
+    """The one value a column holds over the rows that have it (the variants share their
+    sizes and rates)."""
+    values = sorted(set(table[column].dropna()))
+    if len(values) != 1:
+        raise ValueError(f"fig_sensitivity: the variants' {column} differ: {values}")
+    return values[0]
 
 
 def fig_sensitivity(table):
     """Every variant of the sensitivity table (``crush.sensitivity``) against the default:
     one panel per finding, variants on the vertical axis, the default's value and error
-    as a grey band; variants that do not reach an experiment are left out of its panels."""
+    as a grey band; a variant that does not run an experiment has no point in its panels
+    (the side text says so); the sizes, samples, strain and rates in the title."""
+    collided, sheared = table[table["n_collision_runs"] > 0], table[table["n_shear_samples"] > 0]
+    fast = rate_text(_one(sheared, "rate_fast_log10")) if len(sheared) else "-"
+    slow = rate_text(_one(sheared, "rate_slow_log10")) if len(sheared) else "-"
     fig, axes = plt.subplots(2, 4, figsize=(15.0, 7.0))
     names = list(table["variant"])
     y = np.arange(len(names))[::-1]
@@ -958,7 +971,7 @@ def fig_sensitivity(table):
             ax.axvline(1.0, color="C3", lw=0.8, ls="--")  # the paper's finding
         ax.set_yticks(y)
         ax.set_yticklabels(names, fontsize=8)
-        ax.set_xlabel(label, fontsize=8)
+        ax.set_xlabel(label.format(fast=fast, slow=slow), fontsize=8)
         ax.tick_params(axis="x", labelsize=8)
         ax.ticklabel_format(axis="x", useOffset=False)
         lo, hi = ax.get_xlim()
@@ -966,10 +979,22 @@ def fig_sensitivity(table):
             ax.set_xlim(lo * 0.9, hi * 1.1)
     axes.flat[-1].axis("off")
     axes.flat[-1].text(0.0, 0.5, "grey: the default\nwithin its error\n\n"
-                       "red dashed: the paper's\nreading (flat stress,\nrate independent)",
-                       fontsize=9, va="center")
+                       "red dashed: the paper's\nreading (flat stress,\nrate independent)\n\n"
+                       "bars: one standard error\n(V_c: jackknife and bootstrap;\n"
+                       "shear: one sample's\nblock error)\n\n"
+                       "no point: the variant does\nnot run that experiment", fontsize=9,
+                       va="center")
+    sizes = []
+    if len(collided):
+        sizes.append(f"collisions: N = {int(_one(collided, 'N_collision'))}, "
+                     f"{int(_one(collided, 'n_collision_runs'))} runs per variant")
+    if len(sheared):
+        n = int(_one(sheared, "n_shear_samples"))
+        sizes.append(f"shear: particles of N = {int(_one(sheared, 'N_shear'))}, {n} "
+                     f"sample{'s' if n != 1 else ''}, to strain "
+                     f"{sheared['strain_end'].max():.3g}, at {fast} and {slow}")
     fig.suptitle("Sensitivity of the threshold (Fig. 3) and of the shear stress (Fig. 6) "
-                 "to the choices the paper leaves open", fontsize=10)
+                 "to the choices the paper leaves open\n" + "; ".join(sizes), fontsize=10)
     fig.tight_layout()
     return fig
 

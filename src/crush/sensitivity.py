@@ -42,7 +42,8 @@ UNITS = {"variant": "1", "changes": "1", "N_collision": "1", "n_collision_runs":
          "V_c": "d sqrt(k_n/m)", "V_c_err": "d sqrt(k_n/m)", "break_detected": "1",
          "max_local_slope": "1", "max_local_slope_err": "1", "slope_ratio": "1",
          "slope_ratio_err": "1", "N_shear": "1", "control": "1", "strain_end": "1",
-         "n_shear_samples": "1", "flatness_fast": "1", "flatness_fast_err": "1",
+         "n_shear_samples": "1", "rate_fast_log10": "1", "rate_slow_log10": "1",
+         "flatness_fast": "1", "flatness_fast_err": "1",
          "flatness_slow": "1", "flatness_slow_err": "1", "rate_spread": "1",
          "rate_spread_err": "1", "broken_fraction_slow": "1", "tau_late_fast": "k_n",
          "tau_late_slow": "k_n", "mu_late_slow": "1", "P_yy_late_fast": "k_n",
@@ -226,7 +227,8 @@ def variant_row(name, overrides, collision_paths, shear_runs, u):
     if shear_runs:
         sh = shear_summary(shear_runs)
         row.update(N_shear=sh["N"], control=sh["control"], strain_end=sh["strain_end"],
-                   n_shear_samples=sh["n_samples"],
+                   n_shear_samples=sh["n_samples"], rate_fast_log10=sh["fast"],
+                   rate_slow_log10=sh["slow"],
                    flatness_fast=sh[sh["fast"]][0], flatness_fast_err=sh[sh["fast"]][1],
                    flatness_slow=sh[sh["slow"]][0], flatness_slow_err=sh[sh["slow"]][1],
                    rate_spread=sh["rate_spread"][0], rate_spread_err=sh["rate_spread"][1],
