@@ -199,6 +199,59 @@ def test_bad_config_names_its_key(override, key):
     assert key in str(err.value)
 
 
+#: a value of each JSON-schema type
+TYPE_CHECKS = {"number": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool),
+               "integer": lambda v: isinstance(v, int) and not isinstance(v, bool),
+               "string": lambda v: isinstance(v, str), "boolean": lambda v: isinstance(v, bool),
+               "array": lambda v: isinstance(v, list), "object": lambda v: isinstance(v, dict),
+               "null": lambda v: v is None}
+
+
+def schema_defaults(node, path=()):
+    """Every (key, default, declared type) of the schema."""
+    if isinstance(node, dict):
+        if "default" in node and "type" in node:
+            yield C.config_key(path), node["default"], node["type"]
+        for key, sub in node.get("properties", {}).items():
+            yield from schema_defaults(sub, (*path, key))
+
+
+def test_every_default_has_its_declared_type():
+    """Every default of the schema, read as YAML reads it (``2.0e4`` without a dot would be
+    a string), is of the type its key declares, and a configuration of defaults only
+    passes the checks: a default is never the value that fails."""
+    defaults = list(schema_defaults(C.load_schema()))
+    assert len(defaults) > 100
+    wrong = [(key, value, kind) for key, value, kind in defaults
+             if not any(TYPE_CHECKS[k](value) for k in (kind if isinstance(kind, list)
+                                                         else [kind]))]
+    assert wrong == []
+
+
+def test_a_default_is_checked_like_a_value(tmp_path):
+    """The defaults are filled before the checks, so a bad default is refused by name
+    (here a schema whose default for shear.settle_max_time is the string YAML makes of
+    2.0e4), not passed on to a job that fails on it."""
+    schema = yaml.safe_load(C.SCHEMA.read_text())
+    schema["properties"]["shear"]["properties"]["settle_max_time"]["default"] = "2.0e-4x"
+    path = tmp_path / "schema.yaml"
+    path.write_text(yaml.safe_dump(schema))
+    cfg = default()
+    cfg["shear"].pop("settle_max_time", None)
+    with pytest.raises(C.ConfigError, match="shear.settle_max_time"):
+        C.check(cfg, schema_path=path)
+
+
+def test_integers_written_with_an_exponent_are_integers():
+    """``samples: 1e1`` (YAML 1.1 reads it as the string '1e1') is 10, as ``5e-3`` is a
+    number; ``1.5e0`` for an integer key stays for the schema to refuse."""
+    cfg = merged(default(), {"samples": "1e1"})
+    C.check(cfg)
+    assert cfg["samples"] == 10 and type(cfg["samples"]) is int
+    with pytest.raises(C.ConfigError, match="samples"):
+        C.check(merged(default(), {"samples": "1.5e0"}))
+
+
 def test_whole_number_floats_are_integers():
     """``samples: 2.0`` is 2 (a range and file names need an int; N200.0 would be a
     file name of its own)."""

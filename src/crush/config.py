@@ -73,10 +73,10 @@ def config_key(path):
 def coerce_numbers(node, schema):
     """Strings where the schema asks for a number, integer or boolean, converted.
 
-    YAML 1.1 reads ``5e-3`` (no dot) as a string, and ``--config key='{a: 1.0}'`` hands
-    nested values over as strings; both are meant as numbers. A whole-number float where
-    the schema asks for an integer (``samples: 2.0``) becomes that integer; any other float
-    there stays, for the schema to refuse.
+    YAML 1.1 reads ``5e-3`` and ``1e6`` (no dot) as strings, and ``--config key='{a:
+    1.0}'`` hands nested values over as strings; both are meant as numbers. A whole number
+    where the schema asks for an integer (``samples: 2.0``, ``'1e6'``) becomes that
+    integer; any other value there stays, for the schema to refuse.
     """
     for alternative in schema.get("anyOf", ()):  # one N or a list of them
         if (alternative.get("type") == "array") == isinstance(node, list):
@@ -96,10 +96,14 @@ def coerce_numbers(node, schema):
         text = node.strip()
         try:
             if kind == "integer":
-                return int(text)
+                try:
+                    return int(text)
+                except ValueError:  # 1e6, as YAML 1.1 hands it over: a whole number
+                    number = float(text)
+                    return int(number) if number.is_integer() else node
             if kind == "number":
                 return float(text)
-        except ValueError:
+        except (ValueError, OverflowError):
             return node
         if kind == "boolean" and text.lower() in ("true", "false"):
             return text.lower() == "true"
@@ -162,6 +166,7 @@ def check(config, schema_path=SCHEMA):
     """Validate ``config`` in place (numbers given as strings converted, the schema's
     defaults filled in); raise ``ConfigError`` naming every bad key."""
     schema = load_schema(schema_path)
+    fill_defaults(config, schema)  # before the checks: a default is checked like a value
     coerce_numbers(config, schema)
     errors = nonfinite_errors(config) + schema_errors(config, schema)
     if errors:
@@ -169,7 +174,6 @@ def check(config, schema_path=SCHEMA):
             "invalid configuration (workflow/schemas/config.schema.yaml):\n  "
             + "\n  ".join(errors)
         )
-    fill_defaults(config, schema)
 
     coll = config["collision"]
     law = ContactLaw(**config["physics"])

@@ -538,7 +538,7 @@ properties:
         x-used-by: [shear_setup]
         type: number
         exclusiveMinimum: 0
-        default: 2.0e4
+        default: 20000.0
         description: >
           settling time after which a setup not at rest is an error [sqrt(m/k_n)]
       rates_log10:
