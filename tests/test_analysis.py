@@ -155,3 +155,32 @@ def test_shear_means_of_mu_skip_a_sample_without_pressure():
     b["mu"].values[2] = np.nan
     m = A.shear_means([a, b])
     np.testing.assert_allclose(m.mu, [0.2, 0.2, 0.3, 0.2, 0.3])
+
+
+def test_a_damaged_value_stops_at_the_first_reader(tmp_path):
+    """A NaN in a collision's broken fraction, or late in a shear series, is refused by the
+    table's reader naming the file, the variable and the index, never written as an empty
+    cell; an e of a run that never separated (NaN the file declares, with its comment) is
+    read as NaN."""
+    from crush import io
+
+    scalars = {k: ((), 0.1, {"units": "1", "long_name": k}) for k in A.SCALARS}
+    scalars["end_reason"] = ((), "t_max", {"units": "1", "long_name": "how"})
+    scalars["e"] = ((), np.nan, {"units": "1", "long_name": "e", "comment": "never ended"})
+    ok = xr.Dataset(scalars)
+    assert np.isnan(A.collision_row(ok)["e"])
+    path = tmp_path / "run.nc"
+    ok.assign(broken_fraction=((), np.nan, {"units": "1", "long_name": "f"})).to_netcdf(path)
+    with xr.open_dataset(path) as damaged, pytest.raises(ValueError) as err:
+        A.collision_row(damaged)
+    assert str(path) in str(err.value) and "broken_fraction = nan" in str(err.value)
+    with pytest.raises(ValueError, match="broken_fraction"):
+        A.collision_table([path])  # the table of several runs stops at the damaged one
+    strain = np.arange(6) * 0.01
+    run = _run(strain, np.array([1.0, 2, 3, 4, 5, 6]), np.arange(6.0))
+    run["k_bonded"].values[4] = np.inf
+    with pytest.raises(ValueError, match=r"k_bonded\[4\] = inf is not finite"):
+        A.shear_means([run])
+    with pytest.raises(ValueError, match=r"shear_stress\[2\]"):
+        io.require_finite(_run(strain, np.array([1.0, 2, np.nan, 4, 5, 6]), np.arange(6.0)),
+                          ["shear_stress"], where="run")

@@ -217,6 +217,36 @@ def test_collide_and_shear_refuse_a_missing_input(capsys, argv, message):
     assert message in _refused(capsys, argv)
 
 
+def test_no_output_overwrites_an_input(tmp_path, capsys, monkeypatch):
+    """An output (-o or --keep-end) that names an input's file, through a link too, or the
+    other output's file is refused by flag before any work, and the inputs stay as they
+    were."""
+    def never(args):
+        raise AssertionError("computed despite an output over an input")
+
+    monkeypatch.setattr(cli, "cmd_collide", never)
+    monkeypatch.setattr(cli, "cmd_shear", never)
+    a, b, c = tmp_path / "a.nc", tmp_path / "b.nc", tmp_path / "c.nc"
+    a.write_bytes(b"particle A")
+    b.write_bytes(b"particle B")
+    link = tmp_path / "link.nc"
+    link.symlink_to(a)
+    collide = ["collide", str(a), str(b), "--V", "0.01"]
+    for argv, flag, other in (
+            ([*collide, "-o", str(a)], "-o/--output", "A"),
+            ([*collide, "-o", str(link)], "-o/--output", "A"),
+            ([*collide, "-o", str(c), "--keep-end", str(b)], "--keep-end", "B"),
+            ([*collide, "-o", str(c), "--keep-end", str(c)], "--keep-end", "-o/--output"),
+            ([*collide, "--restart", str(c), "-o", str(c)], "-o/--output", "--restart"),
+            (["shear", str(a), "--rate-log10", "-3", "-o", str(a)], "-o/--output", "setup")):
+        if "--restart" in argv:
+            c.write_bytes(b"an end state")
+        message = _refused(capsys, argv)
+        assert f"{flag} " in message and f"is the file of {other}" in message, message
+        c.unlink(missing_ok=True)
+    assert a.read_bytes() == b"particle A" and b.read_bytes() == b"particle B"
+
+
 def test_collide_refuses_bad_numbers(tmp_path, capsys):
     a = tmp_path / "a.nc"
     a.write_bytes(b"")

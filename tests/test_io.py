@@ -474,3 +474,18 @@ def test_state_file_keeps_python_and_numpy_scalars_of_one_dtype_as_one_column(tm
             assert nc["series"].getncattr("crush_kind") == "list"
         back, _ = read_state(tmp_path / "items.ckpt")
         _same({"series": rows}, back)
+
+
+def test_a_dataset_is_never_written_over_its_input(tmp_path):
+    """write_dataset refuses a path that names one of the parents it was given as files
+    (itself or through a link), and the parent stays."""
+    parent = tmp_path / "parent.nc"
+    ds = xr.Dataset({"x": ("t", np.arange(3.0), {"units": "1", "long_name": "x"})})
+    io.write_dataset(ds, parent, {}, 0, "test")
+    before = parent.read_bytes()
+    link = tmp_path / "link.nc"
+    link.symlink_to(parent)
+    for target in (parent, link):
+        with pytest.raises(ValueError, match="never overwrites an input"):
+            io.write_dataset(ds, target, {}, 0, "again", parents=[parent])
+    assert parent.read_bytes() == before

@@ -2,6 +2,8 @@
 the shear profile, fragment statistics, resuming from a checkpoint, and the paper's trend
 (more breakage at a higher rate)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -242,6 +244,45 @@ def test_resumed_run_equals_the_uninterrupted_run(system, tmp_path, control, ram
     assert (np.ptp(whole.L_y.values) > 0) == (control == "pressure")
     assert 0.06 <= float(whole.strain[-1]) < 0.06 + kw["rate"] * float(whole.dt)
     np.testing.assert_allclose(whole.snapshot_strain, [0.0, 0.05], atol=kw["rate"] * 0.04)
+
+
+def test_a_checkpoint_of_other_code_is_never_resumed(system, tmp_path):
+    """A run killed after a checkpoint, the package's source then edited (a copy of it, one
+    line added to the engine): the checkpoint's key no longer matches, the rerun says the
+    checkpoint was written by other code, starts from the beginning and writes what a
+    straight run writes; unedited, the same key resumes."""
+    import shutil
+
+    import crush
+
+    discs, bonds, springs, side, _ = system
+    kw = dict(rate=10**-2.5, strain_end=0.03, sample_strain=0.01)
+    whole = shear.run_shear(discs, bonds, side, springs=springs, **kw)
+    source = tmp_path / "crush"
+    shutil.copytree(Path(crush.__file__).parent, source,
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    assert io.code_sha256(source) == io.code_sha256()  # the copy is the package
+    then = {**io.checkpoint_key([], run="test"), "code": io.code_sha256(source)}
+    path = tmp_path / "run.ckpt"
+
+    def checkpoint(state):
+        io.write_checkpoint(path, state, then)
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        shear.run_shear(discs, bonds, side, springs=springs, checkpoint=checkpoint,
+                        checkpoint_every_s=0.0, **kw)
+    assert io.read_checkpoint(path, then)[0] is not None
+    with open(source / "engine.py", "a") as fh:
+        fh.write("# an edit\n")
+    now = {**then, "code": io.code_sha256(source)}
+    assert now["code"] != then["code"]
+    said = []
+    ds, resumed = io.run_checkpointed(shear.run_shear, str(path), now, 1e9, log=said.append,
+                                      discs=discs, bonds=bonds, side=side, springs=springs,
+                                      **kw)
+    assert not resumed and "written by other code" in said[0]
+    xr.testing.assert_identical(ds, whole)
 
 
 def test_rate_schedule_strain_is_the_sum_of_its_steps():

@@ -41,6 +41,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .io import require_finite
 from .observables import T_MAX, block_mean, break_modes, largest_piece_by_body
 from .params import D_SMALL, SIZE_RATIO, disc_mass
 from .stats import CONFIDENCE, edge_bound, t_interval, t_quantile
@@ -96,6 +97,7 @@ def tension_share(ds: xr.Dataset):
 def collision_row(ds: xr.Dataset):
     """The scalars of one collision run as a dict (one table row), with the share of its
     breaks that were mainly tensile (``tension_share``)."""
+    require_finite(ds, SCALARS)
     row = {k: ds[k].item() for k in SCALARS}
     row["tension_share"] = tension_share(ds)
     for k in ("sample", "seed_a", "seed_b"):
@@ -749,6 +751,14 @@ SHEAR_UNITS = {"N": "1", "M": "1", "control": "1", "rate_log10": "1",
 WHOLE_FRACTION = 0.9
 
 
+#: the variables of a shear run that its table row and Fig. 6 read, every sample finite
+SHEAR_SERIES = ("strain", "shear_stress", "P", "P_yy", "L_y", "n_bond", "k_mean", "k_mass",
+                "k_bonded")
+SHEAR_READ = (*SHEAR_SERIES, "gamma_dot", "L", "phi_M", "P_setup", "P_settled",
+              "kinetic_settled", "settle_time", "P_target", "D_particle", "rho_particle",
+              "diameter")
+
+
 def shear_row(ds: xr.Dataset):
     """The scalars of one shear run (``crush.shear.run_shear``) as a dict. Stress means
     are over the second half of the run in strain; shear stress = -(P_xy + P_yx)/2, the
@@ -760,6 +770,7 @@ def shear_row(ds: xr.Dataset):
     largest piece keeps at least ``WHOLE_FRACTION`` of their mass (``whole_particles``).
     ``P_target_err`` is the error of a target matched to volume-controlled runs
     (``crush.shear.matched_pressure``), NaN for a set target or volume control."""
+    require_finite(ds, SHEAR_READ)
     late = ds.strain.values >= 0.5 * float(ds.strain[-1])
     largest = largest_piece_by_body(ds.fragment.values[-1].astype(np.int64),
                                     disc_mass(ds.diameter.values), ds.body.values)
@@ -845,6 +856,8 @@ def shear_means(runs, smooth_strain=0.0):
     one, with ``n_samples``; ``shear_stress_err`` and ``mu_err``, the standard errors of
     the smoothed means over the samples (their scatter at each strain; NaN for one
     sample). The runs share their sampling grid; a longer run is cut to the shortest."""
+    for ds in runs:  # mu and I are NaN where P <= 0, by definition
+        require_finite(ds, ("strain", "shear_stress", "k_mean", "k_mass", "k_bonded"))
     n = min(ds.sizes["t"] for ds in runs)
     strain = runs[0].strain.values[:n]
     for ds in runs[1:]:

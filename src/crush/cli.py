@@ -11,6 +11,7 @@ import numpy as np
 
 from .cli_checks import (
     DefaultsHelp,
+    distinct_files,
     even_int,
     finite_float,
     input_file,
@@ -265,6 +266,11 @@ def check_stable_dt(args):
 
 
 #: commands with a parser of their own: name -> (module, help)
+#: the arguments that name a file a command reads, and those it writes, with their flags
+INPUT_FLAGS = {"particle_a": "A", "particle_b": "B", "setup": "setup", "run": "run",
+               "restart": "--restart"}
+OUTPUT_FLAGS = {"output": "-o/--output", "keep_end": "--keep-end"}
+
 DELEGATED = {
     "validate-shear": ("validate_shear", "sheared stress of unbonded discs against LAMMPS"),
     "reference": ("reference", "add a campaign sitting's products to docs/reference"),
@@ -439,11 +445,13 @@ def main(argv=None):
         module = import_module(f".{DELEGATED[argv[0]][0]}", __package__)
         return module.main(argv[1:], prog=f"crush {argv[0]}") or 0
     args = build_parser().parse_args(argv)
-    if args.check is not None:
-        try:
+    try:
+        distinct_files({flag: getattr(args, name, None) for name, flag in INPUT_FLAGS.items()},
+                       {flag: getattr(args, name, None) for name, flag in OUTPUT_FLAGS.items()})
+        if args.check is not None:
             args.check(args)
-        except ValueError as err:
-            args.command_parser.error(str(err))  # exit status 2, before any computation
+    except ValueError as err:
+        args.command_parser.error(str(err))  # exit status 2, before any computation
     try:
         args.func(args)
     except (ValueError, RuntimeError) as err:

@@ -133,6 +133,29 @@ def writable_output(path):
     return path
 
 
+def same_file(a, b):
+    """Whether paths ``a`` and ``b`` name one file (through links, or one path resolved)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist yet
+        return Path(a).resolve() == Path(b).resolve()
+
+
+def distinct_files(inputs, outputs):
+    """Raise ``ValueError`` if an output (``{flag: path}``, None for an unset one) names the
+    file of an input or of another output, before any work: a run never overwrites what
+    it reads, nor writes two products into one file."""
+    named = [(flag, path) for flag, path in inputs.items() if path is not None]
+    for flag, path in outputs.items():
+        if path is None:
+            continue
+        for other, there in named:
+            if same_file(path, there):
+                raise ValueError(f"{flag} {path} is the file of {other}: an output never "
+                                 "overwrites an input or another output; choose another path")
+        named.append((flag, path))
+
+
 def readable_input(path):
     """Raise ``ValueError`` unless ``path`` is a readable file. Returns ``path``."""
     p = Path(path)

@@ -272,11 +272,13 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
 def extension_key(law, V, b, dt, sample_dt, quiet, settle_tol, gap, inputs=()):
     """What a collision's end state is tied to, so that only a run of the same particles
     (``inputs``: their files, by SHA-256), law, speed, impact parameter, time step,
-    sampling and end rule extends it (``run_collision``'s ``at_end``; t_max may differ)."""
+    sampling, end rule and code (``io.code_sha256``) extends it (``run_collision``'s
+    ``at_end``; t_max may differ)."""
     from dataclasses import asdict
 
-    from .io import file_sha256
+    from .io import code_sha256, file_sha256
 
-    return {"inputs_sha256": [file_sha256(path) for path in inputs], "law": asdict(law),
+    return {"inputs_sha256": [file_sha256(path) for path in inputs], "code": code_sha256(),
+            "law": asdict(law),
             "V": float(V), "b": float(b), "dt": float(dt), "sample_dt": float(sample_dt),
             "quiet": float(quiet), "settle_tol": float(settle_tol), "gap": float(gap)}

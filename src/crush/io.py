@@ -38,6 +38,7 @@ import pandas as pd
 import xarray as xr
 
 from . import __version__
+from .cli_checks import same_file
 from .statefile import StateFileError, key_json, read_state, write_state
 
 CONVENTIONS = "CF-1.8"
@@ -52,6 +53,9 @@ COMPRESSION = {"zlib": True, "complevel": 4}
 INT32 = np.iinfo(np.int32)
 
 __all__ = [
+    "code_sha256",
+    "declared_undefined",
+    "require_finite",
     "git_commit",
     "flatten_config",
     "config_from_attrs",
@@ -84,6 +88,35 @@ def git_commit() -> str:
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     return f"{commit}+dirty" if dirty else commit
+
+
+#: the package's files whose content can change a result: every module and the config
+#: schema (its defaults)
+CODE_FILES = ("*.py", "config.schema.yaml")
+
+
+def code_sha256(root: str | os.PathLike | None = None) -> str:
+    """The SHA-256 of the package's source (``CODE_FILES`` under ``root``, by default this
+    package's own folder): each file's path relative to ``root`` and its bytes, in path
+    order. Any edit of a file that can change a result, committed or not, changes it, so
+    that a checkpoint or end state written by other code is never resumed."""
+    if root is None:
+        return _own_code_sha256()
+    root = Path(root)
+    files = sorted({p for pattern in CODE_FILES for p in root.rglob(pattern)
+                    if "__pycache__" not in p.parts})
+    if not files:
+        raise ValueError(f"code_sha256: no source files under {root}")
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+@functools.cache
+def _own_code_sha256() -> str:
+    return code_sha256(Path(__file__).resolve().parent)
 
 
 def _attr_value(key: str, value):
@@ -277,6 +310,10 @@ def write_dataset(
     """
     _check_cf(ds)
     path = Path(path)
+    for parent in parents:
+        if isinstance(parent, (str, os.PathLike)) and same_file(path, parent):
+            raise ValueError(f"write_dataset: {path} is the file of its input {parent}: an "
+                             "output never overwrites an input")
     attrs = provenance(config, seed, step, title=title or ds.attrs.get("title"))
 
     lines: list[str] = []
@@ -438,8 +475,48 @@ def read_checkpoint(path, key):
         return None, (f"warning: checkpoint {path} is damaged ({err}); moved to {aside}, "
                       "the run starts from the beginning")
     if saved_key != key_json(key):
+        import json
+
+        saved = json.loads(saved_key)
+        if isinstance(saved, dict) and "code" in key and saved.get("code") != key["code"]:
+            return None, (f"checkpoint {path} was written by other code (the package's "
+                          "source has changed since): not used, the run starts from the "
+                          "beginning")
         return None, f"checkpoint {path} is from another run (inputs or parameters changed)"
     return state, f"resuming from {path} at t = {state['sim']['t']:.6g}"
+
+
+def declared_undefined(var) -> bool:
+    """Whether a run file declares its variable ``var`` may be NaN: a scalar whose
+    attributes say why (``comment``, e.g. e of a run that never separated) or whose long
+    name says what NaN means there (``P_target``: "NaN: volume control")."""
+    return var.ndim == 0 and (bool(var.attrs.get("comment"))
+                              or "NaN" in str(var.attrs.get("long_name", "")))
+
+
+def require_finite(ds, names, where=None):
+    """Raise ``ValueError`` naming the file, the variable and the first index where one of
+    the variables ``names`` of the run ``ds`` (the ones a table or a figure reads) is NaN
+    or infinite, unless the file declares it undefined (``declared_undefined``): a damaged
+    value stops at its first reader, never reaching a table or a figure. ``where``: the
+    file's name (default: the file ``ds`` was read from). Returns ``ds``."""
+    where = where or ds.encoding.get("source", "a run dataset")
+    for name in names:
+        if name not in ds:
+            raise ValueError(f"{where}: no variable {name!r} (not a run of this kind?)")
+        var = ds[name]
+        if var.dtype.kind not in "fc":
+            continue
+        values = np.asarray(var.values, dtype=np.float64)
+        bad = ~np.isfinite(values)
+        if not bad.any() or declared_undefined(var):
+            continue
+        at = tuple(int(i) for i in np.argwhere(bad)[0])
+        index = f"[{', '.join(map(str, at))}]" if at else ""
+        raise ValueError(f"{where}: {name}{index} = {values[at]} is not finite and the file "
+                         "does not declare it undefined: a damaged run file (make the run "
+                         "again); no table or figure takes it")
+    return ds
 
 
 def checkpoint_path(output):
@@ -454,9 +531,9 @@ def checkpoint_path(output):
 
 def checkpoint_key(inputs, **params):
     """What a checkpoint must match to be resumed: the SHA-256 of each input file (in
-    order), the run's parameters, and the code version (``git_commit``)."""
+    order), the run's parameters, and the package's source (``code_sha256``)."""
     return {"inputs_sha256": [file_sha256(path) for path in inputs], **params,
-            "code": git_commit()}
+            "code": code_sha256()}
 
 
 def run_checkpointed(run, path, key, every_s, log=print, start=None, **args):

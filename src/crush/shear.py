@@ -468,15 +468,18 @@ def carry_setup(ds, setup):
 
 def extension_key(law, rate_log10, dt, sample_strain, barostat=None, ramp_strain=0.0):
     """What a run's end state is tied to, so that only a run of the same law, rate, time
-    step, sampling, control and start extends it (``run_shear``'s ``at_end``; the strain
-    and the snapshots may differ)."""
+    step, sampling, control, start and code (``io.code_sha256``) extends it
+    (``run_shear``'s ``at_end``; the strain and the snapshots may differ)."""
     from dataclasses import asdict
+
+    from .io import code_sha256
 
     held = None if barostat is None else {"P_target": float(barostat.P_target),
                                           "tau": float(barostat.tau),
                                           "modulus": float(barostat.modulus),
                                           "every": int(barostat.every)}
-    return {"law": asdict(law), "rate_log10": float(rate_log10), "dt": float(dt),
+    return {"code": code_sha256(), "law": asdict(law), "rate_log10": float(rate_log10),
+            "dt": float(dt),
             "sample_strain": float(sample_strain), "barostat": held,
             "ramp_strain": float(ramp_strain)}
 

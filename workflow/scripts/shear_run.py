@@ -83,7 +83,7 @@ head_state = None
 if head:
     head_state, why = read_checkpoint(head[0], key)
     if head_state is None:
-        raise ValueError(f"shear_run: the head {head[0]} cannot be extended: {why} (its "
+        raise ValueError(f"shear_run: the head {head[0]} cannot be extended: {why} (its code, "
                          "rate, time step, sampling, control and start must be this run's)")
     print(f"extending the head {head[0]} (strain "
           f"{schedule.strain(head_state['sim']['steps']):g}) to strain {run['strain_end']:g}")
