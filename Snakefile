@@ -73,6 +73,11 @@ localrules:
     fig6_regime,
     regime_map,
     regime,
+    break_table,
+    precursor_table,
+    fig_breaks,
+    fig_precursors,
+    fig_grain_stress,
 
 
 rule all:

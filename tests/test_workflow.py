@@ -939,3 +939,30 @@ def test_e2e_report(e2e):
     movie = (work / "results" / "movies" / "collision.html").read_text()
     assert "data:image/gif;base64," in movie
     assert "ERROR/" not in out.stdout, out.stdout  # captions are valid reStructuredText
+
+
+#: the rules that run a simulation (or make particles), the jobs a cluster runs; every other
+#: rule reads finished runs into a table, a figure or a target and runs where Snakemake runs
+COMPUTE_RULES = {"bond", "place", "relax", "grain", "grain_n", "collide", "collide_dt",
+                 "collide_n", "collide_other_reading", "shear_setup", "shear_head",
+                 "shear_run", "regime_run", "movie_collision_run", "movie_shear_run",
+                 "sens_grain", "sens_collide", "sens_shear_setup", "sens_shear_run"}
+
+
+def test_every_rule_but_the_simulations_is_local():
+    """On a cluster only the simulations go to the scheduler: every rule of the workflow
+    that is not one of them (tables, figures, targets) is in the Snakefile's localrules,
+    so that a table does not wait in a queue, and a new table rule left out fails here."""
+    import re
+
+    rules = set()
+    for path in (ROOT / "workflow" / "rules").glob("*.smk"):
+        text = path.read_text()
+        rules |= set(re.findall(r"^rule (\w+):", text, re.M))
+        rules |= set(re.findall(r"^use rule \w+ as (\w+)", text, re.M))
+    block = re.search(r"^localrules:\n((?:    \w+,\n)+)", (ROOT / "Snakefile").read_text(),
+                      re.M)
+    local = set(re.findall(r"(\w+),", block.group(1)))
+    assert COMPUTE_RULES <= rules, COMPUTE_RULES - rules
+    assert local <= rules | {"all"}, local - rules
+    assert rules - COMPUTE_RULES == local - {"all"}, (rules - COMPUTE_RULES) ^ (local - {"all"})
