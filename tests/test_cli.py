@@ -72,7 +72,8 @@ TOO_MANY = str(cli_checks.max_threads() + 1)
 
 
 @pytest.mark.parametrize("option,value", [
-    ("--n", "101"), ("--n", "0"), ("--n", "-2"), ("--n", "1e2"), ("--seed", "-1"),
+    ("--n", "101"), ("--n", "0"), ("--n", "-2"), ("--n", "98"), ("--n", "1e2"),
+    ("--seed", "-1"),
     ("--phi", "0"), ("--phi", "0.9"), ("--phi", "1.2"), ("--phi", "nan"), ("--u", "0"),
     ("--u", "-1e-3"), ("--u", "inf"), ("--threads", "0"), ("--threads", TOO_MANY)])
 def test_pack_refuses_an_out_of_range_argument(tmp_path, capsys, no_computation, option,
@@ -247,11 +248,25 @@ def test_no_output_overwrites_an_input(tmp_path, capsys, monkeypatch):
     assert a.read_bytes() == b"particle A" and b.read_bytes() == b"particle B"
 
 
+@pytest.mark.parametrize("rate", ["-100", "-12", "-0.5", "nan"])
+def test_shear_refuses_a_rate_outside_the_configurations_range(tmp_path, capsys, rate):
+    """--rate-log10 takes the range of config key shear.rates_log10 (a rate of 10^-100
+    looped forever, 10^-12 started 1.25e12 steps)."""
+    setup = tmp_path / "setup.nc"
+    setup.write_bytes(b"")
+    message = _refused(capsys, ["shear", str(setup), "--rate-log10", rate, "-o",
+                                str(tmp_path / "s.nc")])
+    assert "argument --rate-log10" in message and ">= -8 and <= -1" in message
+
+
 def test_collide_refuses_bad_numbers(tmp_path, capsys):
     a = tmp_path / "a.nc"
     a.write_bytes(b"")
     base = ["collide", str(a), str(a), "-o", str(tmp_path / "c.nc")]
     assert "argument --V" in _refused(capsys, [*base, "--V", "-0.01"])
+    # beyond what the contact law resolves at the time step (0.186 at dt = 0.04)
+    message = _refused(capsys, [*base, "--V", "1.0"])
+    assert "argument --V" in message and "0.1858" in message and "max_speed" in message
     assert "argument --b" in _refused(capsys, [*base, "--V", "0.01", "--b", "1.0"])
     assert "argument --dt" in _refused(capsys, [*base, "--V", "0.01", "--dt", "2.0"])
     assert not (tmp_path / "c.nc").exists()

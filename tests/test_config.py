@@ -104,6 +104,7 @@ BAD_CONFIGS = [
     ({"packing": {"bogus": 1}}, "packing.bogus"),
     ({"collision": {"V_max": 1.0}}, "collision.V_max"),
     ({"packing": {"N": 0}}, "packing.N"),
+    ({"packing": {"N": 98}}, "packing.N"),
     ({"packing": {"N": 501}}, "packing.N"),
     ({"packing": {"N": "many"}}, "packing.N"),
     ({"packing": {"phi": 0.0}}, "packing.phi"),
@@ -240,6 +241,17 @@ def test_a_default_is_checked_like_a_value(tmp_path):
     cfg["shear"].pop("settle_max_time", None)
     with pytest.raises(C.ConfigError, match="shear.settle_max_time"):
         C.check(cfg, schema_path=path)
+
+
+@pytest.mark.parametrize("key", ["collision", "convergence", "sensitivity"])
+def test_a_collision_faster_than_the_law_resolves_is_refused(key):
+    """A collision speed beyond crush.collision.max_speed at its time step (0.186 at
+    dt = 0.04, where discs would pass through each other) is refused by key."""
+    cfg = default()
+    C.check(cfg)  # the defaults filled: each key's own grid, plus one speed too fast
+    cfg[key]["V"] = [*cfg[key]["V"], 50.0]
+    with pytest.raises(C.ConfigError, match=rf"{key}.V.*\[50.0\] beyond 0.1858"):
+        C.check(cfg)
 
 
 def test_integers_written_with_an_exponent_are_integers():

@@ -265,6 +265,19 @@ def check_stable_dt(args):
         raise ValueError(f"argument --dt: {err}") from None
 
 
+def check_collide(args):
+    """The time step, and the speed against what the contact law resolves at it."""
+    from .collision import max_speed
+    from .params import ContactLaw
+
+    check_stable_dt(args)
+    limit = max_speed(ContactLaw(), args.dt)
+    if args.V > limit:
+        raise ValueError(f"argument --V: {args.V:g} is beyond {limit:.4g} d sqrt(k_n/m), the "
+                         f"fastest collision the contact law resolves at dt = {args.dt:g} "
+                         "(crush.collision.max_speed)")
+
+
 #: commands with a parser of their own: name -> (module, help)
 #: the arguments that name a file a command reads, and those it writes, with their flags
 INPUT_FLAGS = {"particle_a": "A", "particle_b": "B", "setup": "setup", "run": "run",
@@ -282,6 +295,10 @@ def build_parser():
     from . import __version__
     from .bench import BENCH_MIN_N
     from .binary import PRODUCTION_DT
+    from .config import schema_bounds
+    from .packing import PACK_MIN_N
+
+    RATES = schema_bounds("shear", "rates_log10")  # noqa: N806 (the schema's range)
 
     parser = argparse.ArgumentParser(prog="crush", description=__doc__)
     parser.add_argument("--version", action="version", version=f"crush {__version__}")
@@ -290,8 +307,10 @@ def build_parser():
 
     p = sub.add_parser("pack", help="make a bonded crushable particle (NetCDF)",
                        formatter_class=formatter)
-    p.add_argument("--n", type=even_int(2), required=True,
-                   help="number of constituent discs N (even: N/2 of each size)")
+    p.add_argument("--n", type=even_int(PACK_MIN_N, "N/2 discs of each size; the factory "
+                                        "relaxes no smaller particle"), required=True,
+                   help=f"number of constituent discs N (even: N/2 of each size, >= "
+                   f"{PACK_MIN_N})")
     p.add_argument("--seed", type=non_negative_int, required=True,
                    help="random seed of the placement (>= 0)")
     p.add_argument("--phi", type=finite_float(0.0, PACK_PHI_MAX), default=0.80,
@@ -351,8 +370,9 @@ def build_parser():
                    help="shear: crushable particles M (>= 1)")
     p.add_argument("--shear-N", type=even_int(BENCH_MIN_N, "the bench's smallest particle"),
                    default=200, help=f"shear: discs per particle N (even, >= {BENCH_MIN_N})")
-    p.add_argument("--shear-rate-log10", type=finite_float(), default=-3.5,
-                   help="shear: log10 of the shear rate [sqrt(k_n/m)]")
+    p.add_argument("--shear-rate-log10", type=finite_float(*RATES, False, False), default=-3.5,
+                   help=f"shear: log10 of the shear rate [sqrt(k_n/m)], in [{RATES[0]:g}, "
+                   f"{RATES[1]:g}]")
     p.add_argument("--cache", type=output_dir, default="results/bench",
                    help="folder for the packings and shear setups (created if missing)")
     p.set_defaults(func=cmd_bench, check=check_bench)
@@ -384,14 +404,15 @@ def build_parser():
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
     extension_arguments(p, "the run cut at its t_max", "collision", "a larger --t-max-D-over-V")
-    p.set_defaults(func=cmd_collide, check=check_stable_dt)
+    p.set_defaults(func=cmd_collide, check=check_collide)
 
     p = sub.add_parser("shear", help="shear a setup of many particles (NetCDF)",
                        formatter_class=formatter)
     p.add_argument("setup", type=input_file,
                    help="a NetCDF file of the workflow's shear_setup rule")
-    p.add_argument("--rate-log10", type=finite_float(), required=True,
-                   help="log10 of the shear rate gamma_dot [sqrt(k_n/m)]")
+    p.add_argument("--rate-log10", type=finite_float(*RATES, False, False), required=True,
+                   help=f"log10 of the shear rate gamma_dot [sqrt(k_n/m)], in "
+                   f"[{RATES[0]:g}, {RATES[1]:g}]")
     p.add_argument("--strain", type=finite_float(0.0),
                    default=schema_default("shear", "strain_end"), help="final strain, > 0")
     p.add_argument("--control", choices=["volume", "pressure"], default="volume",

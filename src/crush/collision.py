@@ -120,6 +120,11 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
     (a last sample off the sampling grid, taken because the run ended there, is left out of
     it). A run that ended by its end rule has nothing to extend: its end state is refused.
     """
+    limit = max_speed(law, dt)
+    if not 0 < V <= limit:
+        raise ValueError(f"collision speed V = {V:g} d sqrt(k_n/m) must lie in (0, "
+                         f"{limit:.4g}], what the contact law resolves at dt = {dt:g} "
+                         "(crush.collision.max_speed)")
     discs, bonds = assemble(pa, bonds_a, pb, bonds_b, V, b, gap)
     big_d = 0.5 * (pa.D + pb.D)
     t_max = 3.0 * big_d / V if t_max is None else float(t_max)
@@ -267,6 +272,19 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
                      ended_by_rule=end_reason != T_MAX and not off_grid))
     return collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, end_reason,
                              touched, quiet, settle_tol)
+
+
+def max_speed(law, dt):
+    """The fastest collision [d sqrt(k_n/m)] the contact law resolves at ``dt``: that of two
+    large discs (d = 1.4, the pair that overlaps deepest per unit speed) by
+    ``crush.binary.max_speed``, beyond which the head-on overlap passes the engine's
+    blow-up overlap or a disc moves more than its step limit per step (0.186 for the
+    paper's law at dt = 0.04). A particle's discs meet at no more than the bodies' relative
+    speed plus what the crushing adds, so a faster impact is no collision of this model."""
+    from .binary import max_speed as pair_max_speed
+    from .params import D_SMALL, SIZE_RATIO
+
+    return pair_max_speed(law, SIZE_RATIO * D_SMALL, SIZE_RATIO * D_SMALL, dt)
 
 
 def extension_key(law, V, b, dt, sample_dt, quiet, settle_tol, gap, inputs=()):

@@ -46,6 +46,15 @@ def load_schema(path=SCHEMA):
         return yaml.safe_load(fh)
 
 
+def schema_bounds(section, key):
+    """``(minimum, maximum)`` of the schema's ``section.key`` (of its items for a list; None
+    for a side without a bound): the one set of ranges the configuration, the command line
+    and the Python API check against."""
+    node = load_schema()["properties"][section]["properties"][key]
+    node = node.get("items", node)
+    return node.get("minimum"), node.get("maximum")
+
+
 def fill_defaults(node, schema):
     """Fill in the schema's defaults where ``node`` has no value, depth first (an absent
     section gets its default, then the defaults of its own keys)."""
@@ -162,6 +171,24 @@ def label(x):
     return f"{x:g}"
 
 
+def speed_errors(key, speeds, law, dts):
+    """One line for each collision speed of ``speeds`` (config ``key``) beyond what the
+    contact law resolves at the time steps ``dts`` (``crush.collision.max_speed``)."""
+    from .collision import max_speed
+
+    errors = []
+    for dt in as_list(dts):
+        if not (isinstance(dt, (int, float)) and dt > 0):
+            continue  # the time step's own check names it
+        limit = max_speed(law, dt)
+        fast = [v for v in as_list(speeds) if v > limit]
+        if fast:
+            errors.append(f"config key '{key}': {fast} beyond {limit:.4g} d sqrt(k_n/m), "
+                          f"the fastest collision the contact law resolves at dt = {dt:g} "
+                          "(crush.collision.max_speed, docs/model.md section 6)")
+    return errors
+
+
 def check(config, schema_path=SCHEMA):
     """Validate ``config`` in place (numbers given as strings converted, the schema's
     defaults filled in); raise ``ConfigError`` naming every bad key."""
@@ -178,6 +205,11 @@ def check(config, schema_path=SCHEMA):
     coll = config["collision"]
     law = ContactLaw(**config["physics"])
     errors = time_step_errors("collision.dt", coll["dt"], law)
+    for key, speeds, dts in (("collision.V", coll["V"], [coll["dt"]]),
+                             ("convergence.V", config["convergence"]["V"],
+                              config["convergence"]["dt"]),
+                             ("sensitivity.V", config["sensitivity"]["V"], [coll["dt"]])):
+        errors += speed_errors(key, speeds, law, dts)
     for key in ("V", "b"):
         labels = [label(x) for x in coll[key]]
         if len(set(labels)) != len(labels):

@@ -73,7 +73,7 @@ properties:
     properties:
       N:
         type: integer
-        minimum: 2
+        minimum: 100
         multipleOf: 2
         default: 500
         description: >

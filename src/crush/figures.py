@@ -155,9 +155,10 @@ def fig1(ds):
                      f"{t * float(ds.V):.0f} d/V")
         ax.set_xlabel("x [d]")
         ax.set_ylabel("y [d]")
-    # one window for every panel (the snapshots' common bounds): panels of one height
-    pad = 0.6 * d.max()
+    # one window for every panel (the snapshots' common bounds): panels of one height, with
+    # a margin so that no body or debris touches the frame
     x, y = ds["snap_x"].values, ds["snap_y"].values
+    pad = max(0.6 * d.max(), 0.05 * max(np.ptp(x), np.ptp(y)))
     for ax in axes[0]:
         ax.set_xlim(x.min() - pad, x.max() + pad)
         ax.set_ylim(y.min() - pad, y.max() + pad)

@@ -51,9 +51,16 @@ def particle_diameter(n, phi):
     return D_SMALL * np.sqrt((1.0 + SIZE_RATIO**2) * n / (2.0 * phi))
 
 
+#: the fewest discs a particle of the factory has: below about 100 the rim of a particle
+#: at phi = 0.80 cannot be relaxed (the run fails after a minute of FIRE), so a smaller N
+#: is refused before any work; the tests and the default configurations start at 100
+PACK_MIN_N = 100
+
+
 def check_n_phi(n, phi):
-    if int(n) != n or n < 2 or n % 2:
-        raise ValueError(f"N must be an even integer >= 2 (N/2 discs of each size), got {n}")
+    if int(n) != n or n < PACK_MIN_N or n % 2:
+        raise ValueError(f"N must be an even integer >= {PACK_MIN_N} (N/2 discs of each size; "
+                         f"the factory relaxes no smaller particle), got {n}")
     if not 0.0 < phi < 0.9:
         raise ValueError(f"phi must lie in (0, 0.9), got {phi}")
 

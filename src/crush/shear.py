@@ -484,6 +484,18 @@ def extension_key(law, rate_log10, dt, sample_strain, barostat=None, ramp_strain
             "ramp_strain": float(ramp_strain)}
 
 
+def check_rate(rate):
+    """Raise ``ValueError`` unless log10 of the shear ``rate`` [sqrt(k_n/m)] lies in the
+    configuration's range (``shear.rates_log10``: a slower run would take more steps than
+    any sitting, a faster one tears the particles apart within a step or two)."""
+    from .config import schema_bounds
+
+    lo, hi = schema_bounds("shear", "rates_log10")
+    if not (np.isfinite(rate) and rate > 0 and lo <= np.log10(rate) <= hi):
+        raise ValueError(f"shear rate {rate:g} sqrt(k_n/m): log10 must lie in [{lo:g}, "
+                         f"{hi:g}] (the range of config key shear.rates_log10)")
+
+
 def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCTION_DT,
               sample_strain=0.01, snapshot_strains=(), springs=None, barostat=None,
               particle=None, ramp_strain=0.0, restart=None, checkpoint=None,
@@ -510,8 +522,7 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     that strain at once (a last sample off the sampling grid, taken because the first run
     ended there, is dropped).
     """
-    if not rate > 0:
-        raise ValueError(f"shear rate must be > 0, got {rate}")
+    check_rate(rate)
     if not strain_end > 0:
         raise ValueError(f"strain_end must be > 0, got {strain_end}")
     if any(not 0 <= g <= strain_end for g in snapshot_strains):
