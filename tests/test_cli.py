@@ -248,6 +248,36 @@ def test_no_output_overwrites_an_input(tmp_path, capsys, monkeypatch):
     assert a.read_bytes() == b"particle A" and b.read_bytes() == b"particle B"
 
 
+@pytest.mark.parametrize("args, flag", [
+    (["--strain", "0.5", "--snapshot-strains", "0", "1"], "--snapshot-strains"),
+    (["--strain", "0.5", "--sample-strain", "0.6"], "--sample-strain"),
+    (["--pressure", "1e-4"], "--pressure"),
+    (["--strain", "0"], "--strain")])
+def test_shear_refuses_arguments_that_disagree_by_flag(tmp_path, capsys, args, flag):
+    """Snapshots beyond --strain, a sample interval longer than the run, a target pressure
+    at fixed volume (where nothing holds it) and a bound of the schema are refused naming
+    the flag; the snapshots default to 0 and --strain, valid for any strain."""
+    setup = tmp_path / "setup.nc"
+    setup.write_bytes(b"")
+    base = ["shear", str(setup), "--rate-log10", "-3", "-o", str(tmp_path / "s.nc")]
+    assert f"argument {flag}" in _refused(capsys, [*base, *args])
+    parsed = cli.build_parser().parse_args([*base, "--strain", "0.5"])
+    cli.check_shear(parsed)
+    assert parsed.snapshot_strains == [0.0, 0.5]
+
+
+def test_command_line_and_schema_accept_the_same_values(tmp_path):
+    """The bounds of the command line's numbers are the schema's: a gap of 0 and a shortest
+    end window of 0 are valid configuration values and valid arguments, u = 0 is neither
+    (tests/test_config.py)."""
+    a = tmp_path / "a.nc"
+    a.write_bytes(b"")
+    parsed = cli.build_parser().parse_args(["collide", str(a), str(a), "--V", "0.01",
+                                            "--gap", "0", "--quiet-min", "0", "-o",
+                                            str(tmp_path / "c.nc")])
+    assert parsed.gap == 0.0 and parsed.quiet_min == 0.0
+
+
 @pytest.mark.parametrize("rate", ["-100", "-12", "-0.5", "nan"])
 def test_shear_refuses_a_rate_outside_the_configurations_range(tmp_path, capsys, rate):
     """--rate-log10 takes the range of config key shear.rates_log10 (a rate of 10^-100

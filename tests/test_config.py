@@ -110,6 +110,7 @@ BAD_CONFIGS = [
     ({"packing": {"phi": 0.0}}, "packing.phi"),
     ({"packing": {"phi": 0.9}}, "packing.phi"),
     ({"packing": {"u": -1.0e-3}}, "packing.u"),
+    ({"packing": {"u": 0.0}}, "packing.u"),
     ({"collision": {"V": [0.01, -0.02]}}, "collision.V[1]"),
     ({"collision": {"V": [0.0, 0.032]}}, "collision.V[0]"),
     ({"collision": {"b": [0.0, 1.0]}}, "collision.b[1]"),

@@ -119,6 +119,32 @@ def check_bench(args):
             raise ValueError(f"argument --threads: {err}") from None
 
 
+def schema_float(section, key):
+    """argparse type of ``section.key`` (of its items, for a list): a finite float within
+    the configuration schema's bounds, so that the command line and the workflow accept
+    the same values."""
+    from .config import load_schema
+
+    node = load_schema()["properties"][section]["properties"][key]
+    node = node.get("items", node) if node.get("type") == "array" else node
+    lo = node.get("exclusiveMinimum", node.get("minimum"))
+    hi = node.get("exclusiveMaximum", node.get("maximum"))
+    return finite_float(lo, hi, "exclusiveMinimum" in node, "exclusiveMaximum" in node)
+
+
+def bounds_text(section, key):
+    """The schema's bounds of ``section.key`` in words, for a help text (", > 0")."""
+    from .cli_checks import _bounds
+    from .config import load_schema
+
+    node = load_schema()["properties"][section]["properties"][key]
+    node = node.get("items", node) if node.get("type") == "array" else node
+    text = _bounds(node.get("exclusiveMinimum", node.get("minimum")),
+                   node.get("exclusiveMaximum", node.get("maximum")),
+                   "exclusiveMinimum" in node, "exclusiveMaximum" in node)
+    return f", {text}" if text else ""
+
+
 def schema_default(section, key):
     """The configuration schema's default of ``section.key``: the workflow's and the
     command line's defaults are one."""
@@ -265,6 +291,23 @@ def check_stable_dt(args):
         raise ValueError(f"argument --dt: {err}") from None
 
 
+def check_shear(args):
+    """The time step, and the arguments that must agree with --strain and --control."""
+    check_stable_dt(args)
+    if args.snapshot_strains is None:
+        args.snapshot_strains = [0.0, args.strain]
+    beyond = [g for g in args.snapshot_strains if g > args.strain]
+    if beyond:
+        raise ValueError(f"argument --snapshot-strains: {beyond} beyond --strain "
+                         f"{args.strain:g}")
+    if args.sample_strain > args.strain:
+        raise ValueError(f"argument --sample-strain: {args.sample_strain:g} is larger than "
+                         f"--strain {args.strain:g}")
+    if args.pressure is not None and args.control != "pressure":
+        raise ValueError("argument --pressure: a target P_yy needs --control pressure (at "
+                         "fixed volume nothing holds it)")
+
+
 def check_collide(args):
     """The time step, and the speed against what the contact law resolves at it."""
     from .collision import max_speed
@@ -316,8 +359,10 @@ def build_parser():
     p.add_argument("--phi", type=finite_float(0.0, PACK_PHI_MAX), default=0.80,
                    help=f"area fraction of the discs in the particle's circle [1], in (0, "
                    f"{PACK_PHI_MAX:g})")
-    p.add_argument("--u", type=finite_float(0.0), default=5e-3,
-                   help="bond factor u [1]: bonds join discs within (1 + u) d_ij, > 0")
+    p.add_argument("--u", type=schema_float("packing", "u"),
+                   default=schema_default("packing", "u"),
+                   help="bond factor u [1]: bonds join discs within (1 + u) d_ij"
+                   + bounds_text("packing", "u"))
     p.add_argument("--threads", type=thread_count, default=None,
                    help="numba threads, 1 to NUMBA_NUM_THREADS")
     p.add_argument("--verbose", action="store_true", help="report the relaxation")
@@ -387,7 +432,8 @@ def build_parser():
                    help="relative speed V [d sqrt(k_n/m)], > 0")
     p.add_argument("--b", type=finite_float(0.0, 1.0, lo_open=False), default=0.0,
                    help="impact parameter b [D], in [0, 1)")
-    p.add_argument("--dt", type=finite_float(0.0), default=schema_default("collision", "dt"),
+    p.add_argument("--dt", type=schema_float("collision", "dt"),
+                   default=schema_default("collision", "dt"),
                    help="time step [sqrt(m/k_n)], below the stable limit")
     for key, what in (("t_max_D_over_V", "longest run [D/V]"),
                       ("sample_dt", "sampling interval [sqrt(m/k_n)]"),
@@ -395,8 +441,10 @@ def build_parser():
                       ("quiet_min", "shortest end window [sqrt(m/k_n)]"),
                       ("settle_tolerance", "settled: relative speed below this share of V"),
                       ("gap", "initial surface gap [d]")):
-        p.add_argument("--" + key.replace("_", "-"), dest=key, type=finite_float(0.0),
-                       default=schema_default("collision", key), help=what + ", > 0")
+        p.add_argument("--" + key.replace("_", "-"), dest=key,
+                       type=schema_float("collision", key),
+                       default=schema_default("collision", key),
+                       help=what + bounds_text("collision", key))
     p.add_argument("--snapshots-d-over-V", dest="snapshots_d_over_V", type=finite_float(
         0.0, lo_open=False), nargs="*", default=[], help="snapshot times [d/V], >= 0")
     p.add_argument("--threads", type=thread_count, default=None,
@@ -413,30 +461,33 @@ def build_parser():
     p.add_argument("--rate-log10", type=finite_float(*RATES, False, False), required=True,
                    help=f"log10 of the shear rate gamma_dot [sqrt(k_n/m)], in "
                    f"[{RATES[0]:g}, {RATES[1]:g}]")
-    p.add_argument("--strain", type=finite_float(0.0),
-                   default=schema_default("shear", "strain_end"), help="final strain, > 0")
+    p.add_argument("--strain", type=schema_float("shear", "strain_end"),
+                   default=schema_default("shear", "strain_end"),
+                   help="final strain" + bounds_text("shear", "strain_end"))
     p.add_argument("--control", choices=["volume", "pressure"], default="volume",
                    help="fixed volume, or fixed normal stress P_yy")
-    p.add_argument("--pressure", type=finite_float(0.0), default=None,
+    p.add_argument("--pressure", type=schema_float("shear", "pressure"), default=None,
                    help="target P_yy [k_n] under pressure control (default: the setup's)")
-    p.add_argument("--dt", type=finite_float(0.0), default=schema_default("shear", "dt"),
+    p.add_argument("--dt", type=schema_float("shear", "dt"),
+                   default=schema_default("shear", "dt"),
                    help="time step [sqrt(m/k_n)], below the stable limit")
-    p.add_argument("--sample-strain", type=finite_float(0.0),
+    p.add_argument("--sample-strain", type=schema_float("shear", "sample_strain"),
                    default=schema_default("shear", "sample_strain"),
-                   help="strain between samples, > 0")
-    p.add_argument("--snapshot-strains", type=finite_float(0.0, lo_open=False), nargs="*",
-                   default=schema_default("shear", "snapshot_strains"),
-                   help="strains of the snapshots, >= 0")
+                   help="strain between samples" + bounds_text("shear", "sample_strain"))
+    p.add_argument("--snapshot-strains", type=schema_float("shear", "snapshot_strains"),
+                   nargs="*", default=None,
+                   help="strains of the snapshots, each within --strain (default: 0 and "
+                   "--strain)" + bounds_text("shear", "snapshot_strains"))
     for key, what in (("barostat_time", "barostat relaxation time tau_p [sqrt(m/k_n)]"),
                       ("barostat_modulus", "barostat modulus K [k_n]")):
-        p.add_argument("--" + key.replace("_", "-"), dest=key, type=finite_float(0.0),
-                       default=schema_default("shear", key), help=what + ", > 0")
+        p.add_argument("--" + key.replace("_", "-"), dest=key, type=schema_float("shear", key),
+                       default=schema_default("shear", key), help=what + bounds_text("shear", key))
     p.add_argument("--threads", type=thread_count, default=None,
                    help="numba threads, 1 to NUMBA_NUM_THREADS")
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
     extension_arguments(p, "the run", "shear", "--strain")
-    p.set_defaults(func=cmd_shear, check=check_stable_dt)
+    p.set_defaults(func=cmd_shear, check=check_shear)
 
     p = sub.add_parser("export", help="a run's snapshots for OVITO (extended XYZ) or "
                        "ParaView (VTK)", formatter_class=formatter)

@@ -87,9 +87,11 @@ properties:
         description: area fraction of the discs in the confining circle of diameter D [1]
       u:
         type: number
-        minimum: 0
+        exclusiveMinimum: 0
         default: 5.0e-3
-        description: bond factor, bonds join pairs with |r_ij| <= (1 + u) d_ij [1]
+        description: >
+          bond factor, bonds join pairs with |r_ij| <= (1 + u) d_ij [1]; > 0, since at u = 0
+          only pairs exactly at contact would bond
       rest_length:
         enum: [created, contact]
         default: created
