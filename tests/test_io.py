@@ -489,3 +489,15 @@ def test_a_dataset_is_never_written_over_its_input(tmp_path):
         with pytest.raises(ValueError, match="never overwrites an input"):
             io.write_dataset(ds, target, {}, 0, "again", parents=[parent])
     assert parent.read_bytes() == before
+
+
+def test_a_damaged_file_the_user_named_is_left_where_it_is(tmp_path):
+    """A damaged state file given as --restart (set_aside=False) is not used and not
+    renamed, and the reason says so; a job's own damaged checkpoint is moved aside."""
+    path = tmp_path / "end.ckpt"
+    io.write_checkpoint(path, STATE, {"run": 1})
+    path.write_bytes(path.read_bytes()[:100])
+    state, why = io.read_checkpoint(path, {"run": 1}, set_aside=False)
+    assert state is None and "left where it is" in why and path.exists()
+    state, why = io.read_checkpoint(path, {"run": 1})
+    assert state is None and "moved to" in why and not path.exists()

@@ -160,9 +160,10 @@ def _restart(path, key, must_match):
 
     if path is None:
         return None
-    state, why = read_checkpoint(path, key)
+    state, why = read_checkpoint(path, key, set_aside=False)
     if state is None:
-        raise ValueError(f"argument --restart: {why} ({must_match} must be the run's)")
+        raise ValueError(f"argument --restart: {why} ({must_match} must be the run's); the "
+                         "command is refused")
     return state
 
 

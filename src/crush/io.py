@@ -460,16 +460,20 @@ def write_checkpoint(path, state, key):
         raise
 
 
-def read_checkpoint(path, key):
+def read_checkpoint(path, key, set_aside=True):
     """The state saved at ``path`` if there is one for the run ``key``, else None, with
     the reason as the second value. A damaged checkpoint (not a state file, or its
-    checksum not matching) is moved aside to ``<path>.damaged`` and not used: the run
-    starts from the beginning, and the reason (starting ``warning:``) says so."""
+    checksum not matching) is not used: with ``set_aside`` (a job's own checkpoint) it is
+    moved to ``<path>.damaged`` and the run starts from the beginning, and the reason
+    (starting ``warning:``) says so; without (a file the user named, ``--restart``) it is
+    left where it is and the reason says that."""
     if not os.path.exists(path):
         return None, "no checkpoint"
     try:
         state, saved_key = read_state(path)
     except (StateFileError, OSError) as err:
+        if not set_aside:
+            return None, f"{path} is damaged ({err}); left where it is, not used"
         aside = f"{path}.damaged"
         os.replace(path, aside)
         return None, (f"warning: checkpoint {path} is damaged ({err}); moved to {aside}, "

@@ -81,10 +81,11 @@ key = shear.extension_key(law, run["rate_log10"], run["dt"], run["sample_strain"
                           run["ramp_strain"])
 head_state = None
 if head:
-    head_state, why = read_checkpoint(head[0], key)
+    head_state, why = read_checkpoint(head[0], key, set_aside=False)
     if head_state is None:
         raise ValueError(f"shear_run: the head {head[0]} cannot be extended: {why} (its code, "
-                         "rate, time step, sampling, control and start must be this run's)")
+                         "rate, time step, sampling, control and start must be this run's; "
+                         "make the head again: --forcerun shear_head)")
     print(f"extending the head {head[0]} (strain "
           f"{schedule.strain(head_state['sim']['steps']):g}) to strain {run['strain_end']:g}")
 minutes = snakemake.config["shear"]["checkpoint_minutes"]  # not a param: no effect on results
