@@ -501,3 +501,30 @@ def test_a_damaged_file_the_user_named_is_left_where_it_is(tmp_path):
     assert state is None and "left where it is" in why and path.exists()
     state, why = io.read_checkpoint(path, {"run": 1})
     assert state is None and "moved to" in why and not path.exists()
+
+
+def test_a_flipped_bit_in_the_data_is_refused_on_read(tmp_path):
+    """Every file write_dataset makes carries the SHA-256 of its data, which read_dataset
+    checks: one bit flipped in an uncompressed scalar (which HDF5 reads without a word)
+    is refused naming the file; a reduced copy in the store (classic NetCDF) carries its
+    own checksum, not the one of the run it came from."""
+    from crush.reference import write_series
+
+    path = tmp_path / "run.nc"
+    value = 13.6015
+    ds = xr.Dataset({"D": ((), value, {"units": "1", "long_name": "particle diameter"}),
+                     "x": ("t", np.arange(4.0), {"units": "1", "long_name": "x"})})
+    io.write_dataset(ds, path, {}, 0, "test")
+    back = io.read_dataset(path)
+    assert back.attrs[io.DATA_SHA256] == io.data_sha256(path)
+    raw = bytearray(path.read_bytes())
+    at = bytes(raw).index(np.float64(value).tobytes())
+    raw[at + 6] ^= 0x01
+    path.write_bytes(bytes(raw))
+    with pytest.raises(io.DamagedFileError, match="do not match the checksum"):
+        io.read_dataset(path)
+    copy = tmp_path / "copy.nc"
+    write_series(back.isel(t=slice(0, 2)), copy)
+    again = io.read_dataset(copy)
+    assert again.attrs[io.DATA_SHA256] != back.attrs[io.DATA_SHA256]
+    assert again.sizes["t"] == 2

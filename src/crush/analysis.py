@@ -41,7 +41,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .io import require_finite
+from .io import read_dataset, require_finite
 from .observables import T_MAX, block_mean, break_modes, largest_piece_by_body
 from .params import D_SMALL, SIZE_RATIO, disc_mass
 from .stats import CONFIDENCE, edge_bound, t_interval, t_quantile
@@ -113,8 +113,7 @@ def collision_table(paths):
     N, b, V, sample."""
     rows = []
     for path in paths:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
-            rows.append(collision_row(ds))
+        rows.append(collision_row(read_dataset(path)))
     table = pd.DataFrame(rows)
     first = [c for c in ("N", "b", "V", "sample", "seed_a", "seed_b") if c in table]
     table = table[first + [c for c in table.columns if c not in first]]
@@ -809,8 +808,7 @@ def shear_table(paths):
     """One row per shear run, sorted by N, rate (fastest first), sample."""
     rows = []
     for path in paths:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
-            rows.append(shear_row(ds))
+        rows.append(shear_row(read_dataset(path)))
     table = pd.DataFrame(rows)
     return table.sort_values(["N", "control", "rate_log10", "sample"],
                              ascending=[True, False, False, True]).reset_index(drop=True)

@@ -54,6 +54,8 @@ INT32 = np.iinfo(np.int32)
 
 __all__ = [
     "code_sha256",
+    "data_sha256",
+    "stamp_checksum",
     "declared_undefined",
     "require_finite",
     "git_commit",
@@ -277,6 +279,41 @@ def _index_coordinate(values, dim):
                                      "long_name": f"index along {dim}"})
 
 
+#: the global attribute with the SHA-256 of a file's data (``data_sha256``), written by
+#: ``write_dataset`` and checked by ``read_dataset``
+DATA_SHA256 = "data_sha256"
+
+
+def data_sha256(path: str | os.PathLike) -> str:
+    """The SHA-256 of the data a NetCDF file stores: each variable's name, type, shape and
+    raw values (as stored, no scaling or masking), in name order. Attributes are not in it,
+    so that the checksum can be written into the file after its data."""
+    import netCDF4
+
+    digest = hashlib.sha256()
+    with netCDF4.Dataset(path) as nc:
+        nc.set_auto_maskandscale(False)
+        for name in sorted(nc.variables):
+            values = np.asarray(nc.variables[name][...])
+            digest.update(f"{name}\0{values.dtype}\0{values.shape}\0".encode())
+            if values.dtype.kind in "OSU":  # strings
+                digest.update(repr(values.tolist()).encode())
+            else:
+                digest.update(np.ascontiguousarray(values).tobytes())
+    return digest.hexdigest()
+
+
+def stamp_checksum(path: str | os.PathLike) -> str:
+    """Write the file's ``data_sha256`` into its global attribute ``DATA_SHA256`` (any
+    earlier one, carried over from a dataset it was copied from, replaced)."""
+    import netCDF4
+
+    digest = data_sha256(path)
+    with netCDF4.Dataset(path, "a") as nc:
+        nc.setncattr(DATA_SHA256, digest)
+    return digest
+
+
 def open_dataset(path: str | os.PathLike) -> xr.Dataset:
     """``read_dataset``, with every variable's ``units`` set to its reduced unit (the
     file's ``reduced_units``; the file itself keeps CF's ``units = "1"``), so that xarray's
@@ -335,6 +372,7 @@ def write_dataset(
     tmp = _atomic_temp(path)
     try:
         out.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=_encoding(out))
+        stamp_checksum(tmp)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it 0600
@@ -348,16 +386,24 @@ def write_dataset(
 def read_dataset(path: str | os.PathLike) -> xr.Dataset:
     """Read a NetCDF file fully into memory and close it (so it can be replaced). A file
     that is not there raises FileNotFoundError; one that cannot be read (truncated,
-    damaged, not NetCDF) DamagedFileError naming it."""
+    damaged, not NetCDF, an attribute that does not decode) or whose data do not match the
+    checksum it carries (``DATA_SHA256``, written by ``write_dataset``) DamagedFileError
+    naming it. A file without a checksum (written by other tools or before the package
+    wrote one) is read as it is."""
     if not os.path.exists(path):
         raise FileNotFoundError(f"no such file: {path}")
     try:
         with xr.open_dataset(path, engine="netcdf4") as ds:
-            return ds.load()
-    except (OSError, RuntimeError, ValueError) as err:
+            ds = ds.load()
+        saved = ds.attrs.get(DATA_SHA256)
+        if saved is not None and saved != data_sha256(path):
+            raise ValueError("its data do not match the checksum it carries")
+    except (OSError, RuntimeError, ValueError, AttributeError, KeyError,
+            UnicodeDecodeError) as err:
         raise DamagedFileError(
             f"cannot read {path} ({err}): the file is damaged or truncated; delete it and "
             "run the rule that makes it again") from None
+    return ds
 
 
 def write_table(frame: pd.DataFrame, path, units_path, units: Mapping, missing: str = "",

@@ -36,7 +36,7 @@ import yaml
 
 from .cli_checks import plain
 from .config import as_list, check
-from .io import read_dataset, write_table
+from .io import read_dataset, stamp_checksum, write_table
 from .page import write as write_page
 
 #: the store's per-run tables and the columns that name a run in each
@@ -119,6 +119,7 @@ def write_series(ds, path):
     few hundred samples HDF5's own overhead would outweigh the data."""
     path.parent.mkdir(parents=True, exist_ok=True)
     ds.to_netcdf(path, engine="netcdf4", format="NETCDF3_64BIT")
+    stamp_checksum(path)  # its own data's, not the whole run's it was reduced from
 
 
 def merge_rows(old, new, key):
