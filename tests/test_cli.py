@@ -383,3 +383,17 @@ def test_a_collision_cut_at_t_max_is_extended_from_its_end_file(tmp_path):
         assert "extended from" in b.attrs["history"]
     res = _run(*base[:-1], "0.05", "--restart", str(end), "-o", str(tmp_path / "x.nc"))
     assert res.returncode == 2 and "argument --restart" in res.stderr
+
+
+def test_pack_refuses_a_particle_beyond_the_memory(tmp_path, capsys, monkeypatch):
+    """The workflow's memory estimate holds for the command line and the factory too: a
+    particle of 10^6 discs where a job may use 1 GB is refused before any disc is placed."""
+    from crush import config, packing
+
+    monkeypatch.setenv(config.MEMORY_ENV, "1")
+    with pytest.raises(ValueError, match="more than the 1 GB"):
+        packing.place(10**6, 0)
+    assert cli.main(["pack", "--n", str(10**6), "--seed", "0", "-o",
+                     str(tmp_path / "p.nc")]) == 2
+    assert "more than the 1 GB" in capsys.readouterr().err
+    assert not (tmp_path / "p.nc").exists()

@@ -291,7 +291,7 @@ def test_size_beyond_the_job_graph_is_refused():
 def test_size_beyond_the_memory_is_refused(override, monkeypatch):
     monkeypatch.delenv(C.MEMORY_ENV, raising=False)
     cfg = merged(default(), override)
-    with pytest.raises(C.ConfigError, match="the largest job simulates"):
+    with pytest.raises(C.ConfigError, match="the largest job: .* discs need about"):
         C.check(cfg)
 
 

@@ -477,6 +477,18 @@ def job_memory_limit():
     return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
 
 
+def memory_error(discs, what):
+    """The reason a job simulating ``discs`` discs cannot run here (``JOB_BASE_BYTES +
+    BYTES_PER_DISC`` per disc against ``job_memory_limit``), or None: the workflow's check,
+    for the command line and the Python API too. ``what`` names the input that sets the
+    size (a config key, a flag)."""
+    need, limit = JOB_BASE_BYTES + BYTES_PER_DISC * discs, job_memory_limit()
+    if need <= limit:
+        return None
+    return (f"{what}: {discs} discs need about {need / 1e9:.3g} GB, more than the "
+            f"{limit / 1e9:.3g} GB a job may use (this machine's memory, or ${MEMORY_ENV})")
+
+
 def size_errors(config):
     """The configuration's size against what the workflow and the machine can hold: the
     number of jobs (``MAX_JOBS``) and the memory of the largest engine job
@@ -490,10 +502,7 @@ def size_errors(config):
             "than the number of jobs): fewer samples (samples, threshold_n.samples, "
             "convergence.samples, sensitivity.samples, shear.samples) or a smaller grid")
     discs = largest_job_discs(config)
-    need, limit = JOB_BASE_BYTES + BYTES_PER_DISC * discs, job_memory_limit()
-    if need > limit:
-        errors.append(
-            f"the largest job simulates {discs} discs and needs about {need / 1e9:.3g} GB, "
-            f"more than the {limit / 1e9:.3g} GB a job may use (this machine's memory, or "
-            f"${MEMORY_ENV}): smaller packing.N, threshold_n.N, shear.M or shear.N")
+    error = memory_error(discs, "the largest job")
+    if error:
+        errors.append(f"{error}: smaller packing.N, threshold_n.N, shear.M or shear.N")
     return errors

@@ -61,6 +61,11 @@ def check_n_phi(n, phi):
     if int(n) != n or n < PACK_MIN_N or n % 2:
         raise ValueError(f"N must be an even integer >= {PACK_MIN_N} (N/2 discs of each size; "
                          f"the factory relaxes no smaller particle), got {n}")
+    from .config import memory_error
+
+    error = memory_error(int(n), f"a particle of N = {int(n)}")
+    if error:
+        raise ValueError(error)
     if not 0.0 < phi < 0.9:
         raise ValueError(f"phi must lie in (0, 0.9), got {phi}")
 
