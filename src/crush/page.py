@@ -380,9 +380,12 @@ def restitution_block(t, e_n):
                if len(below) > 1 else ""))
     if len(in_contact):
         word = OPEN
+        short = _to_extend(t.get("progress"))
+        left = sum((r.b, r.V, r.sample) in short for r in in_contact.itertuples())
         why = (f"{text}; but {len(in_contact)} runs above V_c reached t_max still in "
                "contact (V = " + ", ".join(f"{v:g}" for v in sorted(in_contact['V'].unique()))
-               + "): run on to the planned t_max, they decide it")
+               + (f"): {left} of them are to run on to the planned t_max" if left else
+                  "), at the planned t_max: a longer one would decide it"))
     elif len(above) < 2 or len(below) < 2:
         word, why = OPEN, f"{text}: fewer than two separated runs on a side of V_c"
     else:
@@ -392,6 +395,16 @@ def restitution_block(t, e_n):
         why = f"{text}: the intervals " + ("overlap" if word == OPEN else "are apart")
     lines += ["", verdict("e~ rises above V_c", word, why)]
     return lines
+
+
+def _to_extend(progress):
+    """The collisions (b, V, sample) that ``progress`` lists as to extend (stored to a
+    shorter t_max than planned)."""
+    if progress is None:
+        return set()
+    rows = progress[(progress["table"] == "collisions") & (progress["status"] == "to extend")]
+    return {tuple(float(x) if k < 2 else int(x) for k, x in enumerate(run.split()))
+            for run in rows["run"]}
 
 
 def _range(x):
