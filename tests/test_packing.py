@@ -18,7 +18,7 @@ def relaxed500():
 def test_diameter_gives_exact_area_fraction():
     """D = d sqrt((1 + 1.4^2) N / (2 phi)) makes the disc area fraction phi exactly
     (to round-off), with N/2 discs of each size; D(10^4) ~ 136 d, D(500) ~ 30.4 d."""
-    for n, phi in [(500, 0.8), (10_000, 0.8), (64, 0.5)]:
+    for n, phi in [(500, 0.8), (10_000, 0.8), (100, 0.5)]:
         placed = P.place(n, seed=1, phi=phi)
         assert placed.phi == pytest.approx(phi, rel=1e-12)
         assert np.count_nonzero(placed.d == 1.0) == n // 2
@@ -109,7 +109,8 @@ def test_same_seed_same_packing():
     assert np.array_equal(a.x, b.x) and np.array_equal(a.y, b.y)
 
 
-@pytest.mark.parametrize("n,phi", [(501, 0.8), (0, 0.8), (-4, 0.8), (500, 0.0), (500, 0.95)])
+@pytest.mark.parametrize("n,phi", [(501, 0.8), (0, 0.8), (-4, 0.8), (98, 0.8), (500, 0.0),
+                                   (500, 0.95)])
 def test_bad_input_is_an_error(n, phi):
     with pytest.raises(ValueError):
         P.place(n, 0, phi)
