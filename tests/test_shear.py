@@ -285,6 +285,15 @@ def test_a_checkpoint_of_other_code_is_never_resumed(system, tmp_path):
     xr.testing.assert_identical(ds, whole)
 
 
+@pytest.mark.parametrize("rate", [1e-100, 1e-12, 0.0, float("nan")])
+def test_a_run_of_more_steps_than_a_run_can_take_is_refused(system, rate):
+    """A shear run longer than shear.MAX_SHEAR_STEPS (10^-12 to strain 1: 2.5e13 steps), a
+    rate of 10^-100 (which looped for ever) or no rate at all is refused before it starts."""
+    discs, bonds, springs, side, _ = system
+    with pytest.raises(ValueError, match="shear rate"):
+        shear.run_shear(discs, bonds, side, rate, 1.0, springs=springs)
+
+
 def test_rate_schedule_strain_is_the_sum_of_its_steps():
     """The ramp's bookkeeping against brute force: the strain after n steps is the sum of
     rate dt over the steps taken, ``steps_to`` inverts it (the first step count that

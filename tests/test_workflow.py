@@ -366,7 +366,7 @@ def test_bad_config_stops_before_any_job(clean, tmp_path):
 @pytest.mark.parametrize("text, keys", [
     ("packing: {u: .inf}\nshear: {phi_start: .nan}\n", ["packing.u", "shear.phi_start"]),
     ("samples: 1000000\n", ["jobs, more than"]),  # a job graph of hours
-    ("packing: {N: 1000000000}\n", ["the largest job simulates"]),
+    ("packing: {N: 1000000000}\n", ["the largest job: "]),
 ], ids=["nan-inf", "jobs", "memory"])
 def test_nonfinite_and_oversized_configs_stop_at_once(clean, tmp_path, text, keys):
     path = tmp_path / "override.yaml"

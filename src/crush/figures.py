@@ -491,10 +491,11 @@ def fig_fragments(table, thresholds, exponents):
     with the fitted power law (``exponents`` from ``analysis.mass_exponents``)."""
     # the mass in single discs beyond that of the lowest speed (the discs the factory never
     # bonded, single from the start, and the few the slowest impact frees), pair by pair
-    lowest = table.loc[table.groupby(["b", "sample"])["V"].idxmin(),
-                       ["b", "sample", "shattering"]]
-    table = table.merge(lowest.rename(columns={"shattering": "shattering_base"}),
-                        on=["b", "sample"], how="left")
+    # (a table without samples: the mean of the lowest speed's runs, per b)
+    keys = ["b", "sample"] if "sample" in table else ["b"]
+    at_lowest = table[table["V"] == table.groupby(keys)["V"].transform("min")]
+    base = at_lowest.groupby(keys)["shattering"].mean().rename("shattering_base")
+    table = table.merge(base.reset_index(), on=keys, how="left")
     table["shattering_freed"] = table["shattering"] - table["shattering_base"]
     cols = ["largest_fraction", "second_fraction", "M2", "shattering_freed"]
     means = seed_means(table, cols)

@@ -484,16 +484,23 @@ def extension_key(law, rate_log10, dt, sample_strain, barostat=None, ramp_strain
             "ramp_strain": float(ramp_strain)}
 
 
-def check_rate(rate):
-    """Raise ``ValueError`` unless log10 of the shear ``rate`` [sqrt(k_n/m)] lies in the
-    configuration's range (``shear.rates_log10``: a slower run would take more steps than
-    any sitting, a faster one tears the particles apart within a step or two)."""
-    from .config import schema_bounds
+#: the most steps a shear run may take: 10^10 steps are months of one core at the engine's
+#: speed; a run asking more (a rate of 10^-12 to strain 1: 2.5 x 10^13) is refused before
+#: it starts, where a rate of 10^-100 used to loop for ever in ``RateSchedule.steps_to``
+MAX_SHEAR_STEPS = 10**10
 
-    lo, hi = schema_bounds("shear", "rates_log10")
-    if not (np.isfinite(rate) and rate > 0 and lo <= np.log10(rate) <= hi):
-        raise ValueError(f"shear rate {rate:g} sqrt(k_n/m): log10 must lie in [{lo:g}, "
-                         f"{hi:g}] (the range of config key shear.rates_log10)")
+
+def check_rate(rate, strain_end, dt):
+    """Raise ``ValueError`` unless the shear ``rate`` [sqrt(k_n/m)] is finite and > 0 and
+    the run to ``strain_end`` at ``dt`` takes at most ``MAX_SHEAR_STEPS`` steps (the
+    command line and the configuration hold the rate to the schema's range of
+    ``shear.rates_log10`` as well)."""
+    if not (np.isfinite(rate) and rate > 0):
+        raise ValueError(f"shear rate must be finite and > 0, got {rate}")
+    steps = strain_end / (rate * dt)
+    if not steps <= MAX_SHEAR_STEPS:
+        raise ValueError(f"shear rate {rate:g} sqrt(k_n/m) to strain {strain_end:g} at "
+                         f"dt = {dt:g} takes {steps:.3g} steps, more than {MAX_SHEAR_STEPS:.0e}")
 
 
 def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCTION_DT,
@@ -522,9 +529,9 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     that strain at once (a last sample off the sampling grid, taken because the first run
     ended there, is dropped).
     """
-    check_rate(rate)
     if not strain_end > 0:
         raise ValueError(f"strain_end must be > 0, got {strain_end}")
+    check_rate(rate, strain_end, dt)
     if any(not 0 <= g <= strain_end for g in snapshot_strains):
         raise ValueError(f"snapshot strains {list(snapshot_strains)} must lie in "
                          f"[0, strain_end = {strain_end:g}]")
