@@ -48,8 +48,8 @@ def load_schema(path=SCHEMA):
 
 def schema_bounds(section, key):
     """``(minimum, maximum)`` of the schema's ``section.key`` (of its items for a list; None
-    for a side without a bound): the one set of ranges the configuration, the command line
-    and the Python API check against."""
+    for a side without a bound): the one set of ranges the configuration and the command
+    line check against."""
     node = load_schema()["properties"][section]["properties"][key]
     node = node.get("items", node)
     return node.get("minimum"), node.get("maximum")
