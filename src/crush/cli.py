@@ -123,34 +123,25 @@ def schema_float(section, key):
     """argparse type of ``section.key`` (of its items, for a list): a finite float within
     the configuration schema's bounds, so that the command line and the workflow accept
     the same values."""
-    from .config import load_schema
+    from .config import schema_range
 
-    node = load_schema()["properties"][section]["properties"][key]
-    node = node.get("items", node) if node.get("type") == "array" else node
-    lo = node.get("exclusiveMinimum", node.get("minimum"))
-    hi = node.get("exclusiveMaximum", node.get("maximum"))
-    return finite_float(lo, hi, "exclusiveMinimum" in node, "exclusiveMaximum" in node)
+    return finite_float(*schema_range(section, key))
 
 
 def bounds_text(section, key):
     """The schema's bounds of ``section.key`` in words, for a help text (", > 0")."""
     from .cli_checks import _bounds
-    from .config import load_schema
+    from .config import schema_range
 
-    node = load_schema()["properties"][section]["properties"][key]
-    node = node.get("items", node) if node.get("type") == "array" else node
-    text = _bounds(node.get("exclusiveMinimum", node.get("minimum")),
-                   node.get("exclusiveMaximum", node.get("maximum")),
-                   "exclusiveMinimum" in node, "exclusiveMaximum" in node)
+    text = _bounds(*schema_range(section, key))
     return f", {text}" if text else ""
 
 
 def schema_default(section, key):
-    """The configuration schema's default of ``section.key``: the workflow's and the
-    command line's defaults are one."""
-    from .config import load_schema
+    """The configuration schema's default of ``section.key`` (``crush.config``)."""
+    from .config import schema_default as default
 
-    return load_schema()["properties"][section]["properties"][key]["default"]
+    return default(section, key)
 
 
 def _restart(path, key, must_match):

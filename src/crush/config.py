@@ -5,6 +5,7 @@ call it directly.
 """
 
 import copy
+import functools
 import math
 import os
 from pathlib import Path
@@ -46,13 +47,32 @@ def load_schema(path=SCHEMA):
         return yaml.safe_load(fh)
 
 
+@functools.cache
+def _package_schema():
+    """The package's schema, read once (for lookups that do not change it)."""
+    return load_schema()
+
+
+def schema_default(section, key):
+    """The schema's default of ``section.key`` (a copy): the workflow's and the command
+    line's defaults are one."""
+    return copy.deepcopy(_package_schema()["properties"][section]["properties"][key]["default"])
+
+
+def schema_range(section, key):
+    """``(lo, hi, lo_open, hi_open)`` of the schema's ``section.key`` (of its items, for a
+    list; None for a side without a bound; open for an exclusive bound): the one set of
+    ranges the configuration and the command line check against."""
+    node = _package_schema()["properties"][section]["properties"][key]
+    node = node.get("items", node) if node.get("type") == "array" else node
+    return (node.get("exclusiveMinimum", node.get("minimum")),
+            node.get("exclusiveMaximum", node.get("maximum")),
+            "exclusiveMinimum" in node, "exclusiveMaximum" in node)
+
+
 def schema_bounds(section, key):
-    """``(minimum, maximum)`` of the schema's ``section.key`` (of its items for a list; None
-    for a side without a bound): the one set of ranges the configuration and the command
-    line check against."""
-    node = load_schema()["properties"][section]["properties"][key]
-    node = node.get("items", node)
-    return node.get("minimum"), node.get("maximum")
+    """``(lo, hi)`` of ``schema_range``."""
+    return schema_range(section, key)[:2]
 
 
 def fill_defaults(node, schema):

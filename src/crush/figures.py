@@ -21,7 +21,7 @@ from .observables import (  # noqa: E402
 )
 from .params import disc_mass  # noqa: E402
 from .regime import QUASI_STATIC_I  # noqa: E402
-from .stats import CONFIDENCE  # noqa: E402
+from .stats import CONFIDENCE, n_text  # noqa: E402
 
 #: type sizes for a figure read at one column's width: nothing below 8 pt
 plt.rcParams.update({"font.size": 9, "legend.fontsize": 8, "axes.titlesize": 9,
@@ -220,9 +220,8 @@ def vc_text(row):
 def ci_text(means, column="broken_fraction", cut=False):
     """What the figures' error bars are: a t interval over the samples, with their n (and,
     with ``cut``, that bars beyond the axes are cut: ``points_limits``)."""
-    n = sorted({int(x) for x in means[f"{column}_count"]})
-    ns = f"{n[0]}" if len(n) == 1 else f"{n[0]}-{n[-1]}"
-    return (f"bars: {CONFIDENCE:.0%} t interval over n = {ns} samples"
+    return (f"bars: {CONFIDENCE:.0%} t interval over n = {n_text(means[f'{column}_count'])} "
+            "samples"
             + (", cut at the axes" if cut else ""))
 
 
@@ -648,11 +647,6 @@ def fig_energy(table, u, k_n=1.0):
     fig.tight_layout()
     return fig
 
-
-def n_text(counts):
-    """A count of samples as a figure states it: ``2`` or ``2-3``."""
-    lo, hi = int(np.min(counts)), int(np.max(counts))
-    return f"{lo}" if lo == hi else f"{lo}-{hi}"
 
 
 def _snapshot_index(ds, strain):

@@ -25,7 +25,7 @@ import pandas as pd
 from .analysis import PAPER_VC_ESTIMATE, PAPER_VC_SEEN, WHOLE_FRACTION
 from .params import ContactLaw
 from .regime import QUASI_STATIC_I
-from .stats import CONFIDENCE, t_interval
+from .stats import CONFIDENCE, n_text, t_interval
 
 #: the paper's bonds per disc before a collision
 PAPER_BONDS_PER_DISC = 1.7
@@ -237,11 +237,6 @@ def bonds_left_block(t):
                 "run decide it"),
     ]
     return lines
-
-
-def n_text(counts):
-    lo, hi = int(counts.min()), int(counts.max())
-    return f"{lo}" if lo == hi else f"{lo}-{hi}"
 
 
 def _test_text(F, p):

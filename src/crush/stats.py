@@ -85,3 +85,10 @@ def edge_bound(value, grid):
     if np.isclose(value, grid.max(), rtol=1e-6, atol=0.0):
         return ">="
     return ""
+
+
+def n_text(counts):
+    """A number of samples as the figures and the results page state it: ``2``, or the
+    range ``2-3`` where they differ."""
+    lo, hi = int(np.min(counts)), int(np.max(counts))
+    return f"{lo}" if lo == hi else f"{lo}-{hi}"
