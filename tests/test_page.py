@@ -89,7 +89,8 @@ def test_restitution_verdicts_count_only_separated_runs():
     a run above V_c is still in contact at t_max, however the separated runs look."""
     low = [(0.0, 0.004, s, 0.004, 0.2, 0.2, "separated") for s in range(5)]
     settled = [(0.0, 0.006, s, 0.006, -0.02, -0.02, "settled") for s in range(5)]
-    high = [(0.0, 0.016, s, 0.016, 0.5, 0.5, "separated") for s in range(5)]
+    high = [(0.0, V, s, V, 10 * V + 0.01 * s, 10 * V + 0.01 * s, "separated")
+            for V in (0.012, 0.016, 0.024) for s in range(2)]
     text = restitution_lines(collisions(low + settled + high))
     assert "**e > e_n at low speed: agrees.**" in text
     assert "**e~ rises above V_c: agrees.**" in text
@@ -98,6 +99,28 @@ def test_restitution_verdicts_count_only_separated_runs():
     assert "**e~ rises above V_c: not decided.**" in text and "V = 0.032" in text
     text = restitution_lines(collisions(low[:4] + settled))
     assert "**e > e_n at low speed: not decided.**" in text
+
+
+def test_e_tilde_rise_is_a_slope_per_b_above_the_threshold():
+    """e~ rises above V_c where, at each b, the slope of e~ against V_n over the separated
+    runs above V_c is above zero with its whole interval: a b whose e~ falls disagrees, a
+    b with one speed above V_c leaves the claim open, and runs below V_c (however low
+    their e~) do not make a flat curve above it rise."""
+    low = [(b, 0.004, s, 0.004, 0.2, 0.01, "separated") for b in (0.0, 0.6) for s in range(3)]
+    rise = [(0.6, V, s, V, -0.1, 20 * V + 0.01 * s, "separated")
+            for V in (0.012, 0.016, 0.024) for s in range(2)]
+    flat = [(0.0, V, s, V, 0.1, 0.3 + 0.02 * (-1) ** s, "separated")
+            for V in (0.012, 0.016, 0.024) for s in range(2)]
+    text = restitution_lines(collisions(low + rise + flat))
+    assert "**e~ rises above V_c: not decided.**" in text and "b = 0.6: slope" in text
+    fall = [(0.0, V, s, V, 0.1, 0.5 - 10 * V + 0.01 * s, "separated")
+            for V in (0.012, 0.016, 0.024) for s in range(2)]
+    assert "**e~ rises above V_c: not decided.**" in restitution_lines(
+        collisions(low + rise + fall))
+    assert "**e~ rises above V_c: disagrees.**" in restitution_lines(collisions(low + fall))
+    one_speed = [(0.6, 0.016, s, 0.016, -0.1, 0.4, "separated") for s in range(5)]
+    text = restitution_lines(collisions(low + one_speed))
+    assert "**e~ rises above V_c: not decided.**" in text and "no slope" in text
 
 
 def test_oblique_rebound_below_zero_needs_the_sign_test():

@@ -55,6 +55,23 @@ def test_paired_interval_cancels_what_each_pair_shares():
         stats.paired_interval(a, b[:3])
 
 
+def test_slope_interval_is_the_least_squares_line():
+    """The slope of points on a line is exact with zero width; with scatter the half width
+    is t(n - 2) times the slope's standard error; two points give no width, one x no slope."""
+    x = np.array([1.0, 2.0, 3.0, 4.0])
+    assert stats.slope_interval(x, 3.0 * x - 1.0)[:2] == (pytest.approx(3.0), 0.0)
+    y = 3.0 * x + np.array([0.1, -0.1, -0.1, 0.1])
+    slope, half, n = stats.slope_interval(x, y)
+    fit = np.polyfit(x, y, 1, cov="unscaled")
+    se = math.sqrt(np.sum((y - np.polyval(fit[0], x)) ** 2) / 2 * fit[1][0, 0])
+    assert (slope, n) == (pytest.approx(fit[0][0]), 4)
+    assert half == pytest.approx(stats.t_quantile(2) * se)
+    assert np.isnan(stats.slope_interval(x[:2], y[:2])[1])
+    assert np.isnan(stats.slope_interval([2.0, 2.0, 2.0], [1.0, 2.0, 3.0])[0])
+    with pytest.raises(ValueError, match="not finite"):
+        stats.slope_interval(x, [1.0, np.nan, 2.0, 3.0])
+
+
 def test_a_value_on_its_search_edge_is_a_bound():
     grid = [0.004, 0.006, 0.008, 0.016]
     assert stats.edge_bound(0.004, grid) == "<="

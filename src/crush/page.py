@@ -25,7 +25,7 @@ import pandas as pd
 from .analysis import PAPER_VC_ESTIMATE, PAPER_VC_SEEN, WHOLE_FRACTION
 from .params import ContactLaw
 from .regime import QUASI_STATIC_I
-from .stats import CONFIDENCE, n_text, t_interval
+from .stats import CONFIDENCE, n_text, slope_interval
 
 #: the paper's bonds per disc before a collision
 PAPER_BONDS_PER_DISC = 1.7
@@ -366,28 +366,33 @@ def restitution_block(t, e_n):
                           f"The {len(sep)} separated runs have e~ between "
                           f"{sep['e_tilde'].min():.2f} and {sep['e_tilde'].max():.2f}; "
                           f"{len(outside)} outside")]
-    above, below = sep[sep["V_n"] > v_c], sep[sep["V_n"] <= v_c]
-    in_contact = c[(c["V_n"] > v_c) & (c["end_reason"] == "t_max")]
-    text = ("The separated runs above V_c (all b) have e~ = "
-            + (f"{pm(*t_interval(above['e_tilde'])[:2])} (n = {len(above)})"
-               if len(above) > 1 else f"{_range(above['e_tilde'])} (n = {len(above)})")
-            + (f", at or below it {pm(*t_interval(below['e_tilde'])[:2])} (n = {len(below)})"
-               if len(below) > 1 else ""))
-    if len(in_contact):
-        word = OPEN
-        short = _to_extend(t.get("progress"))
-        left = sum((r.b, r.V, r.sample) in short for r in in_contact.itertuples())
-        why = (f"{text}; but {len(in_contact)} runs above V_c reached t_max still in "
-               "contact (V = " + ", ".join(f"{v:g}" for v in sorted(in_contact['V'].unique()))
-               + (f"): {left} of them are to run on to the planned t_max" if left else
-                  "), at the planned t_max: a longer one would decide it"))
-    elif len(above) < 2 or len(below) < 2:
-        word, why = OPEN, f"{text}: fewer than two separated runs on a side of V_c"
-    else:
-        a, ha, _ = t_interval(above["e_tilde"])
-        b_, hb, _ = t_interval(below["e_tilde"])
-        word = AGREES if a - ha > b_ + hb else DISAGREES if a + ha < b_ - hb else OPEN
-        why = f"{text}: the intervals " + ("overlap" if word == OPEN else "are apart")
+    words, parts = [], []
+    short = _to_extend(t.get("progress"))
+    for b, grp in c[c["V_n"] > v_c].groupby("b"):
+        above = grp[grp["end_reason"] == "separated"]
+        stuck = grp[grp["end_reason"] == "t_max"]
+        slope, half, n = slope_interval(above["V_n"], above["e_tilde"])
+        text = (f"b = {b:g}: " + (f"slope {pm(slope, half)}" if np.isfinite(half) else
+                                  "no slope") + f" over {n} separated runs")
+        if len(stuck):
+            left = sum((r.b, r.V, r.sample) in short for r in stuck.itertuples())
+            word = OPEN
+            text += (f", {len(stuck)} still in contact at t_max (V = "
+                     + ", ".join(f"{v:g}" for v in sorted(stuck["V"].unique()))
+                     + (f"; {left} of them to run on to the planned t_max)" if left else
+                        "; a longer t_max would decide it)"))
+        elif not np.isfinite(half):
+            word = OPEN
+            text += " (three at two speeds at least decide it)"
+        else:
+            word = AGREES if slope - half > 0 else DISAGREES if slope + half < 0 else OPEN
+        words.append(word)
+        parts.append(f"{text}: {word}")
+    word = overall(words)
+    why = ("Per b, the least-squares slope of e~ against V_n over the separated runs above "
+           f"V_c (in 1 / (d sqrt(k_n/m)), {CONFIDENCE:.0%} t interval; it rises where the "
+           "whole interval is above zero): " + ("; ".join(parts) if parts else
+                                                 "no run above V_c"))
     lines += ["", verdict("e~ rises above V_c", word, why)]
     return lines
 

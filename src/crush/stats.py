@@ -1,6 +1,6 @@
 """Statistics of few samples: Student's t intervals for a mean of n independent samples
-(n is small here: 2 to 5 particle pairs, 1 to 3 shear samples), paired differences, and
-the bound a search range gives a value found on its edge.
+(n is small here: 2 to 5 particle pairs, 1 to 3 shear samples), paired differences, a
+least-squares slope, and the bound a search range gives a value found on its edge.
 
 The t distribution's two-sided quantile is computed from its closed-form distribution
 function for integer degrees of freedom (Abramowitz & Stegun 26.7.3-4), so that the
@@ -71,6 +71,28 @@ def paired_interval(a, b, confidence=CONFIDENCE):
     if a.shape != b.shape:
         raise ValueError(f"paired_interval: {a.shape} and {b.shape} pairs differ")
     return t_interval(a - b, confidence)
+
+
+def slope_interval(x, y, confidence=CONFIDENCE):
+    """The least-squares slope of ``y`` against ``x`` (independent points) with the half
+    width of its t interval (n - 2 degrees of freedom) and n: ``(slope, half_width, n)``.
+    The slope is NaN where the ``x`` do not differ, the half width NaN for fewer than
+    three points (a line through two has no scatter to estimate it from)."""
+    x, y = np.asarray(x, dtype=np.float64).ravel(), np.asarray(y, dtype=np.float64).ravel()
+    if x.shape != y.shape:
+        raise ValueError(f"slope_interval: {x.size} x and {y.size} y")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise ValueError("slope_interval: a point is not finite")
+    n = int(x.size)
+    sxx = float(np.sum((x - x.mean()) ** 2)) if n else 0.0
+    if sxx == 0.0:
+        return float("nan"), float("nan"), n
+    slope = float(np.sum((x - x.mean()) * (y - y.mean())) / sxx)
+    if n < 3:
+        return slope, float("nan"), n
+    residual = y - y.mean() - slope * (x - x.mean())
+    se = math.sqrt(float(np.sum(residual ** 2)) / (n - 2) / sxx)
+    return slope, t_quantile(n - 2, confidence) * se, n
 
 
 def edge_bound(value, grid):
