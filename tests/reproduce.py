@@ -1,6 +1,8 @@
 """The two real workloads of the reproducibility tests (tests/test_reproducibility.py), run
 in the test process or, as ``python tests/reproduce.py CASES OUT``, in a fresh one whose
-thread count comes from ``NUMBA_NUM_THREADS``.
+thread count comes from ``NUMBA_NUM_THREADS``. ``python tests/reproduce.py --digest``
+prints a SHA-256 of every variable of both runs: the same lines from two versions of the
+code (``PYTHONPATH=<checkout>/src``) say that a change left every bit of them as it was.
 
 * collision: two factory particles of N = 500 (seeds 21 and 22) head-on at V = 0.02
   d sqrt(k_n/m) to t = 2 D/V: 1466 of 1775 bonds survive, and one ulp of one disc's
@@ -80,6 +82,18 @@ def packed_arithmetic_of_pair_forces():
     return dict(Counter(m.group(0) for m in PACKED_ARITHMETIC.finditer(asm)))
 
 
+def digest():
+    """``case variable sha256`` lines of both workloads' datasets, every variable."""
+    import hashlib
+
+    for case, run in (("collision", run_collision), ("shear", run_shear)):
+        ds = run(collision_case() if case == "collision" else shear_case())
+        for name in sorted(ds.variables):
+            a = np.ascontiguousarray(ds[name].values)
+            data = repr(a.tolist()).encode() if a.dtype == object else a.tobytes()
+            print(case, name, hashlib.sha256(data).hexdigest()[:16])
+
+
 def main(cases_path, out_path):
     import numba
 
@@ -95,5 +109,7 @@ def main(cases_path, out_path):
 if __name__ == "__main__":
     if sys.argv[1] == "--packed":
         print(packed_arithmetic_of_pair_forces())
+    elif sys.argv[1] == "--digest":
+        digest()
     else:
         main(*sys.argv[1:])

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from crush import binary as B
+from crush import params as P
 from crush.params import ContactLaw
 
 LAW = ContactLaw()
@@ -115,7 +116,7 @@ def test_head_on_overlap_matches_the_engine_up_to_the_speed_limit(d1, d2):
     from crush.engine import Discs, Simulation
 
     dt = B.PRODUCTION_DT
-    V = 0.98 * B.max_speed(LAW, d1, d2, dt)
+    V = 0.98 * P.max_speed(LAW, d1, d2, dt)
     start = B.setup(d1, d2, V=V)
     discs = Discs.make(start.x[:, 0], start.x[:, 1], start.d, vx=start.v[:, 0],
                        vy=start.v[:, 1], m=start.m)
@@ -124,8 +125,8 @@ def test_head_on_overlap_matches_the_engine_up_to_the_speed_limit(d1, d2):
     for _ in range(B.run_steps(start, LAW, dt)):
         sim.run(1)
         deepest = max(deepest, sim.max_overlap())
-    assert deepest == pytest.approx(B.head_on_max_overlap(LAW, d1, d2, V), rel=1e-2)
-    assert deepest < B.OVERLAP_LIMIT
+    assert deepest == pytest.approx(P.head_on_max_overlap(LAW, d1, d2, V), rel=1e-2)
+    assert deepest < P.OVERLAP_LIMIT
     assert B.collide(start, LAW, dt)[0]["e_n"] == pytest.approx(
         B.analytic_head_on(LAW, d1, d2)[0], rel=5e-3)
 
@@ -134,16 +135,16 @@ def test_collide_refuses_a_speed_past_the_limit():
     """V = 100 at dt = 0.04 moves a disc 4 d per step: the discs pass through each other
     (a run reported e_n = 0.98). Refused by both engines' entry points, naming V and the
     limit; the limit is the overlap's for the paper's discs, the step's for a long dt."""
-    limit = B.max_speed(LAW, 1.0, 1.0, B.PRODUCTION_DT)
-    assert limit == pytest.approx(B.OVERLAP_LIMIT / B.head_on_max_overlap(LAW, 1, 1, 1.0))
+    limit = P.max_speed(LAW, 1.0, 1.0, B.PRODUCTION_DT)
+    assert limit == pytest.approx(P.OVERLAP_LIMIT / P.head_on_max_overlap(LAW, 1, 1, 1.0))
     assert 0.30 < limit < 0.32
     start = B.setup(V=100.0)
     for run in (B.collide, B.collide_lammps):
         with pytest.raises(ValueError, match=rf"V = 100 .* \(0, {limit:.4g}\]"):
             run(start, LAW, B.PRODUCTION_DT)
     soft = ContactLaw(k_n=1e-2, eta_n=0.1)  # same damping ratio, 10x deeper per speed
-    assert B.max_speed(soft, 1.0, 1.0, 0.04) == pytest.approx(0.1 * limit)
-    assert B.max_speed(LAW, 0.1, 0.1, 0.04) == pytest.approx(B.STEP_LIMIT / 0.04)
+    assert P.max_speed(soft, 1.0, 1.0, 0.04) == pytest.approx(0.1 * limit)
+    assert P.max_speed(LAW, 0.1, 0.1, 0.04) == pytest.approx(P.STEP_LIMIT / 0.04)
 
 
 def test_head_on_overlap_in_every_damping_regime():
@@ -158,7 +159,7 @@ def test_head_on_overlap_in_every_damping_regime():
             delta = t * np.exp(lam[0].real * t)
         else:
             delta = ((np.exp(lam[0] * t) - np.exp(lam[1] * t)) / (lam[0] - lam[1])).real
-        assert B.head_on_max_overlap(law, 1.0, 1.0, 1.0) == pytest.approx(delta.max(),
+        assert P.head_on_max_overlap(law, 1.0, 1.0, 1.0) == pytest.approx(delta.max(),
                                                                         rel=1e-6), eta
 
 

@@ -132,16 +132,16 @@ def test_binary_refuses_an_out_of_range_argument(capsys, no_computation, option,
 
 def test_binary_refuses_a_speed_past_the_blow_up_limit(capsys, no_computation):
     """V = 100: the discs would pass through each other in a step or two (a run printed
-    e_n = 0.98). The limit, crush.binary.max_speed, is named with its value; a larger
+    e_n = 0.98). The limit, crush.params.max_speed, is named with its value; a larger
     disc pair presses deeper, so its limit is lower."""
-    from crush import binary
+    from crush import params
     from crush.params import PRODUCTION_DT, ContactLaw
 
-    limit = binary.max_speed(ContactLaw(), 1.0, 1.0, PRODUCTION_DT)
+    limit = params.max_speed(ContactLaw(), 1.0, 1.0, PRODUCTION_DT)
     message = _refused(capsys, ["binary", "--V", "100"])
     assert "argument --V:" in message and f"{limit:.4g}" in message
-    assert "crush.binary.max_speed" in message
-    big = binary.max_speed(ContactLaw(), 1.4, 1.4, PRODUCTION_DT)
+    assert "crush.params.max_speed" in message
+    big = params.max_speed(ContactLaw(), 1.4, 1.4, PRODUCTION_DT)
     assert big < 0.9 * limit
     message = _refused(capsys, ["binary", "--d1", "1.4", "--d2", "1.4", "--V",
                                 f"{1.01 * big}"])
@@ -347,8 +347,8 @@ def test_the_wheel_installs_and_collides_outside_the_checkout(tmp_path):
         assert res.returncode == 0, res.stdout + res.stderr
         return res.stdout
 
-    where = subprocess.run([venv / "bin" / "python", "-c", "import crush, crush.config; "
-                            "print(crush.__file__); print(crush.config.SCHEMA.is_file())"],
+    where = subprocess.run([venv / "bin" / "python", "-c", "import crush, crush.schema; "
+                            "print(crush.__file__); print(crush.schema.SCHEMA.is_file())"],
                            capture_output=True, text=True, cwd=work, env=env, timeout=300)
     assert where.stdout.split() == [str(site / "crush" / "__init__.py"), "True"], where
     assert "--V V" in crush("collide", "--help")

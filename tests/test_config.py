@@ -8,6 +8,7 @@ import pytest
 import yaml
 
 from crush import config as C
+from crush import plan
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -57,8 +58,8 @@ def test_bad_values_name_their_key(edit, key):
 
 
 def test_file_name_labels():
-    assert C.label(0.032) == "0.032" and C.label(0.0) == "0"
-    assert C.rate_label(-2.5) == "1e-2.5"
+    assert plan.label(0.032) == "0.032" and plan.label(0.0) == "0"
+    assert plan.rate_label(-2.5) == "1e-2.5"
 
 
 def test_every_shear_key_says_who_uses_it():
@@ -90,10 +91,10 @@ def test_samples_per_size_and_control():
                                  {"N": 400, "control": "pressure", "samples": 0}]},
         "fig6": {"N": ["200", "400"]}}))
     sh = cfg["shear"]
-    assert [C.shear_samples(sh, n, c) for n in (200, 400) for c in ("volume", "pressure")] \
+    assert [plan.shear_samples(sh, n, c) for n in (200, 400) for c in ("volume", "pressure")] \
         == [3, 1, 1, 0]
-    assert [C.shear_setup_samples(sh, n) for n in (200, 400)] == [3, 1]
-    assert C.as_list(cfg["fig6"]["N"]) == [200, 400] and C.as_list(cfg["fig5"]["N"]) == [200]
+    assert [plan.shear_setup_samples(sh, n) for n in (200, 400)] == [3, 1]
+    assert plan.as_list(cfg["fig6"]["N"]) == [200, 400] and plan.as_list(cfg["fig5"]["N"]) == [200]
 
 
 #: (override merged into config/config.yaml, the key the error must name)
@@ -246,7 +247,7 @@ def test_a_default_is_checked_like_a_value(tmp_path):
 
 @pytest.mark.parametrize("key", ["collision", "convergence", "sensitivity"])
 def test_a_collision_faster_than_the_law_resolves_is_refused(key):
-    """A collision speed beyond crush.collision.max_speed at its time step (0.186 at
+    """A collision speed beyond crush.params.particle_max_speed at its time step (0.186 at
     dt = 0.04, where discs would pass through each other) is refused by key."""
     cfg = default()
     C.check(cfg)  # the defaults filled: each key's own grid, plus one speed too fast
@@ -282,7 +283,7 @@ def test_size_beyond_the_job_graph_is_refused():
     cfg = merged(default(), {"samples": 1_000_000})
     with pytest.raises(C.ConfigError, match=r"about \d+ jobs, more than 20000"):
         C.check(cfg)
-    assert C.job_estimate(C.check(default())) < C.MAX_JOBS
+    assert plan.job_estimate(C.check(default())) < C.MAX_JOBS
 
 
 @pytest.mark.parametrize("override", [{"packing": {"N": 10**9}},

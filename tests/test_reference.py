@@ -179,8 +179,8 @@ def test_sensitivity_page_quotes_its_table():
     default study, in its order, each reaching what its changes reach (collisions for
     physics, packing and collision keys, shear for physics, packing, shear keys and the
     control), and the page's two tables are its rows to the digits printed."""
-    from crush.config import load_schema
-    from crush.sensitivity import experiments
+    from crush.plan import experiments
+    from crush.schema import load_schema
 
     t = table("sensitivity")
     variants = load_schema()["properties"]["sensitivity"]["properties"]["variants"]["default"]

@@ -7,8 +7,9 @@ import pytest
 import xarray as xr
 import yaml
 
+from crush import plan
 from crush import sensitivity as S
-from crush.config import ConfigError, check
+from crush.config import ConfigError, check, variant_config
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
 
@@ -18,26 +19,26 @@ def default_config():
 
 
 def test_a_variant_reaches_the_experiments_its_keys_act_in():
-    assert S.experiments({}) == ("collision", "shear")
-    assert S.experiments({"physics": {"spring_only": True}}) == ("collision", "shear")
-    assert S.experiments({"collision": {"dt": 0.02}}) == ("collision",)
-    assert S.experiments({"control": "pressure"}) == ("shear",)
-    assert S.experiments({"shear": {"pressure": 2e-5}, "control": "pressure"}) == ("shear",)
+    assert plan.experiments({}) == ("collision", "shear")
+    assert plan.experiments({"physics": {"spring_only": True}}) == ("collision", "shear")
+    assert plan.experiments({"collision": {"dt": 0.02}}) == ("collision",)
+    assert plan.experiments({"control": "pressure"}) == ("shear",)
+    assert plan.experiments({"shear": {"pressure": 2e-5}, "control": "pressure"}) == ("shear",)
     with pytest.raises(ValueError, match="fig6"):
-        S.experiments({"fig6": {}})
+        plan.experiments({"fig6": {}})
 
 
 def test_variant_config_changes_only_its_keys_and_is_validated():
     cfg = default_config()
-    v, control = S.variant_config(cfg, "x", {"physics": {"bond_dashpots": False},
+    v, control = variant_config(cfg, "x", {"physics": {"bond_dashpots": False},
                                              "control": "pressure"})
     assert v["physics"]["bond_dashpots"] is False and cfg["physics"]["bond_dashpots"] is True
     assert v["physics"]["k_n"] == cfg["physics"]["k_n"] and control == "pressure"
-    assert S.variant_config(cfg, "d", {})[1] == cfg["shear"]["controls"][0]
+    assert variant_config(cfg, "d", {})[1] == cfg["shear"]["controls"][0]
     with pytest.raises(ConfigError, match="(?s)variant .bad.*physics.bogus"):
-        S.variant_config(cfg, "bad", {"physics": {"bogus": 1}})
+        variant_config(cfg, "bad", {"physics": {"bogus": 1}})
     with pytest.raises(ConfigError, match="variant 'slow'"):
-        S.variant_config(cfg, "slow", {"collision": {"dt": 0.2}})  # beyond the stable step
+        variant_config(cfg, "slow", {"collision": {"dt": 0.2}})  # beyond the stable step
     assert S.describe({"physics": {"spring_only": True}, "control": "pressure"}) == \
         "physics.spring_only = True; control = pressure"
     assert S.describe({}) == "-"

@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from crush import io, shear
+from crush import io, plan, shear
 from crush.kernels.geometry import JUMP, OFFSET, lees_edwards, min_image_array
-from crush.packing import bonded_particle, particle_diameter
+from crush.packing import bonded_particle
+from crush.plan import particle_diameter
 
 N, M, PHI_M = 160, 8, 0.82  # 8 circles jam near 0.79-0.80 (20 near 0.82-0.83)
 
@@ -133,7 +134,8 @@ def test_blow_up_overlap_grows_with_the_speed_particles_meet_at(system):
     run's blow-up overlap is the engine's for impacts at that speed (0.1 d while slow, 2.5
     rate D above), with D the largest particle's area-equivalent diameter, the same at the
     start and on a restart whose discs have moved."""
-    from crush.engine import OVERLAP_LIMIT, Discs, overlap_limit
+    from crush.engine import Discs, overlap_limit
+    from crush.params import OVERLAP_LIMIT
 
     two = Discs.make(np.zeros(5), np.arange(5.0), np.array([1.0, 1.2, 1.4, 1.0, 1.0]),
                      body=np.array([0, 0, 0, 1, 1]))
@@ -429,12 +431,12 @@ def test_head_strain_is_one_sample_past_the_pressure_window():
     """A volume-controlled run's head ends one sampling interval past the window its P_yy
     is matched over, so that its last, off-grid sample lies outside the window; no head
     where it would not be shorter than the run, and a bad window is refused."""
-    assert shear.head_strain((0.2, 1.0), 0.01, 10.0) == pytest.approx(1.01, abs=1e-15)
-    assert shear.head_strain([0.01, 0.04], 0.005, 0.05) == pytest.approx(0.045, abs=1e-15)
-    assert shear.head_strain((0.2, 1.0), 0.01, 1.0) is None  # the default's runs end at 1
-    assert shear.head_strain((0.2, 1.0), 0.01, 1.01) is None
+    assert plan.head_strain((0.2, 1.0), 0.01, 10.0) == pytest.approx(1.01, abs=1e-15)
+    assert plan.head_strain([0.01, 0.04], 0.005, 0.05) == pytest.approx(0.045, abs=1e-15)
+    assert plan.head_strain((0.2, 1.0), 0.01, 1.0) is None  # the default's runs end at 1
+    assert plan.head_strain((0.2, 1.0), 0.01, 1.01) is None
     with pytest.raises(ValueError, match="window"):
-        shear.head_strain((1.0, 0.2), 0.01, 10.0)
+        plan.head_strain((1.0, 0.2), 0.01, 10.0)
     with pytest.raises(ValueError, match="sample_strain"):
-        shear.head_strain((0.2, 1.0), 0.0, 10.0)
-    assert shear.head_snapshots([0.0, 1.0, 10.0], 1.01) == [0.0, 1.0]
+        plan.head_strain((0.2, 1.0), 0.0, 10.0)
+    assert plan.head_snapshots([0.0, 1.0, 10.0], 1.01) == [0.0, 1.0]

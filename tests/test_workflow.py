@@ -6,8 +6,10 @@ Snakemake runs as a subprocess on a copy of the workflow (Snakefile, workflow/, 
 a temporary directory, so that results/ of the checkout never enters a test.
 """
 
+import ast
 import copy
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -22,7 +24,7 @@ import xarray as xr
 import yaml
 
 from crush.datasets import REDUCED_UNITS
-from crush.packing import particle_diameter
+from crush.plan import particle_diameter
 
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW_FILES = ("Snakefile", "workflow", "config")
@@ -247,7 +249,7 @@ def sensitivity_jobs(cfg):
     """Jobs of the target `sensitivity` from scratch: particles per rest length in use,
     collisions of the variants that reach them, one shear setup and run per rate and
     sample for those that reach the shear."""
-    from crush.sensitivity import experiments
+    from crush.plan import experiments
 
     sens, sh = cfg["sensitivity"], cfg["shear"]
     variants = sens["variants"]
@@ -290,6 +292,43 @@ def test_default_target_is_all(clean):
     out = snakemake(clean, "-n")
     assert out.returncode == 0, out.stdout
     assert job_counts(out.stdout) == expected_jobs(load_config("config.yaml"), "all")
+
+
+#: the rules that run the engine (the tables, figures and targets do not)
+ENGINE_RULES = re.compile(r"(place|relax|bond|grain|grain_n|sens_grain|.*collide.*|"
+                          r".*shear_setup|shear_head|.*shear_run|regime_run|movie_.*_run)$")
+
+
+@pytest.mark.parametrize("config_name", ["config.yaml", "paper.yaml", "reference.yaml"])
+def test_job_estimate_is_near_a_dry_runs_count(clean, config_name):
+    """crush.plan.job_estimate, which the configuration's size check reads, against the
+    engine jobs of a dry run of every target together: within a factor 1.5 either way
+    (it counts each study's packings as its own where the workflow shares equal files)."""
+    from crush.plan import job_estimate
+
+    out = snakemake(clean, "-n", "all", "sensitivity", "convergence", "ablation", "regime",
+                    "--configfile", f"config/{config_name}")
+    assert out.returncode == 0, out.stdout
+    engine = sum(n for rule, n in job_counts(out.stdout).items() if ENGINE_RULES.match(rule))
+    estimate = job_estimate(load_config(config_name))
+    assert engine / 1.5 <= estimate <= 1.5 * engine, (estimate, engine)
+
+
+def test_validation_and_the_run_grid_import_no_engine():
+    """Validating a configuration and planning its runs (crush.config, crush.plan: all that
+    workflow/rules/common.smk imports) loads neither Numba nor the engine, so the job graph
+    is built without compiling a kernel."""
+    code = ("import sys, yaml; from crush import plan; from crush.config import check, "
+            "variant_config; check(yaml.safe_load(open('config/reference.yaml'))); "
+            "print(sorted(m for m in sys.modules if m == 'numba' or m.startswith('crush.')))")
+    res = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                         text=True, check=True)
+    loaded = ast.literal_eval(res.stdout)
+    assert "numba" not in loaded and "crush.engine" not in loaded, loaded
+    assert not [m for m in loaded if m.startswith("crush.kernels.") and m != "crush.kernels.state"]
+    common = (ROOT / "workflow" / "rules" / "common.smk").read_text()
+    assert set(re.findall(r"^from (crush\.\w+) import", common, re.M)) == {"crush.config",
+                                                                        "crush.plan"}
 
 
 def test_paper_config_dry_run(clean):
@@ -637,7 +676,8 @@ def test_e2e_heads_are_the_volume_runs_first_strain(e2e):
     sampling grid) past the window, so that the P_yy the pressure runs read from it is
     the run's; the run itself is the run made at once
     (test_e2e_command_line_runs_are_the_workflows)."""
-    from crush.shear import head_strain, matched_pressure
+    from crush.plan import head_strain
+    from crush.shear import matched_pressure
 
     work, cfg, _, _ = e2e
     sh = cfg["shear"]

@@ -14,13 +14,20 @@ contact, so they do not depend on which step the contact started or ended in:
 The same function serves our engine and LAMMPS (``crush.lammps_ref``).
 """
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .engine import OVERLAP_LIMIT, STEP_LIMIT, Discs, Simulation
-from .params import PRODUCTION_DT, ContactLaw, check_time_step, disc_mass
+from .engine import Discs, Simulation
+from .params import (
+    OVERLAP_LIMIT,
+    PRODUCTION_DT,
+    STEP_LIMIT,
+    ContactLaw,
+    check_time_step,
+    disc_mass,
+    max_speed,
+)
 
 
 @dataclass
@@ -40,52 +47,13 @@ class BinarySetup:
     t_flight: float
 
 
-def head_on_max_overlap(law: ContactLaw, d1, d2, V):
-    """Largest overlap [d] of a head-on contact of discs ``d1``, ``d2`` [d] at relative
-    speed ``V`` [d sqrt(k_n/m)] under the linear spring-dashpot of ``law``, exactly:
-    ``m_eff delta'' = -k_n delta - eta_n delta'`` from ``delta = 0``, ``delta' = V`` gives
-    ``delta_max = (V / omega_0) exp(-zeta / s * atan(s / zeta))``, ``s = sqrt(1 - zeta^2)``,
-    with ``omega_0 = sqrt(k_n / m_eff)`` and ``zeta = eta_n / (2 sqrt(m_eff k_n))``
-    (overdamped, ``zeta > 1``: ``s = sqrt(zeta^2 - 1)`` and atanh for atan; critically
-    damped: ``exp(-1)``). Oblique contacts press less: their normal speed is lower."""
-    m = disc_mass([d1, d2])
-    m_eff = float(m[0] * m[1] / (m[0] + m[1]))
-    omega_0 = math.sqrt(law.k_n / m_eff)
-    zeta = law.eta_n / (2.0 * math.sqrt(m_eff * law.k_n))
-    if abs(zeta - 1.0) < 1e-9:
-        decay = -1.0
-    elif zeta < 1.0:
-        s = math.sqrt(1.0 - zeta * zeta)
-        decay = -zeta / s * math.atan2(s, zeta)
-    else:
-        s = math.sqrt(zeta * zeta - 1.0)
-        decay = -zeta / s * math.atanh(s / zeta)
-    return V / omega_0 * math.exp(decay)
-
-
-def max_speed(law: ContactLaw, d1, d2, dt):
-    """Largest relative speed [d sqrt(k_n/m)] at which a collision of discs ``d1``, ``d2``
-    [d] with time step ``dt`` [sqrt(m/k_n)] means anything; beyond it the discs pass
-    through each other and the observables describe a blow-up. The smaller of
-
-    * the speed whose head-on overlap (``head_on_max_overlap``, the deepest of any impact
-      angle) reaches the engine's blow-up overlap ``OVERLAP_LIMIT`` (0.1 d): with the
-      paper's law 0.310 for two discs of d = 1 (0.322 V sqrt(m/k_n) deep), 0.250 for
-      d = 1 and 1.4, 0.186 for two of d = 1.4;
-    * ``STEP_LIMIT / dt``: a disc moving more than 0.05 d per step (1.25 at the production
-      dt) crosses a contact in a few steps.
-    """
-    per_speed = head_on_max_overlap(law, d1, d2, 1.0)
-    return min(OVERLAP_LIMIT / per_speed, STEP_LIMIT / dt)
-
-
 def check_speed(V, law: ContactLaw, d1, d2, dt):
     """Raise ``ValueError`` unless ``0 < V <= max_speed(law, d1, d2, dt)``."""
     limit = max_speed(law, d1, d2, dt)
     if not (np.isfinite(V) and 0 < V <= limit):
         raise ValueError(f"relative speed V = {V:g} d sqrt(k_n/m) must lie in (0, {limit:.4g}] "
                          f"for discs d = {d1:g}, {d2:g} at dt = {dt:g} "
-                         "(crush.binary.max_speed: beyond it the head-on overlap passes "
+                         "(crush.params.max_speed: beyond it the head-on overlap passes "
                          f"{OVERLAP_LIMIT} d or a disc moves more than {STEP_LIMIT} d per step)")
 
 
@@ -205,4 +173,4 @@ def analytic_head_on(law: ContactLaw, d1, d2):
 
 
 __all__ = ["setup", "collide", "collide_lammps", "observables", "analytic_head_on",
-           "head_on_max_overlap", "max_speed", "check_speed", "PRODUCTION_DT"]
+           "check_speed", "PRODUCTION_DT"]

@@ -21,9 +21,7 @@ from .cli_checks import (
     positive_int,
     thread_count,
 )
-
-#: the factory's area fractions: 0 < phi < PACK_PHI_MAX (``crush.packing.check_n_phi``)
-PACK_PHI_MAX = 0.9
+from .schema import schema_bounds, schema_default, schema_range
 
 
 def _threads(n):
@@ -123,25 +121,15 @@ def schema_float(section, key):
     """argparse type of ``section.key`` (of its items, for a list): a finite float within
     the configuration schema's bounds, so that the command line and the workflow accept
     the same values."""
-    from .config import schema_range
-
     return finite_float(*schema_range(section, key))
 
 
 def bounds_text(section, key):
     """The schema's bounds of ``section.key`` in words, for a help text (", > 0")."""
     from .cli_checks import _bounds
-    from .config import schema_range
 
     text = _bounds(*schema_range(section, key))
     return f", {text}" if text else ""
-
-
-def schema_default(section, key):
-    """The configuration schema's default of ``section.key`` (``crush.config``)."""
-    from .config import schema_default as default
-
-    return default(section, key)
 
 
 def _restart(path, key, must_match):
@@ -302,15 +290,14 @@ def check_shear(args):
 
 def check_collide(args):
     """The time step, and the speed against what the contact law resolves at it."""
-    from .collision import max_speed
-    from .params import ContactLaw
+    from .params import ContactLaw, particle_max_speed
 
     check_stable_dt(args)
-    limit = max_speed(ContactLaw(), args.dt)
+    limit = particle_max_speed(ContactLaw(), args.dt)
     if args.V > limit:
         raise ValueError(f"argument --V: {args.V:g} is beyond {limit:.4g} d sqrt(k_n/m), the "
                          f"fastest collision the contact law resolves at dt = {args.dt:g} "
-                         "(crush.collision.max_speed)")
+                         "(crush.params.particle_max_speed)")
 
 
 #: commands with a parser of their own: name -> (module, help)
@@ -330,7 +317,6 @@ def build_parser():
     from . import __version__
     from .bench import BENCH_MIN_N
     from .binary import PRODUCTION_DT
-    from .config import schema_bounds
     from .packing import PACK_MIN_N
 
     RATES = schema_bounds("shear", "rates_log10")  # noqa: N806 (the schema's range)
@@ -348,9 +334,10 @@ def build_parser():
                    f"{PACK_MIN_N})")
     p.add_argument("--seed", type=non_negative_int, required=True,
                    help="random seed of the placement (>= 0)")
-    p.add_argument("--phi", type=finite_float(0.0, PACK_PHI_MAX), default=0.80,
-                   help=f"area fraction of the discs in the particle's circle [1], in (0, "
-                   f"{PACK_PHI_MAX:g})")
+    p.add_argument("--phi", type=schema_float("packing", "phi"),
+                   default=schema_default("packing", "phi"),
+                   help="area fraction of the discs in the particle's circle [1]"
+                   + bounds_text("packing", "phi"))
     p.add_argument("--u", type=schema_float("packing", "u"),
                    default=schema_default("packing", "u"),
                    help="bond factor u [1]: bonds join discs within (1 + u) d_ij"
@@ -369,7 +356,7 @@ def build_parser():
     p.add_argument("--d2", type=finite_float(0.0), default=1.0,
                    help="diameter of disc 1 [d], > 0")
     p.add_argument("--V", type=finite_float(0.0), default=0.01,
-                   help="relative speed [d sqrt(k_n/m)], > 0 and at most crush.binary.max_speed "
+                   help="relative speed [d sqrt(k_n/m)], > 0 and at most crush.params.max_speed "
                    "(0.31 for two discs of d = 1 at the production dt)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--b", type=finite_float(), default=0.0,
@@ -380,8 +367,9 @@ def build_parser():
                    help="initial spin of disc 0 [sqrt(k_n/m)]")
     p.add_argument("--w2", type=finite_float(), default=0.0,
                    help="initial spin of disc 1 [sqrt(k_n/m)]")
-    p.add_argument("--mu", type=finite_float(0.0, lo_open=False), default=0.3,
-                   help="friction coefficient [1], >= 0")
+    p.add_argument("--mu", type=schema_float("physics", "mu"),
+                   default=schema_default("physics", "mu"),
+                   help="friction coefficient [1]" + bounds_text("physics", "mu"))
     p.add_argument("--dt", type=finite_float(0.0), default=PRODUCTION_DT,
                    help="time step [sqrt(m/k_n)], below the stable limit "
                    "(crush.params.stable_dt_limit)")

@@ -46,12 +46,13 @@ from .observables import (
     piece_stresses,
 )
 from .packing import Packing
-from .params import PRODUCTION_DT, ContactLaw, disc_mass
+from .params import ContactLaw, disc_mass, particle_max_speed
+from .schema import schema_default
 
 #: tolerance [V] on the relative normal velocity of the largest fragments over the end
 #: window for a contact to count as settled: e of a settled run is then known to +-0.02,
 #: a tenth of the spread of e between samples at one speed
-SETTLE_TOLERANCE = 0.02
+SETTLE_TOLERANCE = schema_default("collision", "settle_tolerance")
 
 
 def _about_com(p: Packing):
@@ -100,16 +101,20 @@ def run_times(D, V, t_max_D_over_V, quiet_D_over_V, quiet_min, snapshots_d_over_
     return t_max, max(quiet_D_over_V * D / V, quiet_min), snapshot_times
 
 
-def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTION_DT, t_max=None,
-                  sample_dt=1.0, snapshot_times=(), quiet=None, settle_tol=SETTLE_TOLERANCE,
-                  gap=2.0, progress=None, restart=None, checkpoint=None,
-                  checkpoint_every_s=600.0, at_end=None):
+def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(),
+                  dt=schema_default("collision", "dt"), t_max=None,
+                  sample_dt=schema_default("collision", "sample_dt"), snapshot_times=(),
+                  quiet=None, settle_tol=SETTLE_TOLERANCE,
+                  gap=schema_default("collision", "gap"), progress=None, restart=None,
+                  checkpoint=None, checkpoint_every_s=600.0, at_end=None):
     """Collide A and B; return an ``xr.Dataset`` with the time series and scalars.
 
-    ``t_max`` [sqrt(m/k_n)] (default 3 D/V), ``sample_dt`` [sqrt(m/k_n)] cadence of the time
-    series, ``snapshot_times`` [sqrt(m/k_n)], ``quiet`` [sqrt(m/k_n)] the end window
-    (default 0.1 D/V, at least 60), ``settle_tol`` [V] the tolerance on the relative normal
-    velocity of a settled contact, ``progress``: a ``crush.progress.Progress`` or None.
+    ``t_max`` [sqrt(m/k_n)] (default ``run_times`` of the schema's collision section: 3
+    D/V), ``sample_dt`` [sqrt(m/k_n)] cadence of the time series, ``snapshot_times``
+    [sqrt(m/k_n)], ``quiet`` [sqrt(m/k_n)] the end window (default 0.1 D/V, at least 60,
+    likewise), the other defaults the schema's; ``settle_tol`` [V] the tolerance on the
+    relative normal velocity of a settled contact, ``progress``: a
+    ``crush.progress.Progress`` or None.
     ``checkpoint``: called with the run's state (a dict of plain arrays and lists) at a
     sample every ``checkpoint_every_s`` seconds of wall time; ``restart``: such a state,
     from which the run goes on and ends bitwise as if it had not stopped (the other
@@ -120,15 +125,18 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
     (a last sample off the sampling grid, taken because the run ended there, is left out of
     it). A run that ended by its end rule has nothing to extend: its end state is refused.
     """
-    limit = max_speed(law, dt)
+    limit = particle_max_speed(law, dt)
     if not 0 < V <= limit:
         raise ValueError(f"collision speed V = {V:g} d sqrt(k_n/m) must lie in (0, "
                          f"{limit:.4g}], what the contact law resolves at dt = {dt:g} "
-                         "(crush.collision.max_speed)")
+                         "(crush.params.particle_max_speed)")
     discs, bonds = assemble(pa, bonds_a, pb, bonds_b, V, b, gap)
     big_d = 0.5 * (pa.D + pb.D)
-    t_max = 3.0 * big_d / V if t_max is None else float(t_max)
-    quiet = max(0.1 * big_d / V, 60.0) if quiet is None else float(quiet)
+    default_t_max, default_quiet, _ = run_times(
+        big_d, V, *(schema_default("collision", k)
+                    for k in ("t_max_D_over_V", "quiet_D_over_V", "quiet_min")))
+    t_max = default_t_max if t_max is None else float(t_max)
+    quiet = default_quiet if quiet is None else float(quiet)
     if not quiet > 0 or not settle_tol > 0:
         raise ValueError(f"the end window ({quiet}) and the settling tolerance "
                          f"({settle_tol}) must be > 0")
@@ -272,19 +280,6 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(), dt=PRODUCTIO
                      ended_by_rule=end_reason != T_MAX and not off_grid))
     return collision_dataset(sim, series, snaps, bonds0, e0, V, b, big_d, pa.n, end_reason,
                              touched, quiet, settle_tol)
-
-
-def max_speed(law, dt):
-    """The fastest collision [d sqrt(k_n/m)] the contact law resolves at ``dt``: that of two
-    large discs (d = 1.4, the pair that overlaps deepest per unit speed) by
-    ``crush.binary.max_speed``, beyond which the head-on overlap passes the engine's
-    blow-up overlap or a disc moves more than its step limit per step (0.186 for the
-    paper's law at dt = 0.04). A particle's discs meet at no more than the bodies' relative
-    speed plus what the crushing adds, so a faster impact is no collision of this model."""
-    from .binary import max_speed as pair_max_speed
-    from .params import D_SMALL, SIZE_RATIO
-
-    return pair_max_speed(law, SIZE_RATIO * D_SMALL, SIZE_RATIO * D_SMALL, dt)
 
 
 def extension_key(law, V, b, dt, sample_dt, quiet, settle_tol, gap, inputs=()):

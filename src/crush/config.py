@@ -5,20 +5,23 @@ call it directly.
 """
 
 import copy
-import functools
 import math
 import os
-from pathlib import Path
 
 import jsonschema
-import yaml
 
-from .observables import BLOCKS
-from .params import ContactLaw, check_time_step
-
-#: the schema: every key's type, range, default and meaning
-SCHEMA = Path(__file__).with_name("config.schema.yaml")
-
+from .params import ContactLaw, check_time_step, particle_max_speed
+from .plan import (
+    as_list,
+    experiments,
+    job_estimate,
+    label,
+    largest_job_discs,
+    rate_label,
+    shear_samples,
+)
+from .schema import SCHEMA, load_schema
+from .stats import BLOCKS
 
 #: the most jobs a configuration may ask for. Snakemake builds the whole job graph, and
 #: checks every output, before the first job starts, in a time that grows faster than the
@@ -40,39 +43,6 @@ MEMORY_ENV = "CRUSH_JOB_MEMORY_GB"
 
 class ConfigError(ValueError):
     """The configuration is invalid; the message lists every problem, by key."""
-
-
-def load_schema(path=SCHEMA):
-    with open(path) as fh:
-        return yaml.safe_load(fh)
-
-
-@functools.cache
-def _package_schema():
-    """The package's schema, read once (for lookups that do not change it)."""
-    return load_schema()
-
-
-def schema_default(section, key):
-    """The schema's default of ``section.key`` (a copy): the workflow's and the command
-    line's defaults are one."""
-    return copy.deepcopy(_package_schema()["properties"][section]["properties"][key]["default"])
-
-
-def schema_range(section, key):
-    """``(lo, hi, lo_open, hi_open)`` of the schema's ``section.key`` (of its items, for a
-    list; None for a side without a bound; open for an exclusive bound): the one set of
-    ranges the configuration and the command line check against."""
-    node = _package_schema()["properties"][section]["properties"][key]
-    node = node.get("items", node) if node.get("type") == "array" else node
-    return (node.get("exclusiveMinimum", node.get("minimum")),
-            node.get("exclusiveMaximum", node.get("maximum")),
-            "exclusiveMinimum" in node, "exclusiveMaximum" in node)
-
-
-def schema_bounds(section, key):
-    """``(lo, hi)`` of ``schema_range``."""
-    return schema_range(section, key)[:2]
 
 
 def fill_defaults(node, schema):
@@ -186,26 +156,19 @@ def keys_used_by(config, section, rule, schema=None):
             if rule in sub.get("x-used-by", ())}
 
 
-def label(x):
-    """The file-name label of a speed or impact parameter: 0.032 -> '0.032', 0.0 -> '0'."""
-    return f"{x:g}"
-
-
 def speed_errors(key, speeds, law, dts):
     """One line for each collision speed of ``speeds`` (config ``key``) beyond what the
-    contact law resolves at the time steps ``dts`` (``crush.collision.max_speed``)."""
-    from .collision import max_speed
-
+    contact law resolves at the time steps ``dts`` (``crush.params.particle_max_speed``)."""
     errors = []
     for dt in as_list(dts):
         if not (isinstance(dt, (int, float)) and dt > 0):
             continue  # the time step's own check names it
-        limit = max_speed(law, dt)
+        limit = particle_max_speed(law, dt)
         fast = [v for v in as_list(speeds) if v > limit]
         if fast:
             errors.append(f"config key '{key}': {fast} beyond {limit:.4g} d sqrt(k_n/m), "
                           f"the fastest collision the contact law resolves at dt = {dt:g} "
-                          "(crush.collision.max_speed, docs/model.md section 6)")
+                          "(crush.params.particle_max_speed, docs/model.md section 6)")
     return errors
 
 
@@ -275,11 +238,6 @@ def check(config, schema_path=SCHEMA):
     return config
 
 
-def rate_label(lg):
-    """The file-name label of a shear rate given as log10(gamma_dot*): -2.5 -> '1e-2.5'."""
-    return f"1e{lg:g}"
-
-
 def time_step_errors(key, dt, law):
     """``[message]`` naming the config ``key`` if ``dt`` is not a stable time step for
     ``law`` (``params.check_time_step``), else ``[]``."""
@@ -288,26 +246,6 @@ def time_step_errors(key, dt, law):
     except ValueError as err:
         return [f"config key {key!r} = {dt:g}: {err}"]
     return []
-
-
-def shear_samples(shear, N, control):
-    """Samples per rate of the shear runs of ``N`` discs per particle under ``control``:
-    the shear.samples_by entry of that pair, else shear.samples."""
-    for entry in shear["samples_by"]:
-        if entry["N"] == int(N) and entry["control"] == control:
-            return entry["samples"]
-    return shear["samples"]
-
-
-def shear_setup_samples(shear, N):
-    """Setups of ``N`` discs per particle the shear runs use: the most samples of any
-    control at that N."""
-    return max(shear_samples(shear, N, c) for c in shear["controls"])
-
-
-def as_list(value):
-    """A key that takes one value or a list of them (fig2.b, fig6.N), as a list."""
-    return list(value) if isinstance(value, list) else [value]
 
 
 def samples_by_errors(sh):
@@ -407,13 +345,6 @@ def shear_config_errors(config, law):
     return errors
 
 
-def regime_runs(regime):
-    """Every run of the regime study as ``(N, P, rate_log10, sample, strain_end)``, grid by
-    grid (config section ``regime``)."""
-    return [(g["N"], p, lg, s, g["strain_end"]) for g in regime["grids"] for p in g["P"]
-            for lg in g["rates_log10"] for s in range(g["samples"])]
-
-
 def regime_errors(config):
     """The checks of the regime section that the schema cannot express: a (N, P, rate) in
     one grid only, labels that tell pressures and rates apart, snapshot and flatness
@@ -444,41 +375,6 @@ def regime_errors(config):
                           "the early window must run from a smaller to a larger strain and "
                           "end where the late one starts or before")
     return errors
-
-
-def job_estimate(config):
-    """About how many jobs the configuration's targets ask for, every target together:
-    three per packing (place, relax, bond), one per collision, shear setup and run, the
-    tables and figures not counted."""
-    samples, tn, conv, sens, sh = (config["samples"], config["threshold_n"],
-                                   config["convergence"], config["sensitivity"],
-                                   config["shear"])
-    coll = config["collision"]
-    n_variants = len(sens["variants"])
-    packings = (2 * samples + len(tn["N"]) * 2 * tn["samples"] + 2 * conv["samples"]
-                + 2 * sens["samples"] * n_variants)
-    setups = sum(shear_setup_samples(sh, n) for n in sh["N"])
-    runs = sum(shear_samples(sh, n, c) for n in sh["N"] for c in sh["controls"])
-    grains = sh["M"] * setups + sh["M"] * sens["shear_samples"] * n_variants
-    collisions = (len(coll["V"]) * len(coll["b"]) * samples
-                  * (2 if config["criterion_ablation"] else 1)
-                  + len(tn["N"]) * len(coll["V"]) * tn["samples"]
-                  + len(conv["dt"]) * len(conv["V"]) * conv["samples"]
-                  + n_variants * len(sens["V"]) * sens["samples"])
-    shear = (setups + runs * len(sh["rates_log10"])
-             + n_variants * sens["shear_samples"] * (1 + len(sens["rates_log10"])))
-    regime = len(regime_runs(config["regime"]))
-    return 3 * packings + grains + collisions + shear + regime
-
-
-def largest_job_discs(config):
-    """Discs in the largest engine job of the configuration: a collision of two particles
-    or a shear box of M particles."""
-    tn, conv, sens, sh = (config["threshold_n"], config["convergence"],
-                          config["sensitivity"], config["shear"])
-    regime = [g["N"] for g in config["regime"]["grids"]]
-    return max(2 * config["packing"]["N"], 2 * max(tn["N"], default=0), 2 * conv["N"],
-               2 * sens["N"], sh["M"] * max(sh["N"] + regime), sh["M"] * sens["shear_N"])
 
 
 def job_memory_limit():
@@ -526,3 +422,19 @@ def size_errors(config):
     if error:
         errors.append(f"{error}: smaller packing.N, threshold_n.N, shear.M or shear.N")
     return errors
+
+
+def variant_config(config, name, overrides):
+    """The configuration of variant ``name``: a copy of ``config`` with the keys of
+    ``overrides`` changed, validated by the schema, and the variant's shear control (the
+    override's, else the first of shear.controls). Returns ``(config, control)``."""
+    experiments(overrides)
+    cfg = copy.deepcopy(config)
+    for section, keys in overrides.items():
+        if section != "control":
+            cfg[section].update(copy.deepcopy(keys))
+    try:
+        check(cfg)
+    except ConfigError as err:
+        raise ConfigError(f"sensitivity variant {name!r}: {err}") from None
+    return cfg, overrides.get("control", cfg["shear"]["controls"][0])

@@ -8,7 +8,7 @@ import json
 import sys
 from pathlib import Path
 
-from .config import SCHEMA, load_schema
+from .schema import SCHEMA, load_schema
 
 PAGE = Path(__file__).resolve().parents[2] / "config" / "README.md"
 

@@ -15,7 +15,7 @@ from .kernels.forces import INTACT, max_overlap
 from .kernels.geometry import open_space
 from .kernels.integrate import gather_kick_drift, start_kinematics
 from .kernels.state import KIN_COLUMNS, KIN_VX, KIN_VY, KIN_W, KIN_X, KIN_Y
-from .params import ContactLaw, disc_inertia, disc_mass
+from .params import OVERLAP_LIMIT, PRODUCTION_DT, STEP_LIMIT, ContactLaw, disc_inertia, disc_mass
 
 #: the channels of ``Simulation.ledger``, in its order: energy [k_n d^2] taken out by the
 #: normal dashpots, the tangential dashpots, Coulomb sliding, and released by broken bonds
@@ -337,8 +337,6 @@ class BreakLog:
         return self.pos[:k], self.stretch[:k]
 
 
-#: overlap [d] beyond which a run is a blow-up, unless the caller sets its own
-OVERLAP_LIMIT = 0.1
 #: overlap limit of a run whose bodies meet at speed V, in units of V sqrt(m/k_n) [d]: two
 #: discs meeting head-on at V overlap by up to ~0.7 V sqrt(m/k_n), and the discs of a
 #: particle pressed by the impact by up to ~1.4 V sqrt(m/k_n) (measured in a collision at
@@ -353,9 +351,6 @@ def overlap_limit(V):
     return max(OVERLAP_LIMIT, OVERLAP_PER_SPEED * V)
 
 
-#: largest displacement [d] of a disc in one step (a faster disc is a blow-up): the default
-#: speed limit is ``STEP_LIMIT / dt``
-STEP_LIMIT = 0.05
 
 
 def _check_discs(discs):
@@ -387,7 +382,7 @@ class Simulation:
     bonds must be the checkpoint's.
     """
 
-    def __init__(self, discs, law=ContactLaw(), dt=0.05, box=None, skin=0.3, bonds=None,
+    def __init__(self, discs, law=ContactLaw(), dt=PRODUCTION_DT, box=None, skin=0.3, bonds=None,
                  overlap_limit=OVERLAP_LIMIT, speed_limit=None, springs=None, restart=None):
         if not dt > 0:
             raise ValueError(f"time step dt must be > 0, got {dt}")

@@ -9,23 +9,22 @@ each function states its own.
 import numpy as np
 
 from .engine import pair_indices
-from .kernels.forces import INTACT
+from .kernels.forces import INTACT, spring_energies
 from .kernels.fragments import mean_fragment_sizes
 from .kernels.geometry import KIND, LEES_EDWARDS, min_image_array
-
-BLOCKS = 5  #: blocks of the second half of a run for the standard errors of its means
+from .stats import BLOCKS
 
 
 def elastic_state(sim, group=None):
     """Elastic energy and contact census of the current state.
 
-    Returns a dict: ``bond_energy`` and ``contact_energy`` [k_n d^2] (normal and
-    tangential springs: ``k_n (L0 - r)^2 / 2 + k_t xi^2 / 2`` per intact bond,
-    ``k_n delta^2 / 2 + k_t xi^2 / 2`` per touching unbonded pair), ``n_bond``,
+    Returns a dict: ``bond_energy`` and ``contact_energy`` [k_n d^2] (normal and tangential
+    springs, ``kernels.forces.spring_energy``: ``k_n (L0 - r)^2 / 2 + k_t xi^2 / 2`` per
+    intact bond, ``k_n delta^2 / 2 + k_t xi^2 / 2`` per touching unbonded pair), ``n_bond``,
     ``contacts_between_bodies`` (touching unbonded pairs whose discs belong to different
-    bodies) and, if ``group`` is given (an int per disc, -1 for none), ``contacts_between_groups``
-    (touching unbonded pairs whose discs lie in two different groups, e.g. the bodies'
-    largest fragments: see ``largest_fragment_groups``).
+    bodies) and, if ``group`` is given (an int per disc, -1 for none),
+    ``contacts_between_groups`` (touching unbonded pairs whose discs lie in two different
+    groups, e.g. the bodies' largest fragments: see ``largest_fragment_groups``).
     """
     p, s, law = sim.pairs, sim.discs, sim.law
     i, j = pair_indices(p), p.pair_j
@@ -36,9 +35,8 @@ def elastic_state(sim, group=None):
     bonded = p.bond == INTACT
     delta = sim.rad[i] + sim.rad[j] - r
     touching = ~bonded & (delta > 0)
-    xi2 = p.xi**2
-    bond_e = 0.5 * np.sum(law.k_n * (p.L0[bonded] - r[bonded]) ** 2 + law.k_t * xi2[bonded])
-    contact_e = 0.5 * np.sum(law.k_n * delta[touching] ** 2 + law.k_t * xi2[touching])
+    energy = spring_energies(law.k_n, law.k_t, np.where(bonded, p.L0 - r, delta), p.xi)
+    bond_e, contact_e = np.sum(energy[bonded]), np.sum(energy[touching])
     between = touching & (s.body[i] != s.body[j])
     out = {"bond_energy": float(bond_e), "contact_energy": float(contact_e),
            "n_bond": int(bonded.sum()), "contacts_between_bodies": int(between.sum())}

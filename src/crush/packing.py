@@ -37,6 +37,8 @@ from .kernels.state import KIN_X, KIN_Y, Tallies
 from .kernels.state import Discs as KernelDiscs
 from .minimize import FireParams, fire_init, fire_step
 from .params import D_SMALL, SIZE_RATIO, ContactLaw, disc_mass
+from .plan import particle_diameter
+from .schema import schema_bounds, schema_default
 
 OVERLAP_TOL = 1e-6  #: largest overlap of a relaxed packing [d]
 WALL_STIFFNESS = 1.0  #: stiffness of the circular wall the factory packs in [k_n]
@@ -44,11 +46,6 @@ WALL_STIFFNESS = 1.0  #: stiffness of the circular wall the factory packs in [k_
 
 class PackingError(RuntimeError):
     """The packing could not be relaxed to the overlap tolerance."""
-
-
-def particle_diameter(n, phi):
-    """Diameter D [d] of the circle that N bidisperse discs fill at area fraction phi."""
-    return D_SMALL * np.sqrt((1.0 + SIZE_RATIO**2) * n / (2.0 * phi))
 
 
 #: the fewest discs a particle of the factory has: below about 100 the rim of a particle
@@ -66,8 +63,10 @@ def check_n_phi(n, phi):
     error = memory_error(int(n), f"a particle of N = {int(n)}")
     if error:
         raise ValueError(error)
-    if not 0.0 < phi < 0.9:
-        raise ValueError(f"phi must lie in (0, 0.9), got {phi}")
+    lo, hi = schema_bounds("packing", "phi")
+    if not lo < phi < hi:
+        raise ValueError(f"phi must lie in ({lo:g}, {hi:g}) (the schema's packing.phi), got "
+                         f"{phi}")
 
 
 @dataclass
@@ -89,7 +88,7 @@ class Packing:
         return float(np.sum(self.d**2) / self.D**2)
 
 
-def place(n, seed, phi=0.80):
+def place(n, seed, phi=schema_default("packing", "phi")):
     """N/2 small and N/2 large discs with centres uniformly at random in the circle of
     diameter D, each centre within ``D/2 - d_i/2`` of the centre (overlaps allowed)."""
     check_n_phi(n, phi)
@@ -230,7 +229,8 @@ def relax(placed: Packing, stages=INFLATION_STAGES, stage_tol=1e-3,
 REST_LENGTHS = ("created", "contact")
 
 
-def detect_bonds(packing: Packing, u=5e-3, rest_length="created"):
+def detect_bonds(packing: Packing, u=schema_default("packing", "u"),
+                 rest_length=schema_default("packing", "rest_length")):
     """Bonds between every pair with ``|r_ij| <= (1 + u) d_ij``: arrays ``(i, j, L0)``
     with ``i < j`` and the rest length ``L0`` [d]: ``|r_ij|`` at creation, or ``d_ij``
     (``rest_length="contact"``)."""
@@ -249,7 +249,8 @@ def detect_bonds(packing: Packing, u=5e-3, rest_length="created"):
     return i[keep], j[keep], (r if rest_length == "created" else d_ij)[keep]
 
 
-def bonded_particle(n, seed, phi=0.80, u=5e-3, verbose=False, rest_length="created"):
+def bonded_particle(n, seed, phi=schema_default("packing", "phi"), u=schema_default("packing", "u"),
+                    verbose=False, rest_length=schema_default("packing", "rest_length")):
     """The whole factory for one crushable particle: ``place``, ``relax``, ``detect_bonds``.
     Returns ``(packing, (bi, bj, L0), relax_info)``; raises PackingError like ``relax``."""
     relaxed, info = relax(place(n, seed, phi), verbose=verbose)

@@ -1,14 +1,16 @@
-"""Physical parameters of the model, with the paper's values as defaults.
+"""Physical parameters of the model, with the paper's values as defaults (the schema's).
 
 Reduced units: small-disc diameter d = 1, small-disc mass m = 1, k_n = 1; time in
 sqrt(m/k_n), force in k_n d (``docs/model.md``).
 """
 
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
 from .kernels.state import Law
+from .schema import schema_default
 
 D_SMALL = 1.0  #: small-disc diameter d [d]
 SIZE_RATIO = 1.4  #: large/small diameter ratio [1]
@@ -19,7 +21,8 @@ PRODUCTION_DT = 0.04
 
 @dataclass(frozen=True)
 class ContactLaw:
-    """Contact and bond law (paper section 2).
+    """Contact and bond law (paper section 2), with the schema's defaults (the paper's
+    values: ``config.schema.yaml``'s section ``physics``).
 
     Attributes: ``k_n``, ``k_t`` spring constants [k_n]; ``eta_n``, ``eta_t`` dashpot
     coefficients [sqrt(m k_n)]; ``mu`` Coulomb friction coefficient [1]; ``F0_n``, ``F0_t``
@@ -29,15 +32,15 @@ class ContactLaw:
     (the default: the paper gives one set of coefficients) or springs alone.
     """
 
-    k_n: float = 1.0
-    k_t: float = 1.0
-    eta_n: float = 1.0
-    eta_t: float = 1.0
-    mu: float = 0.3
-    F0_n: float = 5.0e-3
-    F0_t: float = 5.0e-3
-    spring_only: bool = False
-    bond_dashpots: bool = True
+    k_n: float = schema_default("physics", "k_n")
+    k_t: float = schema_default("physics", "k_t")
+    eta_n: float = schema_default("physics", "eta_n")
+    eta_t: float = schema_default("physics", "eta_t")
+    mu: float = schema_default("physics", "mu")
+    F0_n: float = schema_default("physics", "F0_n")
+    F0_t: float = schema_default("physics", "F0_t")
+    spring_only: bool = schema_default("physics", "spring_only")
+    bond_dashpots: bool = schema_default("physics", "bond_dashpots")
 
     def __post_init__(self):
         for name in ("k_n", "k_t", "eta_n", "eta_t", "mu", "F0_n", "F0_t"):
@@ -85,6 +88,61 @@ def disc_mass(d):
 def disc_inertia(m, d):
     """Moment of inertia of a uniform disc, I = m d^2 / 8 [m d^2]."""
     return np.asarray(m, dtype=np.float64) * np.asarray(d, dtype=np.float64) ** 2 / 8.0
+
+
+#: overlap [d] beyond which a run is a blow-up, unless the caller sets its own
+OVERLAP_LIMIT = 0.1
+#: largest displacement [d] of a disc in one step (a faster disc is a blow-up): the default
+#: speed limit is ``STEP_LIMIT / dt``
+STEP_LIMIT = 0.05
+
+
+def head_on_max_overlap(law: ContactLaw, d1, d2, V):
+    """Largest overlap [d] of a head-on contact of discs ``d1``, ``d2`` [d] at relative
+    speed ``V`` [d sqrt(k_n/m)] under the linear spring-dashpot of ``law``, exactly:
+    ``m_eff delta'' = -k_n delta - eta_n delta'`` from ``delta = 0``, ``delta' = V`` gives
+    ``delta_max = (V / omega_0) exp(-zeta / s * atan(s / zeta))``, ``s = sqrt(1 - zeta^2)``,
+    with ``omega_0 = sqrt(k_n / m_eff)`` and ``zeta = eta_n / (2 sqrt(m_eff k_n))``
+    (overdamped, ``zeta > 1``: ``s = sqrt(zeta^2 - 1)`` and atanh for atan; critically
+    damped: ``exp(-1)``). Oblique contacts press less: their normal speed is lower."""
+    m = disc_mass([d1, d2])
+    m_eff = float(m[0] * m[1] / (m[0] + m[1]))
+    omega_0 = math.sqrt(law.k_n / m_eff)
+    zeta = law.eta_n / (2.0 * math.sqrt(m_eff * law.k_n))
+    if abs(zeta - 1.0) < 1e-9:
+        decay = -1.0
+    elif zeta < 1.0:
+        s = math.sqrt(1.0 - zeta * zeta)
+        decay = -zeta / s * math.atan2(s, zeta)
+    else:
+        s = math.sqrt(zeta * zeta - 1.0)
+        decay = -zeta / s * math.atanh(s / zeta)
+    return V / omega_0 * math.exp(decay)
+
+
+def max_speed(law: ContactLaw, d1, d2, dt):
+    """Largest relative speed [d sqrt(k_n/m)] at which a collision of discs ``d1``, ``d2``
+    [d] with time step ``dt`` [sqrt(m/k_n)] means anything; beyond it the discs pass
+    through each other and the observables describe a blow-up. The smaller of
+
+    * the speed whose head-on overlap (``head_on_max_overlap``, the deepest of any impact
+      angle) reaches the engine's blow-up overlap ``OVERLAP_LIMIT`` (0.1 d): with the
+      paper's law 0.310 for two discs of d = 1 (0.322 V sqrt(m/k_n) deep), 0.250 for
+      d = 1 and 1.4, 0.186 for two of d = 1.4;
+    * ``STEP_LIMIT / dt``: a disc moving more than 0.05 d per step (1.25 at the production
+      dt) crosses a contact in a few steps.
+    """
+    per_speed = head_on_max_overlap(law, d1, d2, 1.0)
+    return min(OVERLAP_LIMIT / per_speed, STEP_LIMIT / dt)
+
+
+def particle_max_speed(law: ContactLaw, dt):
+    """The fastest collision of two particles [d sqrt(k_n/m)] the contact law resolves at
+    ``dt``: that of two large discs (d = 1.4, the pair that overlaps deepest per unit
+    speed) by ``max_speed`` (0.186 for the paper's law at dt = 0.04). A particle's discs
+    meet at no more than the bodies' relative speed plus what the crushing adds, so a
+    faster impact is no collision of this model (docs/model.md section 6)."""
+    return max_speed(law, SIZE_RATIO * D_SMALL, SIZE_RATIO * D_SMALL, dt)
 
 
 def stable_dt_limit(law: ContactLaw):

@@ -35,9 +35,10 @@ import pandas as pd
 import yaml
 
 from .cli_checks import plain
-from .config import as_list, check
+from .config import check
 from .io import read_dataset, stamp_checksum, write_table
 from .page import write as write_page
+from .plan import as_list
 
 #: the store's per-run tables and the columns that name a run in each
 RUN_TABLES = {"collisions": ("N", "b", "V", "sample"),
@@ -262,7 +263,7 @@ def campaign_plan(config):
     "regime": {(N, P, rate_log10, sample)}}``."""
     from itertools import product
 
-    from .config import regime_runs, shear_samples
+    from .plan import regime_runs, shear_samples
 
     col, sh, fig5, tn = (config["collision"], config["shear"], config["fig5"],
                          config["threshold_n"])
@@ -340,7 +341,7 @@ def rebuild(out, config):
     from the grid's series), ``threshold_n.csv`` and ``threshold_n_runs.csv`` (the b of
     ``threshold_n`` at the grid's N with the stored runs of the other sizes),
     ``shear_flatness.csv`` (from the shear series that reach
-    ``sensitivity.MIN_FLATNESS_STRAIN``), ``restitution.csv`` and ``b_pairs.csv`` (Fig. 4 by
+    ``plan.MIN_FLATNESS_STRAIN``), ``restitution.csv`` and ``b_pairs.csv`` (Fig. 4 by
     end class, the impact parameters paired by sample), ``regime_cells.csv`` (from
     ``regime.csv``), Figs. 2, 3, 4, 6 (both controls), the threshold, fragment, energy and
     V_c(N) figures, Fig. 6 at a set pressure and the regime map. ``config``: the campaign's, checked
@@ -354,7 +355,8 @@ def rebuild(out, config):
     from . import figures as F
     from . import regime as R
     from .params import ContactLaw
-    from .sensitivity import FLATNESS_UNITS, MIN_FLATNESS_STRAIN, flatness_table
+    from .plan import MIN_FLATNESS_STRAIN
+    from .sensitivity import FLATNESS_UNITS, flatness_table
 
     out, cfg = Path(out), config
     u = cfg["packing"]["u"]

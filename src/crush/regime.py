@@ -27,9 +27,9 @@ P (1: rate independent).
 import numpy as np
 import pandas as pd
 
-from .observables import BLOCKS, block_mean, window_mean
+from .observables import block_mean, window_mean
 from .sensitivity import AFTER_WINDOWS, ratio
-from .stats import CONFIDENCE, t_interval, t_quantile
+from .stats import BLOCKS, CONFIDENCE, t_interval, t_quantile
 
 #: the inertial number below which a shear flow is taken to be quasi-static
 QUASI_STATIC_I = 1e-3

@@ -21,22 +21,13 @@ shear.controls), run on the same seeds as the default. Per variant:
   (under pressure control, how closely the box held its target).
 """
 
-import copy
 
 import numpy as np
 import pandas as pd
 
 from .analysis import collision_table, runs_by_rate, threshold
-from .config import ConfigError, check
 from .observables import sample_mean, window_mean
-
-#: the sections a variant may change (and its shear control), and the experiments each
-#: change reaches
-SECTIONS = {"physics": ("collision", "shear"), "packing": ("collision", "shear"),
-            "collision": ("collision",), "shear": ("shear",), "control": ("shear",)}
-
-#: the strain window of the early stress [1] (after the start's transient)
-EARLY_STRAIN = (0.2, 1.0)
+from .plan import EARLY_STRAIN, MIN_FLATNESS_STRAIN
 
 UNITS = {"variant": "1", "changes": "1", "N_collision": "1", "n_collision_runs": "1",
          "V_c": "d sqrt(k_n/m)", "V_c_err": "d sqrt(k_n/m)", "break_detected": "1",
@@ -48,35 +39,6 @@ UNITS = {"variant": "1", "changes": "1", "N_collision": "1", "n_collision_runs":
          "rate_spread_err": "1", "broken_fraction_slow": "1", "tau_late_fast": "k_n",
          "tau_late_slow": "k_n", "mu_late_slow": "1", "P_yy_late_fast": "k_n",
          "P_yy_late_slow": "k_n"}
-
-
-def experiments(overrides):
-    """The experiments (``collision``, ``shear``) a variant's ``overrides`` reach; the
-    default (no override) reaches both."""
-    bad = set(overrides) - set(SECTIONS)
-    if bad:
-        raise ValueError(f"a sensitivity variant may change only {sorted(SECTIONS)}, "
-                         f"not {sorted(bad)}")
-    if not overrides:
-        return ("collision", "shear")
-    return tuple(e for e in ("collision", "shear")
-                 if any(e in SECTIONS[k] for k in overrides))
-
-
-def variant_config(config, name, overrides):
-    """The configuration of variant ``name``: a copy of ``config`` with the keys of
-    ``overrides`` changed, validated by the schema, and the variant's shear control (the
-    override's, else the first of shear.controls). Returns ``(config, control)``."""
-    experiments(overrides)
-    cfg = copy.deepcopy(config)
-    for section, keys in overrides.items():
-        if section != "control":
-            cfg[section].update(copy.deepcopy(keys))
-    try:
-        check(cfg)
-    except ConfigError as err:
-        raise ConfigError(f"sensitivity variant {name!r}: {err}") from None
-    return cfg, overrides.get("control", cfg["shear"]["controls"][0])
 
 
 def describe(overrides):
@@ -91,10 +53,6 @@ def ratio(a, b):
     """a/b of two (value, error) pairs, errors propagated to first order."""
     r = a[0] / b[0]
     return r, abs(r) * float(np.hypot(a[1] / a[0], b[1] / b[0]))
-
-
-#: shortest strain of runs with a flatness: their last third lies past the early window
-MIN_FLATNESS_STRAIN = 1.5 * EARLY_STRAIN[1]
 
 
 def stress_windows(runs_by_rate):

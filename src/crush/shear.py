@@ -50,7 +50,9 @@ from .observables import (
     window_mean,
 )
 from .packing import PackingError, fire_relax
-from .params import PRODUCTION_DT, ContactLaw
+from .params import ContactLaw
+from .plan import strain_window
+from .schema import schema_default
 
 #: equal steps in which a ramped start raises the box's shear rate to gamma_dot
 RAMP_PIECES = 50
@@ -141,10 +143,15 @@ def macroscopic_fraction(particles, side):
     return circles_area(particles) / side**2
 
 
-def setup(particles, phi_M=None, seed=0, P_target=None, law=ContactLaw(), dt=PRODUCTION_DT,
-          compress_speed=1e-3, settle_time=500.0, barostat_time=50.0, barostat_modulus=1e-2,
-          settle_window=100.0,
-          settle_tolerance=0.05, rest_kinetic=1e-3, settle_max_time=2e4, phi_quench=0.8,
+def setup(particles, phi_M=None, seed=0, P_target=None, law=ContactLaw(),
+          dt=schema_default("shear", "dt"),
+          compress_speed=schema_default("shear", "compress_speed"), settle_time=500.0,
+          barostat_time=schema_default("shear", "barostat_time"),
+          barostat_modulus=schema_default("shear", "barostat_modulus"),
+          settle_window=schema_default("shear", "settle_window"),
+          settle_tolerance=schema_default("shear", "settle_tolerance"),
+          rest_kinetic=schema_default("shear", "rest_kinetic"),
+          settle_max_time=schema_default("shear", "settle_max_time"), phi_quench=0.8,
           progress=None):
     """Build the sheared system at rest (module docstring), either pressed to the
     pressure ``P_target`` [k_n] or compressed to the macroscopic fraction ``phi_M``
@@ -375,8 +382,8 @@ def impact_speed(discs, rate):
     return rate * float(np.sqrt(np.bincount(discs.body, weights=discs.d**2).max()))
 
 
-def start_simulation(discs, bonds, side, rate, law=ContactLaw(), dt=PRODUCTION_DT, springs=None,
-                     impact_rate=None):
+def start_simulation(discs, bonds, side, rate, law=ContactLaw(),
+                     dt=schema_default("shear", "dt"), springs=None, impact_rate=None):
     """The ``Simulation`` of a shear run at its start: a copy of the setup's ``discs`` on
     the velocity profile (``com_profile_velocities``), its bonds and tangential springs,
     in the Lees-Edwards box of side ``side`` [d] with image offset 0 and jump
@@ -503,10 +510,12 @@ def check_rate(rate, strain_end, dt):
                          f"dt = {dt:g} takes {steps:.3g} steps, more than {MAX_SHEAR_STEPS:.0e}")
 
 
-def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCTION_DT,
-              sample_strain=0.01, snapshot_strains=(), springs=None, barostat=None,
-              particle=None, ramp_strain=0.0, restart=None, checkpoint=None,
-              checkpoint_every_s=600.0, progress=None, at_end=None):
+def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(),
+              dt=schema_default("shear", "dt"),
+              sample_strain=schema_default("shear", "sample_strain"), snapshot_strains=(),
+              springs=None, barostat=None, particle=None,
+              ramp_strain=schema_default("shear", "ramp_strain"), restart=None,
+              checkpoint=None, checkpoint_every_s=600.0, progress=None, at_end=None):
     """Shear at ``rate`` [sqrt(k_n/m)] to ``strain_end``; returns an ``xr.Dataset``.
 
     Volume control without ``barostat``; with one (``crush.barostat.Barostat``, component
@@ -615,17 +624,6 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(), dt=PRODUCT
     return shear_dataset(sim, series, snaps, side, rate, n_unbonded, barostat, schedule)
 
 
-def strain_window(window, who):
-    """The strain window ``(lo, hi)`` [1] as floats, ValueError naming ``who`` unless
-    0 <= lo < hi: the one check of the window over which pressure-controlled runs hold
-    their partners' P_yy, for the target (``matched_pressure``) and for the heads
-    (``head_strain``) alike."""
-    lo, hi = (float(x) for x in window)
-    if not 0.0 <= lo < hi:
-        raise ValueError(f"{who}: window {window} is not 0 <= lo < hi")
-    return lo, hi
-
-
 def matched_pressure(volume_runs, window):
     """The normal stress P_yy [k_n] that a pressure-controlled run holds to be compared with
     volume-controlled runs at the same N and rate: per run the block mean of its P_yy
@@ -654,25 +652,3 @@ def matched_pressure(volume_runs, window):
     return P_yy, err
 
 
-def head_strain(window, sample_strain, strain_end):
-    """The strain [1] to which a volume-controlled run is first made as its own job (its
-    head) when pressure-controlled runs hold its P_yy over the strain ``window`` (lo, hi)
-    (``matched_pressure``), or None where the head would not be shorter than the run
-    (``strain_end``). One sampling interval ``sample_strain`` past ``hi``: the head then
-    holds every sample of the run up to ``hi`` (the same steps, so the same bits), and its
-    last sample, off the sampling grid, lies past the window. The run extends the head's
-    end state to ``strain_end`` (``run_shear``'s ``restart``: the bits of one run made at
-    once), so the pressure-controlled runs need the heads only and run beside the rest of
-    their partners."""
-    lo, hi = strain_window(window, "head_strain")
-    if not sample_strain > 0:
-        raise ValueError(f"head_strain: sample_strain must be > 0, got {sample_strain}")
-    strain = hi + float(sample_strain)
-    return strain if strain < strain_end else None
-
-
-def head_snapshots(snapshot_strains, strain):
-    """The snapshot strains [1] a head made to ``strain`` takes: those it reaches. The
-    extended run takes the rest (``run_shear`` skips the snapshots its restart state has
-    taken)."""
-    return [g for g in snapshot_strains if g <= strain]

@@ -13,6 +13,8 @@ import numpy as np
 
 #: two-sided confidence of the intervals the tables report
 CONFIDENCE = 0.95
+#: blocks of the second half of a run for the standard errors of its means
+BLOCKS = 5
 
 
 def t_central(t, dof):

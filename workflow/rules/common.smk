@@ -1,5 +1,6 @@
 # Helpers of the workflow: config validation (crush.config, before any job runs), the run
-# grid and its file-name labels, wildcard constraints and the collisions' input functions.
+# grid and its file-name labels (crush.plan: neither imports the engine, so the job graph
+# is built without Numba), wildcard constraints and the collisions' input functions.
 # Included first by the Snakefile, then studies.smk (the other studies' input functions),
 # variants.smk (the sensitivity study's) and resources.smk (what a job asks for); the
 # rule files hold rules only.
@@ -10,19 +11,19 @@ from types import SimpleNamespace
 
 from snakemake.exceptions import WorkflowError
 
-from crush.config import (
-    ConfigError,
+from crush.config import ConfigError, check, keys_used_by, variant_config
+from crush.plan import (
+    MIN_FLATNESS_STRAIN,
     as_list,
-    check,
-    keys_used_by,
+    experiments,
+    head_snapshots,
+    head_strain,
     label,
+    particle_diameter,
     rate_label,
     regime_runs,
     shear_samples,
 )
-from crush.packing import particle_diameter
-from crush.sensitivity import MIN_FLATNESS_STRAIN, experiments, variant_config
-from crush.shear import head_snapshots, head_strain
 
 try:
     check(config)

@@ -106,7 +106,7 @@ def shear_run_params(wildcards):
 
 def shear_head_params(wildcards):
     """``shear_run_params`` of the volume-controlled run whose head this is, to
-    HEAD_STRAIN, with the snapshots it reaches (``crush.shear.head_strain``)."""
+    HEAD_STRAIN, with the snapshots it reaches (``crush.plan.head_strain``)."""
     run = shear_run_params(
         SimpleNamespace(
             N=wildcards.N,
@@ -163,7 +163,7 @@ def movie_shear_params(wildcards):
 def shear_runs(sizes, rates, controls=None):
     """Shear run files for every (N, control, rate, sample) with N in ``sizes``, rates as
     log10, controls those of the shear section unless given, the samples of each N and
-    control (``crush.config.shear_samples``)."""
+    control (``crush.plan.shear_samples``)."""
     return [
         path
         for n in sizes

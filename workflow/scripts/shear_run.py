@@ -8,7 +8,7 @@ with shear.pressure_target volume_runs holds the P_yy of its volume-controlled p
 (input volume_runs; crush.shear.matched_pressure) instead of shear.pressure. Rule
 shear_head makes a volume-controlled run's first strain with this script (no input
 volume_runs, no input head); a volume-controlled run with input head extends that head's
-end state, bitwise the run made at once (crush.shear.head_strain)."""
+end state, bitwise the run made at once (crush.plan.head_strain)."""
 
 import sys
 

@@ -38,7 +38,17 @@ from numba import njit, prange
 
 from . import prange_only
 from .geometry import CENTRE_X, CENTRE_Y, K_WALL, RADIUS, image_of, min_image, min_image_le
-from .state import KIN_RIM, KIN_VX, KIN_VX_PRED, KIN_VY, KIN_VY_PRED, KIN_W, KIN_X, KIN_Y
+from .state import (
+    KIN_RIM,
+    KIN_VX,
+    KIN_VX_PRED,
+    KIN_VY,
+    KIN_VY_PRED,
+    KIN_W,
+    KIN_X,
+    KIN_Y,
+    PairForce,
+)
 
 #: Array indices in the hot loops are unsigned (``U``): numba wraps a negative signed index
 #: round the array's length, an extra shift, mask and add (and a register spilled) on
@@ -57,6 +67,25 @@ INTACT = 1
 # IEEE semantics kept except that a*b+c may fuse into one rounding (FMA); no NaN/inf
 # assumptions, so blow-up checks still see them. Same binary -> same bits on any thread count.
 _FAST = {"contract"}
+
+
+@njit(inline="always", cache=True, fastmath=_FAST)
+def spring_energy(k_n, k_t, stretch, xi):
+    """Elastic energy [k_n d^2] of a pair's two springs, ``k_n stretch^2/2 + k_t xi^2/2``:
+    ``stretch`` the normal spring's extension or compression [d] (``L0 - r`` of a bond,
+    the overlap ``delta`` of a contact), ``xi`` the tangential spring [d]; the energy of
+    the forces ``bond_law`` and ``pair_force`` apply, which a bond releases as it breaks."""
+    return 0.5 * (k_n * stretch * stretch + k_t * xi * xi)
+
+
+@njit(cache=True)
+def spring_energies(k_n, k_t, stretch, xi):
+    """``spring_energy`` of every pair [k_n d^2], from the arrays ``stretch`` and ``xi``
+    [d] (``observables.elastic_state``)."""
+    out = np.empty(stretch.size)
+    for p in range(stretch.size):
+        out[p] = spring_energy(k_n, k_t, stretch[p], xi[p])
+    return out
 
 
 @njit(inline="always", cache=True, fastmath=_FAST)
@@ -131,19 +160,18 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
     [sqrt(m/k_n)] (the window of the contact average) and ``hist_dt`` the time over
     which the spring grows. Scalars only: an array handed to an inlined function costs
     numba a reference count per call, which in the pair loop costs more than the force.
-    Returns ``(f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide,
-    released)``: force on i [k_n d] (j gets the opposite), its tangential component
-    (torques are ``-(r - delta/2) f_t`` on each disc), the overlap [d], the new spring
-    [d], whether the bond broke in this call and then the two terms of eq. 1 at the break,
-    and the pair's energy ledger: the power of the normal and tangential dashpots
-    ``eta_n v_n^2 w``, ``eta_t v_t^2 w`` [k_n d^2 sqrt(k_n/m)] (``w`` the fraction of the
-    step in contact; the tangential one only while the contact sticks); the energy lost
-    to Coulomb sliding [k_n d^2], on a step where the cap acts the work of the capped
-    force ``-f_t v_t hist_dt`` less the change of the spring's energy ``k_t (s^2 -
-    s_old^2)/2``, and the spring energy ``k_t s^2/2`` of a contact that opens; for a bond
-    broken here, the elastic energy of its springs less what the pair keeps as a contact,
-    ``k_n (L0 - r)^2/2 + k_t s^2/2 - k_n max(delta, 0)^2/2`` [k_n d^2]. An untouched pair
-    returns zeros.
+    Returns a ``state.PairForce`` (read by field name): force on i [k_n d] (j gets the
+    opposite), its tangential component (torques are ``-(r - delta/2) f_t`` on each disc),
+    the overlap [d], the new spring [d], whether the bond broke in this call and then the
+    two terms of eq. 1 at the break, and the pair's energy ledger: the power of the normal
+    and tangential dashpots ``eta_n v_n^2 w``, ``eta_t v_t^2 w`` [k_n d^2 sqrt(k_n/m)]
+    (``w`` the fraction of the step in contact; the tangential one only while the contact
+    sticks); the energy lost to Coulomb sliding [k_n d^2], on a step where the cap acts the
+    work of the capped force ``-f_t v_t hist_dt`` less the change of the spring's energy
+    ``k_t (s^2 - s_old^2)/2``, and the spring energy ``k_t s^2/2`` of a contact that opens;
+    for a bond broken here, the elastic energy of its springs less what the pair keeps as a
+    contact, ``k_n (L0 - r)^2/2 + k_t s^2/2 - k_n max(delta, 0)^2/2`` [k_n d^2]. An
+    untouched pair returns zeros.
     """
     k_n = law.k_n
     k_t = law.k_t
@@ -155,7 +183,7 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
     if not bonded and out_of_reach(r2, d_ij, rvx, rvy, dt):
         # (the contact path would give zeros too)
         lost = 0.5 * k_t * xi_p * xi_p  # a spring left by a contact that opened
-        return 0.0, 0.0, 0.0, -1.0, 0.0, False, 0.0, 0.0, 0.0, 0.0, lost, 0.0
+        return PairForce(0.0, 0.0, 0.0, -1.0, 0.0, False, 0.0, 0.0, 0.0, 0.0, lost, 0.0)
     r = np.sqrt(r2)
     nx, ny, delta, v_n, v_t, v_th = pair_frame(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair,
                                                d_ij, r)
@@ -167,10 +195,11 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
     if bonded:
         fn, ft, s, cn, ct = bond_law(r, v_n, v_t, v_th, xi_p, L0_p, law, hist_dt)
         if cn + ct < 1.0:
-            return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, s, False, 0.0, 0.0,
-                    law.eta_n_bond * v_n * v_n, law.eta_t_bond * v_t * v_t, 0.0, 0.0)
+            return PairForce(fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, s, False, 0.0,
+                             0.0, law.eta_n_bond * v_n * v_n, law.eta_t_bond * v_t * v_t, 0.0,
+                             0.0)
         stretch = L0_p - r
-        released = 0.5 * (k_n * stretch * stretch + k_t * s * s)
+        released = spring_energy(k_n, k_t, stretch, s)
         if delta > 0.0:
             released -= 0.5 * k_n * delta * delta
         broke = True
@@ -180,7 +209,7 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
     b = delta - v_n * 0.5 * dt
     if a <= 0.0 and b <= 0.0:
         lost = 0.5 * k_t * s_old * s_old
-        return 0.0, 0.0, 0.0, delta, 0.0, broke, cn, ct, 0.0, 0.0, lost, released
+        return PairForce(0.0, 0.0, 0.0, delta, 0.0, broke, cn, ct, 0.0, 0.0, lost, released)
     if a > 0.0 and b > 0.0:
         frac = 1.0
         fn_spring = k_n * delta
@@ -209,8 +238,8 @@ def pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad_i, rad_j, bond
         # keeps; the dashpot's share is in it
         slide = -ft * v_t * hist_dt - 0.5 * k_t * (s * s - s_old * s_old)
         dash_t = 0.0
-    return (fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, s, broke, cn, ct,
-            eta_n * v_n * v_n * frac, dash_t, slide, released)
+    return PairForce(fn * nx - ft * ny, fn * ny + ft * nx, ft, delta, s, broke, cn, ct,
+                     eta_n * v_n * v_n * frac, dash_t, slide, released)
 
 
 @njit(inline="always", cache=True, fastmath=_FAST)
@@ -384,21 +413,21 @@ def pair_forces(discs, pairs, law, box, dt, hist_dt, overlap_limit, tallies):
                     pfy[p] = 0.0
                     ptq_j[p] = 0.0
                 continue
-            f_x, f_y, f_t, delta, xi_new, broke, cn, ct, dash_n, dash_t, slide, released = \
-                pair_force(dx, dy, rvx, rvy, kin[i, KIN_VX] - kin[j, KIN_VX] + dvx,
-                           kin[i, KIN_VY] - kin[j, KIN_VY], kin[i, KIN_RIM] + kin[j, KIN_RIM],
-                           kin[i, KIN_W] + kin[j, KIN_W], rad[i], rad[j], bonded, xi[p], L0[p],
-                           law, dt, hist_dt)
-            xi[p] = xi_new
-            if broke:
+            pf = pair_force(dx, dy, rvx, rvy, kin[i, KIN_VX] - kin[j, KIN_VX] + dvx,
+                            kin[i, KIN_VY] - kin[j, KIN_VY], kin[i, KIN_RIM] + kin[j, KIN_RIM],
+                            kin[i, KIN_W] + kin[j, KIN_W], rad[i], rad[j], bonded, xi[p],
+                            L0[p], law, dt, hist_dt)
+            f_x, f_y, f_t, delta = pf.f_x, pf.f_y, pf.f_t, pf.delta
+            xi[p] = pf.xi
+            if pf.broke:
                 bond[p] = BROKEN_NOW
-                crit_n[p] = cn
-                crit_t[p] = ct
+                crit_n[p] = pf.crit_n
+                crit_t[p] = pf.crit_t
                 n_broken += 1
-            e_n += dash_n
-            e_t += dash_t
-            e_slide += slide
-            e_break += released
+            e_n += pf.dash_n
+            e_t += pf.dash_t
+            e_slide += pf.slide
+            e_break += pf.released
             n_deep += delta > overlap_limit
             _deposit_j(j, end, p, f_x, f_y, -(rad[j] - 0.5 * delta) * f_t, fx, fy, tq, pfx,
                        pfy, ptq_j)

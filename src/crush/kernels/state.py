@@ -58,6 +58,15 @@ Pairs = namedtuple("Pairs", ["blocks", "row_ptr", "pair_j", "xi", "bond", "L0", 
 #: positive when pulled apart) and ``count`` (1,), the entries written.
 Breaks = namedtuple("Breaks", ["t", "ij", "crit", "pos", "stretch", "count"])
 
+#: One pair's force and new state (``forces.pair_force``): the force on disc i ``f_x, f_y``
+#: [k_n d] (j gets the opposite) and its tangential component ``f_t``, the overlap
+#: ``delta`` [d], the new tangential spring ``xi`` [d], ``broke`` (the bond broke in this
+#: call) with the two terms of eq. 1 at the break ``crit_n, crit_t`` [1], and the pair's
+#: energy ledger: the dashpots' power ``dash_n, dash_t`` [k_n d^2 sqrt(k_n/m)], the energy
+#: lost to sliding ``slide`` and released by the break ``released`` [k_n d^2].
+PairForce = namedtuple("PairForce", ["f_x", "f_y", "f_t", "delta", "xi", "broke", "crit_n",
+                                     "crit_t", "dash_n", "dash_t", "slide", "released"])
+
 #: A run's limits: ``half_skin`` [d] (a disc that moved farther since the list was built
 #: asks for a rebuild), ``speed_limit`` [d sqrt(k_n/m)] and ``overlap_limit`` [d] (beyond
 #: them the run has blown up).

@@ -70,9 +70,9 @@ def disc_moments(discs, pairs, law, box, dt, kick_dt, moment, load):
             else:
                 if out_of_reach(r * r, d_ij, rvx, rvy, dt):
                     continue
-                f_x, f_y, _, delta, _, _, _, _, _, _, _, _ = pair_force(
-                    dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad[i], rad[j], False,
-                    xi[p], L0[p], law, dt, 0.0)
+                pf = pair_force(dx, dy, rvx, rvy, rvhx, rvhy, rim_sum, w_pair, rad[i],
+                                rad[j], False, xi[p], L0[p], law, dt, 0.0)
+                f_x, f_y, delta = pf.f_x, pf.f_y, pf.delta
                 nx = dx / r
                 ny = dy / r
             a_i = rad[i] - 0.5 * delta
