@@ -82,12 +82,29 @@ def packed_arithmetic_of_pair_forces():
     return dict(Counter(m.group(0) for m in PACKED_ARITHMETIC.finditer(asm)))
 
 
+def run_pressure_ramped(case):
+    """The shear workload under pressure control (P_yy -> 10^-4 k_n) with a rate ramped up
+    over strain 0.05, to strain 0.3: every event of the run loop (barostat, ramp,
+    snapshot between samples)."""
+    from crush import shear
+    from crush.barostat import Barostat
+
+    discs, bonds, springs, side, _ = case
+    rate = 10**-2.5
+    return shear.run_shear(discs.copy(), bonds, side, rate, 0.3, springs=springs,
+                           sample_strain=0.01, snapshot_strains=(0.0, 0.15), ramp_strain=0.05,
+                           barostat=Barostat.for_run(1e-4, 50.0, rate, 1e-2, 0.04))
+
+
 def digest():
-    """``case variable sha256`` lines of both workloads' datasets, every variable."""
+    """``case variable sha256`` lines of the workloads' datasets, every variable: the
+    collision, the shear run, and the shear run under pressure with a ramp."""
     import hashlib
 
-    for case, run in (("collision", run_collision), ("shear", run_shear)):
-        ds = run(collision_case() if case == "collision" else shear_case())
+    shear = shear_case()
+    for case, ds in (("collision", run_collision(collision_case())),
+                     ("shear", run_shear(shear)),
+                     ("shear_pressure_ramped", run_pressure_ramped(shear))):
         for name in sorted(ds.variables):
             a = np.ascontiguousarray(ds[name].values)
             data = repr(a.tolist()).encode() if a.dtype == object else a.tobytes()

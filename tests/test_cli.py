@@ -8,6 +8,7 @@ import sys
 
 import pytest
 import xarray as xr
+import yaml
 
 from crush import cli, cli_checks
 
@@ -383,6 +384,53 @@ def test_a_collision_cut_at_t_max_is_extended_from_its_end_file(tmp_path):
         assert "extended from" in b.attrs["history"]
     res = _run(*base[:-1], "0.05", "--restart", str(end), "-o", str(tmp_path / "x.nc"))
     assert res.returncode == 2 and "argument --restart" in res.stderr
+
+
+def test_collide_takes_the_law_from_a_config_file_or_flags(tmp_path):
+    """The contact law of ``crush collide`` is the configuration file's (``--config``,
+    checked like the workflow's) or the flags', never a fixed one: a law with k_t != k_n,
+    F0_t != F0_n and a weaker friction gives the data of ``crush.jobs.collide`` (the
+    workflow's job) with that law, the same by file and by flags, recorded in the output,
+    and other bits than the paper's law; a run of another law's end state is refused."""
+    from crush import jobs
+    from crush.schema import schema_default
+
+    for seed in (0, 1):
+        assert _run("pack", "--n", "100", "--seed", str(seed), "-o",
+                    str(tmp_path / f"p{seed}.nc")).returncode == 0
+    law = {"k_t": 0.7, "F0_t": 4.0e-3, "mu": 0.25, "eta_t": 0.8}
+    cfg = tmp_path / "soft.yaml"
+    cfg.write_text(yaml.safe_dump({"physics": law, "collision": {"t_max_D_over_V": 0.5}}))
+    base = ["collide", str(tmp_path / "p0.nc"), str(tmp_path / "p1.nc"), "--V", "0.04"]
+    flags = [f"--{k}={v}" for k, v in law.items()]
+    for name, args in (("file", ["--config", str(cfg), "--keep-end", str(tmp_path / "e")]),
+                       ("flags", [*flags, "--t-max-D-over-V", "0.5"]),
+                       ("paper", ["--t-max-D-over-V", "0.5"])):
+        res = _run(*base, *args, "-o", str(tmp_path / f"{name}.nc"))
+        assert res.returncode == 0, res.stderr
+    physics = {k: schema_default("physics", k) for k in cli.PHYSICS_KEYS} | law
+    collision = {k: schema_default("collision", k) for k in cli.COLLISION_KEYS}
+    jobs.collide(tmp_path / "p0.nc", tmp_path / "p1.nc", tmp_path / "api.nc", physics,
+                 {**collision, "t_max_D_over_V": 0.5}, {"V": 0.04, "b": 0.0},
+                 log=lambda line: None)
+    with xr.open_dataset(tmp_path / "file.nc") as f, xr.open_dataset(tmp_path / "flags.nc") \
+            as g, xr.open_dataset(tmp_path / "paper.nc") as p, \
+            xr.open_dataset(tmp_path / "api.nc") as api:
+        xr.testing.assert_equal(f, g)
+        xr.testing.assert_equal(f, api)
+        assert not f.equals(p)
+        assert {k: f.attrs[f"config.physics.{k}"] for k in law} == law
+    res = _run(*base, "--t-max-D-over-V", "1", "--restart", str(tmp_path / "e"), "-o",
+               str(tmp_path / "x.nc"))
+    assert res.returncode == 2 and "argument --restart" in res.stderr
+
+
+def test_a_bad_config_file_is_refused_by_its_key(tmp_path):
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text("physics:\n  k_t: -1.0\n")
+    res = _run("collide", "a.nc", "b.nc", "--V", "0.01", "--config", str(cfg), "-o", "x.nc")
+    assert res.returncode == 2 and "argument --config" in res.stderr
+    assert "physics.k_t" in res.stderr
 
 
 def test_pack_refuses_a_particle_beyond_the_memory(tmp_path, capsys, monkeypatch):

@@ -1,5 +1,9 @@
 """The figures' helpers on hand-built cases: fragments that touch told apart by colour, arrows
-along a curve that doubles back not piled up, enough ticks on a log axis of one decade."""
+along a curve that doubles back not piled up, enough ticks on a log axis of one decade; the
+check that every panel is labelled, and the figures drawn from the committed store's
+tables passing it (those drawn from runs pass it in the workflow's end-to-end run)."""
+
+from pathlib import Path
 
 import matplotlib
 
@@ -7,6 +11,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 
 from crush import figures  # noqa: E402
 
@@ -89,3 +94,45 @@ def test_a_log_axis_of_one_decade_has_enough_distinct_ticks():
     figures.plain_log_axis(ax)
     assert list(ax.get_xticks()) == [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000]
     plt.close(fig)
+
+
+def test_label_problems_names_what_a_reader_would_miss():
+    """A panel with data but no axis label, an empty legend and a title reading nan are
+    named; a panel sharing its y axis with a labelled one needs no label of its own, and a
+    colour bar is no panel."""
+    fig, (a, b) = plt.subplots(1, 2, sharey=True)
+    for ax in (a, b):
+        ax.plot([0, 1], [0, 1])
+        ax.set_xlabel("V* [1]")
+    a.set_ylabel("f [1]")
+    fig.colorbar(b.scatter([0, 1], [0, 1], c=[0, 1]), ax=b)
+    assert figures.label_problems(fig) == []
+    b.set_xlabel("")
+    b.legend([], [])
+    b.set_title("e = nan")
+    problems = figures.label_problems(fig)
+    assert any("no x label" in p for p in problems)
+    assert any("empty legend" in p for p in problems)
+    assert any("reads 'e = nan'" in p for p in problems)
+    plt.close("all")
+
+
+def test_the_stores_figures_have_labelled_panels():
+    """Every figure drawn from tables, from the committed campaign's own (docs/reference):
+    each panel with data has both axis labels, no empty legend, no nan in a label."""
+    ref = Path(__file__).resolve().parents[1] / "docs" / "reference"
+    grid = pd.read_csv(ref / "collisions.csv")
+    th = pd.read_csv(ref / "threshold.csv")
+    sens = pd.read_csv(ref / "sensitivity.csv")
+    if "rate_fast_log10" not in sens:  # a table written before the columns existed
+        sens = sens.assign(rate_fast_log10=-2.5, rate_slow_log10=-3.5)
+    drawn = {"fig3": figures.fig3(grid, th), "threshold": figures.threshold_figure(grid, th),
+             "fig4": figures.fig4(grid, 0.043),
+             "fig_energy": figures.fig_energy(grid, 0.005),
+             "fig_vc_n": figures.fig_vc_n(pd.read_csv(ref / "threshold_n_runs.csv"),
+                                          pd.read_csv(ref / "threshold_n.csv")),
+             "regime_map": figures.regime_map(pd.read_csv(ref / "regime_cells.csv")),
+             "fig_sensitivity": figures.fig_sensitivity(sens)}
+    for name, fig in drawn.items():
+        assert figures.label_problems(fig) == [], name
+    plt.close("all")

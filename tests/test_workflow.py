@@ -840,13 +840,14 @@ def test_e2e_store_grows_over_sittings_and_redraws_what_the_workflow_draws(e2e, 
 
 
 def test_e2e_command_line_runs_are_the_workflows(e2e, tmp_path):
-    """``crush collide`` on the workflow's particles and ``crush shear`` on its setup, with
-    the test configuration's values, give the workflow's runs: the same data, bit for bit
-    (only the provenance differs); a run extended with ``crush shear --restart`` from the
-    end state the workflow keeps is the run made to the larger strain at once."""
+    """``crush collide`` on the workflow's particles with the test configuration file
+    (``--config``) and ``crush shear`` on its setup with that file's values as flags give
+    the workflow's runs: the same data, bit for bit (only the provenance differs); a run
+    extended with ``crush shear --restart`` from the end state the workflow keeps is the run
+    made to the larger strain at once."""
     work, cfg, _, _ = e2e
     res = work / "results"
-    col, sh = cfg["collision"], cfg["shear"]
+    sh = cfg["shear"]
 
     def crush(*args):
         out = subprocess.run([sys.executable, "-m", "crush", *map(str, args)],
@@ -854,11 +855,9 @@ def test_e2e_command_line_runs_are_the_workflows(e2e, tmp_path):
         assert out.returncode == 0, out.stdout + out.stderr
         return out.stdout
 
+    # the collision with the configuration file, the shear run with its values as flags
     crush("collide", res / "bond" / "seed0.nc", res / "bond" / "seed1.nc", "--V", "0.01",
-          "--b", "0", "--dt", col["dt"], "--t-max-D-over-V", col["t_max_D_over_V"],
-          "--sample-dt", col["sample_dt"], "--quiet-D-over-V", col["quiet_D_over_V"],
-          "--quiet-min", col["quiet_min"], "--settle-tolerance", col["settle_tolerance"],
-          "--gap", col["gap"], "-o", tmp_path / "collision.nc")
+          "--b", "0", "--config", work / "config" / "test.yaml", "-o", tmp_path / "collision.nc")
     crush("shear", res / "shear" / "setup" / "N160_s0.nc", "--rate-log10", "-2",
           "--strain", sh["strain_end"], "--sample-strain", sh["sample_strain"],
           "--snapshot-strains", *sh["snapshot_strains"], "--dt", sh["dt"],

@@ -21,7 +21,7 @@ from .cli_checks import (
     positive_int,
     thread_count,
 )
-from .schema import schema_bounds, schema_default, schema_range
+from .schema import schema_bounds, schema_default, schema_keys, schema_range
 
 
 def _threads(n):
@@ -132,20 +132,6 @@ def bounds_text(section, key):
     return f", {text}" if text else ""
 
 
-def _restart(path, key, must_match):
-    """The end state at ``path`` (None without one) of a run of ``key``, or a ValueError
-    naming the argument and what must be the run's (``must_match``)."""
-    from .io import read_checkpoint
-
-    if path is None:
-        return None
-    state, why = read_checkpoint(path, key, set_aside=False)
-    if state is None:
-        raise ValueError(f"argument --restart: {why} ({must_match} must be the run's); the "
-                         "command is refused")
-    return state
-
-
 def extension_arguments(p, which, study, to):
     """``--restart`` and ``--keep-end`` of a run command: extend ``which`` run (its end
     state in the workflow's results/<study>/ends/..., or written by --keep-end) ``to`` a
@@ -157,99 +143,62 @@ def extension_arguments(p, which, study, to):
     p.add_argument("--keep-end", type=output_file, default=None,
                    help="write the run's end state here (the checkpoint format), to extend "
                    "it later with --restart")
+    p.add_argument("--checkpoint", type=output_file, default=None,
+                   help="save the run's state here every --checkpoint-minutes of wall time; "
+                   "the same command started again resumes from it, bitwise as if it had "
+                   "not stopped (removed once the output is written)")
+    p.add_argument("--checkpoint-minutes", type=finite_float(0.0), default=10.0,
+                   help="wall time between checkpoints [min], > 0")
+
+
+#: the collision section's keys a run takes (``crush.jobs.collide``), as flags of collide
+COLLISION_KEYS = ("dt", "t_max_D_over_V", "sample_dt", "quiet_D_over_V", "quiet_min",
+                  "settle_tolerance", "gap")
+#: the contact law's keys (config section physics), as flags of collide and shear
+PHYSICS_KEYS = ("k_n", "k_t", "eta_n", "eta_t", "mu", "F0_n", "F0_t", "spring_only",
+                "bond_dashpots")
+
+
+def physics_of(args):
+    """The config section ``physics`` of a run command's arguments."""
+    return {key: getattr(args, key) for key in PHYSICS_KEYS}
+
+
+def _job(job, *args, **kw):
+    """``job(*args, **kw)``, a refused end state named as the ``--restart`` argument."""
+    from .jobs import RestartError
+
+    try:
+        return job(*args, **kw)
+    except RestartError as err:
+        raise ValueError(f"argument --restart: {err}; the command is refused") from None
 
 
 def cmd_collide(args):
-    from .collision import extension_key, run_collision, run_times
-    from .datasets import read_bonds, read_packing
-    from .io import read_dataset, write_checkpoint, write_dataset
-    from .params import ContactLaw
-    from .progress import Progress
+    from . import jobs
 
     _threads(args.threads)
-    a, b = read_dataset(args.particle_a), read_dataset(args.particle_b)
-    pa, pb = read_packing(a), read_packing(b)
-    t_max, quiet, snaps = run_times(0.5 * (pa.D + pb.D), args.V, args.t_max_D_over_V,
-                                    args.quiet_D_over_V, args.quiet_min,
-                                    args.snapshots_d_over_V)
-    law = ContactLaw()
-    key = extension_key(law, args.V, args.b, args.dt, args.sample_dt, quiet,
-                        args.settle_tolerance, args.gap, [args.particle_a, args.particle_b])
-    restart = _restart(args.restart, key, "the particles, V, b, dt, sampling and end window")
-    progress = Progress(t_max, args.dt, label=f"V={args.V:g} b={args.b:g}", stream=sys.stderr,
-                        every_s=30.0, may_end_early=True)
-    ends = []
-    ds = run_collision(pa, read_bonds(a), pb, read_bonds(b), args.V, args.b, law=law,
-                       dt=args.dt, t_max=t_max, sample_dt=args.sample_dt,
-                       snapshot_times=snaps, quiet=quiet, settle_tol=args.settle_tolerance,
-                       gap=args.gap, progress=progress, restart=restart, at_end=ends.append)
-    if args.keep_end is not None:
-        write_checkpoint(args.keep_end, ends[0], key)
-    config = {"collision": {"V": args.V, "b": args.b, "dt": args.dt,
-                            "t_max_D_over_V": args.t_max_D_over_V, "sample_dt": args.sample_dt,
-                            "quiet_D_over_V": args.quiet_D_over_V, "quiet_min": args.quiet_min,
-                            "settle_tolerance": args.settle_tolerance, "gap": args.gap}}
-    write_dataset(ds, args.output, config, None,
-                  f"crush collide {args.particle_a} {args.particle_b}: V = {args.V:g}, "
-                  f"b = {args.b:g} D" + (f" (extended from {args.restart})" if args.restart
-                                         else ""),
-                  parents=[args.particle_a, args.particle_b])
-    print(f"N = {pa.n} + {pb.n} discs, V = {args.V:g} d sqrt(k_n/m), b = {args.b:g} D")
-    print(f"broken fraction = {float(ds.broken_fraction):.4f}, e = {float(ds.e):.4g}, "
-          f"e~ = {float(ds.e_tilde):.4g}, ended: {ds.end_reason.item()} at t = "
-          f"{float(ds.t[-1]):.6g} sqrt(m/k_n)")
-    print(f"written: {args.output}")
+    run = {"V": args.V, "b": args.b, "snapshots_d_over_V": list(args.snapshots_d_over_V)}
+    ds = _job(jobs.collide, args.particle_a, args.particle_b, args.output, physics_of(args),
+              {key: getattr(args, key) for key in COLLISION_KEYS}, run, end=args.keep_end,
+              checkpoint=args.checkpoint, checkpoint_minutes=args.checkpoint_minutes,
+              restart=args.restart, step="crush collide")
+    print(f"broken fraction = {float(ds.broken_fraction):.4f}, written: {args.output}")
 
 
 def cmd_shear(args):
-    from . import shear
-    from .barostat import Barostat
-    from .datasets import read_shear_particle, read_shear_setup
-    from .io import read_dataset, write_checkpoint, write_dataset
-    from .params import ContactLaw
-    from .progress import Progress
+    from . import jobs
 
     _threads(args.threads)
-    setup = read_dataset(args.setup)
-    discs, bonds, springs, side = read_shear_setup(setup)
-    rate = 10.0 ** args.rate_log10
-    barostat = None
+    run = {"rate_log10": args.rate_log10, "control": args.control, "strain_end": args.strain,
+           "dt": args.dt, "sample_strain": args.sample_strain,
+           "snapshot_strains": list(args.snapshot_strains), "ramp_strain": args.ramp_strain}
     if args.control == "pressure":
-        target = float(setup.P_target) if args.pressure is None else args.pressure
-        barostat = Barostat.for_run(target, args.barostat_time, rate, args.barostat_modulus,
-                                    args.dt)
-    law = ContactLaw()
-    key = shear.extension_key(law, args.rate_log10, args.dt, args.sample_strain, barostat)
-    restart = _restart(args.restart, key, "the rate, dt, sample strain, control and pressure")
-    schedule = shear.RateSchedule.for_run(rate, args.dt, 0.0)
-    t_end = schedule.steps_to(args.strain) * args.dt
-    progress = Progress(t_end, args.dt, label=f"rate=1e{args.rate_log10:g}", stream=sys.stderr,
-                        every_s=30.0,
-                        measure=("strain", "", lambda t: schedule.strain(round(t / args.dt))))
-    ends = []
-    ds = shear.run_shear(discs, bonds, side, rate, args.strain, law=law, dt=args.dt,
-                         sample_strain=args.sample_strain,
-                         snapshot_strains=args.snapshot_strains, springs=springs,
-                         barostat=barostat, particle=read_shear_particle(setup),
-                         progress=progress, restart=restart, at_end=ends.append)
-    if args.keep_end is not None:
-        write_checkpoint(args.keep_end, ends[0], key)
-    shear.carry_setup(ds, setup)
-    ds.attrs.update(sample=0, rate_log10=args.rate_log10)
-    config = {"shear": {"rate_log10": args.rate_log10, "strain_end": args.strain,
-                        "control": args.control, "dt": args.dt,
-                        "sample_strain": args.sample_strain}}
-    write_dataset(ds, args.output, config, None,
-                  f"crush shear {args.setup}: gamma_dot = 10^{args.rate_log10:g}, "
-                  f"{args.control} control, to strain {args.strain:g}"
-                  + (f" (extended from {args.restart})" if args.restart else ""),
-                  parents=[args.setup])
-    late = ds.strain.values >= 0.5 * float(ds.strain[-1])
-    print(f"{int(ds.n_particles)} particles, gamma_dot = {rate:.4g} sqrt(k_n/m), "
-          f"{args.control} control, strain {float(ds.strain[-1]):.4g}")
-    print(f"shear stress (second half) = {float(ds.shear_stress[late].mean()):.4g} k_n, "
-          f"P = {float(ds.P[late].mean()):.4g} k_n, bonds {int(ds.n_bond[0])} -> "
-          f"{int(ds.n_bond[-1])}")
+        run.update(pressure=args.pressure, barostat_time=args.barostat_time,
+                   barostat_modulus=args.barostat_modulus)
+    _job(jobs.shear, args.setup, args.output, physics_of(args), run, end=args.keep_end,
+         checkpoint=args.checkpoint, checkpoint_minutes=args.checkpoint_minutes,
+         restart=args.restart, step="crush shear")
     print(f"written: {args.output}")
 
 
@@ -266,7 +215,7 @@ def check_stable_dt(args):
     from .params import ContactLaw, check_time_step
 
     try:
-        check_time_step(args.dt, ContactLaw())
+        check_time_step(args.dt, ContactLaw(**physics_of(args)))
     except ValueError as err:
         raise ValueError(f"argument --dt: {err}") from None
 
@@ -293,7 +242,7 @@ def check_collide(args):
     from .params import ContactLaw, particle_max_speed
 
     check_stable_dt(args)
-    limit = particle_max_speed(ContactLaw(), args.dt)
+    limit = particle_max_speed(ContactLaw(**physics_of(args)), args.dt)
     if args.V > limit:
         raise ValueError(f"argument --V: {args.V:g} is beyond {limit:.4g} d sqrt(k_n/m), the "
                          f"fastest collision the contact law resolves at dt = {args.dt:g} "
@@ -303,8 +252,9 @@ def check_collide(args):
 #: commands with a parser of their own: name -> (module, help)
 #: the arguments that name a file a command reads, and those it writes, with their flags
 INPUT_FLAGS = {"particle_a": "A", "particle_b": "B", "setup": "setup", "run": "run",
-               "restart": "--restart"}
-OUTPUT_FLAGS = {"output": "-o/--output", "keep_end": "--keep-end"}
+               "restart": "--restart", "config": "--config"}
+OUTPUT_FLAGS = {"output": "-o/--output", "keep_end": "--keep-end",
+                "checkpoint": "--checkpoint"}
 
 DELEGATED = {
     "validate-shear": ("validate_shear", "sheared stress of unbonded discs against LAMMPS"),
@@ -313,13 +263,42 @@ DELEGATED = {
 }
 
 
-def build_parser():
+def physics_arguments(p, default):
+    """The contact law's flags of a run command (config section ``physics``), with the
+    defaults ``default(section, key)`` (the schema's, or those of ``--config``)."""
+    g = p.add_argument_group("contact law (config section physics; default: --config's, "
+                             "else the paper's)")
+    props = schema_keys("physics")
+    for key in PHYSICS_KEYS:
+        what = props[key]["description"].split(":")[0].split(" (")[0]
+        if props[key]["type"] == "boolean":
+            g.add_argument("--" + key.replace("_", "-"), dest=key,
+                           action=argparse.BooleanOptionalAction,
+                           default=default("physics", key), help=what)
+        else:
+            g.add_argument("--" + key, type=schema_float("physics", key),
+                           default=default("physics", key),
+                           help=what + bounds_text("physics", key))
+
+
+def config_argument(p, sections):
+    p.add_argument("--config", type=input_file, default=None,
+                   help="a configuration file, checked like the workflow's: its "
+                   f"{' and '.join(sections)} keys are the defaults of these flags")
+
+
+def build_parser(config=None):
+    """The command line's parser; a run command's defaults are the configuration
+    ``config``'s (checked by ``crush.config.check``) where given, else the schema's."""
     from . import __version__
     from .bench import BENCH_MIN_N
     from .binary import PRODUCTION_DT
     from .packing import PACK_MIN_N
 
     RATES = schema_bounds("shear", "rates_log10")  # noqa: N806 (the schema's range)
+
+    def default(section, key):
+        return config[section][key] if config is not None else schema_default(section, key)
 
     parser = argparse.ArgumentParser(prog="crush", description=__doc__)
     parser.add_argument("--version", action="version", version=f"crush {__version__}")
@@ -413,7 +392,7 @@ def build_parser():
     p.add_argument("--b", type=finite_float(0.0, 1.0, lo_open=False), default=0.0,
                    help="impact parameter b [D], in [0, 1)")
     p.add_argument("--dt", type=schema_float("collision", "dt"),
-                   default=schema_default("collision", "dt"),
+                   default=default("collision", "dt"),
                    help="time step [sqrt(m/k_n)], below the stable limit")
     for key, what in (("t_max_D_over_V", "longest run [D/V]"),
                       ("sample_dt", "sampling interval [sqrt(m/k_n)]"),
@@ -423,7 +402,7 @@ def build_parser():
                       ("gap", "initial surface gap [d]")):
         p.add_argument("--" + key.replace("_", "-"), dest=key,
                        type=schema_float("collision", key),
-                       default=schema_default("collision", key),
+                       default=default("collision", key),
                        help=what + bounds_text("collision", key))
     p.add_argument("--snapshots-d-over-V", dest="snapshots_d_over_V", type=finite_float(
         0.0, lo_open=False), nargs="*", default=[], help="snapshot times [d/V], >= 0")
@@ -432,6 +411,8 @@ def build_parser():
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
     extension_arguments(p, "the run cut at its t_max", "collision", "a larger --t-max-D-over-V")
+    config_argument(p, ["physics", "collision"])
+    physics_arguments(p, default)
     p.set_defaults(func=cmd_collide, check=check_collide)
 
     p = sub.add_parser("shear", help="shear a setup of many particles (NetCDF)",
@@ -442,17 +423,17 @@ def build_parser():
                    help=f"log10 of the shear rate gamma_dot [sqrt(k_n/m)], in "
                    f"[{RATES[0]:g}, {RATES[1]:g}]")
     p.add_argument("--strain", type=schema_float("shear", "strain_end"),
-                   default=schema_default("shear", "strain_end"),
+                   default=default("shear", "strain_end"),
                    help="final strain" + bounds_text("shear", "strain_end"))
     p.add_argument("--control", choices=["volume", "pressure"], default="volume",
                    help="fixed volume, or fixed normal stress P_yy")
     p.add_argument("--pressure", type=schema_float("shear", "pressure"), default=None,
                    help="target P_yy [k_n] under pressure control (default: the setup's)")
     p.add_argument("--dt", type=schema_float("shear", "dt"),
-                   default=schema_default("shear", "dt"),
+                   default=default("shear", "dt"),
                    help="time step [sqrt(m/k_n)], below the stable limit")
     p.add_argument("--sample-strain", type=schema_float("shear", "sample_strain"),
-                   default=schema_default("shear", "sample_strain"),
+                   default=default("shear", "sample_strain"),
                    help="strain between samples" + bounds_text("shear", "sample_strain"))
     p.add_argument("--snapshot-strains", type=schema_float("shear", "snapshot_strains"),
                    nargs="*", default=None,
@@ -461,12 +442,18 @@ def build_parser():
     for key, what in (("barostat_time", "barostat relaxation time tau_p [sqrt(m/k_n)]"),
                       ("barostat_modulus", "barostat modulus K [k_n]")):
         p.add_argument("--" + key.replace("_", "-"), dest=key, type=schema_float("shear", key),
-                       default=schema_default("shear", key), help=what + bounds_text("shear", key))
+                       default=default("shear", key), help=what + bounds_text("shear", key))
     p.add_argument("--threads", type=thread_count, default=None,
                    help="numba threads, 1 to NUMBA_NUM_THREADS")
     p.add_argument("-o", "--output", type=output_file, required=True,
                    help="output NetCDF file (missing folders are created)")
+    p.add_argument("--ramp-strain", type=schema_float("shear", "ramp_strain"),
+                   default=default("shear", "ramp_strain"),
+                   help="strain over which the rate ramps up from rest (0: an impulsive "
+                   "start)" + bounds_text("shear", "ramp_strain"))
     extension_arguments(p, "the run", "shear", "--strain")
+    config_argument(p, ["physics", "shear"])
+    physics_arguments(p, default)
     p.set_defaults(func=cmd_shear, check=check_shear)
 
     p = sub.add_parser("export", help="a run's snapshots for OVITO (extended XYZ) or "
@@ -489,6 +476,27 @@ def build_parser():
     return parser
 
 
+def _config(argv):
+    """The configuration that a run command's ``--config`` names, checked like the
+    workflow's (None without one); a bad one ends the command with its message."""
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--config", default=None)
+    path = pre.parse_known_args(argv)[0].config
+    if path is None:
+        return None
+    import yaml
+
+    from .config import ConfigError, check
+
+    try:
+        with open(path) as fh:
+            return check(yaml.safe_load(fh) or {})
+    except (OSError, yaml.YAMLError, ConfigError) as err:
+        print(f"crush {argv[0] if argv else ''}: error: argument --config: {err}",
+              file=sys.stderr)
+        raise SystemExit(2) from None
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv and argv[0] in DELEGATED:  # its own parser, its own --help
@@ -496,7 +504,7 @@ def main(argv=None):
 
         module = import_module(f".{DELEGATED[argv[0]][0]}", __package__)
         return module.main(argv[1:], prog=f"crush {argv[0]}") or 0
-    args = build_parser().parse_args(argv)
+    args = build_parser(_config(argv)).parse_args(argv)
     try:
         distinct_files({flag: getattr(args, name, None) for name, flag in INPUT_FLAGS.items()},
                        {flag: getattr(args, name, None) for name, flag in OUTPUT_FLAGS.items()})

@@ -26,11 +26,11 @@ being taken; otherwise at ``t_max``
 (``t_max``). The window and the tolerance are chosen in docs/model.md.
 """
 
-import time
 
 import numpy as np
 
 from .datasets import collision_dataset, snapshot_state
+from .driver import drive
 from .engine import Discs, Simulation, overlap_limit
 from .kernels.fragments import label_fragments
 from .observables import (
@@ -237,42 +237,33 @@ def run_collision(pa, bonds_a, pb, bonds_b, V, b, law=ContactLaw(),
 
     if restart is None:
         sample()
-    end_reason = T_MAX
-    off_grid, before = False, (touched, since)
-    last_ck = time.perf_counter()
-    while sim.steps < max_steps:
-        while snap_steps and snap_steps[0] <= sim.steps:
-            snap_steps.pop(0)
-            snapshot()
-        # the next sample on the grid of multiples of ``every`` (a snapshot between two
-        # samples must not shift the grid, or no step would be a sample step again)
-        target = min((sim.steps // every + 1) * every, max_steps,
-                     *(snap_steps[:1] or [max_steps]))
-        sim.run(target - sim.steps)
-        if sim.steps % every and sim.steps != max_steps:
-            continue  # stopped for a snapshot only
-        off_grid, before = sim.steps % every != 0, (touched, since)  # off: the end at t_max
-        st = sample()
-        if progress is not None:
-            progress(sim.t, st["n_bond"])
+    last = {"off_grid": False, "before": (touched, since), "st": None}
+
+    def take_sample():
+        """A sample on the grid (or the last step's, off it)."""
+        last.update(off_grid=sim.steps % every != 0, before=(touched, since), st=sample())
+        return last["st"]["n_bond"]
+
+    def end_rule():
+        """Settled or separated over the end window, once the bodies' largest fragments
+        have touched and no snapshot is still to come; None while the run goes on."""
+        nonlocal touched, since
+        st = last["st"]
         if not touched:
             touched = st["contacts_between_groups"] > 0
             since = len(series["time"]) - 1
-        elif not snap_steps:
-            k = max(since, len(series["time"]) - window)
-            reason = end_state(np.array(series["time"][k:]), np.array(series["touching"][k:]),
-                               np.array(series["v_n"][k:]), np.array(series["n_bond"][k:]),
-                               quiet, settle_tol * V)
-            if reason:
-                end_reason = reason
-                break
-        if (checkpoint is not None and sim.steps < max_steps
-                and time.perf_counter() - last_ck >= checkpoint_every_s):
-            checkpoint(state())
-            last_ck = time.perf_counter()
-    while snap_steps and snap_steps[0] <= sim.steps:
-        snap_steps.pop(0)
-        snapshot()
+            return None
+        if snap_steps:
+            return None
+        k = max(since, len(series["time"]) - window)
+        return end_state(np.array(series["time"][k:]), np.array(series["touching"][k:]),
+                         np.array(series["v_n"][k:]), np.array(series["n_bond"][k:]),
+                         quiet, settle_tol * V) or None
+
+    end_reason = drive(sim, max_steps, every, snap_steps, take_sample, lambda _: snapshot(),
+                       end_rule=end_rule, state=state, progress=progress,
+                       checkpoint=checkpoint, checkpoint_every_s=checkpoint_every_s) or T_MAX
+    off_grid, before = last["off_grid"], last["before"]
     if progress is not None:
         progress.done(sim.t, series["n_bond"][-1])
     if at_end is not None:  # snapshots are taken by then: a later one stays in snap_steps

@@ -38,6 +38,30 @@ SYM = {"V": r"$V^*$", "t": r"$t^* = t\sqrt{k_n/m}$", "Vn": r"$V_n^*$", "e": r"$e
        "time": r"$\sqrt{m/k_n}$", "k": r"$\langle k \rangle$"}
 
 
+def label_problems(fig):
+    """What a drawn figure lacks, as lines (empty: none): every panel with data has an x
+    and a y label (its own, or that of a panel sharing the axis), text in each legend it
+    shows, and no label or title reading ``nan`` or ``None``. The workflow refuses to save a
+    figure with a problem (``workflow/scripts/figure.py``)."""
+    problems = []
+    panels = [ax for ax in fig.axes if ax.has_data() and ax.get_label() != "<colorbar>"]
+    for k, ax in enumerate(panels):
+        name = f"panel {k + 1}" + (f" ({ax.get_title()!r})" if ax.get_title() else "")
+        for axis, get, shared in (("x", "get_xlabel", ax.get_shared_x_axes()),
+                                  ("y", "get_ylabel", ax.get_shared_y_axes())):
+            if not any(getattr(other, get)().strip() for other in shared.get_siblings(ax)):
+                problems.append(f"{name}: no {axis} label")
+        legend = ax.get_legend()
+        if legend is not None and not any(t.get_text().strip() for t in legend.get_texts()):
+            problems.append(f"{name}: an empty legend")
+    texts = [t.get_text() for ax in fig.axes for t in (ax.xaxis.label, ax.yaxis.label,
+                                                        ax.title)]
+    texts += [fig._suptitle.get_text()] if fig._suptitle is not None else []
+    problems += [f"a label reads {t!r}" for t in texts
+                 if any(w in t.split() for w in ("nan", "None", "nan,", "None,"))]
+    return problems
+
+
 def rate_text(lg):
     """A shear rate as the figures write it: rate_text(-2.5) reads gamma_dot* = 10^-2.5."""
     return rf"$\dot\gamma^* = 10^{{{lg:g}}}$"
@@ -592,8 +616,8 @@ def fig_energy(table, u, k_n=1.0):
     fig = plt.figure(figsize=(4.0 * len(bs) + 2.2, 8.0))
     grid = fig.add_gridspec(2, len(bs), height_ratios=[1.0, 0.9])
     colours = plt.get_cmap("tab10")(np.arange(len(names)))
-    for k, b in enumerate(bs):
-        ax = fig.add_subplot(grid[0, k])
+    for k, b in enumerate(bs):  # the same share on every panel: one y axis
+        ax = fig.add_subplot(grid[0, k], sharey=fig.axes[0] if k else None)
         grp = means[means["b"] == b].sort_values("V")
         ax.stackplot(grp["V"], *[grp[c].clip(lower=0.0) for c in names], colors=colours,
                      labels=[lab for _, lab in ENERGY_CHANNELS], alpha=0.9)
@@ -948,7 +972,7 @@ def fig_sensitivity(table):
     collided, sheared = table[table["n_collision_runs"] > 0], table[table["n_shear_samples"] > 0]
     fast = rate_text(_one(sheared, "rate_fast_log10")) if len(sheared) else "-"
     slow = rate_text(_one(sheared, "rate_slow_log10")) if len(sheared) else "-"
-    fig, axes = plt.subplots(2, 4, figsize=(15.0, 7.0))
+    fig, axes = plt.subplots(2, 4, figsize=(15.0, 7.0), sharey=True)  # a row per variant
     names = list(table["variant"])
     y = np.arange(len(names))[::-1]
     base = table[table["variant"] == "default"]
@@ -967,12 +991,15 @@ def fig_sensitivity(table):
             ax.axvline(1.0, color="C3", lw=0.8, ls="--")  # the paper's finding
         ax.set_yticks(y)
         ax.set_yticklabels(names, fontsize=8)
+        ax.tick_params(axis="y", labelleft=True)
         ax.set_xlabel(label.format(fast=fast, slow=slow), fontsize=8)
         ax.tick_params(axis="x", labelsize=8)
         ax.ticklabel_format(axis="x", useOffset=False)
         lo, hi = ax.get_xlim()
         if hi - lo < 1e-9 * max(abs(hi), 1e-300):  # all equal: a visible range around them
             ax.set_xlim(lo * 0.9, hi * 1.1)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("variant")
     axes.flat[-1].axis("off")
     axes.flat[-1].text(0.0, 0.5, "grey: the default\nwithin its error\n\n"
                        "red dashed: the paper's\nreading (flat stress,\nrate independent)\n\n"

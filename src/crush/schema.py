@@ -32,6 +32,11 @@ def schema_default(section, key):
     return copy.deepcopy(_package_schema()["properties"][section]["properties"][key]["default"])
 
 
+def schema_keys(section):
+    """The schema's entries of ``section``: ``{key: its schema node}`` (a copy)."""
+    return copy.deepcopy(_package_schema()["properties"][section]["properties"])
+
+
 def schema_range(section, key):
     """``(lo, hi, lo_open, hi_open)`` of the schema's ``section.key`` (of its items, for a
     list; None for a side without a bound; open for an exclusive bound): the one set of

@@ -28,12 +28,12 @@ fragment sizes (number mean over all fragments and over those of bonded discs,
 mass-weighted); snapshots at given strains; the fragment size distribution at the end.
 """
 
-import time
 
 import numpy as np
 
 from .barostat import Barostat, FragmentLabels, accelerate_profile, measured_pressure, rescale_box
 from .datasets import shear_dataset, snapshot_state
+from .driver import Event, drive
 from .engine import Discs, Simulation, overlap_limit
 from .kernels.fragments import label_fragments
 from .kernels.geometry import LX, LY, lees_edwards
@@ -549,7 +549,6 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(),
     schedule = RateSchedule.for_run(rate, dt, ramp_strain)
     every = sample_every(sample_strain, rate, dt)
     total = schedule.steps_to(strain_end)
-    baro_every = barostat.every if barostat is not None else total
     snap_steps = sorted({min(total, schedule.steps_to(g, nearest=True)) for g in snapshot_strains})
     if restart is None:
         sim = start_simulation(discs, bonds, side, schedule.rate_at(0), law, dt, springs,
@@ -591,32 +590,33 @@ def run_shear(discs, bonds, side, rate, strain_end, law=ContactLaw(),
 
     if restart is None:
         series.append(sample())
-    last_ck = time.perf_counter()
-    while True:
-        while snap_steps and snap_steps[0] <= sim.steps:
-            snaps.append(_snapshot(sim, schedule.strain(sim.steps),
-                                   schedule.rate_at(max(sim.steps - 1, 0))))
-            snap_done = snap_steps.pop(0)
-        if sim.steps >= total:
-            break
-        change = schedule.next_change(sim.steps)
-        nxt = min(total, (sim.steps // every + 1) * every,
-                  (sim.steps // baro_every + 1) * baro_every, *snap_steps[:1],
-                  *([] if change is None else [change]))
-        sim.run(nxt - sim.steps)
-        if barostat is not None and sim.steps % baro_every == 0:
-            barostat.update(sim, schedule.rate_at(sim.steps - 1))
-        if schedule.ramped and change == sim.steps:  # the profile of the next piece's rate
-            accelerate_profile(sim, ramp_labels(sim),
-                               schedule.rate_at(sim.steps) - schedule.rate_at(sim.steps - 1))
-        if sim.steps % every == 0 or sim.steps == total:
-            series.append(sample())
-            if progress is not None:
-                progress(sim.t, series[-1]["n_bond"])
-            if (checkpoint is not None and sim.steps < total
-                    and time.perf_counter() - last_ck >= checkpoint_every_s):
-                checkpoint(state())
-                last_ck = time.perf_counter()
+
+    def take_sample():
+        series.append(sample())
+        return series[-1]["n_bond"]
+
+    def snapshot(step):
+        nonlocal snap_done
+        snaps.append(_snapshot(sim, schedule.strain(sim.steps),
+                               schedule.rate_at(max(sim.steps - 1, 0))))
+        snap_done = step
+
+    def update_box(sim):
+        """The box height follows P_yy toward the barostat's target."""
+        barostat.update(sim, schedule.rate_at(sim.steps - 1))
+
+    def next_piece(sim):
+        """The particles' profile takes the rate of the ramp's next piece."""
+        accelerate_profile(sim, ramp_labels(sim),
+                           schedule.rate_at(sim.steps) - schedule.rate_at(sim.steps - 1))
+
+    events = []
+    if barostat is not None:
+        events.append(Event(lambda n: (n // barostat.every + 1) * barostat.every, update_box))
+    if schedule.ramped:
+        events.append(Event(schedule.next_change, next_piece))
+    drive(sim, total, every, snap_steps, take_sample, snapshot, events, state=state,
+          progress=progress, checkpoint=checkpoint, checkpoint_every_s=checkpoint_every_s)
     if progress is not None:
         progress.done(sim.t, series[-1]["n_bond"])
     if at_end is not None:

@@ -1,7 +1,8 @@
 """Rules fig1 ... fig6, fig6_pressure, threshold, fig_fragments, fig_energy, fig3_criterion,
 fig_vc_n, fig_sensitivity, fig_breaks, fig_precursors, fig_grain_stress, fig6_regime,
 regime_map: draw the figure
-(crush.figures) and save it as png (dpi 150, for the report) and pdf."""
+(crush.figures), check that every panel is labelled (figures.label_problems) and save it
+as png (dpi 150, for the report) and pdf."""
 
 from crush.script import start
 
@@ -57,6 +58,9 @@ DRAW = {
 }
 
 fig = DRAW[snakemake.rule]()
+problems = figures.label_problems(fig)
+if problems:  # a figure a reader cannot read is not saved
+    raise ValueError(f"{snakemake.rule}: " + "; ".join(problems))
 fig.savefig(snakemake.output.png, dpi=150)
 fig.savefig(snakemake.output.pdf, metadata={"CreationDate": None})
 print(f"{snakemake.rule}: wrote {snakemake.output.png} and {snakemake.output.pdf}")
