@@ -721,7 +721,8 @@ def test_e2e_shear_run_resumes_after_interruption(e2e, tmp_path):
     target = shear_path(work, n, rate, 0).relative_to(work)
     args = [sys.executable, "-m", "snakemake", "--cores", "2", target, "--configfile",
             "config/test.yaml", override]
-    ckpt = work / "results" / "shear" / "checkpoints" / f"N{n}_volume_rate1e{rate:g}_s0.pkl"
+    ckpt = (work / "results" / "checkpoints" / "shear" / "runs" / f"N{n}" / "volume"
+            / f"rate1e{rate:g}_s0.ckpt")
     proc = subprocess.Popen(args, cwd=work, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     try:

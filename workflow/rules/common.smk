@@ -187,3 +187,40 @@ def fig1_run(pattern=None):
         b=label(FIG1["b"]),
         sample=FIG1["sample"],
     )[0]
+
+
+def all_targets(wildcards):
+    """The default target's inputs (rule all): the paper's figures and tables, and the
+    optional studies the configuration puts in it (movies, ablation, threshold against N,
+    regime, the flatness table of runs long enough for it)."""
+    optional = [
+        (rules.fig6.output, "volume" in SHEAR["controls"]),
+        (rules.fig6_pressure.output, "pressure" in SHEAR["controls"]),
+        (rules.shear_flatness.output, FLATNESS_IN_ALL),
+        (rules.movie_collision.output, MOVIES["in_all"]),
+        (rules.movie_shear.output, MOVIES["in_all"]),
+        (rules.ablation.input, config["criterion_ablation"]),
+        (rules.fig_vc_n.output, bool(THRESHOLD_N["N"])),
+        (rules.regime.input, REGIME["in_all"] and bool(REGIME["grids"])),
+    ]
+    always = [
+        rules.fig1.output,
+        rules.fig2.output,
+        rules.fig3.output,
+        rules.fig4.output,
+        rules.threshold.output,
+        rules.collision_table.output,
+        rules.threshold_table.output,
+        rules.fig5.output,
+        rules.shear_table.output,
+        rules.fig_fragments.output,
+        rules.fig_energy.output,
+        rules.break_table.output,
+        rules.precursor_table.output,
+        rules.fig_breaks.output,
+        rules.fig_precursors.output,
+        rules.fig_grain_stress.output,
+    ]
+    return [
+        f for files in always + [o for o, wanted in optional if wanted] for f in files
+    ]

@@ -33,7 +33,6 @@ use rule shear_run as movie_shear_run with:
     params:
         physics=PHYSICS,
         run=movie_shear_params,
-        checkpoint="results/shear/checkpoints/movie_N{N}_{control}_rate{rate}_s{sample}.pkl",
 
 
 rule movie_collision:

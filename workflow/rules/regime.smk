@@ -22,7 +22,6 @@ use rule shear_run as regime_run with:
     params:
         physics=PHYSICS,
         run=regime_run_params,
-        checkpoint="results/shear/checkpoints/regime_N{N}_P{P}_rate{rate}_s{sample}.pkl",
 
 
 rule regime_table:

@@ -73,7 +73,6 @@ use rule shear_run as sens_shear_run with:
     params:
         physics=lambda w: VARIANT[w.variant]["physics"],
         run=sens_shear_params,
-        checkpoint="results/shear/checkpoints/sensitivity_{variant}_N{N}_rate{rate}_s{sample}.pkl",
 
 
 rule sensitivity_table:

@@ -1,11 +1,12 @@
 # Many crushable particles under shear (paper section 3.2): the particles (the factory in
 # one job per seed), one setup per (N, sample) pressed to shear.pressure and at rest, one
-# Lees-Edwards run per (N, control, rate, sample) at fixed volume or at fixed normal stress,
-# and the table of runs; where pressure-controlled runs hold the P_yy of volume-controlled
-# ones, the volume-controlled runs' first strain as jobs of their own (heads). A run
-# checkpoints to results/shear/checkpoints/ (not an output) and resumes from there when it
-# is started again after an interruption. The shear chain has priority over the collisions: its runs are the longest jobs, and started first they
-# overlap with the many short collisions instead of running alone at the end.
+# Lees-Edwards run per (N, control, rate, sample) at fixed volume or at fixed normal
+# stress, and the table of runs; where pressure-controlled runs hold the P_yy of
+# volume-controlled ones, the volume-controlled runs' first strain as jobs of their own
+# (heads). A run checkpoints to results/checkpoints/<its output's path>.ckpt (not an
+# output) and resumes from there when it is started again after an interruption. The shear
+# chain has priority over the collisions: its runs are the longest jobs, and started first
+# they overlap with the many short collisions instead of running alone at the end.
 
 
 rule grain:
@@ -76,7 +77,6 @@ rule shear_head:
     params:
         physics=PHYSICS,
         run=shear_head_params,
-        checkpoint="results/shear/checkpoints/heads/N{N}_rate{rate}_s{sample}.pkl",
     script:
         "../scripts/shear_run.py"
 
@@ -103,7 +103,6 @@ rule shear_run:
     params:
         physics=PHYSICS,
         run=shear_run_params,
-        checkpoint="results/shear/checkpoints/N{N}_{control}_rate{rate}_s{sample}.pkl",
     script:
         "../scripts/shear_run.py"
 
