@@ -841,11 +841,11 @@ def test_e2e_store_grows_over_sittings_and_redraws_what_the_workflow_draws(e2e, 
 
 
 def test_e2e_command_line_runs_are_the_workflows(e2e, tmp_path):
-    """``crush collide`` on the workflow's particles with the test configuration file
-    (``--config``) and ``crush shear`` on its setup with that file's values as flags give
-    the workflow's runs: the same data, bit for bit (only the provenance differs); a run
-    extended with ``crush shear --restart`` from the end state the workflow keeps is the run
-    made to the larger strain at once."""
+    """``crush collide`` on the workflow's particles and ``crush setup`` on its grains with
+    the test configuration file (``--config``), and ``crush shear`` on its setup with that
+    file's values as flags give the workflow's runs: the same data, bit for bit (only the
+    provenance differs); a run extended with ``crush shear --restart`` from the end state
+    the workflow keeps is the run made to the larger strain at once."""
     work, cfg, _, _ = e2e
     res = work / "results"
     sh = cfg["shear"]
@@ -859,11 +859,16 @@ def test_e2e_command_line_runs_are_the_workflows(e2e, tmp_path):
     # the collision with the configuration file, the shear run with its values as flags
     crush("collide", res / "bond" / "seed0.nc", res / "bond" / "seed1.nc", "--V", "0.01",
           "--b", "0", "--config", work / "config" / "test.yaml", "-o", tmp_path / "collision.nc")
+    grains = [res / "shear" / "grains" / "N160" / f"seed{sh['seed_base'] + k}.nc"
+              for k in range(sh["M"])]
+    crush("setup", *grains, "--seed", "0", "--config", work / "config" / "test.yaml",
+          "-o", tmp_path / "setup.nc")
     crush("shear", res / "shear" / "setup" / "N160_s0.nc", "--rate-log10", "-2",
           "--strain", sh["strain_end"], "--sample-strain", sh["sample_strain"],
           "--snapshot-strains", *sh["snapshot_strains"], "--dt", sh["dt"],
           "-o", tmp_path / "shear.nc")
     for mine, theirs in (("collision.nc", res / "collision" / "V0.01_b0_s0.nc"),
+                         ("setup.nc", res / "shear" / "setup" / "N160_s0.nc"),
                          ("shear.nc", res / "shear" / "runs" / "N160" / "volume" /
                           "rate1e-2_s0.nc")):
         with xr.open_dataset(tmp_path / mine) as a, xr.open_dataset(theirs) as b:

@@ -159,6 +159,21 @@ PHYSICS_KEYS = ("k_n", "k_t", "eta_n", "eta_t", "mu", "F0_n", "F0_t", "spring_on
                 "bond_dashpots")
 
 
+#: the setup's flags in words (the schema's shear section has the detail)
+SETUP_HELP = {
+    "pressure": "pressure the particles are pressed to [k_n]",
+    "phi_start": "macroscopic area fraction of the random placement [1]",
+    "barostat_time": "barostat relaxation time tau_p [sqrt(m/k_n)]",
+    "barostat_modulus": "barostat modulus K [k_n]",
+    "settle_window": "window of the settling's mean pressure [sqrt(m/k_n)]",
+    "settle_tolerance": "relative tolerance of the settled mean pressure [1]",
+    "rest_kinetic": "largest kinetic energy at rest, as a share of P L^2 [1]",
+    "settle_max_time": "settling time after which a setup not at rest fails [sqrt(m/k_n)]",
+    "dt": "time step [sqrt(m/k_n)]",
+    "compress_speed": "speed at which neighbouring centres approach [d sqrt(k_n/m)]",
+}
+
+
 def physics_of(args):
     """The config section ``physics`` of a run command's arguments."""
     return {key: getattr(args, key) for key in PHYSICS_KEYS}
@@ -199,6 +214,16 @@ def cmd_shear(args):
     _job(jobs.shear, args.setup, args.output, physics_of(args), run, end=args.keep_end,
          checkpoint=args.checkpoint, checkpoint_minutes=args.checkpoint_minutes,
          restart=args.restart, step="crush shear")
+    print(f"written: {args.output}")
+
+
+def cmd_setup(args):
+    from . import jobs
+
+    _threads(args.threads)
+    jobs.setup(args.particles, args.output, physics_of(args),
+               {key: getattr(args, key) for key in jobs.SETUP_KEYS}, args.seed,
+               step="crush setup")
     print(f"written: {args.output}")
 
 
@@ -252,7 +277,7 @@ def check_collide(args):
 #: commands with a parser of their own: name -> (module, help)
 #: the arguments that name a file a command reads, and those it writes, with their flags
 INPUT_FLAGS = {"particle_a": "A", "particle_b": "B", "setup": "setup", "run": "run",
-               "restart": "--restart", "config": "--config"}
+               "restart": "--restart", "config": "--config", "particles": "particles"}
 OUTPUT_FLAGS = {"output": "-o/--output", "keep_end": "--keep-end",
                 "checkpoint": "--checkpoint"}
 
@@ -415,6 +440,27 @@ def build_parser(config=None):
     physics_arguments(p, default)
     p.set_defaults(func=cmd_collide, check=check_collide)
 
+    from .jobs import SETUP_KEYS
+
+    p = sub.add_parser("setup", help="press crushable particles into a periodic box, at rest, "
+                       "ready to shear (NetCDF)", formatter_class=formatter)
+    p.add_argument("particles", nargs="+", type=input_file,
+                   help="the bonded particles: NetCDF files of `crush pack` or of the "
+                   "workflow's grain rule (the paper's box holds 20)")
+    p.add_argument("--seed", type=non_negative_int, default=0,
+                   help="seed of the random placement (>= 0)")
+    for key in SETUP_KEYS:
+        what = SETUP_HELP[key]
+        p.add_argument("--" + key.replace("_", "-"), dest=key, type=schema_float("shear", key),
+                       default=default("shear", key), help=what + bounds_text("shear", key))
+    p.add_argument("--threads", type=thread_count, default=None,
+                   help="numba threads, 1 to NUMBA_NUM_THREADS")
+    p.add_argument("-o", "--output", type=output_file, required=True,
+                   help="output NetCDF file (missing folders are created)")
+    config_argument(p, ["physics", "shear"])
+    physics_arguments(p, default)
+    p.set_defaults(func=cmd_setup, check=check_stable_dt)
+
     p = sub.add_parser("shear", help="shear a setup of many particles (NetCDF)",
                        formatter_class=formatter)
     p.add_argument("setup", type=input_file,
@@ -476,6 +522,18 @@ def build_parser(config=None):
     return parser
 
 
+def _named_files(args, flags):
+    """``{flag: path}`` of the file arguments ``flags`` names (a list's items numbered)."""
+    named = {}
+    for name, flag in flags.items():
+        value = getattr(args, name, None)
+        if isinstance(value, list):
+            named.update({f"{flag}[{k}]": path for k, path in enumerate(value)})
+        else:
+            named[flag] = value
+    return named
+
+
 def _config(argv):
     """The configuration that a run command's ``--config`` names, checked like the
     workflow's (None without one); a bad one ends the command with its message."""
@@ -506,8 +564,7 @@ def main(argv=None):
         return module.main(argv[1:], prog=f"crush {argv[0]}") or 0
     args = build_parser(_config(argv)).parse_args(argv)
     try:
-        distinct_files({flag: getattr(args, name, None) for name, flag in INPUT_FLAGS.items()},
-                       {flag: getattr(args, name, None) for name, flag in OUTPUT_FLAGS.items()})
+        distinct_files(_named_files(args, INPUT_FLAGS), _named_files(args, OUTPUT_FLAGS))
         if args.check is not None:
             args.check(args)
     except ValueError as err:

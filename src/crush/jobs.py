@@ -15,6 +15,7 @@ A job takes the configuration's sections as the workflow holds them (``physics``
 """
 
 import sys
+import time
 
 from .io import (
     checkpoint_key,
@@ -158,7 +159,7 @@ def shear(setup_path, output, physics, run, *, end=None, checkpoint=None,
     start = (f"rate ramped from gamma_dot/{schedule.pieces} over t = "
              f"{schedule.ramp_steps * dt:g} sqrt(m/k_n)" if schedule.ramped
              else "impulsive start")
-    log(f"{step}: {int(setup.n_particles)} particles, {run['control']} control, gamma_dot = "
+    log(f"{step}: {int(discs.body.max()) + 1} particles, {run['control']} control, gamma_dot = "
         f"10^{run['rate_log10']:g} = {rate:.6g} sqrt(k_n/m)"
         + (f", sample {sample}" if sample is not None else "")
         + f", L = {side:.6g} d, dt = {dt:g} sqrt(m/k_n), to strain {run['strain_end']:g} "
@@ -223,4 +224,61 @@ def shear(setup_path, output, physics, run, *, end=None, checkpoint=None,
         f"-> {float(ds.k_mean[-1]):.4g}, mean shear stress "
         f"{float(ds.shear_stress[1:].mean()):.4g} k_n, P {float(ds.P[1:].mean()):.4g} k_n, "
         f"L_y {float(ds.L_y[0]):.5g} -> {float(ds.L_y[-1]):.5g} d")
+    return ds
+
+
+#: the shear section's keys a setup takes (config section shear, ``x-used-by`` shear_setup,
+#: but M: the setup takes as many particles as it is given)
+SETUP_KEYS = ("pressure", "phi_start", "barostat_time", "barostat_modulus", "settle_window",
+              "settle_tolerance", "rest_kinetic", "settle_max_time", "dt", "compress_speed")
+
+
+def setup(particles, output, physics, settings, seed, *, seeds=None, step="setup",
+          log=print):
+    """The shear setup (``crush.shear.setup``): the bonded particles in the files
+    ``particles`` placed at random in a periodic box (placement seed ``seed``) at the
+    fraction ``phi_start``, pressed to ``pressure`` [k_n] and settled until at rest, written
+    to ``output``. ``settings``: the shear section's ``SETUP_KEYS``; ``seeds``, where known,
+    the particles' own seeds (recorded). Returns the dataset."""
+    from . import shear as sh
+    from .datasets import read_bonds, read_packing, shear_setup_dataset
+
+    grains = []
+    for path in particles:
+        ds = read_dataset(path)
+        grains.append((read_packing(ds), read_bonds(ds)))
+    sizes = sorted({p.n for p, _ in grains})
+    log(f"{step}: {len(grains)} particles of N = {', '.join(map(str, sizes))}, placement seed "
+        f"{seed}, pressed to P = {settings['pressure']:g} k_n from phi_M = "
+        f"{settings['phi_start']:g} at {settings['compress_speed']:g} d sqrt(k_n/m), settled "
+        f"over windows of {settings['settle_window']:g} sqrt(m/k_n)")
+    last = [0.0]
+
+    def progress(phi_M, n_bond, P):
+        if time.perf_counter() - last[0] > PROGRESS_EVERY_S:
+            last[0] = time.perf_counter()
+            log(f"{time.strftime('%H:%M:%S')} compression: phi_M = {phi_M:.4f}, N_bond = "
+                f"{n_bond}, P = {P:.3g} k_n")
+
+    discs, bonds, springs, side, info = sh.setup(
+        grains, seed=seed, P_target=settings["pressure"], law=ContactLaw(**physics),
+        dt=settings["dt"], compress_speed=settings["compress_speed"],
+        barostat_time=settings["barostat_time"], barostat_modulus=settings["barostat_modulus"],
+        settle_window=settings["settle_window"], settle_tolerance=settings["settle_tolerance"],
+        rest_kinetic=settings["rest_kinetic"], settle_max_time=settings["settle_max_time"],
+        phi_quench=settings["phi_start"], progress=progress)
+    config = {"physics": physics, "packing": {"N": sizes[0] if len(sizes) == 1 else sizes},
+              "shear": {"M": len(grains), **settings, "sample": seed,
+                        **({"seeds": list(seeds)} if seeds is not None else {})}}
+    ds = shear_setup_dataset(discs, bonds, springs, side, info)
+    write_dataset(ds, output, config, seed,
+                  f"{step}: placement seed {seed}, {len(grains)} particles of N = "
+                  f"{', '.join(map(str, sizes))} pressed to P = {settings['pressure']:g} k_n",
+                  parents=list(particles))
+    log(f"L = {side:.6g} d; random placement quenched at phi_M = {info['phi_M_quenched']:.4f}, "
+        f"then {info['compression_time']:.4g} sqrt(m/k_n) of compression and "
+        f"{info['settle_time']:.4g} of settling to phi_M = {info['phi_M']:.4f}; bonds "
+        f"{info['bonds_initial']} -> {info['bonds_after_setup']}; P = "
+        f"{info['P_settled']:.3g} k_n, kinetic energy {info['kinetic_settled']:.3g} k_n d^2; "
+        f"largest overlap {info['max_overlap']:.3g} d")
     return ds
