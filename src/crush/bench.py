@@ -41,11 +41,6 @@ from .params import PRODUCTION_DT
 
 BENCH_PHI = 0.80  #: area fraction of the bench's particles (the factory's default)
 BENCH_U = 5e-3  #: bond factor of the bench's particles (the factory's default)
-#: smallest particle of the bench [discs] (sizes and the shear's N): the factory relaxes
-#: N = 100 in seconds, smaller particles take it minutes (N = 16 to 64: over 2 min, N = 64
-#: unfinished after 9) or fail (N = 2: FIRE does not converge); and a particle-steps
-#: figure is meant to time a particle, not a handful of discs
-BENCH_MIN_N = 100
 V_THERMAL = 1e-3  #: standard deviation of the initial velocity components [d sqrt(k_n/m)]
 REPEATS = 3  #: crush timings: best of this many consecutive runs of ``steps`` steps
 

@@ -21,6 +21,7 @@ from .cli_checks import (
     positive_int,
     thread_count,
 )
+from .plan import PACK_MIN_N, SETUP_KEYS
 from .schema import schema_bounds, schema_default, schema_keys, schema_range
 
 
@@ -222,7 +223,7 @@ def cmd_setup(args):
 
     _threads(args.threads)
     jobs.setup(args.particles, args.output, physics_of(args),
-               {key: getattr(args, key) for key in jobs.SETUP_KEYS}, args.seed,
+               {key: getattr(args, key) for key in SETUP_KEYS}, args.seed,
                step="crush setup")
     print(f"written: {args.output}")
 
@@ -316,9 +317,7 @@ def build_parser(config=None):
     """The command line's parser; a run command's defaults are the configuration
     ``config``'s (checked by ``crush.config.check``) where given, else the schema's."""
     from . import __version__
-    from .bench import BENCH_MIN_N
-    from .binary import PRODUCTION_DT
-    from .packing import PACK_MIN_N
+    from .params import PRODUCTION_DT
 
     RATES = schema_bounds("shear", "rates_log10")  # noqa: N806 (the schema's range)
 
@@ -384,9 +383,9 @@ def build_parser(config=None):
                        "per-kernel breakdown, against LAMMPS", formatter_class=formatter)
     p.add_argument("--workload", choices=["bonded", "shear", "both"], default="both",
                    help="which workloads to time")
-    p.add_argument("--sizes", type=even_int(BENCH_MIN_N, "the bench's smallest particle"),
+    p.add_argument("--sizes", type=even_int(PACK_MIN_N, "the bench's smallest particle"),
                    nargs="+", default=[5000, 20000, 80000],
-                   help=f"numbers of discs of the bonded workload (even, >= {BENCH_MIN_N})")
+                   help=f"numbers of discs of the bonded workload (even, >= {PACK_MIN_N})")
     p.add_argument("--steps", type=positive_int, default=2000,
                    help="time steps per timing (>= 1)")
     p.add_argument("--threads", type=thread_count, nargs="+", default=[1, 2],
@@ -397,8 +396,8 @@ def build_parser(config=None):
                    "peak")
     p.add_argument("--shear-M", type=positive_int, default=20,
                    help="shear: crushable particles M (>= 1)")
-    p.add_argument("--shear-N", type=even_int(BENCH_MIN_N, "the bench's smallest particle"),
-                   default=200, help=f"shear: discs per particle N (even, >= {BENCH_MIN_N})")
+    p.add_argument("--shear-N", type=even_int(PACK_MIN_N, "the bench's smallest particle"),
+                   default=200, help=f"shear: discs per particle N (even, >= {PACK_MIN_N})")
     p.add_argument("--shear-rate-log10", type=finite_float(*RATES, False, False), default=-3.5,
                    help=f"shear: log10 of the shear rate [sqrt(k_n/m)], in [{RATES[0]:g}, "
                    f"{RATES[1]:g}]")
@@ -439,8 +438,6 @@ def build_parser(config=None):
     config_argument(p, ["physics", "collision"])
     physics_arguments(p, default)
     p.set_defaults(func=cmd_collide, check=check_collide)
-
-    from .jobs import SETUP_KEYS
 
     p = sub.add_parser("setup", help="press crushable particles into a periodic box, at rest, "
                        "ready to shear (NetCDF)", formatter_class=formatter)

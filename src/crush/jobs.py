@@ -227,12 +227,6 @@ def shear(setup_path, output, physics, run, *, end=None, checkpoint=None,
     return ds
 
 
-#: the shear section's keys a setup takes (config section shear, ``x-used-by`` shear_setup,
-#: but M: the setup takes as many particles as it is given)
-SETUP_KEYS = ("pressure", "phi_start", "barostat_time", "barostat_modulus", "settle_window",
-              "settle_tolerance", "rest_kinetic", "settle_max_time", "dt", "compress_speed")
-
-
 def setup(particles, output, physics, settings, seed, *, seeds=None, step="setup",
           log=print):
     """The shear setup (``crush.shear.setup``): the bonded particles in the files

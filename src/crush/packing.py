@@ -37,7 +37,7 @@ from .kernels.state import KIN_X, KIN_Y, Tallies
 from .kernels.state import Discs as KernelDiscs
 from .minimize import FireParams, fire_init, fire_step
 from .params import D_SMALL, SIZE_RATIO, ContactLaw, disc_mass
-from .plan import particle_diameter
+from .plan import PACK_MIN_N, particle_diameter
 from .schema import schema_bounds, schema_default
 
 OVERLAP_TOL = 1e-6  #: largest overlap of a relaxed packing [d]
@@ -47,11 +47,6 @@ WALL_STIFFNESS = 1.0  #: stiffness of the circular wall the factory packs in [k_
 class PackingError(RuntimeError):
     """The packing could not be relaxed to the overlap tolerance."""
 
-
-#: the fewest discs a particle of the factory has: below about 100 the rim of a particle
-#: at phi = 0.80 cannot be relaxed (the run fails after a minute of FIRE), so a smaller N
-#: is refused before any work; the tests and the default configurations start at 100
-PACK_MIN_N = 100
 
 
 def check_n_phi(n, phi):

@@ -54,9 +54,23 @@ def regime_runs(regime):
             for lg in g["rates_log10"] for s in range(g["samples"])]
 
 
+#: the fewest discs a particle of the factory has: below about 100 the rim of a particle
+#: at phi = 0.80 cannot be relaxed (the run fails after a minute of FIRE; N = 16 to 64 take
+#: minutes or more, N = 2 does not converge), so a smaller N is refused before any work, by
+#: the factory, the command line and the bench; the tests and the default configurations
+#: start at 100
+PACK_MIN_N = 100
+
+
 def particle_diameter(n, phi):
     """Diameter D [d] of the circle that N bidisperse discs fill at area fraction phi."""
     return D_SMALL * np.sqrt((1.0 + SIZE_RATIO**2) * n / (2.0 * phi))
+
+
+#: the shear section's keys a setup takes (config section shear, ``x-used-by`` shear_setup,
+#: but M: the setup takes as many particles as it is given)
+SETUP_KEYS = ("pressure", "phi_start", "barostat_time", "barostat_modulus", "settle_window",
+              "settle_tolerance", "rest_kinetic", "settle_max_time", "dt", "compress_speed")
 
 
 # --- shear heads -------------------------------------------------------------------
