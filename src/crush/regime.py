@@ -27,6 +27,7 @@ P (1: rate independent).
 import numpy as np
 import pandas as pd
 
+from .io import require_finite
 from .observables import block_mean, window_mean
 from .sensitivity import AFTER_WINDOWS, ratio
 from .stats import BLOCKS, CONFIDENCE, t_interval, t_quantile
@@ -88,6 +89,11 @@ def disc_fraction(ds):
     return float(ds.phi) * float(ds.L_y[-1]) / ds.L_y.values
 
 
+#: the series of a run that its row reads (each must be finite, ``io.require_finite``)
+RUN_SERIES = ("strain", "shear_stress", "P", "P_yy", "L_y", "k_mean", "k_bonded",
+              "kinetic_energy", "n_bond")
+
+
 def run_row(ds, windows, F0_n):
     """One run of the regime study (a dataset of ``crush.shear.run_shear``, whole or as
     the store's series) as a dict: module docstring. ``windows``: ``[[early, late],
@@ -95,6 +101,7 @@ def run_row(ds, windows, F0_n):
     if str(ds.control.values) != "pressure":
         raise ValueError("regime.run_row: the run is not pressure-controlled (a regime "
                          "run holds a set P_yy)")
+    require_finite(ds, RUN_SERIES)
     end = float(ds.strain[-1])
     N, D = int(ds.N), float(ds.D_particle)
     P_target = float(ds.P_target)
@@ -131,11 +138,6 @@ def run_row(ds, windows, F0_n):
                         * np.sqrt(rho / P)) if P > 0 else np.nan,
                 "broken_fraction": (n0 - int(ds.n_bond[-1])) / n0,
                 "k_mean_end": float(ds.k_mean[-1]), "k_bonded_end": float(ds.k_bonded[-1])})
-    bad = [name for name in ("tau", "P_yy", "phi", "k_mean") if not np.isfinite(row[name])]
-    if bad:
-        raise ValueError(f"regime.run_row: N = {N}, P = {P_target:g}, rate 10^"
-                         f"{row['rate_log10']:g}, sample {row['sample']}: {bad} not finite "
-                         "in the late window (a damaged series)")
     return row
 
 
