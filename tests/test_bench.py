@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from crush import bench
+from crush.dev import bench
 
 TINY = ["--sizes", "200", "--steps", "50", "--threads", "1", "--no-lammps",
         "--shear-M", "8", "--shear-N", "200"]
@@ -46,7 +46,7 @@ def test_bench_prints_both_workloads_breakdown_and_roofline(tmp_path):
 
 
 def test_breakdown_leaves_the_simulation_as_it_was(triangular_patch, bonds_within):
-    from crush.bench import kernel_breakdown
+    from crush.dev.bench import kernel_breakdown
     from crush.engine import Discs, Simulation
 
     pts = triangular_patch(6.0, jitter=0.02)

@@ -43,14 +43,14 @@ def test_pack_rejects_bad_input(tmp_path):
 @pytest.fixture
 def no_computation(monkeypatch):
     """Any command that reaches its computation fails the test."""
-    from crush import binary, packing
+    from crush import packing, two_discs
 
     def never(*args, **kwargs):
         raise AssertionError("computed despite a bad argument")
 
     monkeypatch.setattr(packing, "bonded_particle", never)
-    monkeypatch.setattr(binary, "setup", never)
-    monkeypatch.setattr(binary, "collide", never)
+    monkeypatch.setattr(two_discs, "setup", never)
+    monkeypatch.setattr(two_discs, "collide", never)
     monkeypatch.setattr(cli, "cmd_bench", never)  # bound when main builds the parser
 
 

@@ -508,7 +508,7 @@ def test_a_flipped_bit_in_the_data_is_refused_on_read(tmp_path):
     checks: one bit flipped in an uncompressed scalar (which HDF5 reads without a word)
     is refused naming the file; a reduced copy in the store (classic NetCDF) carries its
     own checksum, not the one of the run it came from."""
-    from crush.reference import write_series
+    from crush.dev.reference import write_series
 
     path = tmp_path / "run.nc"
     value = 13.6015

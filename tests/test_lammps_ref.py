@@ -6,7 +6,7 @@ project's validation reference.
 
 import numpy as np
 
-from crush import lammps_ref
+from crush.dev import lammps_ref
 
 
 def triangular_lattice(nx, ny, spacing=1.0):

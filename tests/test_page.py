@@ -1,4 +1,4 @@
-"""The results page's rules (crush.page): how a number is printed, and how a verdict is
+"""The results page's rules (crush.dev.page): how a number is printed, and how a verdict is
 taken from the tables, on the cases where a naive rule gives the wrong verdict (an
 interval too wide to tell, a run still in contact at t_max, a settled run's e, a store
 that lacks a table)."""
@@ -11,8 +11,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from crush import page
 from crush.config import check
+from crush.dev import page
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = check(yaml.safe_load((ROOT / "config" / "reference.yaml").read_text()))

@@ -1,6 +1,6 @@
 """The committed reference campaign (docs/reference/, from config/reference.yaml): every
 table has its units file, the tables hold the rows the page reads, the series are the
-runs', and the results page is the one its tables render (crush.page)."""
+runs', and the results page is the one its tables render (crush.dev.page)."""
 
 from pathlib import Path
 
@@ -54,7 +54,7 @@ def test_progress_is_the_store_against_the_plan():
     import copy
 
     from crush.config import check
-    from crush.reference import campaign_plan, campaign_progress
+    from crush.dev.reference import campaign_plan, campaign_progress
 
     cfg = check(copy.deepcopy(CONFIG))
     now = campaign_progress(REF, cfg)
@@ -75,7 +75,7 @@ def test_progress_refuses_a_store_that_is_not_the_configurations(tmp_path):
     import shutil
 
     from crush.config import check
-    from crush.reference import campaign_progress
+    from crush.dev.reference import campaign_progress
 
     cfg = check(copy.deepcopy(CONFIG))
     store = tmp_path / "store"
@@ -250,14 +250,14 @@ def test_regime_cells_are_the_runs_cells():
 
 
 def test_page_is_rendered_from_the_store():
-    """docs/reference/README.md is what crush.page renders from the store's tables now, so
-    that no number on it can differ from its table (run ``python -m crush.reference
+    """docs/reference/README.md is what crush.dev.page renders from the store's tables now, so
+    that no number on it can differ from its table (run ``python -m crush.dev.reference
     results docs/reference --reanalyse`` after a change of the store or of the page's
     code)."""
     import copy
 
     from crush.config import check
-    from crush.page import render
+    from crush.dev.page import render
 
     cfg = check(copy.deepcopy(CONFIG))
     assert render(REF, cfg) == (REF / "README.md").read_text(), \

@@ -1,4 +1,4 @@
-"""``python -m crush.reference``: adding a sitting's products to the store keeps the job
+"""``python -m crush.dev.reference``: adding a sitting's products to the store keeps the job
 times of jobs the sitting did not redo and writes each collision's series at a reduced
 cadence that still ends at the run's end; a table of another analysis is replaced, not
 mixed; the store redrawn from what it holds gives the committed thresholds. (Two sittings
@@ -14,8 +14,8 @@ import yaml
 from crush import packing as P
 from crush.collision import run_collision
 from crush.config import check
+from crush.dev.reference import SERIES_SAMPLES, collect, merge_rows, series_dataset
 from crush.io import read_dataset
-from crush.reference import SERIES_SAMPLES, collect, merge_rows, series_dataset
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -85,7 +85,7 @@ def test_rebuild_recomputes_the_committed_thresholds_from_the_store(tmp_path):
     """``--reanalyse`` on a copy of docs/reference/ rewrites the threshold tables from its
     per-run tables: the same sizes, the same thresholds as committed, the per-run rows
     unchanged, every threshold with its break test, and the figures drawn from tables."""
-    from crush.reference import rebuild
+    from crush.dev.reference import rebuild
 
     out = tmp_path / "reference"
     shutil.copytree(ROOT / "docs" / "reference", out)

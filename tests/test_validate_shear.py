@@ -1,5 +1,5 @@
 """Simple shear of a bond-free packing: crush's Lees-Edwards box against LAMMPS
-``fix deform xy erate ... remap v`` (``crush.lammps_ref.run_shear``).
+``fix deform xy erate ... remap v`` (``crush.dev.lammps_ref.run_shear``).
 
 Like tests/test_lammps_ref.py these fail (never skip) when LAMMPS cannot be loaded.
 """
@@ -8,8 +8,8 @@ import numba
 import numpy as np
 import pytest
 
-from crush import lammps_ref
-from crush.validate_shear import compare, divergence_strain, make_packing, run_crush, run_lammps
+from crush.dev import lammps_ref
+from crush.dev.validate_shear import compare, divergence_strain, make_packing, run_crush, run_lammps
 
 
 @pytest.fixture(autouse=True)
@@ -144,7 +144,7 @@ def test_sheared_packing_mean_stress_agrees_with_lammps():
 def test_pressure_control_needs_its_parameters():
     """A target pressure without a relaxation time, or with a modulus <= 0, is refused
     before LAMMPS starts; so is a bad target on the command line."""
-    from crush.validate_shear import main
+    from crush.dev.validate_shear import main
 
     x = np.array([[1.0, 1.0], [3.0, 3.0]])
     d, m, v = np.ones(2), np.ones(2), np.zeros((2, 2))
@@ -160,7 +160,7 @@ def test_pressure_control_needs_its_parameters():
 @pytest.fixture
 def no_packing(monkeypatch):
     """The run stops the test if it gets as far as building a packing."""
-    import crush.validate_shear as vs
+    import crush.dev.validate_shear as vs
 
     def never(*args, **kwargs):
         raise AssertionError("computed despite a bad argument")
@@ -169,7 +169,7 @@ def no_packing(monkeypatch):
 
 
 def _refused(capsys, argv):
-    from crush.validate_shear import main
+    from crush.dev.validate_shear import main
 
     with pytest.raises(SystemExit) as stop:
         main(argv)
@@ -195,7 +195,7 @@ def test_every_argument_is_range_checked_before_the_run(capsys, no_packing, opti
     """--dt 0, --rate 0 and --sample-every 0 divided by zero; each bad value is now an
     argparse error naming its argument, before anything is printed or computed."""
     message = _refused(capsys, [option, *values])
-    assert message.startswith(f"python -m crush.validate_shear: error: argument {option}: ")
+    assert message.startswith(f"python -m crush.dev.validate_shear: error: argument {option}: ")
 
 
 def test_dt_beyond_the_stable_limit_and_too_few_samples(capsys, no_packing):
@@ -209,7 +209,7 @@ def test_save_is_checked_before_the_engines_run(tmp_path, capsys, no_packing):
     """An unwritable --save failed after both engines had run: now it is refused first."""
     (tmp_path / "file").write_text("")
     message = _refused(capsys, ["--save", str(tmp_path / "file" / "series.npz")])
-    assert message.startswith("python -m crush.validate_shear: error: argument --save: ")
+    assert message.startswith("python -m crush.dev.validate_shear: error: argument --save: ")
     (tmp_path / "series.npz").mkdir()  # np.savez would write series.npz for "series"
     assert "is a folder" in _refused(capsys, ["--save", str(tmp_path / "series")])
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "series.npz"]

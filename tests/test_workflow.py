@@ -796,14 +796,14 @@ def test_e2e_tables(e2e):
 
 
 def test_e2e_store_grows_over_sittings_and_redraws_what_the_workflow_draws(e2e, tmp_path):
-    """The reference store (crush.reference) filled in two sittings, the first with half of
+    """The reference store (crush.dev.reference) filled in two sittings, the first with half of
     the runs: after the second it holds the workflow's own per-run tables row for row and
     its threshold table (mass exponent included, from the reduced series); the first
     sitting's rows stay when a later sitting has not made them again; a table of an
     earlier analysis moves to superseded/ with its figure; Fig. 6's data from the shear
     series are the runs' own."""
     from crush.analysis import shear_means
-    from crush.reference import collect
+    from crush.dev.reference import collect
 
     work, cfg, _, _ = e2e
     res, out = work / "results", tmp_path / "store"

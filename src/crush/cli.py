@@ -58,7 +58,7 @@ def _num(value, fmt=".6f"):
 
 
 def cmd_binary(args):
-    from . import binary as B
+    from . import two_discs as B
     from .params import ContactLaw
 
     law = ContactLaw(mu=args.mu)
@@ -85,7 +85,7 @@ def cmd_binary(args):
 
 def check_binary(args):
     """Checks of the binary run that join arguments: impact parameter, time step, speed."""
-    from . import binary as B
+    from . import two_discs as B
     from .params import ContactLaw, check_time_step
 
     law = ContactLaw(mu=args.mu)
@@ -104,7 +104,7 @@ def check_binary(args):
 
 
 def cmd_bench(args):
-    from .bench import main as bench_main
+    from .dev.bench import main as bench_main
 
     bench_main(args)
 
@@ -283,8 +283,8 @@ OUTPUT_FLAGS = {"output": "-o/--output", "keep_end": "--keep-end",
                 "checkpoint": "--checkpoint"}
 
 DELEGATED = {
-    "validate-shear": ("validate_shear", "sheared stress of unbonded discs against LAMMPS"),
-    "reference": ("reference", "add a campaign sitting's products to docs/reference"),
+    "validate-shear": ("dev.validate_shear", "sheared stress of unbonded discs against LAMMPS"),
+    "reference": ("dev.reference", "add a campaign sitting's products to docs/reference"),
     "config-doc": ("config_doc", "print the configuration keys' page (config/README.md)"),
 }
 

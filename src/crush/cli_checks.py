@@ -1,5 +1,5 @@
 """Checks of command-line arguments, shared by ``python -m crush`` and
-``python -m crush.validate_shear``.
+``python -m crush.dev.validate_shear``.
 
 The ``type=`` factories (``finite_float``, ``integer``, ``even_int``, ``thread_count``)
 turn a value out of range into ``argparse.ArgumentTypeError``: argparse then prints a

@@ -1036,8 +1036,8 @@ def fig_breaks(collisions, shear, window):
     |F_t|/F0_t) against V* per b, collisions (mean over samples); (b) the same against the
     shear rate per control; (c) burst sizes and (d) waits between bursts (``window``
     [sqrt(m/k_n)]), pooled per study and rate, as P(X >= x), with the fitted power law
-    (dashed) where it holds (``crush.grains.power_law``)."""
-    from .grains import power_law
+    (dashed) where it holds (``crush.grain_breaks.power_law``)."""
+    from .grain_breaks import power_law
 
     def tension(ds):
         return break_modes(ds.break_normal.values, ds.break_tangential.values)[1]
@@ -1111,7 +1111,7 @@ def fig_precursors(shear, mass_loss, window, lags):
     bonds and (c) its breaks per unit strain, against the strain to its failure (its
     largest piece first below ``1 - mass_loss`` of its mass), with a band of one
     standard error over the grains."""
-    from .grains import aligned_histories, precursor_means
+    from .grain_breaks import aligned_histories, precursor_means
 
     fig, (ax_t, ax_l, ax_b) = plt.subplots(1, 3, figsize=(14.0, 4.4), layout="constrained")
     lag = np.linspace(-window, 0.0, lags)
@@ -1156,7 +1156,7 @@ def fig_grain_stress(ds, mass_loss):
     discs drawn opaque, the others faded."""
     from matplotlib.colors import LogNorm
 
-    from .grains import failure_times
+    from .grain_breaks import failure_times
 
     _, fail = failure_times(ds, mass_loss)
     strains = ds["snapshot_strain"].values

@@ -1,7 +1,7 @@
 """Rule bond: bonds between every pair with |r_ij| <= (1 + u) d_ij of a relaxed packing
 (crush.packing.detect_bonds)."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

@@ -6,7 +6,7 @@ an interruption resumes there and ends bitwise as if it had not stopped. The che
 removed once the output is written; the state at the end is kept (output end), from which
 `crush collide --restart` extends a run cut at its t_max."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

@@ -2,7 +2,7 @@
 (crush.analysis.convergence): per (dt, V) the broken fraction and e with their differences
 from the smallest dt paired by sample, and V_c per dt; the units beside each table."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

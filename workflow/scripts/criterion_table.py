@@ -2,7 +2,7 @@
 under both readings of eq. 1, the configured one and the other, one row per (reading, b),
 its units, and the runs of both readings in one table (for fig3_criterion)."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

@@ -3,7 +3,7 @@
 
 from pathlib import Path
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

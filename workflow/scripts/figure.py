@@ -4,7 +4,7 @@ regime_map: draw the figure
 (crush.figures), check that every panel is labelled (figures.label_problems) and save it
 as png (dpi 150, for the report) and pdf."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

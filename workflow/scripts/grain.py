@@ -2,7 +2,7 @@
 one job (crush.packing.bonded_particle: place, relax, bonds; the same functions as the
 place/relax/bond rules of the collisions)."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

@@ -1,16 +1,16 @@
 """Rules break_table and precursor_table: the catalogue of breaks of every collision and
-shear run reduced to a row per run (crush.grains.break_row: modes, bursts, their power
-laws), and the precursors of the grains' failure and first break (crush.grains: each
+shear run reduced to a row per run (crush.grain_breaks.break_row: modes, bursts, their power
+laws), and the precursors of the grains' failure and first break (crush.grain_breaks: each
 quantity's rise over the window before the event, per study, control and rate)."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from crush import grains  # noqa: E402
+from crush import grain_breaks  # noqa: E402
 from crush.io import read_dataset, write_table  # noqa: E402
 
 cfg = snakemake.params.grains
@@ -23,14 +23,14 @@ if snakemake.rule == "break_table":
         rows.append({"study": "collision", "N": int(ds.N),
                      "V": float(ds.V), "b": float(ds.b), "sample": int(ds.attrs["sample"]),
                      "control": "", "rate_log10": np.nan,
-                     **grains.break_row(ds, cfg["burst_window"])})
+                     **grain_breaks.break_row(ds, cfg["burst_window"])})
     for ds in shear:
         rows.append({"study": "shear", "N": int(ds.N), "V": np.nan, "b": np.nan,
                      "sample": int(ds.attrs["sample"]), "control": str(ds.control.values),
                      "rate_log10": float(ds.attrs["rate_log10"]),
-                     **grains.break_row(ds, cfg["burst_window"])})
+                     **grain_breaks.break_row(ds, cfg["burst_window"])})
     units = {"study": "1", "N": "1", "V": "d sqrt(k_n/m)", "b": "D", "sample": "1",
-             "control": "1", "rate_log10": "1", **grains.BREAK_UNITS}
+             "control": "1", "rate_log10": "1", **grain_breaks.BREAK_UNITS}
     table = pd.DataFrame(rows)
 else:
     frames = []
@@ -43,8 +43,8 @@ else:
     for study, control, lg, runs, unit, window in groups:
         lag = np.linspace(-window, 0.0, cfg["lags"])
         for event in ("fail", "first"):
-            hist = grains.aligned_histories(runs, cfg["mass_loss"], lag, unit, event)
-            verdicts = grains.precursor_verdicts(hist)
+            hist = grain_breaks.aligned_histories(runs, cfg["mass_loss"], lag, unit, event)
+            verdicts = grain_breaks.precursor_verdicts(hist)
             if verdicts.empty:
                 continue
             frames.append(verdicts.assign(study=study, control=control, rate_log10=lg,
@@ -52,7 +52,7 @@ else:
     table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(
         columns=["quantity", "n_grains", "early", "late", "rise", "rise_err", "precursor",
                  "study", "control", "rate_log10", "event", "window", "lag_unit"])
-    table["unit"] = [grains.PRECURSOR_UNITS[q].replace("lag", unit) for q, unit in
+    table["unit"] = [grain_breaks.PRECURSOR_UNITS[q].replace("lag", unit) for q, unit in
                      zip(table["quantity"], table["lag_unit"])]
     lead = ["study", "control", "rate_log10", "event", "window", "lag_unit", "quantity", "unit"]
     table = table[lead + [c for c in table.columns if c not in lead]]

@@ -2,7 +2,7 @@
 (crush.movies), and a page that shows it (the Snakemake report plays a GIF only inside an
 HTML page)."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

@@ -1,6 +1,6 @@
 """Rule place: N discs at random in the circle of diameter D (crush.packing.place)."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

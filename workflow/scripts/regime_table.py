@@ -2,7 +2,7 @@
 per (N, P, rate) over the samples (crush.regime.cell_table: flatness in each window pair,
 the rate spread at equal pressure, the inertial and load numbers), each with its units."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

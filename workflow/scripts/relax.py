@@ -1,7 +1,7 @@
 """Rule relax: inflate and relax a placement inside its wall (crush.packing.relax); a
 packing that does not reach the overlap tolerance fails with PackingError."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

@@ -2,7 +2,7 @@
 the threshold's V_c and sharpness from its collisions, the shear's flatness, rate spread
 and slow-rate breakage from its shear runs; the columns' units beside it."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

@@ -10,7 +10,7 @@ makes a volume-controlled run's first strain with this script (no input volume_r
 input head); a volume-controlled run with input head extends that head's end state, bitwise
 the run made at once (crush.plan.head_strain)."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake, mode="a")
 

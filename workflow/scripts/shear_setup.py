@@ -1,7 +1,7 @@
 """Rule shear_setup: M crushable particles pressed in the periodic box to shear.pressure
 and settled until at rest: the setup job (crush.jobs.setup), placement seed the sample."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

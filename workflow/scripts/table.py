@@ -2,7 +2,7 @@
 (crush.analysis.collision_table, shear_table) or per N, control and rate of the shear runs
 (crush.sensitivity.flatness_table), and the columns' units beside it."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

@@ -1,7 +1,7 @@
 """Rule threshold_n_table: the threshold against N (crush.analysis.threshold_n) from the
 grid's runs at b (N = packing.N) and the threshold_n runs, its units, and the runs."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

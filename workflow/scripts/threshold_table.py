@@ -3,7 +3,7 @@ impact parameter beside the energy estimate (crush.analysis.threshold), the expo
 the fragment masses above V_f (crush.analysis.add_mass_exponents), and the columns' units
 beside it."""
 
-from crush.script import start
+from crush.job_start import start
 
 start(snakemake)
 

@@ -25,7 +25,7 @@ the tangential spring grows by the mid-step sliding velocity times dt (both seco
 Spins enter the tangential dashpot at mid-step: the predicted spin would limit the
 all-same-sense spin mode of a 6-bonded small disc (damping rate 24 sqrt(k_n/m)) to
 dt < 0.042; at mid-step the limit is dt < 0.083, at the price of a first-order term that
-stays below 1 % of the sliding velocity at dt = 0.04 (tests/test_binary.py).
+stays below 1 % of the sliding velocity at dt = 0.04 (tests/test_two_discs.py).
 A contact that opens or closes inside the step contributes the exact step average of its
 piecewise-linear force: with ``delta`` linear over ``[t - dt/2, t + dt/2]``, the fraction
 of the step in contact is ``w`` and the spring force is the mean of ``k_n max(delta, 0)``.

@@ -2,7 +2,7 @@
 
 The engine (``crush.engine.Simulation``) builds each group once, and again only when the
 arrays behind it are reallocated (a neighbour-list build); every caller of a kernel
-(engine, ``crush.minimize``, ``crush.bench``, the tests) passes the same groups, read by
+(engine, ``crush.minimize``, ``crush.dev.bench``, the tests) passes the same groups, read by
 field name inside the kernels. numba compiles a named tuple as a struct, so a field read
 costs nothing; hot loops still read the fields they need into locals at their top (an
 array handed to an inlined helper costs a reference count per call: ``forces.pair_force``

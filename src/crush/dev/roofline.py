@@ -48,8 +48,8 @@ import time
 import numpy as np
 from numba import njit
 
-from .kernels.forces import INTACT
-from .kernels.geometry import KIND, LEES_EDWARDS, min_image_array
+from ..kernels.forces import INTACT
+from ..kernels.geometry import KIND, LEES_EDWARDS, min_image_array
 
 #: flops per intact bond that holds, in the bond loop: separation and relative
 #: velocities, distance, ``pair_frame``, ``bond_law``, the force components and dashpot
@@ -91,7 +91,7 @@ def pair_census(sim):
     ``receivers`` (discs with cross-block terms to gather).
     Touching is judged by the overlap at the current positions (``pair_force`` looks at
     both ends of the step)."""
-    from .engine import pair_indices
+    from ..engine import pair_indices
 
     p, s, n = sim.pairs, sim.discs, sim.discs.n
     i, j = pair_indices(p), p.pair_j

@@ -11,7 +11,7 @@ contact, so they do not depend on which step the contact started or ended in:
   arms ``r_i - delta/2`` of the contact law are the radii);
 * contact duration ``t_c - t_0`` and the spins after the contact.
 
-The same function serves our engine and LAMMPS (``crush.lammps_ref``).
+The same function serves our engine and LAMMPS (``crush.dev.lammps_ref``).
 """
 
 from dataclasses import dataclass
@@ -156,7 +156,7 @@ def collide(start: BinarySetup, law=ContactLaw(), dt=PRODUCTION_DT, n_steps=None
 
 def collide_lammps(start: BinarySetup, law=ContactLaw(), dt=PRODUCTION_DT, n_steps=None):
     """The same collision in LAMMPS ``pair_style granular`` (same dt, same start)."""
-    from .lammps_ref import run_binary
+    from .dev.lammps_ref import run_binary
 
     _check_run(start, law, dt)
     n_steps = run_steps(start, law, dt) if n_steps is None else n_steps

@@ -4,7 +4,7 @@
 and returns its page, ``out/README.md``: for each of the paper's claims, in the paper's
 order, what the paper states, the figure, our number with its error and n, and a verdict
 (agrees, disagrees, not decided) taken by a rule stated beside it; then the results
-beyond the paper and how the campaign was run. ``python -m crush.reference`` writes it
+beyond the paper and how the campaign was run. ``python -m crush.dev.reference`` writes it
 after every collection, and ``tests/test_reference.py`` renders it again and compares it
 with the committed page, so that a number on the page cannot differ from its table.
 
@@ -22,10 +22,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .analysis import PAPER_VC_ESTIMATE, PAPER_VC_SEEN, WHOLE_FRACTION
-from .params import ContactLaw
-from .regime import QUASI_STATIC_I
-from .stats import CONFIDENCE, n_text, slope_interval
+from ..analysis import PAPER_VC_ESTIMATE, PAPER_VC_SEEN, WHOLE_FRACTION
+from ..params import ContactLaw
+from ..regime import QUASI_STATIC_I
+from ..stats import CONFIDENCE, n_text, slope_interval
 
 #: the paper's bonds per disc before a collision
 PAPER_BONDS_PER_DISC = 1.7
@@ -672,7 +672,7 @@ def cost_block(t):
         "",
         "On a 2-core machine, one thread per job, in sittings of about three hours, by "
         "target: e.g. `snakemake --cores 2 --configfile config/reference.yaml regime`, "
-        "then `python -m crush.reference results docs/reference` adds what finished to "
+        "then `python -m crush.dev.reference results docs/reference` adds what finished to "
         "this folder and renders this page. Every job's times are in `job_times.csv`; by "
         f"rule ({len(jobs)} jobs, {jobs['cpu_s'].sum() / 3600:.1f} h of CPU; rules under "
         "0.01 h left out):",
@@ -748,8 +748,8 @@ def render(out, config):
     lines = [
         "# The reference campaign: the paper at its own scale",
         "",
-        "<!-- Rendered from this folder's tables by `python -m crush.reference` "
-        "(crush.page); do not edit by hand. -->",
+        "<!-- Rendered from this folder's tables by `python -m crush.dev.reference` "
+        "(crush.dev.page); do not edit by hand. -->",
         "",
         "`config/reference.yaml` is the paper's study at its scale: collisions of two "
         "particles of N = 10^4 discs at three impact parameters b on a grid of speeds V, "

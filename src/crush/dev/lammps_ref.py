@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .barostat import box_strain_rate
+from ..barostat import box_strain_rate
 
 LAMMPS_ARGS = ["-log", "none", "-screen", "none", "-nocite"]
 

@@ -17,7 +17,7 @@ Figures are particle-steps per second (discs x steps / wall time; crush: best of
 ``REPEATS`` consecutive runs; LAMMPS: one run after a warm-up); the last line is the
 crush/LAMMPS ratio. The breakdown (``kernel_breakdown``, one thread) gives ns per disc per
 step for each part of a step, next to the times the pair and integration kernels'
-bytes and flops (``crush.roofline``) need at this core's measured bandwidth and peak, and
+bytes and flops (``crush.dev.roofline``) need at this core's measured bandwidth and peak, and
 a floor: the same intact bonds and discs in the plainest loops numba compiles
 (``floor_breakdown``).
 Run it on an otherwise idle machine: with two busy processes on two cores, OpenMP threads
@@ -34,10 +34,10 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from .kernels.forces import U
-from .kernels.integrate import gather_kick_drift
-from .kernels.step import evaluate_forces
-from .params import PRODUCTION_DT
+from ..kernels.forces import U
+from ..kernels.integrate import gather_kick_drift
+from ..kernels.step import evaluate_forces
+from ..params import PRODUCTION_DT
 
 BENCH_PHI = 0.80  #: area fraction of the bench's particles (the factory's default)
 BENCH_U = 5e-3  #: bond factor of the bench's particles (the factory's default)
@@ -60,7 +60,7 @@ def cached(path, identity):
     else None. ``identity``: ``{label: (read, wanted)}``, ``read(ds)`` the value the file
     holds. A file that holds something else (copied under another name, or from another
     version of the bench) or cannot be read is reported on stdout, never used."""
-    from .io import read_dataset
+    from ..io import read_dataset
 
     path = Path(path)
     if not path.exists():
@@ -88,9 +88,9 @@ def _attr(key):
 def bench_packing(n, cache, seed=0):
     """The bonded particle of the workload, from the cache (if it holds N discs, this
     seed, phi and u) or made (and cached)."""
-    from . import packing as P
-    from .datasets import bonded_dataset, read_bonds, read_packing
-    from .io import write_dataset
+    from .. import packing as P
+    from ..datasets import bonded_dataset, read_bonds, read_packing
+    from ..io import write_dataset
 
     path = Path(cache) / f"bench_N{n}_seed{seed}.nc"
     ds = cached(path, {"N": (lambda ds: ds.sizes.get("disc"), n),
@@ -122,7 +122,7 @@ def time_crush(packing, bonds, steps, threads, dt):
     neighbour-list builds per step counted over them."""
     import numba
 
-    from .engine import Discs, Simulation
+    from ..engine import Discs, Simulation
 
     numba.set_num_threads(threads)
     v = _velocities(packing.n)
@@ -139,8 +139,8 @@ def time_crush(packing, bonds, steps, threads, dt):
 
 
 def time_lammps(packing, bonds, steps, dt):
+    from ..params import disc_mass
     from .lammps_ref import run_bonded_benchmark
-    from .params import disc_mass
 
     out = run_bonded_benchmark(np.column_stack([packing.x, packing.y]), packing.d,
                                disc_mass(packing.d), np.column_stack(bonds[:2]),
@@ -155,9 +155,9 @@ def bench_shear_setup(m, n, cache, seed=0):
     discs (seeds ``SHEAR_SEED_BASE + k``) packed by ``crush.shear.setup``, from the cache
     or made (and cached). A cached setup is used if it holds M N discs in M particles
     and its configuration is this one."""
-    from . import shear
-    from .datasets import read_shear_setup, shear_setup_dataset
-    from .io import write_dataset
+    from .. import shear
+    from ..datasets import read_shear_setup, shear_setup_dataset
+    from ..io import write_dataset
 
     path = Path(cache) / f"bench_shear_M{m}_N{n}_phi{SHEAR_PHI_M}_seed{seed}.nc"
     ds = cached(path, {
@@ -188,7 +188,7 @@ def bench_shear_setup(m, n, cache, seed=0):
 
 def shear_sample_every(rate):
     """Steps between two observations of the shear workload at ``rate``."""
-    from .shear import sample_every
+    from ..shear import sample_every
 
     return sample_every(SHEAR_SAMPLE_STRAIN, rate, PRODUCTION_DT)
 
@@ -200,7 +200,7 @@ def time_shear(start, rate, steps, threads):
     observations included, the setup not. Returns ``(rate, steps run)``."""
     import numba
 
-    from .shear import run_shear
+    from ..shear import run_shear
 
     numba.set_num_threads(threads)
     discs, bonds, springs, side = start
@@ -223,7 +223,7 @@ def shear_simulation(start, rate, steps):
     """The simulation of a shear run, started as ``run_shear`` starts it (particles on
     the velocity profile, image offset 0) and run ``steps`` steps without observations
     (the observations do not change the state). Returns ``(sim, builds_per_step)``."""
-    from .shear import start_simulation
+    from ..shear import start_simulation
 
     discs, bonds, springs, side = start
     sim = start_simulation(discs, bonds, side, rate, dt=PRODUCTION_DT, springs=springs)
@@ -383,7 +383,7 @@ def floor_breakdown(sim):
 
 def core_limits():
     """This core's memory bandwidth [B/s] and peak flop rate [flop/s], one thread each
-    (``crush.roofline``), and the line that reports them."""
+    (``crush.dev.roofline``), and the line that reports them."""
     from .roofline import memory_bandwidth, peak_flops
 
     bandwidth, nbytes = memory_bandwidth()
@@ -470,7 +470,7 @@ def run_shear_workload(args, limits):
     """The shear line (and breakdown)."""
     import numba
 
-    from .shear import observe
+    from ..shear import observe
 
     m, n, rate = args.shear_M, args.shear_N, 10.0**args.shear_rate_log10
     every = shear_sample_every(rate)

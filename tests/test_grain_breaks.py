@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from crush import grains
+from crush import grain_breaks
 
 
 def _discrete_power_law(alpha, n, seed):
@@ -18,21 +18,21 @@ def _discrete_power_law(alpha, n, seed):
 
 def test_power_law_fit_recovers_the_exponent_and_says_when_it_holds():
     sizes = _discrete_power_law(2.5, 4000, 0)
-    fit = grains.power_law(sizes, discrete=True)
+    fit = grain_breaks.power_law(sizes, discrete=True)
     assert fit["alpha"] == pytest.approx(2.5, abs=0.12)
-    assert fit["verdict"] == "holds" and fit["R"] > 0 and fit["n_tail"] >= grains.MIN_TAIL
+    assert fit["verdict"] == "holds" and fit["R"] > 0 and fit["n_tail"] >= grain_breaks.MIN_TAIL
     waits = 2.0 * (1.0 - np.random.default_rng(1).random(4000)) ** (-1.0 / 0.8)
-    fit_w = grains.power_law(waits, discrete=False)
+    fit_w = grain_breaks.power_law(waits, discrete=False)
     assert fit_w["alpha"] == pytest.approx(1.8, abs=0.1) and fit_w["verdict"] == "holds"
 
 
 def test_power_law_fails_on_an_exponential_and_is_not_judged_on_few_values():
     exp = np.random.default_rng(2).exponential(5.0, 4000) + 1.0
-    fit = grains.power_law(exp, discrete=False)
+    fit = grain_breaks.power_law(exp, discrete=False)
     assert fit["verdict"] in ("fails", "too few")  # no decade of tail, or the ratio says no
     geometric = np.random.default_rng(3).geometric(0.05, 4000)
-    assert grains.power_law(geometric, discrete=True)["verdict"] in ("fails", "too few")
-    few = grains.power_law(_discrete_power_law(2.5, 30, 4), discrete=True)
+    assert grain_breaks.power_law(geometric, discrete=True)["verdict"] in ("fails", "too few")
+    few = grain_breaks.power_law(_discrete_power_law(2.5, 30, 4), discrete=True)
     assert few["verdict"] == "too few" and np.isnan(few["alpha"])
 
 
@@ -58,37 +58,38 @@ def _run(fail_at, rising, n_t=201, rate=1e-2):
 
 
 def test_failure_is_the_first_sample_below_the_mass_left_and_breaks_count_per_grain():
-    first, fail = grains.failure_times(_run([120.0, 150.0], True), mass_loss=0.1)
+    first, fail = grain_breaks.failure_times(_run([120.0, 150.0], True), mass_loss=0.1)
     np.testing.assert_array_equal(fail, [120.0, 150.0])
     np.testing.assert_array_equal(first, [5.0, 5.5])
     never = _run([120.0, 150.0], True)
     never["piece_fraction"][:] = 0.95
-    assert np.isnan(grains.failure_times(never, 0.1)[1]).all()
+    assert np.isnan(grain_breaks.failure_times(never, 0.1)[1]).all()
 
 
 def test_a_stress_that_rises_before_failure_is_a_precursor_and_a_flat_one_is_not():
     lag = np.linspace(-0.5, 0.0, 26)  # strain: 50 time units at rate 1e-2
     runs = [_run([120.0, 150.0], True), _run([100.0, 170.0], True)]
-    hist = grains.aligned_histories(runs, 0.1, lag, "strain")
-    means = grains.precursor_means(hist)
+    hist = grain_breaks.aligned_histories(runs, 0.1, lag, "strain")
+    means = grain_breaks.precursor_means(hist)
     assert means["piece_P"].iloc[-1] == pytest.approx(1e-4 + 5e-4, rel=1e-9)
     assert means["piece_P"].iloc[0] == pytest.approx(1e-4, rel=1e-9)
     assert means["break_rate"].iloc[5] == pytest.approx(100.0)  # one per 0.01 of strain
-    first = grains.precursor_means(grains.aligned_histories(runs, 0.1, lag, "strain", "first"))
+    first = grain_breaks.precursor_means(
+        grain_breaks.aligned_histories(runs, 0.1, lag, "strain", "first"))
     assert (first["break_rate"].fillna(0.0) == 0.0).all()  # nothing breaks before the first
-    verdict = grains.precursor_verdicts(hist).set_index("quantity")
+    verdict = grain_breaks.precursor_verdicts(hist).set_index("quantity")
     assert verdict.loc["piece_P", "precursor"] and not verdict.loc["piece_load", "precursor"]
     assert not verdict.loc["break_rate", "precursor"]
-    flat = grains.precursor_verdicts(grains.aligned_histories(
+    flat = grain_breaks.precursor_verdicts(grain_breaks.aligned_histories(
         [_run([120.0, 150.0], False), _run([100.0, 170.0], False)], 0.1, lag, "strain"))
     assert not flat.set_index("quantity").loc["piece_P", "precursor"]
 
 
 def test_histories_leave_out_lags_before_the_run_began():
     """A grain failing 20 time units into the run has no history 50 units before."""
-    hist = grains.aligned_histories([_run([20.0, 150.0], True)], 0.1,
+    hist = grain_breaks.aligned_histories([_run([20.0, 150.0], True)], 0.1,
                                     np.linspace(-0.5, 0.0, 26), "strain")
     early = hist[(hist.grain == 0) & (hist.lag < -0.2)]
     assert early["piece_P"].isna().all() and not early["known"].any()
     with pytest.raises(ValueError, match="lag unit"):
-        grains.aligned_histories([_run([20.0, 150.0], True)], 0.1, [-1.0, 0.0], "seconds")
+        grain_breaks.aligned_histories([_run([20.0, 150.0], True)], 0.1, [-1.0, 0.0], "seconds")

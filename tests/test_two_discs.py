@@ -1,14 +1,14 @@
 """The contact law in two-disc collisions: against theory and against LAMMPS.
 
 Restitution and sliding are measured from free flight before and after the contact
-(``crush.binary.observables``), the same function for both codes.
+(``crush.two_discs.observables``), the same function for both codes.
 """
 
 import numpy as np
 import pytest
 
-from crush import binary as B
 from crush import params as P
+from crush import two_discs as B
 from crush.params import ContactLaw
 
 LAW = ContactLaw()

@@ -1,4 +1,4 @@
-"""The reference campaign's store: ``python -m crush.reference RESULTS OUT`` adds what one
+"""The reference campaign's store: ``python -m crush.dev.reference RESULTS OUT`` adds what one
 sitting of the campaign finished (a workflow's ``RESULTS``, e.g. ``results/``) to ``OUT``
 (e.g. ``docs/reference/``), where it is committed, and redraws every table and figure of
 ``OUT`` from all that ``OUT`` then holds. The campaign is larger than a sitting and a
@@ -22,7 +22,7 @@ Then ``rebuild`` recomputes the thresholds, the flatness table and the figures f
 store alone, so that each names every run finished so far; ``--reanalyse`` does only that
 (for an analysis that changed while the runs did not). Products with no runs yet are
 listed, not invented. Last, ``OUT/progress.csv`` (every planned run, stored or not) and
-the results page ``OUT/README.md`` (``crush.page``) are written from the store.
+the results page ``OUT/README.md`` (``crush.dev.page``) are written from the store.
 """
 
 import argparse
@@ -34,11 +34,11 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .cli_checks import plain
-from .config import check
-from .io import read_dataset, stamp_checksum, write_table
+from ..cli_checks import plain
+from ..config import check
+from ..io import read_dataset, stamp_checksum, write_table
+from ..plan import as_list
 from .page import write as write_page
-from .plan import as_list
 
 #: the store's per-run tables and the columns that name a run in each
 RUN_TABLES = {"collisions": ("N", "b", "V", "sample"),
@@ -190,8 +190,8 @@ def _series_path(out, table, path):
 def collect(results, out, config):
     """Add the finished products of ``results`` to the store ``out`` (module docstring) and
     redraw ``out`` from it (``rebuild``). Returns ``(written, missing)`` names."""
-    from . import analysis as A
-    from . import regime as R
+    from .. import analysis as A
+    from .. import regime as R
 
     results, out = Path(results), Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -263,7 +263,7 @@ def campaign_plan(config):
     "regime": {(N, P, rate_log10, sample)}}``."""
     from itertools import product
 
-    from .plan import regime_runs, shear_samples
+    from ..plan import regime_runs, shear_samples
 
     col, sh, fig5, tn = (config["collision"], config["shear"], config["fig5"],
                          config["threshold_n"])
@@ -351,12 +351,12 @@ def rebuild(out, config):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from . import analysis as A
-    from . import figures as F
-    from . import regime as R
-    from .params import ContactLaw
-    from .plan import MIN_FLATNESS_STRAIN
-    from .sensitivity import FLATNESS_UNITS, flatness_table
+    from .. import analysis as A
+    from .. import figures as F
+    from .. import regime as R
+    from ..params import ContactLaw
+    from ..plan import MIN_FLATNESS_STRAIN
+    from ..sensitivity import FLATNESS_UNITS, flatness_table
 
     out, cfg = Path(out), config
     u = cfg["packing"]["u"]
@@ -441,7 +441,7 @@ def rebuild(out, config):
     return tables, missing
 
 
-def main(argv=None, prog="python -m crush.reference"):
+def main(argv=None, prog="python -m crush.dev.reference"):
     ap = argparse.ArgumentParser(prog=prog, description=plain(__doc__),
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results", help="the workflow's results/ folder of one sitting")

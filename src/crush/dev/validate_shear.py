@@ -1,6 +1,6 @@
 """Validation of simple shear against LAMMPS: mean P_xy of a bond-free packing.
 
-Run as ``python -m crush.validate_shear [options]`` (``--help`` lists them). It
+Run as ``python -m crush.dev.validate_shear [options]`` (``--help`` lists them). It
 
 1. builds a dense bidisperse packing (N/2 discs of d = 1 and N/2 of d = 1.4, masses d^2,
    area fraction ``phi``) in a periodic square box: seeded random centres, then staged
@@ -21,7 +21,7 @@ Run as ``python -m crush.validate_shear [options]`` (``--help`` lists them). It
    correlation strain of the stress (at gamma_dot = 1e-3 blocks of a strain-1.2 window
    underestimate the error: the per-seed means scatter by twice their block errors).
 
-Measured (``python -m crush.validate_shear``): N = 1000, phi = 0.83, dt = 0.02, strain
+Measured (``python -m crush.dev.validate_shear``): N = 1000, phi = 0.83, dt = 0.02, strain
 0.3..5, gamma_dot = 1e-2, seed 1: P_xy -6.63e-3 +- 0.6e-4 (crush) against -6.57e-3 +-
 1.5e-4 (LAMMPS), P 1.883e-2 +- 1.8e-4 against 1.885e-2 +- 3.7e-4 (0.33 and 0.04 combined
 standard errors apart). gamma_dot = 1e-3, strain 0.3..1.5, seeds 1-8 (``--rate 1e-3
@@ -43,14 +43,14 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from ..barostat import Barostat
+from ..cli_checks import even_int, finite_float, integer, output_file, plain, thread_count
+from ..engine import Discs, Simulation
+from ..kernels.geometry import lees_edwards
+from ..observables import block_mean, stress_tensor
+from ..packing import OVERLAP_TOL, fire_relax, z_order
+from ..params import D_SMALL, SIZE_RATIO, ContactLaw, check_time_step, disc_mass
 from . import lammps_ref
-from .barostat import Barostat
-from .cli_checks import even_int, finite_float, integer, output_file, plain, thread_count
-from .engine import Discs, Simulation
-from .kernels.geometry import lees_edwards
-from .observables import block_mean, stress_tensor
-from .packing import OVERLAP_TOL, fire_relax, z_order
-from .params import D_SMALL, SIZE_RATIO, ContactLaw, check_time_step, disc_mass
 
 
 def box_side(d, phi):
@@ -233,7 +233,7 @@ def kept_samples(args):
     return n_steps, last + 1 - first
 
 
-def build_parser(prog="python -m crush.validate_shear"):
+def build_parser(prog="python -m crush.dev.validate_shear"):
     positive = finite_float(0.0)
     ap = argparse.ArgumentParser(prog=prog, description=plain(__doc__),
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -277,7 +277,7 @@ def build_parser(prog="python -m crush.validate_shear"):
     return ap
 
 
-def parse_args(argv=None, prog="python -m crush.validate_shear"):
+def parse_args(argv=None, prog="python -m crush.dev.validate_shear"):
     """The arguments, each range-checked, and those that join others: a stable dt, the
     transient within the run, enough samples for the blocks. A bad one is an argparse
     error (exit status 2) naming it, before anything is computed."""
@@ -301,7 +301,7 @@ def parse_args(argv=None, prog="python -m crush.validate_shear"):
     return args
 
 
-def main(argv=None, prog="python -m crush.validate_shear"):
+def main(argv=None, prog="python -m crush.dev.validate_shear"):
     args = parse_args(argv, prog)
     numba.set_num_threads(args.threads)
     keys = _KEYS + ((_KEY_LY,) if args.pressure is not None else ())
