@@ -307,6 +307,22 @@ def physics_arguments(p, default):
                            help=what + bounds_text("physics", key))
 
 
+def section_arguments(p, section, helps, default):
+    """A flag ``--key-name`` per key of config ``section`` in ``helps`` (key -> words), of
+    the schema's type and bounds, with the default ``default(section, key)``."""
+    for key, what in helps.items():
+        p.add_argument("--" + key.replace("_", "-"), dest=key, type=schema_float(section, key),
+                       default=default(section, key), help=what + bounds_text(section, key))
+
+
+def run_arguments(p):
+    """A run command's ``--threads`` and ``-o/--output``."""
+    p.add_argument("--threads", type=thread_count, default=None,
+                   help="numba threads, 1 to NUMBA_NUM_THREADS")
+    p.add_argument("-o", "--output", type=output_file, required=True,
+                   help="output NetCDF file (missing folders are created)")
+
+
 def config_argument(p, sections):
     p.add_argument("--config", type=input_file, default=None,
                    help="a configuration file, checked like the workflow's: its "
@@ -418,22 +434,16 @@ def build_parser(config=None):
     p.add_argument("--dt", type=schema_float("collision", "dt"),
                    default=default("collision", "dt"),
                    help="time step [sqrt(m/k_n)], below the stable limit")
-    for key, what in (("t_max_D_over_V", "longest run [D/V]"),
-                      ("sample_dt", "sampling interval [sqrt(m/k_n)]"),
-                      ("quiet_D_over_V", "end window [D/V]"),
-                      ("quiet_min", "shortest end window [sqrt(m/k_n)]"),
-                      ("settle_tolerance", "settled: relative speed below this share of V"),
-                      ("gap", "initial surface gap [d]")):
-        p.add_argument("--" + key.replace("_", "-"), dest=key,
-                       type=schema_float("collision", key),
-                       default=default("collision", key),
-                       help=what + bounds_text("collision", key))
+    section_arguments(p, "collision", {
+        "t_max_D_over_V": "longest run [D/V]",
+        "sample_dt": "sampling interval [sqrt(m/k_n)]",
+        "quiet_D_over_V": "end window [D/V]",
+        "quiet_min": "shortest end window [sqrt(m/k_n)]",
+        "settle_tolerance": "settled: relative speed below this share of V",
+        "gap": "initial surface gap [d]"}, default)
     p.add_argument("--snapshots-d-over-V", dest="snapshots_d_over_V", type=finite_float(
         0.0, lo_open=False), nargs="*", default=[], help="snapshot times [d/V], >= 0")
-    p.add_argument("--threads", type=thread_count, default=None,
-                   help="numba threads, 1 to NUMBA_NUM_THREADS")
-    p.add_argument("-o", "--output", type=output_file, required=True,
-                   help="output NetCDF file (missing folders are created)")
+    run_arguments(p)
     extension_arguments(p, "the run cut at its t_max", "collision", "a larger --t-max-D-over-V")
     config_argument(p, ["physics", "collision"])
     physics_arguments(p, default)
@@ -446,14 +456,8 @@ def build_parser(config=None):
                    "workflow's grain rule (the paper's box holds 20)")
     p.add_argument("--seed", type=non_negative_int, default=0,
                    help="seed of the random placement (>= 0)")
-    for key in SETUP_KEYS:
-        what = SETUP_HELP[key]
-        p.add_argument("--" + key.replace("_", "-"), dest=key, type=schema_float("shear", key),
-                       default=default("shear", key), help=what + bounds_text("shear", key))
-    p.add_argument("--threads", type=thread_count, default=None,
-                   help="numba threads, 1 to NUMBA_NUM_THREADS")
-    p.add_argument("-o", "--output", type=output_file, required=True,
-                   help="output NetCDF file (missing folders are created)")
+    section_arguments(p, "shear", {key: SETUP_HELP[key] for key in SETUP_KEYS}, default)
+    run_arguments(p)
     config_argument(p, ["physics", "shear"])
     physics_arguments(p, default)
     p.set_defaults(func=cmd_setup, check=check_stable_dt)
@@ -482,14 +486,9 @@ def build_parser(config=None):
                    nargs="*", default=None,
                    help="strains of the snapshots, each within --strain (default: 0 and "
                    "--strain)" + bounds_text("shear", "snapshot_strains"))
-    for key, what in (("barostat_time", "barostat relaxation time tau_p [sqrt(m/k_n)]"),
-                      ("barostat_modulus", "barostat modulus K [k_n]")):
-        p.add_argument("--" + key.replace("_", "-"), dest=key, type=schema_float("shear", key),
-                       default=default("shear", key), help=what + bounds_text("shear", key))
-    p.add_argument("--threads", type=thread_count, default=None,
-                   help="numba threads, 1 to NUMBA_NUM_THREADS")
-    p.add_argument("-o", "--output", type=output_file, required=True,
-                   help="output NetCDF file (missing folders are created)")
+    section_arguments(p, "shear", {key: SETUP_HELP[key]
+                                   for key in ("barostat_time", "barostat_modulus")}, default)
+    run_arguments(p)
     p.add_argument("--ramp-strain", type=schema_float("shear", "ramp_strain"),
                    default=default("shear", "ramp_strain"),
                    help="strain over which the rate ramps up from rest (0: an impulsive "
