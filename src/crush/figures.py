@@ -910,8 +910,9 @@ def regime_map(cells):
                             ecolor="0.5", elinewidth=0.8, capsize=2)
         for lg in rates:
             h = g[g.rate_log10 == lg].sort_values("load")
-            ax_broken.errorbar(h.load, h.broken_fraction,
-                               yerr=np.nan_to_num(h.broken_fraction_ci), fmt=mk + "-",
+            f, ci = h.broken_fraction.to_numpy(), np.nan_to_num(h.broken_fraction_ci.to_numpy())
+            ax_broken.errorbar(h.load, f,  # a fraction: its bars cut at 0 and 1
+                               yerr=[np.minimum(ci, f), np.minimum(ci, 1.0 - f)], fmt=mk + "-",
                                ms=5, color=f"C{rates.index(lg)}", lw=0.8, capsize=2,
                                label=f"N = {n}, {rate_text(lg)}")
     fig.colorbar(sc, ax=ax_map, location="top", shrink=0.8,
@@ -924,7 +925,7 @@ def regime_map(cells):
     plain_log_axis(ax_map, "y", min_ticks=2)
     ax_map.set_xlabel(r"inertial number $I_D = \dot\gamma D \sqrt{\rho/P}$ (late) [1]")
     ax_map.set_ylabel(r"load number $P_{yy} D / F_0^n$ [1]")
-    ax_map.legend(loc="lower right")
+    ax_map.legend(loc="center left")  # below the quasi-static line's text, left of the runs
     ax_flat.axhline(1.0, color="0.5", ls="--", lw=0.8)
     for ax, name in ((ax_flat, "flatness, late over early shear stress [1]"),
                      (ax_mu, f"friction ratio {SYM['mu']} (late) [1]")):
@@ -938,8 +939,9 @@ def regime_map(cells):
     ax_broken.set_xscale("log")
     ax_broken.set_xlabel(r"load number $P_{yy} D / F_0^n$ [1]")
     ax_broken.set_ylabel("broken fraction of the bonds at the end [1]")
-    ax_broken.set_title("breakage against the load number")
-    ax_broken.legend(ncol=1 + (len(rates) * len(markers) > 5))
+    ax_broken.set_title("breakage against the load number (bars cut at 0 and 1)")
+    ax_broken.set_ylim(-0.03, 1.03)
+    ax_broken.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, fontsize=7)
     return fig
 
 
@@ -1118,11 +1120,13 @@ def fig_precursors(shear, mass_loss, window, lags):
     controls = sorted({str(ds.control.values) for ds in shear})
     control = "volume" if "volume" in controls else controls[0]
     runs = [ds for ds in shear if str(ds.control.values) == control]
+    drawn = 0
     for k, lg in enumerate(sorted({float(ds.attrs["rate_log10"]) for ds in runs}, reverse=True)):
         mine = [ds for ds in runs if float(ds.attrs["rate_log10"]) == lg]
         hist = aligned_histories(mine, mass_loss, lag, "strain")
         if hist.empty:
             continue
+        drawn += 1
         start = hist[hist.lag == lag[0]].set_index(["run", "grain"])["piece_tau"]
         rel = hist.join(start.rename("tau0"), on=["run", "grain"])
         rel = rel.assign(piece_tau=rel.piece_tau / rel.tau0)
@@ -1143,7 +1147,13 @@ def fig_precursors(shear, mass_loss, window, lags):
     ax_l.set_title("(b) the bonds' nearness to eq. 1", fontsize=10)
     ax_b.set_title(f"(c) break rate; failure: {1 - mass_loss:.0%} of the mass left",
                    fontsize=10)
-    ax_t.legend(fontsize=8)
+    if drawn:
+        ax_t.legend(fontsize=8)
+    else:  # say why the panels are empty
+        for ax in (ax_t, ax_l, ax_b):
+            ax.text(0.5, 0.5, f"no grain failed (lost {mass_loss:.0%} of its mass)\nin the "
+                    f"{len(runs)} runs at {control} control", transform=ax.transAxes,
+                    ha="center", va="center", fontsize=9, color="0.4")
     return fig
 
 

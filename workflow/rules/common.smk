@@ -190,7 +190,7 @@ def fig1_run(pattern=None):
 
 
 def all_targets(wildcards):
-    """The default target's inputs (rule all): the paper's figures and tables, and the
+    """The default target's inputs (the target all): the paper's figures and tables, and the
     optional studies the configuration puts in it (movies, ablation, threshold against N,
     regime, the flatness table of runs long enough for it)."""
     optional = [

@@ -6,8 +6,9 @@ from crush.job_start import start
 start(snakemake)
 
 from crush import jobs  # noqa: E402
+from crush.plan import SETUP_KEYS  # noqa: E402
 
 params = snakemake.params
 jobs.setup(snakemake.input.particles, snakemake.output.setup, params.physics,
-           {key: params.shear[key] for key in jobs.SETUP_KEYS}, int(snakemake.wildcards.sample),
+           {key: params.shear[key] for key in SETUP_KEYS}, int(snakemake.wildcards.sample),
            seeds=params.seeds, step=snakemake.rule)
