@@ -595,7 +595,7 @@ def test_e2e_shear_run_provenance_and_series(e2e):
         # made as its head and the rest (config/test.yaml's pressure runs hold the volume
         # runs' P_yy over a window that ends before them)
         assert "shear_setup:" in history[-3] and "shear_head:" in history[-2]
-        assert "shear_run:" in history[-1] and "extended from its head" in history[-1]
+        assert "shear_run:" in history[-1] and "extended from results/shear/heads/" in history[-1]
         assert float(ds.gamma_dot) == pytest.approx(10 ** fig5["rate_log10"], rel=1e-12)
         assert float(ds.strain[0]) == 0.0 and float(ds.strain[-1]) >= sh["strain_end"]
         assert ds.P_xy.attrs["reduced_units"] == "k_n"
