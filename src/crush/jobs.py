@@ -1,7 +1,7 @@
 """One job per experiment: read the inputs, run with checkpoints, write the output with its
 provenance and the end state that extends it. The workflow's scripts (``workflow/scripts/``)
-and the command line (``crush collide``, ``crush shear``) both call these, so a run made
-either way with the same inputs and settings is the same run, bit for bit.
+and the command line (``crush collide``, ``crush setup``, ``crush shear``) call these, so a
+run made either way with the same inputs and settings is the same run, bit for bit.
 
 A job takes the configuration's sections as the workflow holds them (``physics``, and
 ``collision`` or the shear run's settings), the input and output paths, and optionally
@@ -232,8 +232,8 @@ def setup(particles, output, physics, settings, seed, *, seeds=None, step="setup
     """The shear setup (``crush.shear.setup``): the bonded particles in the files
     ``particles`` placed at random in a periodic box (placement seed ``seed``) at the
     fraction ``phi_start``, pressed to ``pressure`` [k_n] and settled until at rest, written
-    to ``output``. ``settings``: the shear section's ``SETUP_KEYS``; ``seeds``, where known,
-    the particles' own seeds (recorded). Returns the dataset."""
+    to ``output``. ``settings``: the shear section's ``plan.SETUP_KEYS``; ``seeds``, where
+    known, the particles' own seeds (recorded). Returns the dataset."""
     from . import shear as sh
     from .datasets import read_bonds, read_packing, shear_setup_dataset
 
