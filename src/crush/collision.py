@@ -26,7 +26,6 @@ being taken; otherwise at ``t_max``
 (``t_max``). The window and the tolerance are chosen in docs/model.md.
 """
 
-
 import numpy as np
 
 from .datasets import collision_dataset, snapshot_state

@@ -102,17 +102,16 @@ def collide(particle_a, particle_b, output, physics, collision, run, *, end=None
                 snapshot_times=snapshot_times, quiet=quiet,
                 settle_tol=collision["settle_tolerance"], gap=collision["gap"],
                 progress=progress, at_end=ends.append)
-    key = {"physics": physics, **({"packing": packing} if packing is not None else {}),
-           "collision": collision, "run": run}
+    made = {"physics": physics, **({"packing": packing} if packing is not None else {})}
+    key = {**made, "collision": collision, "run": run}
     ds, resumed = _run(run_collision, args, checkpoint, checkpoint_minutes,
                        [particle_a, particle_b], key, start)
     if end is not None:
         write_checkpoint(end, ends[0], ext_key)
     if sample is not None:
         ds.attrs.update(sample=sample, seed_a=run["seed_a"], seed_b=run["seed_b"])
-    config = {"physics": physics, **({"packing": packing} if packing is not None else {}),
-              "collision": {**collision, "V": V, "b": b,
-                            **({"sample": sample} if sample is not None else {})}}
+    config = {**made, "collision": {**collision, "V": V, "b": b,
+                                    **({"sample": sample} if sample is not None else {})}}
     what = (f"{step}: V = {V:g}, b = {b:g} D"
             + (f", sample {sample} (A: seed {run['seed_a']}, B: seed {run['seed_b']})"
                if sample is not None else f" ({particle_a}, {particle_b})")
